@@ -1,0 +1,52 @@
+cmake_minimum_required(VERSION 3.25)
+project(insd VERSION 0.1.0 DESCRIPTION "real-time strapdown inertial navigation service" LANGUAGES C CXX)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo)
+endif()
+
+option(INSD_WERROR "treat warnings as errors (CI)" OFF)
+set(INSD_SANITIZE "" CACHE STRING "sanitizers: '', 'address' (ASan+UBSan) or 'thread'")
+option(INSD_CONCURRENCY_ONLY "configure only the concurrency tests (the TSan build)" OFF)
+
+# Build tree mirrors the install tree: bin/ beside lib/insd/plugins/, so `insd` finds its plugins
+# relative to its own executable in both.
+set(CMAKE_RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bin)
+set(CMAKE_LIBRARY_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/lib)
+set(INSD_PLUGIN_OUTPUT_DIR ${CMAKE_BINARY_DIR}/lib/insd/plugins)
+set(INSD_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "the read-only data sets")
+
+find_package(Threads REQUIRED)
+find_package(Eigen3 3.4 REQUIRED NO_MODULE)
+find_package(tomlplusplus REQUIRED)
+find_package(spdlog REQUIRED)
+find_package(CycloneDDS REQUIRED)
+find_package(GTest REQUIRED)
+find_package(benchmark REQUIRED)
+
+include(cmake/InsdHelpers.cmake)
+enable_testing()
+
+add_library(insd_interfaces INTERFACE)
+target_include_directories(insd_interfaces INTERFACE ${CMAKE_SOURCE_DIR}/interfaces)
+target_link_libraries(insd_interfaces INTERFACE tomlplusplus::tomlplusplus)
+
+# Every folder with a CMakeLists.txt takes part: adding a plugin, a library or a tool needs no
+# edit here. Libraries first, then what uses them.
+foreach(area libs runtime plugins tools tests)
+  file(GLOB children LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/${area}/*)
+  list(SORT children)
+  if(EXISTS ${CMAKE_SOURCE_DIR}/${area}/CMakeLists.txt)
+    add_subdirectory(${area})
+  endif()
+  foreach(child ${children})
+    if(IS_DIRECTORY ${child} AND EXISTS ${child}/CMakeLists.txt)
+      add_subdirectory(${child})
+    endif()
+  endforeach()
+endforeach()

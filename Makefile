@@ -1,0 +1,49 @@
+# Thin front end over CMake. The two set-up commands of the README:
+#   make run    install what is missing, build, run insd on the simulated sensors (Ctrl-C stops)
+#   make test   install what is missing, build everything, run the whole suite (ASan+UBSan build,
+#               plus the concurrency tests under ThreadSanitizer)
+JOBS    ?= $(shell nproc)
+CMAKE   ?= cmake
+RELEASE := build/release
+ASAN    := build/asan
+TSAN    := build/tsan
+WERROR  ?= $(if $(CI),ON,OFF)
+CONFIG  ?= config/default.toml
+
+.PHONY: all deps deps-test release run test test-asan test-tsan bench accuracy clean
+
+all: release
+
+deps:
+	@deploy/install-deps.sh run
+
+deps-test:
+	@deploy/install-deps.sh test
+
+release: deps
+	@$(CMAKE) -S . -B $(RELEASE) -DCMAKE_BUILD_TYPE=Release -DINSD_WERROR=$(WERROR) >/dev/null
+	@$(CMAKE) --build $(RELEASE) -j $(JOBS)
+
+run: release
+	$(RELEASE)/bin/insd --config $(CONFIG)
+
+test: deps-test test-asan test-tsan
+
+test-asan:
+	@$(CMAKE) -S . -B $(ASAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINSD_SANITIZE=address -DINSD_WERROR=$(WERROR) >/dev/null
+	@$(CMAKE) --build $(ASAN) -j $(JOBS)
+	cd $(ASAN) && ctest --output-on-failure -j $(JOBS)
+
+test-tsan:
+	@$(CMAKE) -S . -B $(TSAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINSD_SANITIZE=thread -DINSD_CONCURRENCY_ONLY=ON -DINSD_WERROR=$(WERROR) >/dev/null
+	@$(CMAKE) --build $(TSAN) -j $(JOBS)
+	cd $(TSAN) && ctest --output-on-failure -j $(JOBS) -L concurrency
+
+bench: release
+	@for b in $(RELEASE)/bin/bench_*; do echo "== $$b"; $$b; done
+
+accuracy: release
+	$(RELEASE)/bin/insd-accuracy --build $(RELEASE)
+
+clean:
+	rm -rf build

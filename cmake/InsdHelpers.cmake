@@ -1,0 +1,96 @@
+# Shared build settings and the helpers every folder uses.
+
+set(INSD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Wunused
+    -Wconversion -Wno-sign-conversion -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+if(INSD_WERROR)
+  list(APPEND INSD_WARNINGS -Werror)
+endif()
+
+if(INSD_SANITIZE STREQUAL "address")
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+elseif(INSD_SANITIZE STREQUAL "thread")
+  add_compile_options(-fsanitize=thread -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=thread)
+elseif(NOT INSD_SANITIZE STREQUAL "")
+  message(FATAL_ERROR "INSD_SANITIZE must be '', 'address' or 'thread', not '${INSD_SANITIZE}'")
+endif()
+
+# insd_target_defaults(target): warnings and the interfaces include path.
+function(insd_target_defaults target)
+  target_compile_options(${target} PRIVATE ${INSD_WARNINGS})
+  target_link_libraries(${target} PUBLIC insd_interfaces)
+endfunction()
+
+# insd_add_library(name SOURCES ... [LIBS ...]): a static library with a public include/ folder.
+function(insd_add_library name)
+  cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
+  add_library(${name} STATIC ${A_SOURCES})
+  target_include_directories(${name} PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+  insd_target_defaults(${name})
+  target_link_libraries(${name} PUBLIC ${A_LIBS})
+endfunction()
+
+# insd_add_plugin(name SOURCES ... [LIBS ...]): builds lib/insd/plugins/libinsd_<name>.so.
+function(insd_add_plugin name)
+  cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
+  if(INSD_CONCURRENCY_ONLY)
+    return()
+  endif()
+  add_library(insd_plugin_${name} MODULE ${A_SOURCES})
+  insd_target_defaults(insd_plugin_${name})
+  target_link_libraries(insd_plugin_${name} PRIVATE ${A_LIBS})
+  set_target_properties(insd_plugin_${name} PROPERTIES
+    OUTPUT_NAME insd_${name} PREFIX lib
+    LIBRARY_OUTPUT_DIRECTORY ${INSD_PLUGIN_OUTPUT_DIR}
+    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  install(TARGETS insd_plugin_${name} LIBRARY DESTINATION lib/insd/plugins)
+  set_property(GLOBAL APPEND PROPERTY INSD_PLUGINS insd_plugin_${name})
+endfunction()
+
+# insd_add_test(name SOURCES ... [LIBS ...] [LABELS ...] [CONCURRENCY] [TIMEOUT s]):
+# a GoogleTest binary run by ctest. CONCURRENCY tests are also built and run under TSan.
+# Tests see INSD_PLUGIN_PATH (the built plugins), INSD_SOURCE_DIR and INSD_DATA_DIR.
+function(insd_add_test name)
+  cmake_parse_arguments(A "CONCURRENCY" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
+  if(INSD_CONCURRENCY_ONLY AND NOT A_CONCURRENCY)
+    return()
+  endif()
+  add_executable(${name} ${A_SOURCES})
+  insd_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${A_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
+  if(NOT A_TIMEOUT)
+    set(A_TIMEOUT 600)
+  endif()
+  set(labels ${A_LABELS})
+  if(A_CONCURRENCY)
+    list(APPEND labels concurrency)
+  endif()
+  add_test(NAME ${name} COMMAND ${name})
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${labels}"
+    ENVIRONMENT "INSD_PLUGIN_PATH=${INSD_PLUGIN_OUTPUT_DIR};INSD_SOURCE_DIR=${CMAKE_SOURCE_DIR};INSD_DATA_DIR=${INSD_SHARED_DATA_DIR};INSD_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+endfunction()
+
+# insd_add_tool(name SOURCES ... [LIBS ...]): a command-line tool in bin/.
+function(insd_add_tool name)
+  cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
+  if(INSD_CONCURRENCY_ONLY)
+    return()
+  endif()
+  add_executable(${name} ${A_SOURCES})
+  insd_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${A_LIBS})
+  install(TARGETS ${name} RUNTIME DESTINATION bin)
+endfunction()
+
+# insd_add_bench(name SOURCES ... [LIBS ...]): a Google Benchmark binary (target `bench` runs all).
+function(insd_add_bench name)
+  cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
+  if(INSD_CONCURRENCY_ONLY)
+    return()
+  endif()
+  add_executable(${name} ${A_SOURCES})
+  insd_target_defaults(${name})
+  target_link_libraries(${name} PRIVATE ${A_LIBS} benchmark::benchmark Threads::Threads)
+  set_property(GLOBAL APPEND PROPERTY INSD_BENCHES ${name})
+endfunction()

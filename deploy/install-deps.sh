@@ -1,0 +1,25 @@
+#!/usr/bin/env bash
+# Installs the Debian packages insd needs to build, test and run, only those that are missing.
+# Usage: deploy/install-deps.sh [run|test]   (run: what `make run` needs; test: everything)
+set -euo pipefail
+want=${1:-test}
+
+run_pkgs=(build-essential cmake pkg-config libeigen3-dev libtomlplusplus-dev libspdlog-dev
+          libfmt-dev cyclonedds-dev libgtest-dev libgmock-dev libbenchmark-dev libsystemd-dev)
+test_pkgs=(clang libclang-rt-dev libboost-dev cyclonedds-tools gnuplot-nox can-utils)
+
+pkgs=("${run_pkgs[@]}")
+[ "$want" = test ] && pkgs+=("${test_pkgs[@]}")
+
+missing=()
+for p in "${pkgs[@]}"; do
+  dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed" || missing+=("$p")
+done
+[ ${#missing[@]} -eq 0 ] && exit 0
+
+echo "installing: ${missing[*]}"
+SUDO=""
+[ "$(id -u)" -ne 0 ] && SUDO=sudo
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -qq
+$SUDO apt-get install -y -qq --no-install-recommends "${missing[@]}"
