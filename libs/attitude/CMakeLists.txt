@@ -1,0 +1,4 @@
+# Attitude filter cores: no I/O, threads, TOML or logging (the plugins adapt them to the runtime).
+insd_add_library(insd_attitude
+  SOURCES src/alignment.cpp src/rest_detector.cpp src/complementary_filter.cpp src/nav_output.cpp
+  LIBS insd_navmath Eigen3::Eigen)
