@@ -1,0 +1,51 @@
+// The dds sink's declared options (see options.hpp): what the runtime validates and --describe prints.
+#pragma once
+
+#include "insd/options.hpp"
+
+namespace insd::dds {
+
+inline constexpr OptionSpec kQosTopicOptions[] = {
+    {.key = "reliability", .type = OptionType::kEnum, .default_toml = "",
+     .meaning = "reliable or best_effort (default: ROS 2's profile for the topic)",
+     .choices = "reliable|best_effort"},
+    {.key = "depth", .type = OptionType::kInteger, .default_toml = "",
+     .meaning = "keep-last history depth (default: 5 for raw sensors, 10 for the rest)", .min = 1, .max = 10000},
+};
+
+#define INSD_DDS_QOS_TOPIC(NAME)                                                                   \
+  {.key = NAME, .type = OptionType::kTable, .default_toml = "", .meaning = "QoS of this topic",   \
+   .children = kQosTopicOptions, .n_children = std::size(kQosTopicOptions)}
+inline constexpr OptionSpec kQosOptions[] = {
+    INSD_DDS_QOS_TOPIC("imu"),         INSD_DDS_QOS_TOPIC("mag"),       INSD_DDS_QOS_TOPIC("navsat"),
+    INSD_DDS_QOS_TOPIC("odom"),        INSD_DDS_QOS_TOPIC("diagnostics"), INSD_DDS_QOS_TOPIC("nav_state"),
+    INSD_DDS_QOS_TOPIC("insd_diagnostics"),
+};
+#undef INSD_DDS_QOS_TOPIC
+
+inline constexpr OptionSpec kSinkOptions[] = {
+    {.key = "domain", .type = OptionType::kInteger, .default_toml = "0", .meaning = "DDS domain id",
+     .min = 0, .max = 232},
+    {.key = "namespace", .type = OptionType::kString, .default_toml = "\"insd\"",
+     .meaning = "ROS 2 namespace: topics are /<namespace>/<topic> (DDS rt/<namespace>/<topic>)"},
+    {.key = "topics", .type = OptionType::kStringArray,
+     .default_toml = "[\"imu\", \"mag\", \"navsat\", \"odom\", \"diagnostics\", \"nav_state\", \"insd_diagnostics\"]",
+     .meaning = "topics to publish: imu mag navsat odom diagnostics nav_state insd_diagnostics"},
+    {.key = "qos", .type = OptionType::kTable, .default_toml = "",
+     .meaning = "per-topic QoS, e.g. qos.imu = { reliability = \"reliable\", depth = 20 }",
+     .children = kQosOptions, .n_children = std::size(kQosOptions)},
+    {.key = "max_blocking_ms", .type = OptionType::kFloat, .default_toml = "5.0",
+     .meaning = "longest a reliable write may wait for a slow subscriber before the sample is dropped",
+     .min = 0.0, .max = 1000.0},
+    {.key = "cyclone_config", .type = OptionType::kString, .default_toml = "\"\"",
+     .meaning = "Cyclone DDS XML file (relative to the config file); \"\" = Cyclone's default / CYCLONEDDS_URI"},
+    {.key = "frame_id", .type = OptionType::kString, .default_toml = "\"base_link\"",
+     .meaning = "frame id of the body (FLU) in the ROS messages"},
+    {.key = "world_frame_id", .type = OptionType::kString, .default_toml = "\"odom\"",
+     .meaning = "frame id of the world (ENU at the navigation origin) in nav_msgs/Odometry"},
+    {.key = "gnss_uere_m", .type = OptionType::kFloat, .default_toml = "4.0",
+     .meaning = "1-sigma range error that turns HDOP/VDOP into NavSatFix's approximated covariance",
+     .min = 0.01, .max = 100.0},
+};
+
+}  // namespace insd::dds

@@ -1,0 +1,39 @@
+#include "insd/dds/utc_clock.hpp"
+
+#include <ctime>
+
+namespace insd::dds {
+namespace {
+std::int64_t read_ns(clockid_t id) {
+  timespec ts{};
+  clock_gettime(id, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+}  // namespace
+
+std::int64_t monotonic_now_ns() { return read_ns(CLOCK_MONOTONIC); }
+std::int64_t realtime_now_ns() { return read_ns(CLOCK_REALTIME); }
+
+void UtcClock::refresh_realtime() {
+  const std::int64_t mono_before = monotonic_now_ns();
+  const std::int64_t real = realtime_now_ns();
+  const std::int64_t mono_after = monotonic_now_ns();
+  // Midpoint of the two monotonic reads: halves the error of a preemption between the calls.
+  realtime_offset_ns_ = real - (mono_before + (mono_after - mono_before) / 2);
+  realtime_known_ = true;
+}
+
+void UtcClock::observe(const NavState& nav) {
+  if ((nav.validity & kNavUtcFromGnss) != 0 && nav.utc_ns != 0) {
+    gnss_offset_ns_ = nav.utc_ns - nav.t_ns;
+    gnss_known_ = true;
+  }
+}
+
+Utc UtcClock::at(std::int64_t t_mono_ns) const {
+  if (gnss_known_) return {t_mono_ns + gnss_offset_ns_, UtcSource::kGnss};
+  if (realtime_known_) return {t_mono_ns + realtime_offset_ns_, UtcSource::kRealtime};
+  return {};
+}
+
+}  // namespace insd::dds
