@@ -7,7 +7,8 @@ namespace {
 
 constexpr std::string_view kTalkers[] = {"GP", "GN", "GL", "GA", "GB", "BD"};
 constexpr std::string_view kRmcModes = "ADEFMNPRS";
-constexpr std::string_view kNavStatus = "SCUV";
+// NMEA 4.10 defines S, C, U, V; other letters occur (pynmea2's suite has "A") and mean "not safe".
+constexpr std::string_view kNavStatus = "ABCDEFGHIJKLMNOPQRSTUVWXYZ";
 
 bool supported_talker(std::string_view t) {
   for (auto k : kTalkers) {
