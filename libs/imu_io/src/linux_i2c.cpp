@@ -1,0 +1,99 @@
+#include "insd/imu_io/linux_i2c.hpp"
+
+#include <fcntl.h>
+#include <linux/i2c-dev.h>
+#include <linux/i2c.h>
+#include <sys/ioctl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+
+namespace insd::imu_io {
+namespace {
+
+I2cError from_errno(int e) {
+  switch (e) {
+    case ENXIO:      // i2c core: address not acknowledged
+    case EREMOTEIO:  // many adapters report a NACK this way
+      return I2cError::kNack;
+    case ETIMEDOUT:
+      return I2cError::kTimeout;
+    default:
+      return I2cError::kIo;
+  }
+}
+
+}  // namespace
+
+LinuxI2cTransport::~LinuxI2cTransport() { close(); }
+
+bool LinuxI2cTransport::open(const std::string& device, I2cMode mode, std::string& error) {
+  close();
+  fd_ = ::open(device.c_str(), O_RDWR | O_CLOEXEC);
+  if (fd_ < 0) {
+    error = device + ": " + std::strerror(errno);
+    return false;
+  }
+  device_ = device;
+  mode_ = mode;
+  selected_address_ = -1;
+  return true;
+}
+
+void LinuxI2cTransport::close() {
+  if (fd_ >= 0) ::close(fd_);
+  fd_ = -1;
+}
+
+I2cError LinuxI2cTransport::select(std::uint8_t address) {
+  if (selected_address_ == address) return I2cError::kOk;
+  if (::ioctl(fd_, I2C_SLAVE, static_cast<unsigned long>(address)) < 0) return from_errno(errno);
+  selected_address_ = address;
+  return I2cError::kOk;
+}
+
+I2cError LinuxI2cTransport::read_block(std::uint8_t address, std::uint8_t reg,
+                                       std::span<std::uint8_t> out) {
+  if (fd_ < 0) return I2cError::kIo;
+  if (out.empty() || out.size() > kI2cMaxBlock) return I2cError::kBadArgument;
+  if (mode_ == I2cMode::kRdwr) {
+    std::uint8_t reg_byte = reg;
+    i2c_msg msgs[2] = {
+        {.addr = address, .flags = 0, .len = 1, .buf = &reg_byte},
+        {.addr = address, .flags = I2C_M_RD, .len = static_cast<__u16>(out.size()), .buf = out.data()},
+    };
+    i2c_rdwr_ioctl_data xfer{.msgs = msgs, .nmsgs = 2};
+    if (::ioctl(fd_, I2C_RDWR, &xfer) < 0) return from_errno(errno);
+    return I2cError::kOk;
+  }
+  if (I2cError e = select(address); e != I2cError::kOk) return e;
+  i2c_smbus_data data{};
+  data.block[0] = static_cast<__u8>(out.size());  // I2C-block read: requested length in block[0]
+  i2c_smbus_ioctl_data args{.read_write = I2C_SMBUS_READ, .command = reg,
+                            .size = I2C_SMBUS_I2C_BLOCK_DATA, .data = &data};
+  if (::ioctl(fd_, I2C_SMBUS, &args) < 0) return from_errno(errno);
+  if (data.block[0] < out.size()) return I2cError::kIo;  // short read
+  std::memcpy(out.data(), &data.block[1], out.size());
+  return I2cError::kOk;
+}
+
+I2cError LinuxI2cTransport::write_byte(std::uint8_t address, std::uint8_t reg, std::uint8_t value) {
+  if (fd_ < 0) return I2cError::kIo;
+  if (mode_ == I2cMode::kRdwr) {
+    std::uint8_t buf[2] = {reg, value};
+    i2c_msg msg{.addr = address, .flags = 0, .len = 2, .buf = buf};
+    i2c_rdwr_ioctl_data xfer{.msgs = &msg, .nmsgs = 1};
+    if (::ioctl(fd_, I2C_RDWR, &xfer) < 0) return from_errno(errno);
+    return I2cError::kOk;
+  }
+  if (I2cError e = select(address); e != I2cError::kOk) return e;
+  i2c_smbus_data data{};
+  data.byte = value;
+  i2c_smbus_ioctl_data args{.read_write = I2C_SMBUS_WRITE, .command = reg,
+                            .size = I2C_SMBUS_BYTE_DATA, .data = &data};
+  if (::ioctl(fd_, I2C_SMBUS, &args) < 0) return from_errno(errno);
+  return I2cError::kOk;
+}
+
+}  // namespace insd::imu_io

@@ -1,0 +1,116 @@
+// The imu_i2c options: translation into device specs, the checks a per-key range cannot make,
+// and the shipped config/pi-i2c.toml against the declared options table.
+#include <gtest/gtest.h>
+
+#include <cstdlib>
+#include <set>
+#include <string>
+
+#include <toml++/toml.h>
+
+#include "insd/imu_io/i2c_config.hpp"
+
+namespace insd::test {
+namespace {
+
+using imu_io::I2cSourceConfig;
+using imu_io::parse_i2c_source_config;
+
+toml::table parse(std::string_view text) { return toml::parse(text); }
+
+TEST(I2cConfig, TranslatesDevicesRolesAndTiming) {
+  const auto t = parse(R"(
+    bus = "/dev/i2c-3"
+    transfer = "rdwr"
+    rate_hz = 200.0
+    stale_after_s = 0.05
+    devices = [{chip = "itg3200", address = 0x68, role = "gyro", lpf_hz = 42.0},
+               {chip = "adxl345", address = 0x53, role = "accel", accel_range_g = 8.0, axes = ["-y", "x", "z"]},
+               {chip = "lsm303dlm_mag", address = 0x1e, role = "mag", rate_hz = 75.0}]
+  )");
+  I2cSourceConfig c;
+  const Status s = parse_i2c_source_config(t, c);
+  ASSERT_TRUE(s) << s.message();
+  EXPECT_EQ(c.bus, "/dev/i2c-3");
+  EXPECT_EQ(c.mode, imu_io::I2cMode::kRdwr);
+  ASSERT_EQ(c.devices.size(), 3u);
+  EXPECT_EQ(c.devices[0].roles, imu_io::kRoleGyro);
+  EXPECT_DOUBLE_EQ(c.devices[0].settings.rate_hz, 200.0) << "gyro/accel default to the source rate";
+  EXPECT_DOUBLE_EQ(c.devices[0].settings.lpf_hz, 42.0);
+  EXPECT_DOUBLE_EQ(c.devices[1].settings.accel_range_g, 8.0);
+  EXPECT_EQ(c.devices[1].axes.apply({1.0, 2.0, 3.0}), (Vec3{-2.0, 1.0, 3.0}));
+  EXPECT_DOUBLE_EQ(c.devices[2].settings.rate_hz, 75.0);
+  EXPECT_EQ(c.timing.stale_after_ticks, 10u);  // 0.05 s at 200 Hz
+}
+
+TEST(I2cConfig, RejectsTwoDevicesForOneRole) {
+  const auto t = parse(R"(devices = [{chip = "mpu9250", address = 0x68}, {chip = "adxl345", address = 0x53, role = "accel"}])");
+  I2cSourceConfig c;
+  const Status s = parse_i2c_source_config(t, c);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.message().find("devices[1]"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("already"), std::string::npos) << s.message();
+}
+
+TEST(I2cConfig, RejectsARoleTheChipDoesNotMeasure) {
+  const auto t = parse(R"(devices = [{chip = "itg3200", address = 0x68, role = "accel"}])");
+  I2cSourceConfig c;
+  const Status s = parse_i2c_source_config(t, c);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.message().find("cannot be the accel"), std::string::npos) << s.message();
+}
+
+TEST(I2cConfig, RequiresTheMpu9250BeforeItsAk8963) {
+  const auto t = parse(R"(devices = [{chip = "ak8963", address = 0x0c}, {chip = "mpu9250", address = 0x68}])");
+  I2cSourceConfig c;
+  const Status s = parse_i2c_source_config(t, c);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.message().find("bypass"), std::string::npos) << s.message();
+}
+
+TEST(I2cConfig, RequiresAGyroAndAnAccelerometer) {
+  const auto t = parse(R"(devices = [{chip = "itg3200", address = 0x68}])");
+  I2cSourceConfig c;
+  const Status s = parse_i2c_source_config(t, c);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.message().find("accelerometer"), std::string::npos) << s.message();
+}
+
+TEST(I2cConfig, RejectsABadAxisName) {
+  const auto t = parse(R"(devices = [{chip = "mpu9250", address = 0x68, axes = ["x", "x", "z"]}])");
+  I2cSourceConfig c;
+  EXPECT_FALSE(parse_i2c_source_config(t, c));
+}
+
+// Keys every [[source]] takes, handled by the runtime (DESIGN.md "Configuration").
+const std::set<std::string> kGenericSourceKeys = {"plugin", "name", "mounting", "calibration", "ring_capacity", "priority", "cpu", "required"};
+
+TEST(I2cConfig, ShippedPiConfigUsesOnlyDeclaredKeysAndParses) {
+  const char* src = std::getenv("INSD_SOURCE_DIR");
+  ASSERT_NE(src, nullptr) << "run through ctest (INSD_SOURCE_DIR)";
+  const toml::table file = toml::parse_file(std::string(src) + "/config/pi-i2c.toml");
+  const toml::array* sources = file["source"].as_array();
+  ASSERT_NE(sources, nullptr);
+  const toml::table* source = nullptr;
+  for (const auto& s : *sources)
+    if (s.as_table() && (*s.as_table())["plugin"].value_or(std::string()) == "imu_i2c") source = s.as_table();
+  ASSERT_NE(source, nullptr) << "pi-i2c.toml has an imu_i2c source";
+  std::set<std::string> declared;
+  for (const auto& o : imu_io::kI2cSourceOptions) declared.insert(o.key);
+  std::set<std::string> device_keys;
+  for (const auto& o : imu_io::kI2cDeviceOptions) device_keys.insert(o.key);
+  for (const auto& [key, value] : *source) {
+    const std::string k(key.str());
+    EXPECT_TRUE(declared.count(k) || kGenericSourceKeys.count(k)) << "undeclared key " << k;
+  }
+  for (const auto& d : *(*source)["devices"].as_array())
+    for (const auto& [key, value] : *d.as_table()) EXPECT_TRUE(device_keys.count(std::string(key.str()))) << key.str();
+  I2cSourceConfig c;
+  const Status s = parse_i2c_source_config(*source, c);
+  EXPECT_TRUE(s) << s.message();
+  EXPECT_EQ(file["estimator"]["primary"].value_or(std::string()), "ekf");
+  EXPECT_EQ(file["estimator"]["fallback"].value_or(std::string()), "complementary");
+}
+
+}  // namespace
+}  // namespace insd::test
