@@ -1,0 +1,9 @@
+if(INSD_CONCURRENCY_ONLY)
+  return()
+endif()
+# Fallbacks for running a test binary by hand; ctest sets INSD_SOURCE_DIR / INSD_BIN_DIR.
+set(dds_test_defs INSD_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}" INSD_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+
+insd_add_test(test_dds_frames SOURCES frames_test.cpp LIBS insd_dds_sink TIMEOUT 60)
+insd_add_test(test_dds_wire SOURCES wire_format_test.cpp LIBS insd_dds_sink TIMEOUT 60)
+target_compile_definitions(test_dds_wire PRIVATE ${dds_test_defs})

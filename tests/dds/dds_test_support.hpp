@@ -1,0 +1,187 @@
+// Shared by the dds tests: a configured sink on a private domain and namespace, records to feed
+// it, and insd-echo run as a separate process (output to a file, so it never blocks on a pipe).
+#pragma once
+
+#include <fcntl.h>
+#include <spawn.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <fstream>
+#include <memory>
+#include <sstream>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+
+#include "insd/dds/dds_sink.hpp"
+
+extern char** environ;
+
+namespace insd::dds::test {
+
+inline std::string env_or(const char* name, const char* fallback) {
+  const char* v = std::getenv(name);
+  return v != nullptr ? v : fallback;
+}
+
+inline std::string loopback_config() {
+  return env_or("INSD_SOURCE_DIR", INSD_TEST_SOURCE_DIR) + "/config/cyclonedds-loopback.xml";
+}
+
+inline std::string echo_binary() { return env_or("INSD_BIN_DIR", INSD_TEST_BIN_DIR) + "/insd-echo"; }
+
+// Parallel ctest runs must not see each other: a domain and a namespace of this process's own.
+inline int test_domain() { return 10 + static_cast<int>(getpid() % 200); }
+inline std::string unique_namespace(const std::string& tag) { return "t" + std::to_string(getpid()) + "_" + tag; }
+
+inline toml::table sink_options(const std::string& ns) {
+  toml::table t;
+  t.insert("domain", test_domain());
+  t.insert("namespace", ns);
+  t.insert("cyclone_config", loopback_config());
+  return t;
+}
+
+inline std::unique_ptr<DdsSink> started_sink(const toml::table& options) {
+  auto sink = std::make_unique<DdsSink>();
+  const PluginConfig cfg{options, "sink[0] dds", "", {}};
+  const Status configured = sink->configure(cfg);
+  EXPECT_TRUE(configured) << configured.message();
+  const Status started = sink->start();
+  EXPECT_TRUE(started) << started.message();
+  return sink;
+}
+
+// Records a level vehicle at rest facing north-east would produce, sample i.
+inline OutputRecord imu_record(std::int64_t t_ns, std::uint32_t i) {
+  OutputRecord r;
+  r.kind = RecordKind::kImu;
+  r.imu = ImuSample{};
+  r.imu.t_ns = t_ns;
+  r.imu.gyro_rad_s = {0.01, -0.02, 0.03};
+  r.imu.accel_m_s2 = {0.1, 0.2, -9.81};  // FRD: -g on the down axis at rest
+  r.imu.counter = i;
+  return r;
+}
+
+inline OutputRecord mag_record(std::int64_t t_ns) {
+  OutputRecord r;
+  r.kind = RecordKind::kMag;
+  r.mag = MagSample{};
+  r.mag.t_ns = t_ns;
+  r.mag.mag_uT = {20.0, 1.0, 45.0};
+  return r;
+}
+
+inline OutputRecord gnss_record(std::int64_t t_ns) {
+  OutputRecord r;
+  r.kind = RecordKind::kGnss;
+  r.gnss = GnssFix{};
+  r.gnss.t_ns = t_ns;
+  r.gnss.lat_deg = 48.1;
+  r.gnss.lon_deg = 11.5;
+  r.gnss.alt_hae_m = 560.0;
+  r.gnss.hdop = 1.0f;
+  r.gnss.fix_type = FixType::k3D;
+  r.gnss.gga_quality = 1;
+  r.gnss.satellites = 9;
+  return r;
+}
+
+inline OutputRecord nav_record(std::int64_t t_ns) {
+  OutputRecord r;
+  r.kind = RecordKind::kNav;
+  r.nav = NavState{};
+  r.nav.t_ns = t_ns;
+  r.nav.q_nb = {1.0, 0.0, 0.0, 0.0};
+  r.nav.p_ned_m = {10.0, 20.0, -3.0};
+  r.nav.v_ned_m_s = {1.0, 0.0, 0.0};
+  r.nav.att_var_rad2 = {1e-4, 2e-4, 3e-4};
+  r.nav.pos_var_m2 = {1.0, 2.0, 3.0};
+  r.nav.vel_var_m2_s2 = {0.1, 0.1, 0.1};
+  r.nav.validity = kNavAttitudeValid | kNavHeadingValid | kNavPositionValid | kNavVelocityValid;
+  r.nav.health = 0;
+  std::snprintf(r.nav.estimator, sizeof r.nav.estimator, "ekf");
+  return r;
+}
+
+inline OutputRecord diag_record(std::int64_t t_ns) {
+  OutputRecord r;
+  r.kind = RecordKind::kDiagnostics;
+  r.diag = Diagnostics{};
+  r.diag.t_ns = t_ns;
+  r.diag.n_sources = 1;
+  std::snprintf(r.diag.sources[0].name, sizeof r.diag.sources[0].name, "sim");
+  r.diag.sources[0].records_in = 100;
+  std::snprintf(r.diag.primary, sizeof r.diag.primary, "ekf");
+  return r;
+}
+
+// A child process writing its stdout to a file.
+struct Child {
+  pid_t pid = -1;
+  std::string out_path;
+  int status = -1;
+  bool exited = false;
+
+  bool poll() {
+    if (exited) return true;
+    int st = 0;
+    if (waitpid(pid, &st, WNOHANG) == pid) {
+      status = st;
+      exited = true;
+    }
+    return exited;
+  }
+  bool wait_for(std::chrono::milliseconds timeout) {
+    const auto end = std::chrono::steady_clock::now() + timeout;
+    while (!poll() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+    return exited;
+  }
+  bool succeeded() const { return exited && WIFEXITED(status) && WEXITSTATUS(status) == 0; }
+  std::vector<std::string> lines() const {
+    std::ifstream in(out_path);
+    std::vector<std::string> out;
+    for (std::string l; std::getline(in, l);) {
+      if (!l.empty()) out.push_back(l);
+    }
+    return out;
+  }
+  ~Child() {
+    if (pid > 0 && !poll()) {
+      kill(pid, SIGCONT);
+      kill(pid, SIGKILL);
+      waitpid(pid, nullptr, 0);
+    }
+    if (!out_path.empty()) std::remove(out_path.c_str());
+  }
+};
+
+inline std::unique_ptr<Child> spawn_echo(const std::vector<std::string>& extra) {
+  auto child = std::make_unique<Child>();
+  static int n = 0;
+  child->out_path = "/tmp/insd_dds_test_" + std::to_string(getpid()) + "_" + std::to_string(n++) + ".out";
+  std::vector<std::string> args = {echo_binary(), "--domain", std::to_string(test_domain()), "--cyclone-config",
+                                   loopback_config()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  std::vector<char*> argv;
+  for (auto& a : args) argv.push_back(a.data());
+  argv.push_back(nullptr);
+  posix_spawn_file_actions_t fa;
+  posix_spawn_file_actions_init(&fa);
+  posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, child->out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  const int rc = posix_spawn(&child->pid, argv[0], &fa, nullptr, argv.data(), environ);
+  posix_spawn_file_actions_destroy(&fa);
+  EXPECT_EQ(rc, 0) << "cannot run " << args[0];
+  return child;
+}
+
+inline std::int64_t mono_now_ns() { return monotonic_now_ns(); }
+
+}  // namespace insd::dds::test
