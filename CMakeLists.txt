@@ -12,6 +12,7 @@ endif()
 
 option(INSD_WERROR "treat warnings as errors (CI)" OFF)
 set(INSD_SANITIZE "" CACHE STRING "sanitizers: '', 'address' (ASan+UBSan) or 'thread'")
+set(INSD_ONLY "" CACHE STRING "development: configure only these folders (e.g. 'libs/navmath;runtime/core')")
 option(INSD_CONCURRENCY_ONLY "configure only the concurrency tests (the TSan build)" OFF)
 
 # Build tree mirrors the install tree: bin/ beside lib/insd/plugins/, so `insd` finds its plugins
@@ -45,6 +46,10 @@ foreach(area libs runtime plugins tools tests)
     add_subdirectory(${area})
   endif()
   foreach(child ${children})
+    file(RELATIVE_PATH rel ${CMAKE_SOURCE_DIR} ${child})
+    if(INSD_ONLY AND NOT rel IN_LIST INSD_ONLY)
+      continue()
+    endif()
     if(IS_DIRECTORY ${child} AND EXISTS ${child}/CMakeLists.txt)
       add_subdirectory(${child})
     endif()

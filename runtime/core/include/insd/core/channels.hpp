@@ -1,0 +1,64 @@
+// The two kinds of stage boundary: a source's ring into the estimator stage, and a sink's ring
+// out of it, each with the counters the diagnostics report.
+//
+// Real-time mode: a full ring refuses the new record and counts it (nobody ever waits).
+// Lockstep mode: the producer waits for space instead, so no record is ever lost and the run is
+// deterministic; the wait polls the stop flag, so shutdown is never blocked by a full ring.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <limits>
+#include <string>
+
+#include "insd/core/calibrator.hpp"
+#include "insd/core/spsc_ring.hpp"
+#include "insd/plugin.hpp"
+
+namespace insd::core {
+
+// Sleeps ~20 us: the back-off of a lockstep producer waiting for its consumer.
+void lockstep_backoff();
+
+class SourceChannel final : public SourceContext {
+ public:
+  SourceChannel(std::string name, std::uint16_t id, std::size_t capacity, bool lockstep,
+                const std::atomic<bool>& stop)
+      : ring(capacity), name_(std::move(name)), id_(id), lockstep_(lockstep), stop_(stop) {}
+
+  bool push(const SensorRecord& record) override;
+  void count_malformed(std::uint64_t n) override { malformed.fetch_add(n, std::memory_order_relaxed); }
+  void advance_watermark(std::int64_t t_ns) override { watermark.store(t_ns, std::memory_order_release); }
+  bool stop_requested() const override { return stop_.load(std::memory_order_relaxed); }
+  bool lockstep() const override { return lockstep_; }
+  std::uint16_t source_id() const override { return id_; }
+  std::int64_t now_ns() const override;
+
+  const std::string& name() const { return name_; }
+
+  SpscRing<SensorRecord> ring;
+  Calibrator calibrator;
+  // No record older than this is still to come (lockstep's clock).
+  std::atomic<std::int64_t> watermark{std::numeric_limits<std::int64_t>::min()};
+  std::atomic<bool> finished{false};  // run() returned: nothing more will be pushed
+  std::atomic<bool> failed{false};
+  std::atomic<std::uint64_t> malformed{0};
+
+ private:
+  std::string name_;
+  std::uint16_t id_;
+  bool lockstep_;
+  const std::atomic<bool>& stop_;
+};
+
+struct SinkChannel {
+  SinkChannel(std::string sink_name, std::size_t capacity, std::uint32_t kinds)
+      : ring(capacity), name(std::move(sink_name)), wanted(kinds) {}
+  SpscRing<OutputRecord> ring;
+  std::string name;
+  std::uint32_t wanted;
+  std::atomic<bool> failed{false};
+  std::atomic<bool> finished{false};
+};
+
+}  // namespace insd::core

@@ -1,0 +1,81 @@
+// The work of one estimator cycle, separated from the thread and the clock that drive it, so the
+// real-time loop, the lockstep loop and the tests all run exactly the same code.
+//
+// drain(horizon): takes every record with t_ns <= horizon from the source rings, oldest first
+// across sources (ties by source index: deterministic), applies each source's calibration,
+// feeds the supervisor's estimators and forwards the raw record to every sink that wants it.
+// publish(now): one NavState for the cycle and, once a diagnostics period, a Diagnostics record.
+//
+// Real-time: no allocation, no locks, no logging; every loop is bounded (a drain takes at most
+// the rings' capacity, so a producer that never stops cannot hold the cycle).
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <span>
+
+#include "insd/core/channels.hpp"
+#include "insd/core/supervisor.hpp"
+
+namespace insd::core {
+
+struct StageParams {
+  std::int64_t diagnostics_period_ns = 1'000'000'000;
+  bool lockstep = false;
+  std::uint8_t realtime_flags = 0;  // RealtimeFlags obtained by the estimator thread
+  std::uint8_t priority = 0;
+};
+
+class EstimatorStage {
+ public:
+  EstimatorStage(std::span<SourceChannel* const> sources, std::span<SinkChannel* const> sinks,
+                 Supervisor* supervisor, const StageParams& params, const std::atomic<bool>& stop);
+
+  std::size_t drain(std::int64_t horizon_ns);
+  void publish(std::int64_t now_ns, const DeadlineStats& deadline);
+  // At the end of a run: one last Diagnostics, after the final drain, so the accounting
+  // (records in = consumed + dropped, for every ring) can be checked on it.
+  void publish_final_diagnostics(std::int64_t now_ns, const DeadlineStats& deadline);
+
+  // Every source finished and its ring empty: the run is over.
+  bool sources_done() const;
+  // Lockstep: every source has delivered everything up to t_ns (or finished).
+  bool sources_reached(std::int64_t t_ns) const;
+  bool any_source_full() const;
+  // Earliest record waiting in any ring (INT64_MAX when none).
+  std::int64_t earliest_pending_ns() const;
+
+  const Diagnostics& last_diagnostics() const { return diag_; }
+  std::uint64_t diagnostics_composed() const { return diag_count_; }
+  void name_estimators(const char* primary, const char* fallback);
+  std::uint64_t cycles_published() const { return published_; }
+  void set_realtime(std::uint8_t flags, std::uint8_t priority) {
+    params_.realtime_flags = flags;
+    params_.priority = priority;
+  }
+
+ private:
+  void feed(const SensorRecord& r);
+  void forward(const OutputRecord& r);
+  void compose_diagnostics(std::int64_t now_ns, const DeadlineStats& deadline);
+
+  std::span<SourceChannel* const> sources_;
+  std::span<SinkChannel* const> sinks_;
+  Supervisor* supervisor_;
+  StageParams params_;
+  const std::atomic<bool>& stop_;
+
+  OutputRecord scratch_{};  // reused: OutputRecord is large, keep it off the stack per record
+  Diagnostics diag_{};
+  std::int64_t next_diag_ns_ = 0;
+  std::int64_t last_diag_ns_ = 0;
+  bool have_imu_ = false;
+  std::int64_t utc_offset_ns_ = 0;  // UTC - t_ns, from the latest GNSS fix with a date
+  bool utc_from_gnss_ = false;
+  std::uint64_t published_ = 0;
+  std::uint64_t diag_count_ = 0;
+  std::uint64_t consumed_at_report_[kMaxStreams] = {};
+  std::int64_t last_t_ns_[kMaxStreams] = {};
+};
+
+}  // namespace insd::core

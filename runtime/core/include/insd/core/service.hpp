@@ -1,0 +1,114 @@
+// The running service: plugin instances, their threads and rings, the estimator loop.
+//
+//   sources (own threads) --SpscRing--> estimator thread (SCHED_FIFO) --SpscRing--> sinks (own threads)
+//
+// Lifecycle: build() instantiates and configures every plugin (nothing runs yet); start()
+// starts the sinks, then the estimator, then the sources; run_until_stopped() waits for a signal,
+// the duration, or the end of the data (lockstep), then shuts down in order: sources stop, the
+// estimator finishes its cycle and drains, sinks drain and flush. Exit code: 0 on a clean stop,
+// non-zero when a required plugin failed.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+#include <functional>
+#include <memory>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "insd/config/service_config.hpp"
+#include "insd/core/channels.hpp"
+#include "insd/core/deadline_monitor.hpp"
+#include "insd/core/estimator_stage.hpp"
+#include "insd/core/supervisor.hpp"
+#include "insd/loader/plugin_loader.hpp"
+
+namespace insd::core {
+
+struct ServiceHooks {
+  // Called on the estimator thread after every published cycle (tests count allocations there).
+  std::function<void(std::uint64_t cycle)> on_cycle;
+};
+
+class Service {
+ public:
+  Service(config::ServiceConfig config, loader::PluginLoader& loader);
+  ~Service();
+  Service(const Service&) = delete;
+  Service& operator=(const Service&) = delete;
+
+  // Adds a sink built in code (tests, tools), before build().
+  void add_sink(std::string name, std::unique_ptr<Sink> sink, std::size_t ring_capacity = 4096);
+  void set_hooks(ServiceHooks hooks) { hooks_ = std::move(hooks); }
+
+  Status build();
+  Status start();
+  // Blocks until SIGINT/SIGTERM, `duration_s` of wall time (<= 0: no limit), or the end of the
+  // data in lockstep; then stops everything. Returns the process exit code.
+  int run_until_stopped(double duration_s);
+  void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
+
+  bool lockstep() const { return lockstep_; }
+  Supervisor* supervisor() { return supervisor_.get(); }
+  // The latest Diagnostics the estimator produced (copied for the main thread).
+  Diagnostics latest_diagnostics() const;
+
+ private:
+  void source_thread(std::size_t i);
+  void sink_thread(std::size_t i);
+  void estimator_thread();
+  void realtime_loop(EstimatorStage& stage);
+  void lockstep_loop(EstimatorStage& stage);
+  void shutdown();
+  void log_new_diagnostics();
+
+  config::ServiceConfig config_;
+  loader::PluginLoader& loader_;
+  ServiceHooks hooks_;
+  bool lockstep_ = false;
+  bool built_ = false;
+
+  struct SourceSlot {
+    loader::PluginPtr<Source> plugin;
+    std::unique_ptr<SourceChannel> channel;
+    bool required = true;
+    int priority = 0;
+    int cpu = -1;
+    std::thread thread;
+  };
+  struct SinkSlot {
+    loader::PluginPtr<Sink> plugin;
+    std::unique_ptr<Sink> owned;  // sinks added in code
+    Sink* sink = nullptr;
+    std::unique_ptr<SinkChannel> channel;
+    int priority = 0;
+    int cpu = -1;
+    std::thread thread;
+  };
+  std::vector<SourceSlot> sources_;
+  std::vector<SinkSlot> sinks_;
+  std::vector<SourceChannel*> source_channels_;
+  std::vector<SinkChannel*> sink_channels_;
+  loader::PluginPtr<Estimator> primary_;
+  loader::PluginPtr<Estimator> fallback_;
+  std::unique_ptr<Supervisor> supervisor_;
+
+  std::atomic<bool> stop_requested_{false};  // from a signal, the duration, or a fatal error
+  std::atomic<bool> sources_stop_{false};    // tells source run() loops to return
+  std::atomic<bool> estimator_stop_{false};
+  std::atomic<bool> estimator_done_{false};
+  std::atomic<bool> fatal_{false};
+  std::thread estimator_;
+
+  // Estimator thread -> main thread: a copy of each Diagnostics, for logging and health.
+  SpscRing<Diagnostics> diag_out_{8};
+  Diagnostics last_diag_{};
+  std::uint64_t logged_misses_ = 0;
+  std::uint16_t logged_failovers_ = 0;
+  std::string rt_warning_;
+  bool memory_locked_ = false;
+  std::atomic<bool> rt_report_ready_{false};
+};
+
+}  // namespace insd::core

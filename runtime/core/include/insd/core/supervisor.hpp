@@ -1,0 +1,94 @@
+// Supervisor: runs a primary and an optional fallback estimator side by side, checks the
+// primary's health every cycle, and publishes the active one's estimate.
+//
+// Health of the primary (each a FailoverReason): finite attitude, unit quaternion, attitude
+// variance positive and bounded, innovation test ratios not persistently above the limit
+// (exponential average over the window; both the accelerometer and magnetometer ratio must be
+// high, since rejecting one disturbed sensor is healthy behaviour), agreement with the fallback
+// within an angle for a time, and its own update time.
+//
+// On failure the output switches to the fallback and the primary is re-initialised from the
+// fallback's state; after `recovery_s` of continuous health it takes over again. Each switch
+// starts a short blend (the published attitude carries the offset between the old and the new
+// estimate and lets it decay to zero over `blend_s`), so the attitude an autopilot sees is
+// continuous. Times are the estimates' own validity times, so lockstep runs are deterministic.
+//
+// Real-time: no allocation, no locks; force_failover() may be called from any thread.
+#pragma once
+
+#include <atomic>
+#include <cstdint>
+
+#include <Eigen/Geometry>
+
+#include "insd/plugin.hpp"
+
+namespace insd::core {
+
+struct SupervisorParams {
+  double disagreement_rad = 0.26;  // ~15 deg
+  double disagreement_s = 2.0;
+  double recovery_s = 5.0;
+  double max_update_ns = 2.0e6;
+  double innovation_window_s = 2.0;
+  double innovation_limit = 3.0;
+  double variance_limit_rad2 = 1.0;
+  double blend_s = 1.0;
+};
+
+class Supervisor {
+ public:
+  // `fallback` may be null (then the primary is always published, its health still reported).
+  Supervisor(Estimator* primary, const char* primary_name, Estimator* fallback,
+             const char* fallback_name, const SupervisorParams& params);
+
+  void on_imu(const ImuSample& s);
+  void on_mag(const MagSample& s);
+  void on_gnss(const GnssFix& f);
+
+  // After the cycle's records: evaluates health, switches if needed, fills the published estimate.
+  void output(NavState& out);
+
+  // Test hook and operator request: switch to the fallback at the next output().
+  void force_failover() { forced_.store(true, std::memory_order_relaxed); }
+
+  std::uint8_t active() const { return active_; }
+  std::uint16_t failovers() const { return failovers_; }
+  FailoverReason last_reason() const { return last_reason_; }
+  std::uint32_t primary_health() const { return primary_state_.health; }
+  std::uint32_t fallback_health() const { return fallback_state_.health; }
+  bool has_fallback() const { return fallback_ != nullptr; }
+
+  // The health verdict on one estimate (exposed for tests).
+  FailoverReason check(const NavState& primary, const NavState* fallback, double dt_s);
+
+ private:
+  void switch_to(std::uint8_t which, FailoverReason why, const NavState& from_state);
+
+  Estimator* primary_;
+  Estimator* fallback_;
+  char primary_name_[kEstimatorNameLen] = {};
+  char fallback_name_[kEstimatorNameLen] = {};
+  SupervisorParams params_;
+
+  NavState primary_state_{};
+  NavState fallback_state_{};
+  std::uint8_t active_ = 0;
+  std::uint16_t failovers_ = 0;
+  FailoverReason last_reason_ = FailoverReason::kNone;
+  std::atomic<bool> forced_{false};
+
+  std::int64_t last_t_ns_ = 0;
+  double innovation_avg_ = 0.0;
+  double disagreement_for_s_ = 0.0;
+  double healthy_for_s_ = 0.0;
+  int slow_updates_ = 0;
+  std::int64_t max_update_ns_this_cycle_ = 0;
+
+  Eigen::Quaterniond blend_offset_ = Eigen::Quaterniond::Identity();
+  double blend_left_s_ = 0.0;
+  Eigen::Quaterniond last_published_ = Eigen::Quaterniond::Identity();
+  bool published_any_ = false;
+};
+
+}  // namespace insd::core

@@ -1,0 +1,219 @@
+#include "insd/core/estimator_stage.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cstring>
+#include <limits>
+
+namespace insd::core {
+namespace {
+
+constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
+
+void copy_name(char (&dst)[kStreamNameLen], const std::string& src) {
+  std::strncpy(dst, src.c_str(), kStreamNameLen - 1);
+  dst[kStreamNameLen - 1] = '\0';
+}
+
+std::int64_t realtime_minus_monotonic_ns() {
+  timespec rt{}, mono{};
+  clock_gettime(CLOCK_REALTIME, &rt);
+  clock_gettime(CLOCK_MONOTONIC, &mono);
+  return (static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1'000'000'000 + (rt.tv_nsec - mono.tv_nsec);
+}
+
+}  // namespace
+
+EstimatorStage::EstimatorStage(std::span<SourceChannel* const> sources,
+                               std::span<SinkChannel* const> sinks, Supervisor* supervisor,
+                               const StageParams& params, const std::atomic<bool>& stop)
+    : sources_(sources), sinks_(sinks), supervisor_(supervisor), params_(params), stop_(stop) {}
+
+std::size_t EstimatorStage::drain(std::int64_t horizon_ns) {
+  std::size_t budget = 0;
+  for (SourceChannel* s : sources_) budget += s->ring.capacity();
+  std::size_t taken = 0;
+  while (taken < budget) {
+    // k-way merge: the oldest front record among the rings, ties to the lower source index.
+    SourceChannel* best = nullptr;
+    std::int64_t best_t = kNever;
+    for (SourceChannel* s : sources_) {
+      const SensorRecord* f = s->ring.front();
+      if (f != nullptr && f->t_ns() < best_t) {
+        best = s;
+        best_t = f->t_ns();
+      }
+    }
+    if (best == nullptr || best_t > horizon_ns) break;
+    SensorRecord r = *best->ring.front();
+    best->ring.pop();
+    const std::size_t idx = static_cast<std::size_t>(best->source_id());
+    if (idx < kMaxStreams) last_t_ns_[idx] = best_t;
+    best->calibrator.apply(r);
+    feed(r);
+    ++taken;
+  }
+  return taken;
+}
+
+void EstimatorStage::feed(const SensorRecord& r) {
+  scratch_.kind = r.kind;
+  switch (r.kind) {
+    case RecordKind::kImu:
+      have_imu_ = true;
+      if (supervisor_) supervisor_->on_imu(r.imu);
+      scratch_.imu = r.imu;
+      break;
+    case RecordKind::kMag:
+      if (supervisor_) supervisor_->on_mag(r.mag);
+      scratch_.mag = r.mag;
+      break;
+    case RecordKind::kGnss:
+      if (r.gnss.utc_ns != 0 && (r.gnss.flags & kGnssHasUtcDate)) {
+        utc_offset_ns_ = r.gnss.utc_ns - r.gnss.t_ns;
+        utc_from_gnss_ = true;
+      }
+      if (supervisor_) supervisor_->on_gnss(r.gnss);
+      scratch_.gnss = r.gnss;
+      break;
+    case RecordKind::kTruth:
+      scratch_.truth = r.truth;
+      break;
+    default:
+      return;
+  }
+  forward(scratch_);
+}
+
+void EstimatorStage::forward(const OutputRecord& r) {
+  const std::uint32_t bit = kind_bit(r.kind);
+  for (SinkChannel* sink : sinks_) {
+    if ((sink->wanted & bit) == 0) continue;
+    if (params_.lockstep) {
+      // Deterministic runs lose nothing: wait for the sink (bounded by the stop flag).
+      while (!sink->ring.has_space() && !stop_.load(std::memory_order_relaxed) &&
+             !sink->finished.load(std::memory_order_relaxed))
+        lockstep_backoff();
+    }
+    sink->ring.try_push(r);
+  }
+}
+
+void EstimatorStage::publish(std::int64_t now_ns, const DeadlineStats& deadline) {
+  if (supervisor_ && have_imu_) {
+    scratch_.kind = RecordKind::kNav;
+    NavState& nav = scratch_.nav;
+    supervisor_->output(nav);
+    if (utc_from_gnss_) {
+      nav.utc_ns = nav.t_ns + utc_offset_ns_;
+      nav.validity |= kNavUtcFromGnss;
+    } else if (!params_.lockstep) {
+      nav.utc_ns = nav.t_ns + realtime_minus_monotonic_ns();
+    } else {
+      nav.utc_ns = 0;
+    }
+    forward(scratch_);
+    ++published_;
+  }
+  if (next_diag_ns_ == 0) next_diag_ns_ = now_ns + params_.diagnostics_period_ns;
+  if (now_ns >= next_diag_ns_) {
+    compose_diagnostics(now_ns, deadline);
+    ++diag_count_;
+    scratch_.kind = RecordKind::kDiagnostics;
+    scratch_.diag = diag_;
+    forward(scratch_);
+    next_diag_ns_ += params_.diagnostics_period_ns;
+    if (next_diag_ns_ <= now_ns) next_diag_ns_ = now_ns + params_.diagnostics_period_ns;
+  }
+}
+
+void EstimatorStage::publish_final_diagnostics(std::int64_t now_ns, const DeadlineStats& deadline) {
+  compose_diagnostics(now_ns, deadline);
+  ++diag_count_;
+  scratch_.kind = RecordKind::kDiagnostics;
+  scratch_.diag = diag_;
+  forward(scratch_);
+}
+
+void EstimatorStage::compose_diagnostics(std::int64_t now_ns, const DeadlineStats& deadline) {
+  Diagnostics& d = diag_;
+  const double interval_s =
+      last_diag_ns_ != 0 ? static_cast<double>(now_ns - last_diag_ns_) * 1e-9
+                         : static_cast<double>(params_.diagnostics_period_ns) * 1e-9;
+  last_diag_ns_ = now_ns;
+  d.t_ns = now_ns;
+  d.deadline = deadline;
+  d.n_sources = static_cast<std::uint8_t>(std::min<std::size_t>(sources_.size(), kMaxStreams));
+  for (std::size_t i = 0; i < d.n_sources; ++i) {
+    const SourceChannel& s = *sources_[i];
+    StreamStats& st = d.sources[i];
+    copy_name(st.name, s.name());
+    st.dropped = s.ring.dropped();
+    st.records_in = s.ring.pushed() + st.dropped;
+    st.consumed = s.ring.popped();
+    st.malformed = s.malformed.load(std::memory_order_relaxed);
+    st.rate_hz = static_cast<float>(static_cast<double>(st.consumed - consumed_at_report_[i]) / interval_s);
+    consumed_at_report_[i] = st.consumed;
+    st.age_ns = st.consumed == 0 ? -1 : now_ns - last_t_ns_[i];
+    st.flags = 0;
+    if (s.finished.load(std::memory_order_acquire)) st.flags |= kStreamFinished;
+    if (s.failed.load(std::memory_order_relaxed)) st.flags |= kStreamFailed;
+    if (!(st.flags & kStreamFinished) && (st.age_ns < 0 || st.age_ns > 1'000'000'000)) st.flags |= kStreamStale;
+  }
+  d.n_sinks = static_cast<std::uint8_t>(std::min<std::size_t>(sinks_.size(), kMaxStreams));
+  for (std::size_t i = 0; i < d.n_sinks; ++i) {
+    const SinkChannel& s = *sinks_[i];
+    StreamStats& st = d.sinks[i];
+    copy_name(st.name, s.name);
+    st.dropped = s.ring.dropped();
+    st.records_in = s.ring.pushed() + st.dropped;
+    st.consumed = s.ring.popped();
+    st.flags = s.failed.load(std::memory_order_relaxed) ? kStreamFailed : 0;
+  }
+  d.realtime = params_.realtime_flags | (params_.lockstep ? kRtLockstep : 0);
+  d.priority = params_.priority;
+  if (supervisor_) {
+    d.active = supervisor_->active();
+    d.failovers = supervisor_->failovers();
+    d.failover_reason = static_cast<std::uint8_t>(supervisor_->last_reason());
+    d.primary_health = supervisor_->primary_health();
+    d.fallback_health = supervisor_->fallback_health();
+  }
+}
+
+void EstimatorStage::name_estimators(const char* primary, const char* fallback) {
+  std::strncpy(diag_.primary, primary ? primary : "", kEstimatorNameLen - 1);
+  std::strncpy(diag_.fallback, fallback ? fallback : "", kEstimatorNameLen - 1);
+}
+
+bool EstimatorStage::sources_done() const {
+  for (SourceChannel* s : sources_)
+    if (!s->finished.load(std::memory_order_acquire) || s->ring.size_approx() != 0) return false;
+  return true;
+}
+
+bool EstimatorStage::sources_reached(std::int64_t t_ns) const {
+  for (SourceChannel* s : sources_) {
+    if (s->finished.load(std::memory_order_acquire)) continue;
+    if (s->watermark.load(std::memory_order_acquire) < t_ns) return false;
+  }
+  return true;
+}
+
+bool EstimatorStage::any_source_full() const {
+  for (SourceChannel* s : sources_)
+    if (s->ring.size_approx() >= s->ring.capacity()) return true;
+  return false;
+}
+
+std::int64_t EstimatorStage::earliest_pending_ns() const {
+  std::int64_t t = kNever;
+  for (SourceChannel* s : sources_) {
+    const SensorRecord* f = s->ring.front();
+    if (f != nullptr) t = std::min(t, f->t_ns());
+  }
+  return t;
+}
+
+}  // namespace insd::core

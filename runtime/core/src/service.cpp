@@ -1,0 +1,445 @@
+#include "insd/core/service.hpp"
+
+#include <pthread.h>
+#include <signal.h>
+#include <time.h>
+
+#include <chrono>
+#include <cmath>
+#include <exception>
+#include <limits>
+
+#include <spdlog/spdlog.h>
+
+#include "insd/core/realtime.hpp"
+#include "insd/navmath/angles.hpp"
+
+namespace insd::core {
+namespace {
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+timespec to_timespec(std::int64_t ns) {
+  return timespec{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
+}
+
+void sleep_ns(std::int64_t ns) {
+  const timespec ts = to_timespec(ns);
+  nanosleep(&ts, nullptr);
+}
+
+SourceCalibration to_core(const config::Calibration& c, const Vec3& mounting_deg) {
+  SourceCalibration out;
+  for (int i = 0; i < 3; ++i) {
+    out.mag_offset_uT[i] = c.mag_offset_uT[static_cast<std::size_t>(i)];
+    out.gyro_bias_rad_s[i] = c.gyro_bias_rad_s[static_cast<std::size_t>(i)];
+    out.accel_offset_m_s2[i] = c.accel_offset_m_s2[static_cast<std::size_t>(i)];
+    out.accel_scale[i] = c.accel_scale[static_cast<std::size_t>(i)];
+    out.mounting_rpy_rad[i] = navmath::deg_to_rad(mounting_deg[static_cast<std::size_t>(i)]);
+    for (int j = 0; j < 3; ++j)
+      out.mag_soft_iron(i, j) = c.mag_soft_iron[static_cast<std::size_t>(i)][static_cast<std::size_t>(j)];
+  }
+  return out;
+}
+
+const char* reason_name(std::uint8_t r) {
+  switch (static_cast<FailoverReason>(r)) {
+    case FailoverReason::kNone: return "none";
+    case FailoverReason::kNonFinite: return "non-finite state";
+    case FailoverReason::kQuaternionNorm: return "quaternion not unit";
+    case FailoverReason::kCovariance: return "covariance not positive or unbounded";
+    case FailoverReason::kInnovations: return "innovation tests failing";
+    case FailoverReason::kDisagreement: return "disagrees with the fallback";
+    case FailoverReason::kUpdateTime: return "update too slow";
+    case FailoverReason::kForced: return "forced";
+    case FailoverReason::kRecovered: return "primary recovered";
+  }
+  return "unknown";
+}
+
+}  // namespace
+
+Service::Service(config::ServiceConfig config, loader::PluginLoader& loader)
+    : config_(std::move(config)), loader_(loader) {}
+
+Service::~Service() {
+  if (estimator_.joinable() || !sources_.empty()) {
+    request_stop();
+    shutdown();
+  }
+}
+
+void Service::add_sink(std::string name, std::unique_ptr<Sink> sink, std::size_t ring_capacity) {
+  SinkSlot slot;
+  slot.sink = sink.get();
+  slot.owned = std::move(sink);
+  slot.channel = std::make_unique<SinkChannel>(std::move(name), ring_capacity, 0);
+  sinks_.push_back(std::move(slot));
+}
+
+Status Service::build() {
+  std::string err;
+  // Sources first: lockstep is decided by what they can do, and they tell the estimators the site.
+  std::vector<const PluginDescriptor*> source_desc;
+  for (const auto& sc : config_.sources) {
+    const PluginDescriptor* d = loader_.load(sc.plugin, PluginKind::kSource, err);
+    if (d == nullptr) return Status::error(err);
+    source_desc.push_back(d);
+  }
+  SiteInfo site{};
+  bool all_fast = !config_.sources.empty();
+  for (std::size_t i = 0; i < config_.sources.size(); ++i) {
+    const auto& sc = config_.sources[i];
+    SourceSlot slot;
+    slot.plugin = loader::PluginLoader::instantiate<Source>(*source_desc[i]);
+    if (!slot.plugin) return Status::error("could not instantiate source plugin '" + sc.plugin + "'");
+    const std::string instance = "source[" + std::to_string(i) + "] " + sc.name;
+    try {
+      const Status st = slot.plugin->configure(PluginConfig{sc.options, instance, config_.path, {}});
+      if (!st) return Status::error(instance + ": " + st.message());
+    } catch (const std::exception& e) {
+      return Status::error(instance + ": configure threw: " + e.what());
+    }
+    if (i == 0) site = slot.plugin->site_info();
+    all_fast = all_fast && slot.plugin->as_fast_as_possible();
+    slot.required = sc.required;
+    slot.priority = sc.priority;
+    slot.cpu = sc.cpu;
+    sources_.push_back(std::move(slot));
+  }
+  const std::string& mode = config_.runtime.mode;
+  lockstep_ = mode == "lockstep" || (mode == "auto" && all_fast);
+  if (mode == "lockstep" && !all_fast)
+    return Status::error("[runtime] mode = \"lockstep\" needs every source to run as fast as possible "
+                         "(sim or replay with speed = \"max\")");
+  for (std::size_t i = 0; i < sources_.size(); ++i) {
+    const auto& sc = config_.sources[i];
+    sources_[i].channel = std::make_unique<SourceChannel>(
+        sc.name.empty() ? sc.plugin : sc.name, static_cast<std::uint16_t>(i), sc.ring_capacity,
+        lockstep_, sources_stop_);
+    sources_[i].channel->calibrator = Calibrator(to_core(sc.calibration, sc.mounting_deg));
+    source_channels_.push_back(sources_[i].channel.get());
+  }
+
+  // Estimators.
+  if (std::isfinite(config_.estimator.declination_deg))
+    site.declination_rad = navmath::deg_to_rad(config_.estimator.declination_deg);
+  auto make_estimator = [&](const std::string& name, const toml::table& options,
+                            loader::PluginPtr<Estimator>& out) -> Status {
+    const PluginDescriptor* d = loader_.load(name, PluginKind::kEstimator, err);
+    if (d == nullptr) return Status::error(err);
+    out = loader::PluginLoader::instantiate<Estimator>(*d);
+    if (!out) return Status::error("could not instantiate estimator plugin '" + name + "'");
+    try {
+      const Status st = out->configure(PluginConfig{options, "estimator " + name, config_.path, site});
+      if (!st) return Status::error("estimator " + name + ": " + st.message());
+    } catch (const std::exception& e) {
+      return Status::error("estimator " + name + ": configure threw: " + e.what());
+    }
+    return Status::ok();
+  };
+  const auto& ec = config_.estimator;
+  if (!ec.primary.empty()) {
+    if (Status st = make_estimator(ec.primary, ec.primary_options, primary_); !st) return st;
+    if (!ec.fallback.empty())
+      if (Status st = make_estimator(ec.fallback, ec.fallback_options, fallback_); !st) return st;
+    SupervisorParams p;
+    p.disagreement_rad = navmath::deg_to_rad(ec.supervisor.disagreement_deg);
+    p.disagreement_s = ec.supervisor.disagreement_s;
+    p.recovery_s = ec.supervisor.recovery_s;
+    // Lockstep output must not depend on how fast this machine is: no update-time verdicts there.
+    p.max_update_ns = lockstep_ ? std::numeric_limits<double>::infinity() : ec.supervisor.max_update_us * 1e3;
+    p.innovation_window_s = ec.supervisor.innovation_window_s;
+    p.innovation_limit = ec.supervisor.innovation_limit;
+    supervisor_ = std::make_unique<Supervisor>(primary_.get(), ec.primary.c_str(), fallback_.get(),
+                                               ec.fallback.c_str(), p);
+  }
+
+  // Sinks from the config (sinks added in code are already in sinks_).
+  std::vector<SinkSlot> configured;
+  for (std::size_t i = 0; i < config_.sinks.size(); ++i) {
+    const auto& kc = config_.sinks[i];
+    const PluginDescriptor* d = loader_.load(kc.plugin, PluginKind::kSink, err);
+    if (d == nullptr) return Status::error(err);
+    SinkSlot slot;
+    slot.plugin = loader::PluginLoader::instantiate<Sink>(*d);
+    if (!slot.plugin) return Status::error("could not instantiate sink plugin '" + kc.plugin + "'");
+    slot.sink = slot.plugin.get();
+    const std::string instance = "sink[" + std::to_string(i) + "] " + kc.name;
+    try {
+      const Status st = slot.sink->configure(PluginConfig{kc.options, instance, config_.path, site});
+      if (!st) return Status::error(instance + ": " + st.message());
+    } catch (const std::exception& e) {
+      return Status::error(instance + ": configure threw: " + e.what());
+    }
+    slot.channel = std::make_unique<SinkChannel>(kc.name.empty() ? kc.plugin : kc.name,
+                                                 kc.ring_capacity, slot.sink->wanted_kinds());
+    slot.priority = kc.priority;
+    slot.cpu = kc.cpu;
+    configured.push_back(std::move(slot));
+  }
+  for (auto& s : sinks_) s.channel->wanted = s.sink->wanted_kinds();
+  for (auto& s : configured) sinks_.push_back(std::move(s));
+  for (auto& s : sinks_) sink_channels_.push_back(s.channel.get());
+  built_ = true;
+  return Status::ok();
+}
+
+Status Service::start() {
+  if (!built_) return Status::error("start() before build()");
+  // Signals are taken by the main thread only (sigtimedwait), never by a worker mid-cycle.
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  pthread_sigmask(SIG_BLOCK, &set, nullptr);
+
+  if (config_.runtime.lock_memory) {
+    std::string warning;
+    memory_locked_ = lock_all_memory(warning);
+    if (!memory_locked_) spdlog::warn("{}", warning);
+  }
+  for (std::size_t i = 0; i < sinks_.size(); ++i) sinks_[i].thread = std::thread([this, i] { sink_thread(i); });
+  estimator_ = std::thread([this] { estimator_thread(); });
+  // Report what the estimator thread really obtained before the sources start producing.
+  while (!rt_report_ready_.load(std::memory_order_acquire)) sleep_ns(100'000);
+  if (!rt_warning_.empty()) spdlog::warn("estimator thread: {}", rt_warning_);
+  for (std::size_t i = 0; i < sources_.size(); ++i) sources_[i].thread = std::thread([this, i] { source_thread(i); });
+  spdlog::info("insd running: {} source(s), {} sink(s), estimator {}{}, {} mode at {} Hz", sources_.size(),
+               sinks_.size(), config_.estimator.primary.empty() ? "none" : config_.estimator.primary,
+               config_.estimator.fallback.empty() ? "" : " (fallback " + config_.estimator.fallback + ")",
+               lockstep_ ? "lockstep" : "real-time", config_.runtime.rate_hz);
+  return Status::ok();
+}
+
+void Service::source_thread(std::size_t i) {
+  SourceSlot& slot = sources_[i];
+  name_current_thread(("src:" + slot.channel->name()).c_str());
+  if (slot.priority > 0 || slot.cpu >= 0) {
+    const RealtimeOutcome rt = make_current_thread_realtime(slot.priority, slot.cpu);
+    if (!rt.warning.empty()) spdlog::warn("source {}: {}", slot.channel->name(), rt.warning);
+  }
+  Status st = Status::ok();
+  try {
+    st = slot.plugin->run(*slot.channel);
+  } catch (const std::exception& e) {
+    st = Status::error(std::string("threw: ") + e.what());
+  } catch (...) {
+    st = Status::error("threw an unknown exception");
+  }
+  if (!st) {
+    slot.channel->failed.store(true, std::memory_order_relaxed);
+    spdlog::error("source {} failed: {}", slot.channel->name(), st.message());
+    if (slot.required) {
+      fatal_.store(true, std::memory_order_relaxed);
+      request_stop();
+    }
+  }
+  slot.channel->finished.store(true, std::memory_order_release);
+}
+
+void Service::sink_thread(std::size_t i) {
+  SinkSlot& slot = sinks_[i];
+  name_current_thread(("sink:" + slot.channel->name).c_str());
+  if (slot.priority > 0 || slot.cpu >= 0) {
+    const RealtimeOutcome rt = make_current_thread_realtime(slot.priority, slot.cpu);
+    if (!rt.warning.empty()) spdlog::warn("sink {}: {}", slot.channel->name, rt.warning);
+  }
+  bool ok = true;
+  try {
+    const Status st = slot.sink->start();
+    if (!st) {
+      ok = false;
+      spdlog::error("sink {} failed to start: {}", slot.channel->name, st.message());
+    }
+  } catch (const std::exception& e) {
+    ok = false;
+    spdlog::error("sink {} threw at start: {}", slot.channel->name, e.what());
+  }
+  if (!ok) slot.channel->failed.store(true, std::memory_order_relaxed);
+  OutputRecord rec;
+  std::int64_t idle_since = 0;
+  bool flushed = true;
+  std::uint64_t errors = 0;
+  for (;;) {
+    if (slot.channel->ring.try_pop(rec)) {
+      if (ok) {
+        try {
+          slot.sink->consume(rec);
+        } catch (const std::exception& e) {
+          if (errors++ == 0) spdlog::error("sink {} threw while consuming: {} (further errors counted)", slot.channel->name, e.what());
+          slot.channel->failed.store(true, std::memory_order_relaxed);
+        }
+      }
+      flushed = false;
+      idle_since = 0;
+      continue;
+    }
+    if (estimator_done_.load(std::memory_order_acquire) && slot.channel->ring.size_approx() == 0) break;
+    const std::int64_t now = monotonic_ns();
+    if (idle_since == 0) idle_since = now;
+    if (!flushed && now - idle_since > 100'000'000) {
+      if (ok) slot.sink->flush();
+      flushed = true;
+    }
+    sleep_ns(lockstep_ ? 20'000 : 1'000'000);
+  }
+  if (ok) {
+    try {
+      slot.sink->flush();
+      slot.sink->stop();
+    } catch (const std::exception& e) {
+      spdlog::error("sink {} threw at stop: {}", slot.channel->name, e.what());
+    }
+  }
+  slot.channel->finished.store(true, std::memory_order_release);
+}
+
+void Service::estimator_thread() {
+  name_current_thread("insd-estimator");
+  const RealtimeOutcome rt = make_current_thread_realtime(config_.runtime.priority, config_.runtime.cpu);
+  rt_warning_ = rt.warning;
+  prefault_stack();
+  std::uint8_t flags = 0;
+  if (rt.fifo) flags |= kRtFifo;
+  if (rt.affinity) flags |= kRtAffinity;
+  if (memory_locked_) flags |= kRtMemoryLocked;
+  rt_report_ready_.store(true, std::memory_order_release);
+
+  StageParams params;
+  params.diagnostics_period_ns = static_cast<std::int64_t>(config_.runtime.diagnostics_period_s * 1e9);
+  params.lockstep = lockstep_;
+  params.realtime_flags = flags;
+  params.priority = static_cast<std::uint8_t>(rt.priority);
+  EstimatorStage stage(source_channels_, sink_channels_, supervisor_.get(), params, estimator_stop_);
+  stage.name_estimators(config_.estimator.primary.c_str(), config_.estimator.fallback.c_str());
+  if (lockstep_)
+    lockstep_loop(stage);
+  else
+    realtime_loop(stage);
+  estimator_done_.store(true, std::memory_order_release);
+}
+
+void Service::realtime_loop(EstimatorStage& stage) {
+  const auto period_ns = static_cast<std::int64_t>(1e9 / config_.runtime.rate_hz);
+  DeadlineMonitor monitor(period_ns);
+  std::int64_t next = (monotonic_ns() / period_ns + 1) * period_ns;
+  std::uint64_t diag_seen = 0;
+  while (!estimator_stop_.load(std::memory_order_relaxed)) {
+    const timespec ts = to_timespec(next);
+    while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
+    }
+    const std::int64_t woke = monotonic_ns();
+    stage.drain(std::numeric_limits<std::int64_t>::max());
+    stage.publish(woke, monitor.stats());
+    if (stage.diagnostics_composed() != diag_seen) {
+      diag_seen = stage.diagnostics_composed();
+      diag_out_.try_push(stage.last_diagnostics());
+    }
+    if (hooks_.on_cycle) hooks_.on_cycle(stage.cycles_published());
+    const std::int64_t end = monotonic_ns();
+    monitor.record(next, woke, end);
+    next = monitor.next_wakeup(next, end);
+    if (stage.sources_done()) break;  // e.g. a real-time replay reached its end
+  }
+  // Final drain so records already read from the sensors reach the sinks.
+  stage.drain(std::numeric_limits<std::int64_t>::max());
+  stage.publish(monotonic_ns(), monitor.stats());
+  stage.publish_final_diagnostics(monotonic_ns(), monitor.stats());
+  diag_out_.try_push(stage.last_diagnostics());
+}
+
+void Service::lockstep_loop(EstimatorStage& stage) {
+  const auto period_ns = static_cast<std::int64_t>(1e9 / config_.runtime.rate_hz);
+  DeadlineMonitor monitor(period_ns);
+  // The data's clock starts at the first record of any source.
+  while (!estimator_stop_.load(std::memory_order_relaxed) && !stage.sources_done() &&
+         !(stage.sources_reached(std::numeric_limits<std::int64_t>::min() + 1) &&
+           stage.earliest_pending_ns() != std::numeric_limits<std::int64_t>::max()))
+    lockstep_backoff();
+  const std::int64_t t0 = stage.earliest_pending_ns();
+  std::int64_t cycle_end = t0 == std::numeric_limits<std::int64_t>::max()
+                               ? 0
+                               : (t0 / period_ns + 1) * period_ns;
+  std::uint64_t diag_seen = 0;
+  while (!estimator_stop_.load(std::memory_order_relaxed)) {
+    const bool ready = stage.sources_reached(cycle_end);
+    if (!ready && !stage.any_source_full()) {
+      lockstep_backoff();
+      continue;
+    }
+    const std::int64_t start = monotonic_ns();
+    stage.drain(cycle_end);
+    if (!ready) continue;  // a full ring was relieved; the cycle is not complete yet
+    stage.publish(cycle_end, monitor.stats());
+    if (stage.diagnostics_composed() != diag_seen) {
+      diag_seen = stage.diagnostics_composed();
+      diag_out_.try_push(stage.last_diagnostics());
+    }
+    if (hooks_.on_cycle) hooks_.on_cycle(stage.cycles_published());
+    // Wake-up latency has no meaning on the data's clock; execution time does.
+    monitor.record(start, start, monotonic_ns());
+    cycle_end += period_ns;
+    if (stage.sources_done()) break;
+  }
+  stage.publish_final_diagnostics(cycle_end, monitor.stats());
+  diag_out_.try_push(stage.last_diagnostics());
+}
+
+void Service::log_new_diagnostics() {
+  Diagnostics d;
+  while (diag_out_.try_pop(d)) {
+    last_diag_ = d;
+    if (d.deadline.misses > logged_misses_) {
+      spdlog::warn("estimator cycle: {} deadline miss(es) so far ({} skipped periods, longest run {})",
+                   d.deadline.misses, d.deadline.skipped_periods, d.deadline.longest_miss_run);
+      logged_misses_ = d.deadline.misses;
+    }
+    if (d.failovers != logged_failovers_) {
+      spdlog::warn("supervisor: now publishing the {} estimator ({}): {}", d.active ? "fallback" : "primary",
+                   d.active ? d.fallback : d.primary, reason_name(d.failover_reason));
+      logged_failovers_ = d.failovers;
+    }
+  }
+}
+
+Diagnostics Service::latest_diagnostics() const { return last_diag_; }
+
+int Service::run_until_stopped(double duration_s) {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  const std::int64_t deadline = duration_s > 0 ? monotonic_ns() + static_cast<std::int64_t>(duration_s * 1e9) : 0;
+  while (!stop_requested_.load(std::memory_order_relaxed)) {
+    const timespec wait{0, 50'000'000};
+    const int sig = sigtimedwait(&set, nullptr, &wait);
+    if (sig == SIGINT || sig == SIGTERM) {
+      spdlog::info("signal {}: stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
+      break;
+    }
+    log_new_diagnostics();
+    if (deadline != 0 && monotonic_ns() >= deadline) break;
+    if (estimator_done_.load(std::memory_order_acquire)) break;  // data exhausted
+  }
+  shutdown();
+  log_new_diagnostics();
+  return fatal_.load() ? 1 : 0;
+}
+
+void Service::shutdown() {
+  sources_stop_.store(true, std::memory_order_relaxed);
+  for (auto& s : sources_)
+    if (s.thread.joinable()) s.thread.join();
+  estimator_stop_.store(true, std::memory_order_relaxed);
+  if (estimator_.joinable()) estimator_.join();
+  estimator_done_.store(true, std::memory_order_release);
+  for (auto& s : sinks_)
+    if (s.thread.joinable()) s.thread.join();
+}
+
+}  // namespace insd::core

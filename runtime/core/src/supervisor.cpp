@@ -1,0 +1,157 @@
+#include "insd/core/supervisor.hpp"
+
+#include <time.h>
+
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+
+#include "insd/navmath/rotation.hpp"
+
+namespace insd::core {
+namespace {
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+bool finite_attitude(const NavState& s) {
+  for (double v : s.q_nb)
+    if (!std::isfinite(v)) return false;
+  for (double v : s.euler_rad)
+    if (!std::isfinite(v)) return false;
+  return true;
+}
+
+void copy_name(char (&dst)[kEstimatorNameLen], const char* src) {
+  std::strncpy(dst, src ? src : "", kEstimatorNameLen - 1);
+  dst[kEstimatorNameLen - 1] = '\0';
+}
+
+}  // namespace
+
+Supervisor::Supervisor(Estimator* primary, const char* primary_name, Estimator* fallback,
+                       const char* fallback_name, const SupervisorParams& params)
+    : primary_(primary), fallback_(fallback), params_(params) {
+  copy_name(primary_name_, primary_name);
+  copy_name(fallback_name_, fallback_name);
+}
+
+void Supervisor::on_imu(const ImuSample& s) {
+  const std::int64_t t0 = monotonic_ns();
+  primary_->on_imu(s);
+  max_update_ns_this_cycle_ = std::max(max_update_ns_this_cycle_, monotonic_ns() - t0);
+  if (fallback_) fallback_->on_imu(s);
+}
+
+void Supervisor::on_mag(const MagSample& s) {
+  primary_->on_mag(s);
+  if (fallback_) fallback_->on_mag(s);
+}
+
+void Supervisor::on_gnss(const GnssFix& f) {
+  primary_->on_gnss(f);
+  if (fallback_) fallback_->on_gnss(f);
+}
+
+FailoverReason Supervisor::check(const NavState& p, const NavState* f, double dt_s) {
+  if (!finite_attitude(p)) return FailoverReason::kNonFinite;
+  const double norm = std::sqrt(p.q_nb[0] * p.q_nb[0] + p.q_nb[1] * p.q_nb[1] +
+                                p.q_nb[2] * p.q_nb[2] + p.q_nb[3] * p.q_nb[3]);
+  if (std::abs(norm - 1.0) > 1e-3) return FailoverReason::kQuaternionNorm;
+  for (double v : p.att_var_rad2) {
+    // NaN means "not reported"; a reported variance must be positive and bounded.
+    if (std::isnan(v)) continue;
+    if (!(v > 0.0) || v > params_.variance_limit_rad2 || std::isinf(v)) return FailoverReason::kCovariance;
+  }
+
+  // Innovations: the smaller of the two ratios, averaged over the window.
+  double ratio = -1.0;
+  if (std::isfinite(p.accel_test_ratio)) ratio = static_cast<double>(p.accel_test_ratio);
+  if (std::isfinite(p.mag_test_ratio))
+    ratio = ratio < 0.0 ? static_cast<double>(p.mag_test_ratio) : std::min(ratio, static_cast<double>(p.mag_test_ratio));
+  if (ratio >= 0.0 && dt_s > 0.0) {
+    const double alpha = std::min(1.0, dt_s / params_.innovation_window_s);
+    innovation_avg_ += alpha * (ratio - innovation_avg_);
+    if (innovation_avg_ > params_.innovation_limit) return FailoverReason::kInnovations;
+  }
+
+  if (f != nullptr && finite_attitude(*f) && !(p.health & kHealthInitialising) &&
+      !(f->health & kHealthInitialising)) {
+    const double angle = navmath::angle_between(navmath::to_eigen(p.q_nb), navmath::to_eigen(f->q_nb));
+    disagreement_for_s_ = angle > params_.disagreement_rad ? disagreement_for_s_ + dt_s : 0.0;
+    if (disagreement_for_s_ > params_.disagreement_s) return FailoverReason::kDisagreement;
+  }
+
+  // A few slow updates in a row, not one: a single page fault or interrupt is not a sick filter.
+  slow_updates_ = static_cast<double>(max_update_ns_this_cycle_) > params_.max_update_ns ? slow_updates_ + 1 : 0;
+  if (slow_updates_ >= 5) return FailoverReason::kUpdateTime;
+  return FailoverReason::kNone;
+}
+
+void Supervisor::switch_to(std::uint8_t which, FailoverReason why, const NavState& from_state) {
+  active_ = which;
+  last_reason_ = why;
+  ++failovers_;
+  // Keep the published attitude continuous: carry the jump as an offset that decays.
+  if (published_any_) {
+    blend_offset_ = last_published_ * navmath::to_eigen(from_state.q_nb).conjugate();
+    blend_left_s_ = params_.blend_s;
+  }
+  innovation_avg_ = 0.0;
+  disagreement_for_s_ = 0.0;
+  healthy_for_s_ = 0.0;
+  slow_updates_ = 0;
+}
+
+void Supervisor::output(NavState& out) {
+  primary_->output(primary_state_);
+  if (fallback_) fallback_->output(fallback_state_);
+
+  const std::int64_t t_ns = primary_state_.t_ns;
+  const double dt_s = last_t_ns_ != 0 && t_ns > last_t_ns_ ? static_cast<double>(t_ns - last_t_ns_) * 1e-9 : 0.0;
+  last_t_ns_ = t_ns;
+
+  FailoverReason verdict = check(primary_state_, fallback_ ? &fallback_state_ : nullptr, dt_s);
+  max_update_ns_this_cycle_ = 0;
+  if (forced_.exchange(false, std::memory_order_relaxed)) verdict = FailoverReason::kForced;
+
+  if (fallback_) {
+    if (active_ == 0 && verdict != FailoverReason::kNone) {
+      switch_to(1, verdict, fallback_state_);
+      primary_->reinitialise(fallback_state_);
+      primary_->output(primary_state_);
+    } else if (active_ == 1) {
+      healthy_for_s_ = verdict == FailoverReason::kNone ? healthy_for_s_ + dt_s : 0.0;
+      if (verdict != FailoverReason::kNone && verdict != FailoverReason::kDisagreement) {
+        // Still sick: start it again from the fallback rather than let it wander.
+        primary_->reinitialise(fallback_state_);
+        primary_->output(primary_state_);
+      }
+      if (healthy_for_s_ >= params_.recovery_s) switch_to(0, FailoverReason::kRecovered, primary_state_);
+    }
+  }
+
+  const NavState& chosen = active_ == 0 ? primary_state_ : fallback_state_;
+  out = chosen;
+  Eigen::Quaterniond q = navmath::to_eigen(chosen.q_nb);
+  if (blend_left_s_ > 0.0) {
+    const double w = blend_left_s_ / params_.blend_s;
+    q = (Eigen::Quaterniond::Identity().slerp(w, blend_offset_) * q).normalized();
+    blend_left_s_ -= dt_s;
+    out.q_nb = navmath::to_array(q);
+    out.euler_rad = navmath::to_array(navmath::euler_from_quat(q));
+  }
+  if (finite_attitude(out)) {
+    last_published_ = q;
+    published_any_ = true;
+  }
+  out.active = active_;
+  out.failovers = failovers_;
+  out.failover_reason = static_cast<std::uint8_t>(last_reason_);
+  copy_name(out.estimator, active_ == 0 ? primary_name_ : fallback_name_);
+}
+
+}  // namespace insd::core

@@ -1,0 +1,8 @@
+if(INSD_CONCURRENCY_ONLY)
+  return()
+endif()
+add_executable(insd main.cpp cli.cpp)
+insd_target_defaults(insd)
+target_compile_definitions(insd PRIVATE INSD_VERSION="${PROJECT_VERSION}")
+target_link_libraries(insd PRIVATE insd_runtime insd_config insd_loader spdlog::spdlog)
+install(TARGETS insd RUNTIME DESTINATION bin)

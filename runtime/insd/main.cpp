@@ -1,0 +1,112 @@
+// insd: the real-time strapdown inertial navigation service.
+#include <cstdio>
+#include <exception>
+#include <string>
+#include <vector>
+
+#include <spdlog/spdlog.h>
+
+#include "cli.hpp"
+#include "insd/config/describe.hpp"
+#include "insd/config/service_config.hpp"
+#include "insd/core/service.hpp"
+#include "insd/loader/plugin_loader.hpp"
+
+namespace {
+
+using namespace insd;
+
+int list_plugins(loader::PluginLoader& loader) {
+  const auto found = loader.discover();
+  std::printf("search path:\n");
+  for (const auto& dir : loader.search_path()) std::printf("  %s\n", dir.c_str());
+  std::printf("plugins:\n");
+  for (const auto& p : found) {
+    if (!p.error.empty())
+      std::printf("  %-16s BROKEN  %s\n                   %s\n", p.name.c_str(), p.path.c_str(), p.error.c_str());
+    else
+      std::printf("  %-16s %-9s %-8s %s\n", p.name.c_str(), std::string(loader::kind_name(p.kind)).c_str(),
+                  p.version.c_str(), p.description.c_str());
+  }
+  return cli::kExitOk;
+}
+
+int describe(loader::PluginLoader& loader, const std::string& name) {
+  if (name == "runtime") {
+    std::fputs(config::describe_options("[runtime]", config::runtime_options()).c_str(), stdout);
+    std::fputs(config::describe_options("[[source]] (generic keys)", config::source_generic_options()).c_str(), stdout);
+    std::fputs(config::describe_options("[source.calibration]", config::calibration_options()).c_str(), stdout);
+    std::fputs(config::describe_options("[estimator]", config::estimator_options()).c_str(), stdout);
+    std::fputs(config::describe_options("[[sink]] (generic keys)", config::sink_generic_options()).c_str(), stdout);
+    return cli::kExitOk;
+  }
+  std::string error;
+  const PluginDescriptor* d = loader.load(name, std::nullopt, error);
+  if (d == nullptr) {
+    std::fprintf(stderr, "insd: %s\n", error.c_str());
+    return cli::kExitStartFailed;
+  }
+  std::fputs(config::describe(*d).c_str(), stdout);
+  return cli::kExitOk;
+}
+
+int run(const cli::Options& opt) {
+  loader::PluginLoader loader;
+  if (opt.action == cli::Action::kListPlugins) return list_plugins(loader);
+  if (opt.action == cli::Action::kDescribe) return describe(loader, opt.describe_name);
+
+  config::LoadResult loaded = config::load_service_config(opt.config_path, loader);
+  if (!loaded.config) {
+    std::fputs(config::format_issues(loaded.issues).c_str(), stderr);
+    std::fprintf(stderr, "insd: %s is not valid (%zu problem%s); nothing was started\n", opt.config_path.c_str(),
+                 loaded.issues.size(), loaded.issues.size() == 1 ? "" : "s");
+    return cli::kExitBadConfig;
+  }
+  if (opt.action == cli::Action::kCheckConfig) {
+    std::printf("%s: valid (%zu source(s), estimator %s, %zu sink(s))\n", opt.config_path.c_str(),
+                loaded.config->sources.size(),
+                loaded.config->estimator.primary.empty() ? "none" : loaded.config->estimator.primary.c_str(),
+                loaded.config->sinks.size());
+    return cli::kExitOk;
+  }
+
+  spdlog::set_level(spdlog::level::from_str(loaded.config->runtime.log_level));
+  core::Service service(std::move(*loaded.config), loader);
+  if (Status st = service.build(); !st) {
+    spdlog::error("{}", st.message());
+    return cli::kExitStartFailed;
+  }
+  if (Status st = service.start(); !st) {
+    spdlog::error("{}", st.message());
+    return cli::kExitStartFailed;
+  }
+  return service.run_until_stopped(opt.duration_s);
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::vector<std::string> args(argv + 1, argv + argc);
+  std::string error;
+  const auto opt = cli::parse(args, error);
+  if (!opt) {
+    std::fprintf(stderr, "insd: %s\n%s", error.c_str(), cli::usage());
+    return cli::kExitUsage;
+  }
+  switch (opt->action) {
+    case cli::Action::kHelp:
+      std::fputs(cli::usage(), stdout);
+      return cli::kExitOk;
+    case cli::Action::kVersion:
+      std::printf("insd %s (plugin ABI %u)\n", INSD_VERSION, insd::kPluginAbiVersion);
+      return cli::kExitOk;
+    default:
+      break;
+  }
+  try {
+    return run(*opt);
+  } catch (const std::exception& e) {
+    spdlog::critical("insd: {}", e.what());
+    return insd::cli::kExitRuntimeError;
+  }
+}

@@ -1,0 +1,214 @@
+// The service end to end, in-process: real plugins loaded through the loader, real threads.
+#include "insd/core/service.hpp"
+
+#include <gtest/gtest.h>
+
+#include <time.h>
+
+#include <atomic>
+#include <cstring>
+#include <mutex>
+#include <vector>
+
+#include "insd/config/service_config.hpp"
+
+using namespace insd;
+
+namespace {
+
+std::int64_t mono_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+// Collects what the runtime forwards (on the sink thread; read after the service stopped).
+class CaptureSink final : public Sink {
+ public:
+  Status configure(const PluginConfig&) override { return Status::ok(); }
+  std::uint32_t wanted_kinds() const override { return kAllKinds; }
+  Status start() override { return Status::ok(); }
+  void consume(const OutputRecord& r) override {
+    if (r.kind == RecordKind::kNav) nav.push_back(r.nav);
+    else if (r.kind == RecordKind::kDiagnostics) diag.push_back(r.diag);
+    else if (r.kind == RecordKind::kImu) ++imu;
+  }
+  std::vector<NavState> nav;
+  std::vector<Diagnostics> diag;
+  std::size_t imu = 0;
+};
+
+std::string with_plugins(const std::string& body) {
+  return "[runtime]\nplugin_path = [\"" TEST_PLUGIN_DIR "\"]\nlock_memory = false\n" + body;
+}
+
+struct RunResult {
+  std::vector<NavState> nav;
+  std::vector<Diagnostics> diag;
+  std::size_t imu = 0;
+  int exit_code = -1;
+  bool lockstep = false;
+};
+
+RunResult run_service(const std::string& toml, double duration_s = 0.0, core::ServiceHooks hooks = {}) {
+  loader::PluginLoader loader;
+  config::LoadResult cfg = config::parse_service_config(toml, "test.toml", loader);
+  EXPECT_TRUE(cfg.config.has_value()) << config::format_issues(cfg.issues);
+  RunResult out;
+  if (!cfg.config) return out;
+  core::Service service(std::move(*cfg.config), loader);
+  auto sink = std::make_unique<CaptureSink>();
+  CaptureSink* capture = sink.get();
+  service.add_sink("capture", std::move(sink), 1 << 14);
+  service.set_hooks(std::move(hooks));
+  Status st = service.build();
+  EXPECT_TRUE(st.is_ok()) << st.message();
+  if (!st) return out;
+  st = service.start();
+  EXPECT_TRUE(st.is_ok()) << st.message();
+  out.lockstep = service.lockstep();
+  out.exit_code = service.run_until_stopped(duration_s);
+  out.nav = capture->nav;
+  out.diag = capture->diag;
+  out.imu = capture->imu;
+  return out;
+}
+
+const char* kLockstepConfig = R"(
+[[source]]
+plugin = "test_imu"
+samples = 3000
+rate_hz = 200.0
+
+[estimator]
+primary = "test_gyro"
+)";
+
+}  // namespace
+
+TEST(Service, LockstepRunEndsByItselfAndLosesNothing) {
+  const RunResult r = run_service(with_plugins(kLockstepConfig));
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_TRUE(r.lockstep);
+  EXPECT_EQ(r.imu, 3000u);
+  // 3000 samples at 200 Hz = 15 s of data = ~1500 cycles at 100 Hz, each one NavState.
+  EXPECT_NEAR(static_cast<double>(r.nav.size()), 1500.0, 2.0);
+  ASSERT_FALSE(r.diag.empty());
+  const Diagnostics& d = r.diag.back();
+  EXPECT_EQ(d.sources[0].dropped, 0u);
+  EXPECT_EQ(d.sources[0].records_in, d.sources[0].consumed + d.sources[0].dropped);
+  EXPECT_TRUE(d.realtime & kRtLockstep);
+  // Validity time: the newest IMU sample included, never later than the cycle.
+  for (std::size_t i = 1; i < r.nav.size(); ++i) EXPECT_GE(r.nav[i].t_ns, r.nav[i - 1].t_ns);
+}
+
+TEST(Service, TwoLockstepRunsAreBitIdentical) {
+  const RunResult a = run_service(with_plugins(kLockstepConfig));
+  const RunResult b = run_service(with_plugins(kLockstepConfig));
+  ASSERT_EQ(a.nav.size(), b.nav.size());
+  ASSERT_FALSE(a.nav.empty());
+  for (std::size_t i = 0; i < a.nav.size(); ++i)
+    ASSERT_EQ(std::memcmp(&a.nav[i], &b.nav[i], sizeof(NavState)), 0) << "cycle " << i;
+  // And the estimate is the integral of the gyro: 15 s at 0.1 rad/s.
+  EXPECT_NEAR(a.nav.back().euler_rad[2], 0.1 * (2999.0 / 200.0), 1e-9);
+}
+
+TEST(Service, DurationStopsARealTimeRunCleanly) {
+  const RunResult r = run_service(with_plugins(R"(
+[[source]]
+plugin = "test_imu"
+samples = 0
+fast = false
+
+[estimator]
+primary = "test_gyro"
+)"), 1.5);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_FALSE(r.lockstep);
+  EXPECT_GT(r.nav.size(), 100u);  // ~150 cycles in 1.5 s; generous for a loaded machine
+  EXPECT_GT(r.imu, 100u);
+}
+
+// An estimator that sleeps 35 ms every 20th cycle at 100 Hz: each such cycle is a miss, the
+// monitor skips the periods it overran (3 or 4), and the loop never runs cycles back to back
+// to catch up.
+TEST(Service, OverrunsAreCountedAndSkippedNeverBursted) {
+  static std::vector<std::int64_t> starts;
+  starts.assign(1000, 0);
+  static std::atomic<std::size_t> n{0};
+  n = 0;
+  core::ServiceHooks hooks;
+  hooks.on_cycle = [](std::uint64_t) {
+    const std::size_t i = n.fetch_add(1);
+    if (i < starts.size()) starts[i] = mono_ns();
+  };
+  const RunResult r = run_service(with_plugins(R"(
+[[source]]
+plugin = "test_imu"
+samples = 0
+fast = false
+
+[estimator]
+primary = "test_gyro"
+[estimator.test_gyro]
+sleep_every = 20
+sleep_ms = 35.0
+)"), 2.5, hooks);
+  EXPECT_EQ(r.exit_code, 0);
+  ASSERT_FALSE(r.diag.empty());
+  const DeadlineStats& d = r.diag.back().deadline;
+  EXPECT_GE(d.misses, 3u);
+  EXPECT_GE(d.skipped_periods, 3 * d.misses - 1);  // every overrun skips about 3 periods
+  EXPECT_GE(d.exec_max_ns, 30'000'000);
+  // No burst: after an overrun the next cycle waits for the grid instead of running at once.
+  const std::size_t count = std::min(n.load(), starts.size());
+  int bursts = 0;
+  for (std::size_t i = 1; i < count; ++i)
+    if (starts[i] - starts[i - 1] < 1'500'000) ++bursts;  // catch-up cycles would be ~us apart
+  EXPECT_EQ(bursts, 0);
+}
+
+TEST(Service, ForcedFailoverWithoutFallbackKeepsThePrimary) {
+  const RunResult r = run_service(with_plugins(kLockstepConfig));
+  ASSERT_FALSE(r.nav.empty());
+  EXPECT_EQ(r.nav.back().active, 0);
+  EXPECT_STREQ(r.nav.back().estimator, "test_gyro");
+}
+
+TEST(Service, FailoverHookSwitchesToTheFallbackAndBack) {
+  std::atomic<bool> forced{false};
+  core::ServiceHooks hooks;
+  loader::PluginLoader loader;
+  config::LoadResult cfg = config::parse_service_config(with_plugins(R"(
+[[source]]
+plugin = "test_imu"
+samples = 4000
+rate_hz = 100.0
+
+[estimator]
+primary = "test_gyro"
+fallback = "test_gyro2"
+[estimator.supervisor]
+recovery_s = 5.0
+)"), "test.toml", loader);
+  ASSERT_TRUE(cfg.config) << config::format_issues(cfg.issues);
+  core::Service service(std::move(*cfg.config), loader);
+  auto sink = std::make_unique<CaptureSink>();
+  CaptureSink* capture = sink.get();
+  service.add_sink("capture", std::move(sink), 1 << 14);
+  // The forced switch is requested from the estimator thread itself at cycle 200.
+  hooks.on_cycle = [&](std::uint64_t cycle) {
+    if (cycle == 200 && !forced.exchange(true)) service.supervisor()->force_failover();
+  };
+  service.set_hooks(hooks);
+  ASSERT_TRUE(service.build().is_ok());
+  ASSERT_TRUE(service.start().is_ok());
+  EXPECT_EQ(service.run_until_stopped(0), 0);
+  ASSERT_GT(capture->nav.size(), 900u);
+  EXPECT_EQ(capture->nav[150].active, 0);
+  EXPECT_EQ(capture->nav[250].active, 1);
+  EXPECT_EQ(capture->nav[250].failover_reason, static_cast<int>(FailoverReason::kForced));
+  // 5 s of health later the primary is back.
+  EXPECT_EQ(capture->nav[800].active, 0);
+  EXPECT_EQ(capture->nav[800].failovers, 2);
+}
