@@ -18,23 +18,23 @@ constexpr OptionSpec kOptions[] = {
      .meaning = "nominal IMU rate (sample time when timestamps are unusable)", .min = 1.0, .max = 10000.0},
     {.key = "gravity_m_s2", .type = OptionType::kFloat, .default_toml = "9.81",
      .meaning = "local gravity magnitude", .min = 9.7, .max = 9.9},
-    {.key = "tau_accel_s", .type = OptionType::kFloat, .default_toml = "2.0",
+    {.key = "tau_accel_s", .type = OptionType::kFloat, .default_toml = "6.0",
      .meaning = "time constant of the accelerometer tilt correction", .min = 0.01, .max = 1000.0},
-    {.key = "tau_mag_s", .type = OptionType::kFloat, .default_toml = "8.0",
+    {.key = "tau_mag_s", .type = OptionType::kFloat, .default_toml = "16.0",
      .meaning = "time constant of the magnetometer heading correction", .min = 0.01, .max = 1000.0},
-    {.key = "accel_fade_m_s2", .type = OptionType::kFloat, .default_toml = "2.0",
+    {.key = "accel_fade_m_s2", .type = OptionType::kFloat, .default_toml = "0.7",
      .meaning = "tilt gain fades to zero as | |f| - g | grows to this", .min = 0.01, .max = 50.0},
-    {.key = "rate_fade_deg_s", .type = OptionType::kFloat, .default_toml = "344.0",
+    {.key = "rate_fade_deg_s", .type = OptionType::kFloat, .default_toml = "573.0",
      .meaning = "tilt gain fades to zero as the turn rate grows to this", .min = 1.0, .max = 5000.0},
-    {.key = "bias_tau_motion_s", .type = OptionType::kFloat, .default_toml = "60.0",
+    {.key = "bias_tau_motion_s", .type = OptionType::kFloat, .default_toml = "500.0",
      .meaning = "integral action of the corrections on the gyro bias", .min = 1.0, .max = 1e6},
     {.key = "bias_tau_rest_s", .type = OptionType::kFloat, .default_toml = "1.0",
      .meaning = "gyro bias time constant while at rest", .min = 0.01, .max = 1e4},
     {.key = "bias_max_deg_s", .type = OptionType::kFloat, .default_toml = "5.0",
      .meaning = "bound of the gyro bias estimate", .min = 0.0, .max = 100.0},
-    {.key = "mag_norm_tol", .type = OptionType::kFloat, .default_toml = "0.1",
+    {.key = "mag_norm_tol", .type = OptionType::kFloat, .default_toml = "0.05",
      .meaning = "relative departure of |B| from the reference that rejects the magnetometer", .min = 0.001, .max = 10.0},
-    {.key = "mag_dip_tol_deg", .type = OptionType::kFloat, .default_toml = "6.0",
+    {.key = "mag_dip_tol_deg", .type = OptionType::kFloat, .default_toml = "3.0",
      .meaning = "departure of the dip angle from the reference that rejects the magnetometer", .min = 0.1, .max = 90.0},
     {.key = "mag_reject_max_s", .type = OptionType::kFloat, .default_toml = "30.0",
      .meaning = "after this long disturbed, the new field is accepted as the reference", .min = 0.1, .max = 1e6},
@@ -62,12 +62,12 @@ class ComplementaryEstimator final : public insd::Estimator {
     p.tau_accel_s = o["tau_accel_s"].value_or(p.tau_accel_s);
     p.tau_mag_s = o["tau_mag_s"].value_or(p.tau_mag_s);
     p.accel_fade_m_s2 = o["accel_fade_m_s2"].value_or(p.accel_fade_m_s2);
-    p.rate_fade_rad_s = deg_to_rad(o["rate_fade_deg_s"].value_or(344.0));
+    p.rate_fade_rad_s = deg_to_rad(o["rate_fade_deg_s"].value_or(573.0));
     p.bias_tau_motion_s = o["bias_tau_motion_s"].value_or(p.bias_tau_motion_s);
     p.bias_tau_rest_s = o["bias_tau_rest_s"].value_or(p.bias_tau_rest_s);
     p.bias_max_rad_s = deg_to_rad(o["bias_max_deg_s"].value_or(5.0));
     p.mag_norm_tol = o["mag_norm_tol"].value_or(p.mag_norm_tol);
-    p.mag_dip_tol_rad = deg_to_rad(o["mag_dip_tol_deg"].value_or(6.0));
+    p.mag_dip_tol_rad = deg_to_rad(o["mag_dip_tol_deg"].value_or(3.0));
     p.mag_reject_max_s = o["mag_reject_max_s"].value_or(p.mag_reject_max_s);
     p.rest.gyro_max_rad_s = deg_to_rad(o["rest_gyro_deg_s"].value_or(2.0));
     p.rest.accel_dev_max_m_s2 = o["rest_accel_m_s2"].value_or(p.rest.accel_dev_max_m_s2);

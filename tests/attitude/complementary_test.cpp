@@ -158,8 +158,8 @@ TEST(ComplementaryFilter, FadesTiltGainUnderDynamicAcceleration) {
   SyntheticImu sim(SensorModel{}, Eigen::Quaterniond::Identity());
   ComplementaryAdapter f({}, 100.0);
   run_still(f, sim, 1.0);
-  // 0.5 g of forward acceleration: |f| ~ 1.12 g, a tilt of 27 deg if believed.
-  f.filter.update_imu(Eigen::Vector3d::Zero(), Eigen::Vector3d(4.9, 0.0, -9.81), 0.01);
+  // Forward acceleration of 1.5 m/s^2: a tilt of 8.7 deg if believed, |f| only 1 % above g.
+  f.filter.update_imu(Eigen::Vector3d::Zero(), Eigen::Vector3d(1.5, 0.0, -9.81), 0.01);
   EXPECT_TRUE(f.filter.state().health.accel_down_weighted);
   f.filter.update_imu(Eigen::Vector3d::Zero(), Eigen::Vector3d(15.0, 0.0, -9.81), 0.01);
   EXPECT_TRUE(f.filter.state().health.accel_rejected);

@@ -25,15 +25,15 @@ namespace insd::attitude {
 
 struct ComplementaryParams {
   double gravity_m_s2 = 9.81;
-  double tau_accel_s = 2.0;         // time constant of the tilt correction
-  double tau_mag_s = 8.0;           // time constant of the heading correction
-  double accel_fade_m_s2 = 2.0;     // tilt gain reaches zero when | |f| - g | grows to this
-  double rate_fade_rad_s = 6.0;     // ... or when the turn rate grows to this
-  double bias_tau_motion_s = 60.0;  // integral action of the corrections on the gyro bias
+  double tau_accel_s = 6.0;         // time constant of the tilt correction
+  double tau_mag_s = 16.0;          // time constant of the heading correction
+  double accel_fade_m_s2 = 0.7;     // tilt gain reaches zero when | |f| - g | grows to this
+  double rate_fade_rad_s = 10.0;    // ... or when the turn rate grows to this
+  double bias_tau_motion_s = 500.0; // integral action of the corrections on the gyro bias
   double bias_tau_rest_s = 1.0;     // bias follows the low-passed gyro this fast at rest
   double bias_max_rad_s = 0.09;     // ~5 deg/s: the bias estimate is clamped to this
-  double mag_norm_tol = 0.10;       // relative departure of |B| from the reference that rejects
-  double mag_dip_tol_rad = 0.10;    // departure of the dip angle (~6 deg) that rejects
+  double mag_norm_tol = 0.05;       // relative departure of |B| from the reference that rejects
+  double mag_dip_tol_rad = 0.05;    // departure of the dip angle (~3 deg) that rejects
   double mag_ref_tau_s = 30.0;      // how fast the reference follows an accepted field
   double mag_reject_max_s = 30.0;   // disturbed this long: the new field becomes the reference
   double declination_rad = 0.0;     // true heading = magnetic heading + declination
