@@ -1,0 +1,160 @@
+#include "insd/replay/replay_data.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <filesystem>
+#include <limits>
+
+#include "insd/asl/asl_streams.hpp"
+#include "insd/asl/nmea_log.hpp"
+#include "insd/navmath/rotation.hpp"
+#include "insd/nmea/fix_assembler.hpp"
+
+namespace insd::replay {
+
+namespace {
+
+
+std::int64_t seconds_to_ns(double s) { return static_cast<std::int64_t>(std::llround(s * 1e9)); }
+
+Vec3 rotate(const Eigen::Matrix3d& r, const Vec3& v) { return navmath::to_array(r * navmath::to_eigen(v)); }
+
+template <typename T>
+void crop(std::vector<T>& v, std::int64_t from, std::int64_t to) {
+  std::erase_if(v, [&](const T& s) { return s.t_ns < from || s.t_ns > to; });
+}
+
+std::vector<GnssFix> assemble_fixes(const std::filesystem::path& folder, std::uint16_t source_id,
+                                    std::uint64_t& malformed) {
+  asl::ReadStats st;
+  const std::vector<asl::NmeaLine> lines = asl::read_nmea_log(folder, &st);
+  malformed += st.skipped_time;
+  nmea::FixAssembler::Options opt;
+  opt.source_id = source_id;
+  nmea::FixAssembler assembler(opt);
+  std::vector<GnssFix> fixes;
+  for (const asl::NmeaLine& l : lines) {
+    if (auto f = assembler.poll(l.t_ns)) fixes.push_back(*f);
+    if (auto f = assembler.feed(l.sentence, l.t_ns)) fixes.push_back(*f);
+  }
+  if (auto f = assembler.poll(std::numeric_limits<std::int64_t>::max(), true)) fixes.push_back(*f);
+  malformed += assembler.counters().malformed();
+  // Fixes come out in epoch order already; a sort keeps the merge correct if a receiver's epochs
+  // ever overlap.
+  std::stable_sort(fixes.begin(), fixes.end(), [](const GnssFix& a, const GnssFix& b) { return a.t_ns < b.t_ns; });
+  return fixes;
+}
+
+std::vector<Truth> convert_truth(const asl::TruthTable& table, const asl::DatasetInfo& info,
+                                 const ReplayOptions& o, std::uint16_t source_id) {
+  const bool enu = info.world_frame == asl::WorldFrame::kEnu;
+  const bool navigation = info.truth == asl::TruthKind::kNavigation;
+  const Eigen::Matrix3d ned_from_enu = navmath::enu_from_ned();  // its own inverse
+  const Eigen::Quaterniond remap_inv(o.axis_remap.transpose());
+  std::vector<Truth> out;
+  out.reserve(table.rows.size());
+  for (const asl::TruthRow& r : table.rows) {
+    Truth t;
+    t.t_ns = r.t_ns;
+    t.source_id = source_id;
+    const Eigen::Quaterniond q = navmath::to_eigen(r.q);
+    if (std::isfinite(q.w()) && std::isfinite(q.x()) && std::isfinite(q.y()) && std::isfinite(q.z()) &&
+        q.norm() > 0.5) {
+      Eigen::Quaterniond q_nb = enu ? navmath::ned_attitude_from_enu(q.normalized()) : q.normalized();
+      if (o.remapped) q_nb = (q_nb * remap_inv).normalized();
+      t.q_nb = navmath::to_array(q_nb);
+      t.flags |= kTruthHasAttitude;
+    } else {
+      t.q_nb = {kNaN, kNaN, kNaN, kNaN};
+    }
+    if (navigation && table.has_position) {
+      t.p_ned_m = enu ? navmath::to_array(ned_from_enu * navmath::to_eigen(r.p_m)) : r.p_m;
+      t.flags |= kTruthHasPosition;
+    }
+    if (table.has_velocity) {
+      t.v_ned_m_s = enu ? navmath::to_array(ned_from_enu * navmath::to_eigen(r.v_m_s)) : r.v_m_s;
+      t.flags |= kTruthHasVelocity;
+    }
+    if (r.moving) t.flags |= kTruthMoving;
+    out.push_back(t);
+  }
+  return out;
+}
+
+}  // namespace
+
+ReplayData ReplayData::load(const ReplayOptions& o, const asl::DatasetInfo& info, std::uint16_t source_id) {
+  ReplayData d;
+  asl::ReadStats st;
+  d.imu_ = asl::read_imu(o.path, &st);
+  d.malformed_ += st.skipped_time;
+  if (d.imu_.empty()) asl::throw_data_error(o.path / "imu0" / "data.csv", 0, "no IMU sample");
+  const std::int64_t t0 = d.imu_.front().t_ns;
+  const std::int64_t from = t0 + seconds_to_ns(o.start_s);
+  const std::int64_t to = std::isfinite(o.stop_s) ? t0 + seconds_to_ns(o.stop_s) : std::numeric_limits<std::int64_t>::max();
+
+  for (ImuSample& s : d.imu_) {
+    s.source_id = source_id;
+    if (o.remapped) {
+      s.gyro_rad_s = rotate(o.axis_remap, s.gyro_rad_s);
+      s.accel_m_s2 = rotate(o.axis_remap, s.accel_m_s2);
+    }
+  }
+  if (o.mag && std::filesystem::exists(o.path / "mag0" / "data.csv")) {
+    d.mag_ = asl::read_mag(o.path, &st);
+    d.malformed_ += st.skipped_time;
+    for (MagSample& s : d.mag_) {
+      s.source_id = source_id;
+      if (o.remapped) s.mag_uT = rotate(o.axis_remap, s.mag_uT);
+    }
+  }
+  if (o.gnss && std::filesystem::exists(asl::nmea_log_file(o.path))) {
+    d.gnss_ = assemble_fixes(o.path, source_id, d.malformed_);
+    std::erase_if(d.gnss_, [&](const GnssFix& f) {
+      return std::any_of(o.gnss_outages_s.begin(), o.gnss_outages_s.end(), [&](const auto& w) {
+        return f.t_ns >= t0 + seconds_to_ns(w.first) && f.t_ns <= t0 + seconds_to_ns(w.second);
+      });
+    });
+  }
+  if (o.truth && info.truth != asl::TruthKind::kNone && std::filesystem::exists(asl::truth_file(o.path))) {
+    d.truth_ = convert_truth(asl::read_truth(o.path, &st), info, o, source_id);
+    d.malformed_ += st.skipped_time;
+  }
+  crop(d.imu_, from, to);
+  crop(d.mag_, from, to);
+  crop(d.gnss_, from, to);
+  crop(d.truth_, from, to);
+  std::int64_t first = std::numeric_limits<std::int64_t>::max(), last = std::numeric_limits<std::int64_t>::min();
+  auto span = [&](const auto& v) {
+    if (v.empty()) return;
+    first = std::min(first, v.front().t_ns);
+    last = std::max(last, v.back().t_ns);
+  };
+  span(d.imu_);
+  span(d.mag_);
+  span(d.gnss_);
+  span(d.truth_);
+  d.first_t_ns_ = d.size() == 0 ? 0 : first;
+  d.last_t_ns_ = d.size() == 0 ? 0 : last;
+  return d;
+}
+
+std::optional<SensorRecord> ReplayData::next() {
+  constexpr std::int64_t kEnd = std::numeric_limits<std::int64_t>::max();
+  const std::int64_t t_imu = i_imu_ < imu_.size() ? imu_[i_imu_].t_ns : kEnd;
+  const std::int64_t t_mag = i_mag_ < mag_.size() ? mag_[i_mag_].t_ns : kEnd;
+  const std::int64_t t_gnss = i_gnss_ < gnss_.size() ? gnss_[i_gnss_].t_ns : kEnd;
+  const std::int64_t t_truth = i_truth_ < truth_.size() ? truth_[i_truth_].t_ns : kEnd;
+  const std::int64_t t = std::min({t_imu, t_mag, t_gnss, t_truth});
+  if (t == kEnd) {
+    // Exhausted, unless a stream holds a sample at exactly the int64 maximum: none does in practice.
+    if (i_imu_ >= imu_.size() && i_mag_ >= mag_.size() && i_gnss_ >= gnss_.size() && i_truth_ >= truth_.size())
+      return std::nullopt;
+  }
+  if (t_imu == t) return SensorRecord::of(imu_[i_imu_++]);
+  if (t_mag == t) return SensorRecord::of(mag_[i_mag_++]);
+  if (t_gnss == t) return SensorRecord::of(gnss_[i_gnss_++]);
+  return SensorRecord::of(truth_[i_truth_++]);
+}
+
+}  // namespace insd::replay
