@@ -1,0 +1,333 @@
+// The gps_nmea plugin for real: loaded from its .so, reading a pseudo-terminal (openpty) that this
+// test feeds with a capture at its real rate, with a fake SourceContext collecting the fixes.
+#include <dlfcn.h>
+#include <fcntl.h>
+#include <poll.h>
+#include <pty.h>
+#include <unistd.h>
+
+#include <gtest/gtest.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
+
+#include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <mutex>
+#include <thread>
+#include <vector>
+
+#include "insd/nmea/fix_assembler.hpp"
+#include "insd/nmea/mtk.hpp"
+#include "insd/plugin.hpp"
+#include "test_data.hpp"
+
+namespace insd::nmea {
+namespace {
+
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return ts.tv_sec * 1'000'000'000LL + ts.tv_nsec;
+}
+
+class FakeContext final : public SourceContext {
+ public:
+  bool push(const SensorRecord& r) override {
+    std::lock_guard<std::mutex> l(m_);
+    fixes_.push_back(r.gnss);
+    return true;
+  }
+  void count_malformed(std::uint64_t n) override { malformed_ += n; }
+  void advance_watermark(std::int64_t) override {}
+  bool stop_requested() const override { return stop_; }
+  bool lockstep() const override { return false; }
+  std::uint16_t source_id() const override { return 3; }
+  std::int64_t now_ns() const override { return monotonic_ns(); }
+
+  std::vector<GnssFix> fixes() const {
+    std::lock_guard<std::mutex> l(m_);
+    return fixes_;
+  }
+  std::atomic<bool> stop_{false};
+  std::atomic<std::uint64_t> malformed_{0};
+
+ private:
+  mutable std::mutex m_;
+  std::vector<GnssFix> fixes_;
+};
+
+// The plugin, loaded the way the runtime loads it.
+class Plugin {
+ public:
+  Plugin() {
+    const char* dir = std::getenv("INSD_PLUGIN_PATH");
+    if (dir == nullptr) throw std::runtime_error("INSD_PLUGIN_PATH is not set (run through ctest)");
+    handle_ = dlopen((std::string(dir) + "/libinsd_gps_nmea.so").c_str(), RTLD_NOW | RTLD_LOCAL);
+    if (handle_ == nullptr) throw std::runtime_error(dlerror());
+    auto get = reinterpret_cast<const PluginDescriptor* (*)()>(dlsym(handle_, INSD_PLUGIN_DESCRIPTOR_SYMBOL));
+    descriptor_ = get();
+  }
+  ~Plugin() { dlclose(handle_); }
+  const PluginDescriptor& descriptor() const { return *descriptor_; }
+  // A source configured with the plugin's declared defaults overridden by `overrides` (what the
+  // runtime's validator does).
+  Source* create(const toml::table& overrides, toml::table& storage) {
+    for (std::size_t i = 0; i < descriptor_->options.size; ++i) {
+      const OptionSpec& s = descriptor_->options.specs[i];
+      auto parsed = toml::parse(std::string("v = ") + s.default_toml);
+      storage.insert_or_assign(s.key, *parsed["v"].node());
+    }
+    for (auto&& [k, v] : overrides) storage.insert_or_assign(k, v);
+    auto* source = static_cast<Source*>(descriptor_->create());
+    const Status st = source->configure(PluginConfig{storage, "source[0] gps_nmea", "", {}});
+    if (!st) throw std::runtime_error(st.message());
+    return source;
+  }
+  void destroy(Source* s) { descriptor_->destroy(s); }
+
+ private:
+  void* handle_ = nullptr;
+  const PluginDescriptor* descriptor_ = nullptr;
+};
+
+struct Pty {
+  int master = -1;
+  int slave = -1;
+  std::string name;
+  Pty() {
+    char n[128];
+    if (openpty(&master, &slave, n, nullptr, nullptr) != 0) throw std::runtime_error("openpty failed");
+    name = n;
+  }
+  ~Pty() { close_all(); }
+  void close_all() {
+    if (slave >= 0) ::close(slave);
+    if (master >= 0) ::close(master);
+    slave = master = -1;
+  }
+};
+
+struct Line {
+  std::int64_t t_ns;
+  std::string sentence;
+};
+
+// The first `seconds` of a nav data set's NMEA log.
+std::vector<Line> capture(const std::string& dataset, double seconds) {
+  std::vector<Line> out;
+  for (const auto& l : testing::read_lines(testing::data_dir() + "/nav/" + dataset + "/gnss0/nmea.log")) {
+    const auto comma = l.find(',');
+    const std::int64_t t = std::stoll(l.substr(0, comma));
+    if (t > static_cast<std::int64_t>(seconds * 1e9)) break;
+    out.push_back({t, l.substr(comma + 1)});
+  }
+  return out;
+}
+
+// Writes the lines at their recorded pace; returns the monotonic time each line's write began.
+std::vector<std::int64_t> play(int fd, const std::vector<Line>& lines) {
+  std::vector<std::int64_t> written;
+  const std::int64_t start = monotonic_ns() + 20'000'000;
+  for (const Line& l : lines) {
+    const std::int64_t due = start + (l.t_ns - lines.front().t_ns);
+    std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<std::int64_t>(0, due - monotonic_ns())));
+    written.push_back(monotonic_ns());
+    const std::string bytes = l.sentence + "\r\n";
+    EXPECT_EQ(::write(fd, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
+  }
+  return written;
+}
+
+std::vector<GnssFix> reference_fixes(const std::vector<Line>& lines) {
+  FixAssembler a;
+  std::vector<GnssFix> out;
+  for (const Line& l : lines) {
+    if (auto f = a.feed(l.sentence, l.t_ns)) out.push_back(*f);
+  }
+  if (auto f = a.poll(0, true)) out.push_back(*f);
+  return out;
+}
+
+bool wait_for(const FakeContext& ctx, std::size_t n, double timeout_s) {
+  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
+  while (std::chrono::steady_clock::now() < until) {
+    if (ctx.fixes().size() >= n) return true;
+    std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  }
+  return ctx.fixes().size() >= n;
+}
+
+struct Running {
+  Plugin plugin;
+  toml::table storage;
+  Source* source = nullptr;
+  FakeContext ctx;
+  std::thread thread;
+  Status result = Status::ok();
+  explicit Running(const toml::table& overrides) {
+    source = plugin.create(overrides, storage);
+    thread = std::thread([this] { result = source->run(ctx); });
+  }
+  ~Running() {
+    ctx.stop_ = true;
+    thread.join();
+    plugin.destroy(source);
+  }
+};
+
+TEST(GpsNmeaPlugin, DeclaresItselfAsTheGpsNmeaSource) {
+  Plugin p;
+  EXPECT_EQ(p.descriptor().kind, PluginKind::kSource);
+  EXPECT_STREQ(p.descriptor().name, "gps_nmea");
+  EXPECT_EQ(p.descriptor().abi_version, kPluginAbiVersion);
+}
+
+TEST(GpsNmeaPlugin, ReadsAPseudoTerminalAtRealRateAndStampsFixesAtTheirFirstByte) {
+  Pty pty;
+  const auto lines = capture("navego_synthetic_adis16405", 2.0);  // 5 Hz: 10 epochs
+  const auto expected = reference_fixes(lines);
+  ASSERT_EQ(expected.size(), 10u);
+  Running run(toml::table{{"device", pty.name}, {"baud", 57600}});
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // let it open the port
+  const auto written = play(pty.master, lines);
+  ASSERT_TRUE(wait_for(run.ctx, expected.size(), 2.0));
+  const auto fixes = run.ctx.fixes();
+  ASSERT_EQ(fixes.size(), expected.size());
+  for (std::size_t i = 0; i < fixes.size(); ++i) {
+    // Each epoch's first sentence is lines[2 i]; the fix is stamped when its first byte came in.
+    EXPECT_GE(fixes[i].t_ns, written[2 * i]);
+    EXPECT_LT(fixes[i].t_ns - written[2 * i], 20'000'000) << "stamped late at fix " << i;
+    EXPECT_EQ(fixes[i].source_id, 3);
+    EXPECT_EQ(fixes[i].utc_ns, expected[i].utc_ns);
+    EXPECT_EQ(fixes[i].lat_deg, expected[i].lat_deg);
+    EXPECT_EQ(fixes[i].lon_deg, expected[i].lon_deg);
+    EXPECT_EQ(fixes[i].speed_m_s, expected[i].speed_m_s);
+  }
+  EXPECT_EQ(run.ctx.malformed_.load(), 0u);
+}
+
+TEST(GpsNmeaPlugin, CountsGarbageAndBadChecksumsAsMalformed) {
+  Pty pty;
+  Running run(toml::table{{"device", pty.name}, {"baud", 9600}});
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  const std::string junk =
+      "\xff\xfe noise\r\n$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*48\r\n"
+      "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n";
+  ASSERT_EQ(::write(pty.master, junk.data(), junk.size()), static_cast<ssize_t>(junk.size()));
+  ASSERT_TRUE(wait_for(run.ctx, 1, 2.0));
+  EXPECT_EQ(run.ctx.malformed_.load(), 2u);  // one garbage run, one checksum mismatch
+}
+
+TEST(GpsNmeaPlugin, ReopensAPortThatDisappearedAndCarriesOn) {
+  const auto dir = std::filesystem::temp_directory_path() / ("insd_gps_nmea_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const auto link = dir / "gps";
+  auto repoint = [&](const std::string& target) {
+    const auto tmp = dir / "gps.new";
+    std::filesystem::remove(tmp);
+    std::filesystem::create_symlink(target, tmp);
+    std::filesystem::rename(tmp, link);  // atomic, like udev's by-id links
+  };
+  const auto lines = capture("gnss_ins_sim_mid_accuracy", 0.45);  // 10 Hz: 5 epochs
+  ASSERT_EQ(lines.size(), 10u);
+  {
+    auto first = std::make_unique<Pty>();
+    repoint(first->name);
+    Running run(toml::table{{"device", link.string()}, {"baud", 115200}, {"reopen_min_ms", 20.0}, {"reopen_max_ms", 100.0}});
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    play(first->master, lines);
+    ASSERT_TRUE(wait_for(run.ctx, 5, 2.0));
+    first.reset();  // the receiver is unplugged: its pty vanishes
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    Pty second;  // plugged in again, under another name
+    repoint(second.name);
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    std::vector<Line> later = capture("gnss_ins_sim_mid_accuracy", 0.95);
+    later.erase(later.begin(), later.begin() + 10);
+    play(second.master, later);
+    ASSERT_TRUE(wait_for(run.ctx, 10, 2.0));
+    const auto fixes = run.ctx.fixes();
+    ASSERT_EQ(fixes.size(), 10u);
+    for (std::size_t i = 1; i < fixes.size(); ++i) {
+      EXPECT_EQ(fixes[i].utc_ns - fixes[i - 1].utc_ns, 100'000'000) << i;
+    }
+    EXPECT_TRUE(run.result.is_ok());
+  }
+  std::filesystem::remove_all(dir);
+}
+
+// Reads what the plugin writes to the receiver until `n` CR LF terminated commands arrived.
+std::vector<std::string> read_commands(int fd, std::size_t n, double timeout_s) {
+  std::vector<std::string> out;
+  std::string pending;
+  const std::int64_t until = monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  while (out.size() < n && monotonic_ns() < until) {
+    pollfd p{fd, POLLIN, 0};
+    if (::poll(&p, 1, 20) <= 0) continue;
+    char b[256];
+    const ssize_t k = ::read(fd, b, sizeof b);
+    if (k <= 0) continue;
+    pending.append(b, static_cast<std::size_t>(k));
+    for (std::size_t e; (e = pending.find("\r\n")) != std::string::npos;) {
+      out.push_back(pending.substr(0, e));
+      pending.erase(0, e + 2);
+    }
+  }
+  return out;
+}
+
+TEST(GpsNmeaPlugin, SetsUpAMediaTekReceiverAndReportsItsAcknowledgements) {
+  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
+  auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  {
+    Pty pty;
+    toml::array sentences{"RMC", "GGA"};
+    Running run(toml::table{{"device", pty.name},
+                            {"baud", 57600},
+                            {"mtk_rate_hz", 5},
+                            {"mtk_sentences", sentences},
+                            {"mtk_ack_timeout_ms", 300.0}});
+    const auto commands = read_commands(pty.master, 2, 2.0);
+    // Byte for byte the commands of mtk_ls20031_notes.txt.
+    ASSERT_EQ(commands.size(), 2u);
+    EXPECT_EQ(commands[0], "$PMTK220,200*2C");
+    EXPECT_EQ(commands[1], "$PMTK314,0,1,0,1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0*28");
+    const std::string acks = nmea_command("PMTK001,220,3") + nmea_command("PMTK001,314,2");
+    ASSERT_EQ(::write(pty.master, acks.data(), acks.size()), static_cast<ssize_t>(acks.size()));
+    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+  }
+  const auto logged = sink->last_formatted();
+  spdlog::set_default_logger(previous);
+  auto contains = [&](const std::string& text) {
+    for (const auto& l : logged) {
+      if (l.find(text) != std::string::npos) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(contains("acknowledged PMTK220"));
+  EXPECT_TRUE(contains("refused PMTK314: valid command, action failed"));
+}
+
+TEST(GpsNmeaPlugin, ReportsACommandTheReceiverNeverAcknowledged) {
+  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
+  auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  {
+    Pty pty;
+    Running run(toml::table{{"device", pty.name}, {"mtk_rate_hz", 10}, {"mtk_ack_timeout_ms", 100.0}});
+    EXPECT_EQ(read_commands(pty.master, 1, 2.0).at(0), "$PMTK220,100*2F");
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+  }
+  const auto logged = sink->last_formatted();
+  spdlog::set_default_logger(previous);
+  bool found = false;
+  for (const auto& l : logged) found = found || l.find("no acknowledgement of PMTK220") != std::string::npos;
+  EXPECT_TRUE(found);
+}
+
+}  // namespace
+}  // namespace insd::nmea
