@@ -7,3 +7,11 @@ set(dds_test_defs INSD_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}" INSD_TEST_BIN_DIR="
 insd_add_test(test_dds_frames SOURCES frames_test.cpp LIBS insd_dds_sink TIMEOUT 60)
 insd_add_test(test_dds_wire SOURCES wire_format_test.cpp LIBS insd_dds_sink TIMEOUT 60)
 target_compile_definitions(test_dds_wire PRIVATE ${dds_test_defs})
+
+# Two-process tests: the sink here, insd-echo (built first) as the subscriber.
+insd_add_test(test_dds_loopback SOURCES loopback_test.cpp LIBS insd_dds_sink TIMEOUT 180)
+target_compile_definitions(test_dds_loopback PRIVATE ${dds_test_defs})
+add_dependencies(test_dds_loopback insd-echo)
+insd_add_test(test_dds_failure SOURCES failure_test.cpp LIBS insd_dds_sink TIMEOUT 180)
+target_compile_definitions(test_dds_failure PRIVATE ${dds_test_defs})
+add_dependencies(test_dds_failure insd-echo)
