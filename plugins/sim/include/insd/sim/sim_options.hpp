@@ -1,0 +1,192 @@
+// The sim source's declared options (see interfaces/insd/options.hpp): one table serves config
+// validation, defaults and `insd --describe sim`.
+//
+// Sensor defaults come from the datasheets of the seed's chips (ITG-3200 gyro, ADXL345
+// accelerometer, LSM303DLM magnetometer, LS20031 GPS). Where a datasheet gives only the raw,
+// untrimmed spread of an offset or gain (ITG-3200 zero-rate output +-40 deg/s, ADXL345 gain
+// 230..282 LSB/g), the default is the residual after the at-rest calibration the seed's firmware
+// does, and the meaning says so.
+#pragma once
+
+#include <iterator>
+
+#include "insd/options.hpp"
+
+namespace insd::sim {
+
+inline constexpr OptionSpec kSegmentOptions[] = {
+    {.key = "kind", .type = OptionType::kEnum, .default_toml = nullptr,
+     .meaning = "segment kind: straight | turn | slope | stop", .choices = "straight|turn|slope|stop"},
+    {.key = "duration_s", .type = OptionType::kFloat, .default_toml = nullptr,
+     .meaning = "how long the segment lasts (s)", .min = 0.01, .max = 1e6},
+    {.key = "speed_m_s", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "forward speed to ramp to (m/s); absent = keep the current speed; ignored by stop",
+     .min = 0.0, .max = 10.0},
+    {.key = "yaw_rate_deg_s", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "turn: peak yaw rate (deg/s, + = clockwise from above); heading changes by "
+                "yaw_rate * (duration - ramp_s)",
+     .min = -180.0, .max = 180.0},
+    {.key = "pitch_deg", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "slope: the grade's pitch (deg, + = climbing), ramped in and out within the segment",
+     .min = -45.0, .max = 45.0},
+};
+
+// ~63 s: rest for alignment, drive, turn right, climb and descend a hill, turn left, stop.
+inline constexpr const char* kDefaultCourseToml =
+    "[{kind = \"stop\", duration_s = 10.0},"
+    " {kind = \"straight\", duration_s = 10.0, speed_m_s = 1.5},"
+    " {kind = \"turn\", duration_s = 6.0, yaw_rate_deg_s = 15.0},"
+    " {kind = \"straight\", duration_s = 5.0},"
+    " {kind = \"slope\", duration_s = 8.0, pitch_deg = 10.0},"
+    " {kind = \"slope\", duration_s = 8.0, pitch_deg = -10.0},"
+    " {kind = \"turn\", duration_s = 6.0, yaw_rate_deg_s = -15.0},"
+    " {kind = \"straight\", duration_s = 5.0},"
+    " {kind = \"stop\", duration_s = 5.0}]";
+
+inline constexpr OptionSpec kSimOptions[] = {
+    // --- run control
+    {.key = "speed", .type = OptionType::kNumberOrKeyword, .default_toml = "1.0",
+     .meaning = "factor of real time (1.0: records released at their CLOCK_MONOTONIC stamps), or "
+                "\"max\": as fast as the consumer takes them (lockstep, simulated clock from 1 s)",
+     .min = 0.1, .max = 10.0, .choices = "max"},
+    {.key = "duration_s", .type = OptionType::kFloat, .default_toml = "0.0",
+     .meaning = "simulated time after which the source finishes; 0 = forever in real time, 300 s "
+                "at speed \"max\" (a lockstep run must end)",
+     .min = 0.0, .max = 1e7},
+    {.key = "seed", .type = OptionType::kInteger, .default_toml = "1",
+     .meaning = "random seed: the same seed gives bit-identical records", .min = 0.0},
+    {.key = "ideal_sensors", .type = OptionType::kBool, .default_toml = "false",
+     .meaning = "no noise, bias, scale-factor or quantisation error on any sensor (the "
+                "magnetometer's hard/soft-iron distortion stays: it belongs to the vehicle)"},
+    // --- course and site
+    {.key = "course", .type = OptionType::kTableArray, .default_toml = kDefaultCourseToml,
+     .meaning = "the looped course: segments {kind, duration_s, speed_m_s, yaw_rate_deg_s, "
+                "pitch_deg}",
+     .children = kSegmentOptions, .n_children = std::size(kSegmentOptions)},
+    {.key = "max_accel_m_s2", .type = OptionType::kFloat, .default_toml = "0.5",
+     .meaning = "peak forward acceleration of speed changes (m/s^2)", .min = 0.01, .max = 10.0},
+    {.key = "ramp_s", .type = OptionType::kFloat, .default_toml = "1.0",
+     .meaning = "shortest smooth ramp of speed, yaw rate and pitch (s)", .min = 0.01, .max = 60.0},
+    {.key = "origin_lat_deg", .type = OptionType::kFloat, .default_toml = "-0.2105",
+     .meaning = "start latitude (deg, WGS-84); default: Escuela Politecnica Nacional, Quito",
+     .min = -89.0, .max = 89.0},
+    {.key = "origin_lon_deg", .type = OptionType::kFloat, .default_toml = "-78.4889",
+     .meaning = "start longitude (deg, WGS-84)", .min = -180.0, .max = 180.0},
+    {.key = "origin_alt_m", .type = OptionType::kFloat, .default_toml = "2850.0",
+     .meaning = "start height above the WGS-84 ellipsoid (m); Quito is ~2820 m above MSL",
+     .min = -500.0, .max = 10000.0},
+    {.key = "initial_heading_deg", .type = OptionType::kFloat, .default_toml = "0.0",
+     .meaning = "heading at the start, from true north, clockwise (deg)", .min = -360.0, .max = 360.0},
+    {.key = "mag_field_ned_uT", .type = OptionType::kFloatArray, .default_toml = "[27.5, -1.0, 10.6]",
+     .meaning = "Earth's field in NED (uT); default: approx. WMM/IGRF main field at Quito, "
+                "F ~29.5 uT, inclination ~+21 deg, declination ~-2 deg (check NOAA's calculator "
+                "for your site and date)",
+     .min = -100.0, .max = 100.0, .length = 3},
+    {.key = "declination_deg", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "magnetic declination given to the estimators (deg, east +); absent = the one "
+                "the reference field implies, atan2(E, N)",
+     .min = -180.0, .max = 180.0},
+    {.key = "start_utc", .type = OptionType::kString, .default_toml = "\"2014-06-12T15:00:00Z\"",
+     .meaning = "UTC of simulated time 0, YYYY-MM-DDTHH:MM:SSZ (stamps the GPS fixes)"},
+    // --- rates
+    {.key = "imu_rate_hz", .type = OptionType::kFloat, .default_toml = "100.0",
+     .meaning = "gyro + accelerometer rate (Hz); the seed samples at 100 Hz (dt = 0.01 s)",
+     .min = 1.0, .max = 1000.0},
+    {.key = "mag_rate_hz", .type = OptionType::kFloat, .default_toml = "100.0",
+     .meaning = "magnetometer rate (Hz); the LSM303DLM itself tops out at 75 Hz", .min = 0.5,
+     .max = 1000.0},
+    {.key = "gps_rate_hz", .type = OptionType::kFloat, .default_toml = "5.0",
+     .meaning = "GPS fix rate (Hz); LS20031 default 5 Hz, up to 10 Hz", .min = 0.1, .max = 10.0},
+    {.key = "mag_enabled", .type = OptionType::kBool, .default_toml = "true",
+     .meaning = "emit magnetometer samples"},
+    {.key = "gps_enabled", .type = OptionType::kBool, .default_toml = "true",
+     .meaning = "emit GPS fixes"},
+    {.key = "gps_via_nmea", .type = OptionType::kBool, .default_toml = "false",
+     .meaning = "format each fix as NMEA GGA + RMC and decode it with insd's NMEA parser (when "
+                "built with it) instead of emitting the fix directly"},
+    {.key = "gps_first_fix_s", .type = OptionType::kFloat, .default_toml = "0.0",
+     .meaning = "simulated time of the first GPS fix (s): a cold receiver needs ~35 s",
+     .min = 0.0, .max = 3600.0},
+    // --- gyro: ITG-3200 (InvenSense PS-ITG-3200A-00, rev 1.4, electrical characteristics)
+    {.key = "gyro_noise_density_deg_s_rthz", .type = OptionType::kFloat, .default_toml = "0.03",
+     .meaning = "gyro white noise density (deg/s/sqrt(Hz)); ITG-3200 rate noise spectral density "
+                "0.03, total RMS 0.38 deg/s at 100 Hz",
+     .min = 0.0, .max = 10.0},
+    {.key = "gyro_bias_sigma_deg_s", .type = OptionType::kFloat, .default_toml = "0.5",
+     .meaning = "gyro turn-on bias, 1-sigma per axis (deg/s); ITG-3200 raw zero-rate output is "
+                "+-40 deg/s, the default is the residual after at-rest calibration",
+     .min = 0.0, .max = 50.0},
+    {.key = "gyro_bias_rw_deg_s_rts", .type = OptionType::kFloat, .default_toml = "0.002",
+     .meaning = "gyro bias random walk (deg/s/sqrt(s)); not in the datasheet, typical of its class",
+     .min = 0.0, .max = 1.0},
+    {.key = "gyro_scale_sigma", .type = OptionType::kFloat, .default_toml = "0.02",
+     .meaning = "gyro scale-factor error, 1-sigma (fraction); ITG-3200 initial sensitivity "
+                "tolerance +-6 % taken as 3-sigma",
+     .min = 0.0, .max = 0.5},
+    {.key = "gyro_lsb_deg_s", .type = OptionType::kFloat, .default_toml = "0.0695652",
+     .meaning = "gyro quantisation step (deg/s); ITG-3200: 14.375 LSB per deg/s", .min = 0.0,
+     .max = 10.0},
+    {.key = "gyro_range_deg_s", .type = OptionType::kFloat, .default_toml = "2000.0",
+     .meaning = "gyro full scale (+-deg/s); ITG-3200: +-2000", .min = 1.0, .max = 10000.0},
+    // --- accelerometer: ADXL345 (Analog Devices ADXL345 datasheet rev. E, Table 1)
+    {.key = "accel_noise_density_ug_rthz", .type = OptionType::kFloat, .default_toml = "290.0",
+     .meaning = "accelerometer white noise density (ug/sqrt(Hz)); ADXL345: 0.75 LSB rms (x, y; "
+                "1.1 LSB z) of 3.9 mg at 100 Hz output rate",
+     .min = 0.0, .max = 100000.0},
+    {.key = "accel_bias_sigma_mg", .type = OptionType::kFloat, .default_toml = "10.0",
+     .meaning = "accelerometer turn-on bias, 1-sigma per axis (mg); ADXL345 raw 0 g offset is "
+                "+-40 mg (x, y) and +-80 mg (z), the default is the residual after calibration",
+     .min = 0.0, .max = 500.0},
+    {.key = "accel_bias_rw_ug_rts", .type = OptionType::kFloat, .default_toml = "20.0",
+     .meaning = "accelerometer bias random walk (ug/sqrt(s)); not in the datasheet", .min = 0.0,
+     .max = 10000.0},
+    {.key = "accel_scale_sigma", .type = OptionType::kFloat, .default_toml = "0.01",
+     .meaning = "accelerometer scale-factor error, 1-sigma (fraction); ADXL345 raw gain spread "
+                "230..282 LSB/g, the default is the residual after calibration",
+     .min = 0.0, .max = 0.5},
+    {.key = "accel_lsb_mg", .type = OptionType::kFloat, .default_toml = "3.9",
+     .meaning = "accelerometer quantisation step (mg); ADXL345 full resolution: 3.9 mg/LSB",
+     .min = 0.0, .max = 100.0},
+    {.key = "accel_range_g", .type = OptionType::kFloat, .default_toml = "16.0",
+     .meaning = "accelerometer full scale (+-g); ADXL345: +-2/4/8/16 g", .min = 1.0, .max = 100.0},
+    // --- magnetometer: LSM303DLM (ST LSM303DLM datasheet, Doc ID 018725, gain at +-1.3 gauss)
+    {.key = "mag_noise_uT", .type = OptionType::kFloat, .default_toml = "0.3",
+     .meaning = "magnetometer white noise per sample, 1-sigma (uT); not in the datasheet, ~3 LSB",
+     .min = 0.0, .max = 100.0},
+    {.key = "mag_lsb_uT", .type = OptionType::kFloat, .default_toml = "0.0909",
+     .meaning = "magnetometer quantisation step (uT); LSM303DLM at +-1.3 gauss: 1100 LSB/gauss "
+                "(x, y)",
+     .min = 0.0, .max = 10.0},
+    {.key = "mag_range_uT", .type = OptionType::kFloat, .default_toml = "130.0",
+     .meaning = "magnetometer full scale (+-uT); LSM303DLM +-1.3 gauss", .min = 1.0, .max = 10000.0},
+    {.key = "mag_hard_iron_uT", .type = OptionType::kFloatArray, .default_toml = "[12.1, -8.4, 20.3]",
+     .meaning = "the vehicle's hard-iron offset in the raw readings (uT): raw = soft_iron^-1 * "
+                "field + offset, so calibration offset = this",
+     .min = -500.0, .max = 500.0, .length = 3},
+    {.key = "mag_soft_iron", .type = OptionType::kMatrix,
+     .default_toml = "[[0.98, 0.01, 0.0], [0.01, 1.03, 0.0], [0.0, 0.0, 0.99]]",
+     .meaning = "the calibration matrix S that undoes the vehicle's soft iron: calibrated = S * "
+                "(raw - offset) recovers the true field",
+     .min = -10.0, .max = 10.0, .length = 3},
+    // --- GPS: LS20031 (Locosys LS20031 datasheet: < 3 m CEP, 0.1 m/s velocity)
+    {.key = "gps_pos_noise_m", .type = OptionType::kFloat, .default_toml = "2.5",
+     .meaning = "horizontal position error, 1-sigma per axis (m); LS20031 < 3 m CEP = 1.18 sigma",
+     .min = 0.0, .max = 100.0},
+    {.key = "gps_alt_noise_m", .type = OptionType::kFloat, .default_toml = "4.0",
+     .meaning = "vertical position error, 1-sigma (m); ~1.5x the horizontal, as usual for GPS",
+     .min = 0.0, .max = 100.0},
+    {.key = "gps_pos_corr_time_s", .type = OptionType::kFloat, .default_toml = "5.0",
+     .meaning = "correlation time of the position error (s); 0 = white from fix to fix",
+     .min = 0.0, .max = 3600.0},
+    {.key = "gps_vel_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.1",
+     .meaning = "velocity error, 1-sigma per axis (m/s); LS20031: 0.1 m/s", .min = 0.0, .max = 10.0},
+    {.key = "gps_hdop", .type = OptionType::kFloat, .default_toml = "1.2",
+     .meaning = "HDOP reported with each fix", .min = 0.5, .max = 50.0},
+    {.key = "gps_satellites", .type = OptionType::kInteger, .default_toml = "8",
+     .meaning = "satellites used, reported with each fix", .min = 0.0, .max = 66.0},
+    {.key = "geoid_separation_m", .type = OptionType::kFloat, .default_toml = "27.0",
+     .meaning = "ellipsoid height minus MSL height (m) for the GGA altitude; ~EGM96 at Quito",
+     .min = -120.0, .max = 120.0},
+};
+
+}  // namespace insd::sim
