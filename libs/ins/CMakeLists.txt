@@ -1,0 +1,12 @@
+insd_add_library(insd_ins
+  SOURCES
+    src/strapdown.cpp
+    src/error_state.cpp
+    src/error_state_filter.cpp
+    src/observations.cpp
+    src/alignment.cpp
+    src/rest_detector.cpp
+    src/ins_params.cpp
+    src/ins_estimator.cpp
+    src/seed_position.cpp
+  LIBS insd_navmath Eigen3::Eigen tomlplusplus::tomlplusplus)

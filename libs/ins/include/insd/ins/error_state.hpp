@@ -1,0 +1,48 @@
+// The 15-state error model of the INS/GNSS filter: what the errors are, how they grow, and how
+// the filter's corrections are folded back into the nominal solution.
+//
+// Error state dx = [dtheta (3), dv (3), dp (3), dbg (3), dba (3)]:
+//   - dtheta: attitude error as a small rotation in NED, R_true = Exp(dtheta) * R_est;
+//   - dv: velocity error in NED (m/s), v_true = v_est + dv;
+//   - dp: position error as a NED offset (m) from the estimated point;
+//   - dbg, dba: gyro and accelerometer bias errors, b_true = b_est + db.
+// The sensors read w_m = w + bg + noise and f_m = f + ba + noise (body frame).
+#pragma once
+
+#include <Eigen/Core>
+
+#include "insd/ins/strapdown.hpp"
+
+namespace insd::ins {
+
+inline constexpr int kAtt = 0;
+inline constexpr int kVel = 3;
+inline constexpr int kPos = 6;
+inline constexpr int kGyroBias = 9;
+inline constexpr int kAccelBias = 12;
+inline constexpr int kStates = 15;
+
+using StateVec = Eigen::Matrix<double, kStates, 1>;
+using StateMat = Eigen::Matrix<double, kStates, kStates>;
+
+struct FullState {
+  NavSolution nav;
+  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d::Zero();
+};
+
+// Propagates the nominal state over dt with raw sensor readings (biases removed inside).
+void propagate_nominal(FullState& x, const Eigen::Vector3d& gyro_meas_rad_s,
+                       const Eigen::Vector3d& accel_meas_m_s2, double dt_s);
+
+// Continuous-time error dynamics d(dx)/dt = F dx at the nominal state, for the given raw readings.
+StateMat error_dynamics(const FullState& x, const Eigen::Vector3d& gyro_meas_rad_s,
+                        const Eigen::Vector3d& accel_meas_m_s2);
+
+// Folds an estimated error into the nominal state: x <- x (+) dx.
+void inject(FullState& x, const StateVec& dx);
+
+// The error that takes `est` to `truth`: truth = est (+) dx, to first order.
+StateVec error_between(const FullState& est, const FullState& truth);
+
+}  // namespace insd::ins

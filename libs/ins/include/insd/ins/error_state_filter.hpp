@@ -1,0 +1,65 @@
+// The error-state Kalman filter core: nominal state + error covariance, prediction at the IMU
+// rate, and a gated measurement update of any small dimension.
+//
+// Fixed-size Eigen only: nothing here allocates, so it runs on the real-time thread. The update
+// computes the normalised innovation squared (NIS) and its test ratio against the chi-square
+// gate of its dimension (> 1: rejected, the state untouched), Joseph-form covariance update, then
+// folds the estimated error into the nominal state.
+#pragma once
+
+#include <Eigen/Core>
+#include <Eigen/LU>
+
+#include "insd/ins/error_state.hpp"
+
+namespace insd::ins {
+
+// White-noise densities driving the error model (continuous time).
+struct ProcessNoise {
+  double gyro_rad_s_sqrt_hz = 0.0;        // angle random walk
+  double accel_m_s2_sqrt_hz = 0.0;        // velocity random walk
+  double gyro_bias_rad_s2_sqrt_hz = 0.0;  // gyro bias random walk
+  double accel_bias_m_s3_sqrt_hz = 0.0;   // accelerometer bias random walk
+};
+
+struct UpdateResult {
+  bool accepted = false;
+  double test_ratio = 0.0;  // NIS / gate
+};
+
+// The 99.99 % chi-square quantile for 1..3 degrees of freedom: a rejection by chance once in
+// ten thousand updates.
+double chi2_gate(int dof);
+
+class ErrorStateFilter {
+ public:
+  FullState x;
+  StateMat p = StateMat::Identity();
+
+  void predict(const Eigen::Vector3d& gyro_meas_rad_s, const Eigen::Vector3d& accel_meas_m_s2,
+               double dt_s, const ProcessNoise& q);
+
+  // measured - predicted = innovation; r = measurement noise covariance; gate_scale multiplies the
+  // chi-square gate (a huge value disables gating).
+  template <int M>
+  UpdateResult update(const Eigen::Matrix<double, M, 1>& innovation,
+                      const Eigen::Matrix<double, M, kStates>& h,
+                      const Eigen::Matrix<double, M, M>& r, double gate_scale) {
+    const Eigen::Matrix<double, kStates, M> pht = p * h.transpose();
+    const Eigen::Matrix<double, M, M> s = h * pht + r;
+    const Eigen::Matrix<double, M, M> s_inv = s.inverse();
+    const double nis = innovation.dot(s_inv * innovation);
+    UpdateResult res;
+    res.test_ratio = nis / (gate_scale * chi2_gate(M));
+    if (!(res.test_ratio <= 1.0)) return res;  // also rejects NaN
+    const Eigen::Matrix<double, kStates, M> k = pht * s_inv;
+    const StateMat ikh = StateMat::Identity() - k * h;
+    p = ikh * p * ikh.transpose() + k * r * k.transpose();
+    p = 0.5 * (p + p.transpose()).eval();
+    inject(x, k * innovation);
+    res.accepted = true;
+    return res;
+  }
+};
+
+}  // namespace insd::ins

@@ -1,0 +1,73 @@
+// Parameters of the INS/GNSS estimator: a plain struct with the defaults, and the declared
+// option table (key, type, range, default, meaning) the runtime validates configs against.
+//
+// The defaults are one set for every vehicle insd targets, taken from sensor physics rather than
+// tuned to a data set: noise densities of a consumer/industrial MEMS IMU (ADIS16405 class),
+// uncalibrated MEMS bias magnitudes (a few deg/s, half a m/s^2) as the initial uncertainty, a
+// civil single-frequency receiver (UERE ~5.5 m, 0.05-0.1 m/s velocity, ~50 ms output delay).
+// The test InsOptions.DefaultsMatchParams keeps the table and the struct from drifting apart.
+#pragma once
+
+#include <Eigen/Core>
+#include <toml++/toml.h>
+
+#include "insd/options.hpp"
+#include "insd/plugin.hpp"
+
+namespace insd::ins {
+
+struct InsParams {
+  // IMU noise (continuous white-noise densities) and bias behaviour.
+  double gyro_noise_rad_s_sqrt_hz = 6.0e-4;
+  double accel_noise_m_s2_sqrt_hz = 3.3e-3;
+  double gyro_bias_walk_rad_s2_sqrt_hz = 1.0e-5;
+  double accel_bias_walk_m_s3_sqrt_hz = 1.0e-4;
+  double gyro_bias_init_rad_s = 0.05;
+  double accel_bias_init_m_s2 = 0.5;
+  // Alignment.
+  double align_static_s = 1.0;
+  double align_speed_m_s = 2.0;
+  double align_tilt_sigma_deg = 3.0;
+  double align_heading_sigma_deg = 5.0;
+  // GNSS.
+  double gnss_uere_m = 5.5;
+  double gnss_vdop_per_hdop = 1.5;
+  double gnss_vel_noise_m_s = 0.1;
+  double gnss_latency_s = 0.05;
+  Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero();  // antenna from the IMU, body FRD
+  double gnss_gate_scale = 1.0;
+  int gnss_reset_after_rejections = 25;
+  double gnss_timeout_s = 1.0;
+  // Rest: zero-velocity and zero-angular-rate updates.
+  bool zupt = true;
+  double zupt_noise_m_s = 0.02;
+  double zaru_noise_rad_s = 0.001;
+  double rest_window_s = 0.5;
+  double rest_gyro_std_rad_s = 0.02;
+  double rest_accel_std_m_s2 = 0.15;
+  double rest_max_speed_m_s = 0.3;
+  // Non-holonomic constraint (ground vehicles).
+  bool nhc = true;
+  double nhc_noise_m_s = 0.05;
+  double nhc_rate_hz = 10.0;
+  // Magnetometer heading.
+  bool mag_heading = true;
+  double mag_heading_noise_deg = 2.0;
+  double mag_norm_tolerance = 0.15;
+  double mag_dip_tolerance_deg = 5.0;
+  double mag_rate_hz = 10.0;
+  double declination_deg = kNaN;  // NaN: from the site (PluginConfig::site)
+  // Fixed navigation origin (NaN: the site's, else the first fix).
+  double origin_lat_deg = kNaN;
+  double origin_lon_deg = kNaN;
+  double origin_alt_m = kNaN;
+};
+
+// The declared options of position_model = "ins".
+insd::OptionTable ins_options();
+
+// Reads the options present in `t` over the defaults in `p`; rejects values the declared ranges
+// do not allow (the runtime validates first, code-built configs may not).
+insd::Status load_ins_params(const toml::table& t, InsParams& p);
+
+}  // namespace insd::ins

@@ -1,0 +1,42 @@
+// Measurement models of the INS/GNSS filter: for each aiding source, the value the nominal state
+// predicts and its Jacobian H with respect to the error state (error_state.hpp), so that
+// measured - predicted ~= H dx + noise.
+#pragma once
+
+#include <Eigen/Core>
+
+#include "insd/ins/error_state.hpp"
+
+namespace insd::ins {
+
+template <int M>
+struct Observation {
+  Eigen::Matrix<double, M, 1> predicted = Eigen::Matrix<double, M, 1>::Zero();
+  Eigen::Matrix<double, M, kStates> h = Eigen::Matrix<double, M, kStates>::Zero();
+};
+
+// GNSS antenna position as a NED offset (m) from `ref` (the point the fix is expressed against),
+// the antenna sitting at lever_b (body FRD, m) from the IMU.
+Observation<3> observe_antenna_position(const FullState& x, const NavSolution& ref,
+                                        const Eigen::Vector3d& lever_b_m);
+
+// GNSS antenna velocity over ground, north and east only (RMC speed + course carry no vertical).
+Observation<2> observe_antenna_velocity_ne(const FullState& x,
+                                           const Eigen::Vector3d& gyro_meas_rad_s,
+                                           const Eigen::Vector3d& lever_b_m);
+
+// Velocity in NED (zero-velocity update).
+Observation<3> observe_velocity_ned(const FullState& x);
+
+// Lateral and vertical body velocity (FRD y, z): zero for a ground vehicle that neither slips
+// sideways nor leaves the ground (non-holonomic constraint).
+Observation<2> observe_body_lateral_vertical_velocity(const FullState& x);
+
+// Heading (ZYX yaw from true north), as a tilt-compensated magnetometer measures it.
+Observation<1> observe_yaw(const FullState& x);
+
+// Gyro reading at rest: the bias plus the Earth's rate seen in the body frame (zero angular-rate
+// update).
+Observation<3> observe_gyro_at_rest(const FullState& x);
+
+}  // namespace insd::ins

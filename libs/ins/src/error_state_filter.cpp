@@ -1,0 +1,35 @@
+#include "insd/ins/error_state_filter.hpp"
+
+namespace insd::ins {
+
+double chi2_gate(int dof) {
+  switch (dof) {
+    case 1: return 15.137;
+    case 2: return 18.421;
+    case 3: return 21.108;
+    default: return 23.513;  // dof 4; insd never updates more than 3 rows at once
+  }
+}
+
+void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
+                               const Eigen::Vector3d& accel_meas_m_s2, double dt_s,
+                               const ProcessNoise& q) {
+  const StateMat f = error_dynamics(x, gyro_meas_rad_s, accel_meas_m_s2) * dt_s;
+  propagate_nominal(x, gyro_meas_rad_s, accel_meas_m_s2, dt_s);
+  const StateMat phi = StateMat::Identity() + f + 0.5 * f * f;
+  p = phi * p * phi.transpose();
+  // The noise densities are isotropic, so rotating them into NED changes nothing.
+  const double qa = q.gyro_rad_s_sqrt_hz * q.gyro_rad_s_sqrt_hz * dt_s;
+  const double qv = q.accel_m_s2_sqrt_hz * q.accel_m_s2_sqrt_hz * dt_s;
+  const double qbg = q.gyro_bias_rad_s2_sqrt_hz * q.gyro_bias_rad_s2_sqrt_hz * dt_s;
+  const double qba = q.accel_bias_m_s3_sqrt_hz * q.accel_bias_m_s3_sqrt_hz * dt_s;
+  for (int i = 0; i < 3; ++i) {
+    p(kAtt + i, kAtt + i) += qa;
+    p(kVel + i, kVel + i) += qv;
+    p(kGyroBias + i, kGyroBias + i) += qbg;
+    p(kAccelBias + i, kAccelBias + i) += qba;
+  }
+  p = 0.5 * (p + p.transpose()).eval();
+}
+
+}  // namespace insd::ins

@@ -1,0 +1,160 @@
+#include "insd/ins/ins_params.hpp"
+
+#include <cmath>
+#include <string>
+
+namespace insd::ins {
+
+namespace {
+
+using insd::OptionSpec;
+using insd::OptionType;
+
+constexpr OptionSpec kInsOptions[] = {
+    {.key = "gyro_noise_rad_s_sqrt_hz", .type = OptionType::kFloat, .default_toml = "6.0e-4",
+     .meaning = "gyro angle random walk (white-noise density)", .min = 1e-7, .max = 1.0},
+    {.key = "accel_noise_m_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "3.3e-3",
+     .meaning = "accelerometer velocity random walk (white-noise density)", .min = 1e-7, .max = 10.0},
+    {.key = "gyro_bias_walk_rad_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "1.0e-5",
+     .meaning = "gyro bias random walk density", .min = 0.0, .max = 1.0},
+    {.key = "accel_bias_walk_m_s3_sqrt_hz", .type = OptionType::kFloat, .default_toml = "1.0e-4",
+     .meaning = "accelerometer bias random walk density", .min = 0.0, .max = 1.0},
+    {.key = "gyro_bias_init_rad_s", .type = OptionType::kFloat, .default_toml = "0.05",
+     .meaning = "1-sigma of the gyro bias before any estimate (uncalibrated MEMS)", .min = 1e-6, .max = 1.0},
+    {.key = "accel_bias_init_m_s2", .type = OptionType::kFloat, .default_toml = "0.5",
+     .meaning = "1-sigma of the accelerometer bias before any estimate", .min = 1e-5, .max = 5.0},
+    {.key = "align_static_s", .type = OptionType::kFloat, .default_toml = "1.0",
+     .meaning = "rest needed for a static alignment (s)", .min = 0.05, .max = 600.0},
+    {.key = "align_speed_m_s", .type = OptionType::kFloat, .default_toml = "2.0",
+     .meaning = "GNSS speed above which heading is taken from the course (m/s)", .min = 0.2, .max = 100.0},
+    {.key = "align_tilt_sigma_deg", .type = OptionType::kFloat, .default_toml = "3.0",
+     .meaning = "1-sigma of roll/pitch right after alignment (deg)", .min = 0.01, .max = 30.0},
+    {.key = "align_heading_sigma_deg", .type = OptionType::kFloat, .default_toml = "5.0",
+     .meaning = "1-sigma of heading right after alignment (deg)", .min = 0.01, .max = 90.0},
+    {.key = "gnss_uere_m", .type = OptionType::kFloat, .default_toml = "5.5",
+     .meaning = "user-equivalent range error: position sigma = DOP x UERE per axis (m)", .min = 0.01, .max = 100.0},
+    {.key = "gnss_vdop_per_hdop", .type = OptionType::kFloat, .default_toml = "1.5",
+     .meaning = "VDOP assumed as a multiple of HDOP when the receiver gives none", .min = 0.5, .max = 10.0},
+    {.key = "gnss_vel_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.1",
+     .meaning = "1-sigma of the GNSS horizontal velocity per axis (m/s)", .min = 0.001, .max = 10.0},
+    {.key = "gnss_latency_s", .type = OptionType::kFloat, .default_toml = "0.05",
+     .meaning = "delay from the fix's epoch to its reception (s)", .min = 0.0, .max = 1.0},
+    {.key = "lever_arm_m", .type = OptionType::kFloatArray, .default_toml = "[0.0, 0.0, 0.0]",
+     .meaning = "GNSS antenna position from the IMU, body FRD (m)", .min = -50.0, .max = 50.0, .length = 3},
+    {.key = "gnss_gate_scale", .type = OptionType::kFloat, .default_toml = "1.0",
+     .meaning = "multiplier on the 99.99 % chi-square gate of GNSS updates", .min = 0.1, .max = 1e6},
+    {.key = "gnss_reset_after_rejections", .type = OptionType::kInteger, .default_toml = "25",
+     .meaning = "consecutive rejected fixes after which the position is reset to GNSS", .min = 1, .max = 100000},
+    {.key = "gnss_timeout_s", .type = OptionType::kFloat, .default_toml = "1.0",
+     .meaning = "no accepted fix for this long = dead reckoning (s)", .min = 0.1, .max = 60.0},
+    {.key = "zupt", .type = OptionType::kBool, .default_toml = "true",
+     .meaning = "zero-velocity and zero-angular-rate updates at rest"},
+    {.key = "zupt_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.02",
+     .meaning = "1-sigma of the zero-velocity pseudo-measurement (m/s)", .min = 1e-4, .max = 1.0},
+    {.key = "zaru_noise_rad_s", .type = OptionType::kFloat, .default_toml = "0.001",
+     .meaning = "1-sigma of the zero-angular-rate pseudo-measurement (rad/s)", .min = 1e-6, .max = 0.1},
+    {.key = "rest_window_s", .type = OptionType::kFloat, .default_toml = "0.5",
+     .meaning = "averaging window of the rest detector (s)", .min = 0.05, .max = 10.0},
+    {.key = "rest_gyro_std_rad_s", .type = OptionType::kFloat, .default_toml = "0.02",
+     .meaning = "gyro spread below which the IMU looks at rest (rad/s)", .min = 1e-5, .max = 1.0},
+    {.key = "rest_accel_std_m_s2", .type = OptionType::kFloat, .default_toml = "0.15",
+     .meaning = "accelerometer spread below which the IMU looks at rest (m/s^2)", .min = 1e-4, .max = 5.0},
+    {.key = "rest_max_speed_m_s", .type = OptionType::kFloat, .default_toml = "0.3",
+     .meaning = "rest also needs estimated and GNSS speed below this (m/s)", .min = 0.01, .max = 5.0},
+    {.key = "nhc", .type = OptionType::kBool, .default_toml = "true",
+     .meaning = "non-holonomic constraint: no sideways or vertical body velocity (ground vehicle, FRD)"},
+    {.key = "nhc_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.05",
+     .meaning = "1-sigma of the non-holonomic pseudo-measurement (m/s)", .min = 1e-4, .max = 10.0},
+    {.key = "nhc_rate_hz", .type = OptionType::kFloat, .default_toml = "10.0",
+     .meaning = "rate of non-holonomic updates (Hz)", .min = 0.1, .max = 1000.0},
+    {.key = "mag_heading", .type = OptionType::kBool, .default_toml = "true",
+     .meaning = "heading update from the magnetometer when one is present"},
+    {.key = "mag_heading_noise_deg", .type = OptionType::kFloat, .default_toml = "2.0",
+     .meaning = "1-sigma of the magnetometer heading (deg)", .min = 0.01, .max = 90.0},
+    {.key = "mag_norm_tolerance", .type = OptionType::kFloat, .default_toml = "0.15",
+     .meaning = "reject magnetometer samples whose norm is off the reference by this fraction", .min = 0.0, .max = 10.0},
+    {.key = "mag_dip_tolerance_deg", .type = OptionType::kFloat, .default_toml = "5.0",
+     .meaning = "reject magnetometer samples whose dip is off the reference by this (deg)", .min = 0.0, .max = 90.0},
+    {.key = "mag_rate_hz", .type = OptionType::kFloat, .default_toml = "10.0",
+     .meaning = "rate of magnetometer heading updates (Hz)", .min = 0.1, .max = 1000.0},
+    {.key = "declination_deg", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "magnetic declination, true = magnetic + this (default: the site's)", .min = -180.0, .max = 180.0},
+    {.key = "origin_lat_deg", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "fixed navigation origin latitude (default: the site's, else the first fix)", .min = -90.0, .max = 90.0},
+    {.key = "origin_lon_deg", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "fixed navigation origin longitude", .min = -180.0, .max = 180.0},
+    {.key = "origin_alt_m", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "fixed navigation origin ellipsoidal height", .min = -1000.0, .max = 100000.0},
+};
+
+template <typename T>
+void read(const toml::table& t, const char* key, T& value) {
+  value = t[key].value_or(value);
+}
+
+}  // namespace
+
+insd::OptionTable ins_options() { return insd::options_of(kInsOptions); }
+
+insd::Status load_ins_params(const toml::table& t, InsParams& p) {
+  for (const auto& spec : kInsOptions) {
+    const toml::node* n = t.get(spec.key);
+    if (n == nullptr) continue;
+    if ((spec.type == OptionType::kFloat || spec.type == OptionType::kInteger)) {
+      const auto v = n->value<double>();
+      if (!v || !(*v >= spec.min && *v <= spec.max)) {
+        return insd::Status::error(std::string("option ") + spec.key + ": expected a number in [" +
+                                   std::to_string(spec.min) + ", " + std::to_string(spec.max) + "]");
+      }
+    }
+  }
+  read(t, "gyro_noise_rad_s_sqrt_hz", p.gyro_noise_rad_s_sqrt_hz);
+  read(t, "accel_noise_m_s2_sqrt_hz", p.accel_noise_m_s2_sqrt_hz);
+  read(t, "gyro_bias_walk_rad_s2_sqrt_hz", p.gyro_bias_walk_rad_s2_sqrt_hz);
+  read(t, "accel_bias_walk_m_s3_sqrt_hz", p.accel_bias_walk_m_s3_sqrt_hz);
+  read(t, "gyro_bias_init_rad_s", p.gyro_bias_init_rad_s);
+  read(t, "accel_bias_init_m_s2", p.accel_bias_init_m_s2);
+  read(t, "align_static_s", p.align_static_s);
+  read(t, "align_speed_m_s", p.align_speed_m_s);
+  read(t, "align_tilt_sigma_deg", p.align_tilt_sigma_deg);
+  read(t, "align_heading_sigma_deg", p.align_heading_sigma_deg);
+  read(t, "gnss_uere_m", p.gnss_uere_m);
+  read(t, "gnss_vdop_per_hdop", p.gnss_vdop_per_hdop);
+  read(t, "gnss_vel_noise_m_s", p.gnss_vel_noise_m_s);
+  read(t, "gnss_latency_s", p.gnss_latency_s);
+  if (const toml::array* a = t["lever_arm_m"].as_array()) {
+    if (a->size() != 3) return insd::Status::error("option lever_arm_m: expected 3 numbers");
+    for (int i = 0; i < 3; ++i) {
+      const auto v = (*a)[static_cast<std::size_t>(i)].value<double>();
+      if (!v) return insd::Status::error("option lever_arm_m: expected 3 numbers");
+      p.lever_arm_m(i) = *v;
+    }
+  }
+  read(t, "gnss_gate_scale", p.gnss_gate_scale);
+  p.gnss_reset_after_rejections =
+      static_cast<int>(t["gnss_reset_after_rejections"].value_or(
+          static_cast<std::int64_t>(p.gnss_reset_after_rejections)));
+  read(t, "gnss_timeout_s", p.gnss_timeout_s);
+  read(t, "zupt", p.zupt);
+  read(t, "zupt_noise_m_s", p.zupt_noise_m_s);
+  read(t, "zaru_noise_rad_s", p.zaru_noise_rad_s);
+  read(t, "rest_window_s", p.rest_window_s);
+  read(t, "rest_gyro_std_rad_s", p.rest_gyro_std_rad_s);
+  read(t, "rest_accel_std_m_s2", p.rest_accel_std_m_s2);
+  read(t, "rest_max_speed_m_s", p.rest_max_speed_m_s);
+  read(t, "nhc", p.nhc);
+  read(t, "nhc_noise_m_s", p.nhc_noise_m_s);
+  read(t, "nhc_rate_hz", p.nhc_rate_hz);
+  read(t, "mag_heading", p.mag_heading);
+  read(t, "mag_heading_noise_deg", p.mag_heading_noise_deg);
+  read(t, "mag_norm_tolerance", p.mag_norm_tolerance);
+  read(t, "mag_dip_tolerance_deg", p.mag_dip_tolerance_deg);
+  read(t, "mag_rate_hz", p.mag_rate_hz);
+  read(t, "declination_deg", p.declination_deg);
+  read(t, "origin_lat_deg", p.origin_lat_deg);
+  read(t, "origin_lon_deg", p.origin_lon_deg);
+  read(t, "origin_alt_m", p.origin_alt_m);
+  return insd::Status::ok();
+}
+
+}  // namespace insd::ins

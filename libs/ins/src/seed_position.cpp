@@ -1,0 +1,288 @@
+#include "insd/ins/seed_position.hpp"
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "insd/ins/alignment.hpp"
+#include "insd/navmath/angles.hpp"
+#include "insd/navmath/rotation.hpp"
+
+namespace insd::ins {
+
+namespace wgs84 = navmath::wgs84;
+using Eigen::Vector3d;
+
+namespace {
+
+using insd::OptionSpec;
+using insd::OptionType;
+
+constexpr OptionSpec kSeedOptions[] = {
+    {.key = "accel_highpass_hz", .type = OptionType::kFloat, .default_toml = "0.05",
+     .meaning = "cut-off of the high-pass filter on the acceleration (Hz)", .min = 1e-4, .max = 10.0},
+    {.key = "velocity_highpass_hz", .type = OptionType::kFloat, .default_toml = "0.05",
+     .meaning = "cut-off of the high-pass filter on the velocity (Hz)", .min = 1e-4, .max = 10.0},
+    {.key = "sign_deadband_m_s", .type = OptionType::kFloat, .default_toml = "0.02",
+     .meaning = "velocity below which no direction of travel is latched (m/s)", .min = 0.0, .max = 1.0},
+    {.key = "tilt_gain", .type = OptionType::kFloat, .default_toml = "0.02",
+     .meaning = "pull of roll/pitch towards the accelerometer (1/s)", .min = 0.0, .max = 10.0},
+    {.key = "heading_gain", .type = OptionType::kFloat, .default_toml = "0.05",
+     .meaning = "pull of heading towards the magnetometer (1/s)", .min = 0.0, .max = 10.0},
+    {.key = "align_speed_m_s", .type = OptionType::kFloat, .default_toml = "2.0",
+     .meaning = "GNSS speed above which the course gives the first heading (no magnetometer)", .min = 0.1, .max = 100.0},
+    {.key = "rest_window_s", .type = OptionType::kFloat, .default_toml = "0.5",
+     .meaning = "averaging window of the rest detector (s)", .min = 0.05, .max = 10.0},
+    {.key = "rest_gyro_std_rad_s", .type = OptionType::kFloat, .default_toml = "0.02",
+     .meaning = "gyro spread below which the IMU looks at rest (rad/s)", .min = 1e-5, .max = 1.0},
+    {.key = "rest_accel_std_m_s2", .type = OptionType::kFloat, .default_toml = "0.15",
+     .meaning = "accelerometer spread below which the IMU looks at rest (m/s^2)", .min = 1e-4, .max = 5.0},
+    {.key = "declination_deg", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "magnetic declination (default: the site's)", .min = -180.0, .max = 180.0},
+    {.key = "reanchor_on_fix", .type = OptionType::kBool, .default_toml = "false",
+     .meaning = "add the displacement to the latest fix instead of the first (not in the paper)"},
+};
+
+template <typename T>
+void read(const toml::table& t, const char* key, T& value) {
+  value = t[key].value_or(value);
+}
+
+}  // namespace
+
+insd::OptionTable seed_options() { return insd::options_of(kSeedOptions); }
+
+insd::Status load_seed_params(const toml::table& t, SeedParams& p) {
+  for (const auto& spec : kSeedOptions) {
+    const toml::node* n = t.get(spec.key);
+    if (n == nullptr || spec.type != OptionType::kFloat) continue;
+    const auto v = n->value<double>();
+    if (!v || !(*v >= spec.min && *v <= spec.max)) {
+      return insd::Status::error(std::string("option ") + spec.key + ": expected a number in [" +
+                                 std::to_string(spec.min) + ", " + std::to_string(spec.max) + "]");
+    }
+  }
+  read(t, "accel_highpass_hz", p.accel_highpass_hz);
+  read(t, "velocity_highpass_hz", p.velocity_highpass_hz);
+  read(t, "sign_deadband_m_s", p.sign_deadband_m_s);
+  read(t, "tilt_gain", p.tilt_gain);
+  read(t, "heading_gain", p.heading_gain);
+  read(t, "align_speed_m_s", p.align_speed_m_s);
+  read(t, "rest_window_s", p.rest_window_s);
+  read(t, "rest_gyro_std_rad_s", p.rest_gyro_std_rad_s);
+  read(t, "rest_accel_std_m_s2", p.rest_accel_std_m_s2);
+  read(t, "declination_deg", p.declination_deg);
+  read(t, "reanchor_on_fix", p.reanchor_on_fix);
+  return insd::Status::ok();
+}
+
+insd::Status SeedPosition::configure(const insd::PluginConfig& config) {
+  SeedParams p{};
+  insd::Status st = load_seed_params(config.options, p);
+  if (!st) return st;
+  configure(p, config.site);
+  return insd::Status::ok();
+}
+
+void SeedPosition::configure(const SeedParams& params, const insd::SiteInfo& site) {
+  params_ = params;
+  site_ = site;
+  declination_rad_ = std::isfinite(params_.declination_deg)
+                         ? navmath::deg_to_rad(params_.declination_deg)
+                         : (std::isfinite(site.declination_rad) ? site.declination_rad : 0.0);
+  RestDetector::Thresholds thr;
+  thr.window_s = params_.rest_window_s;
+  thr.gyro_std_rad_s = params_.rest_gyro_std_rad_s;
+  thr.accel_std_m_s2 = params_.rest_accel_std_m_s2;
+  rest_.configure(thr);
+  hp_accel_.set_cutoff(params_.accel_highpass_hz);
+  hp_vel_.set_cutoff(params_.velocity_highpass_hz);
+  reset();
+}
+
+void SeedPosition::reset() {
+  rest_.reset();
+  hp_accel_.reset();
+  hp_vel_.reset();
+  have_imu_ = false;
+  t_ns_ = 0;
+  gyro_bias_.setZero();
+  rate_b_.setZero();
+  q_nb_.setIdentity();
+  attitude_init_ = heading_init_ = mag_seen_ = false;
+  v_int_b_.setZero();
+  v_corr_b_.setZero();
+  sign_latch_.setZero();
+  disp_n_.setZero();
+  anchored_ = false;
+  origin_set_ = false;
+  if (std::isfinite(site_.origin_lat_deg) && std::isfinite(site_.origin_lon_deg)) {
+    origin_ = {navmath::deg_to_rad(site_.origin_lat_deg), navmath::deg_to_rad(site_.origin_lon_deg),
+               std::isfinite(site_.origin_alt_m) ? site_.origin_alt_m : 0.0};
+    origin_set_ = true;
+  }
+  g_m_s2_ = 9.80665;
+}
+
+void SeedPosition::attitude_step(const Vector3d& gyro, const Vector3d& accel, double dt) {
+  if (!attitude_init_) {
+    const RollPitch rp = level_from_specific_force(accel);
+    q_nb_ = navmath::quat_from_euler(rp.roll_rad, rp.pitch_rad, 0.0);
+    attitude_init_ = true;
+  }
+  q_nb_ = (q_nb_ * navmath::quat_exp((gyro - gyro_bias_) * dt)).normalized();
+  Vector3d rpy = navmath::euler_from_quat(q_nb_);
+  // Roll and pitch towards the accelerometer (the seed's EKF observation), heading towards the
+  // magnetometer: a complementary filter with the seed's structure.
+  const RollPitch acc = level_from_specific_force(accel);
+  const double k_tilt = std::min(1.0, params_.tilt_gain * dt);
+  rpy.x() += k_tilt * navmath::wrap_pi(acc.roll_rad - rpy.x());
+  rpy.y() += k_tilt * navmath::wrap_pi(acc.pitch_rad - rpy.y());
+  if (mag_seen_) {
+    const double hed =
+        tilt_compensated_heading(mag_b_, rpy.x(), rpy.y()) + declination_rad_;  // eq. (9)
+    if (!heading_init_) {
+      rpy.z() = hed;
+      heading_init_ = true;
+    } else {
+      rpy.z() += std::min(1.0, params_.heading_gain * dt) * navmath::wrap_pi(hed - rpy.z());
+    }
+  }
+  q_nb_ = navmath::quat_from_euler(rpy.x(), rpy.y(), navmath::wrap_pi(rpy.z()));
+}
+
+void SeedPosition::on_imu(const insd::ImuSample& s) {
+  const Vector3d gyro = navmath::to_eigen(s.gyro_rad_s);
+  const Vector3d accel = navmath::to_eigen(s.accel_m_s2);
+  if (!gyro.allFinite() || !accel.allFinite()) return;
+  if (!have_imu_) {
+    have_imu_ = true;
+    t_ns_ = s.t_ns;
+    return;
+  }
+  const double dt = static_cast<double>(s.t_ns - t_ns_) * 1e-9;
+  if (dt <= 0.0) return;
+  t_ns_ = s.t_ns;
+  if (dt > 0.5) return;
+  rest_.update(gyro, accel, dt);
+  if (rest_.at_rest() && rest_.rest_duration_s() > params_.rest_window_s) {
+    gyro_bias_ = rest_.gyro_mean_rad_s();  // calibration at rest
+  }
+  attitude_step(gyro, accel, dt);
+  rate_b_ = gyro - gyro_bias_;
+
+  const Eigen::Matrix3d r_nb = q_nb_.toRotationMatrix();
+  const Vector3d g_b = r_nb.transpose() * Vector3d(0.0, 0.0, g_m_s2_);  // eq. (11)
+  // eq. (13)-(15) in FRD: a_Ib = f_b + g_b - (w + Omega) x v_b, (w + Omega) = gyro, eq. (14).
+  const Vector3d a_ib = accel + g_b - rate_b_.cross(v_corr_b_);
+  const Vector3d& a_hp = hp_accel_.update(a_ib, dt);
+  v_int_b_ += a_hp * dt;
+  const Vector3d& v_hp = hp_vel_.update(v_int_b_, dt);
+
+  // Velocity sign correction (see the header).
+  const bool rest = rest_.at_rest();
+  for (int i = 0; i < 3; ++i) {
+    double v = v_hp(i);
+    if (rest) sign_latch_(i) = 0;
+    if (sign_latch_(i) == 0 && std::abs(v) > params_.sign_deadband_m_s && !rest) {
+      sign_latch_(i) = v > 0.0 ? 1 : -1;
+    }
+    if (sign_latch_(i) == 0 || v * sign_latch_(i) < 0.0) v = 0.0;
+    v_corr_b_(i) = v;
+  }
+  if (anchored_) disp_n_ += r_nb * v_corr_b_ * dt;
+}
+
+void SeedPosition::on_mag(const insd::MagSample& m) {
+  const Vector3d b = navmath::to_eigen(m.mag_uT);
+  if ((m.flags & kMagValid) == 0 || !b.allFinite() || b.norm() < 1e-3) return;
+  mag_b_ = b;
+  mag_seen_ = true;
+}
+
+void SeedPosition::on_gnss(const insd::GnssFix& fix) {
+  if (fix.fix_type == FixType::kNone || !std::isfinite(fix.lat_deg) ||
+      !std::isfinite(fix.lon_deg)) {
+    return;
+  }
+  const double alt = std::isfinite(fix.alt_hae_m) ? fix.alt_hae_m
+                                                  : (std::isfinite(fix.alt_msl_m) ? fix.alt_msl_m : 0.0);
+  const wgs84::Geodetic g{navmath::deg_to_rad(fix.lat_deg), navmath::deg_to_rad(fix.lon_deg), alt};
+  if (!heading_init_ && !mag_seen_ && (fix.flags & kGnssHasVelocity) &&
+      std::isfinite(fix.speed_m_s) && fix.speed_m_s >= params_.align_speed_m_s) {
+    const Vector3d rpy = navmath::euler_from_quat(q_nb_);
+    q_nb_ = navmath::quat_from_euler(rpy.x(), rpy.y(), navmath::deg_to_rad(fix.course_deg));
+    heading_init_ = true;
+  }
+  if (!anchored_ || params_.reanchor_on_fix) {
+    anchor_ = g;  // the first GPS fix is the point the displacement is added to
+    anchored_ = true;
+    disp_n_.setZero();
+    g_m_s2_ = wgs84::normal_gravity_m_s2(g.lat_rad, g.alt_m);
+    if (!origin_set_) {
+      origin_ = g;
+      origin_set_ = true;
+    }
+  }
+}
+
+void SeedPosition::output(insd::NavState& out) const {
+  out.t_ns = t_ns_;
+  out.utc_ns = 0;
+  out.q_nb = navmath::to_array(q_nb_);
+  out.euler_rad = navmath::to_array(navmath::euler_from_quat(q_nb_));
+  out.rate_rad_s = navmath::to_array(rate_b_);
+  out.gyro_bias_rad_s = navmath::to_array(gyro_bias_);
+  out.accel_bias_m_s2 = {0.0, 0.0, 0.0};
+  out.validity = attitude_init_ ? kNavAttitudeValid : 0u;
+  if (heading_init_) out.validity |= kNavHeadingValid;
+  out.health = (attitude_init_ && heading_init_) ? 0u : static_cast<std::uint32_t>(kHealthInitialising);
+  if (!mag_seen_) out.health |= kHealthNoMag;
+  if (rest_.at_rest()) out.health |= kHealthAtRest;
+  out.v_ned_m_s = navmath::to_array(q_nb_ * v_corr_b_);
+  out.validity |= kNavVelocityValid;
+  if (anchored_) {
+    const wgs84::Geodetic p = wgs84::geodetic_from_ned(anchor_, disp_n_);
+    out.lat_deg = navmath::rad_to_deg(p.lat_rad);
+    out.lon_deg = navmath::rad_to_deg(p.lon_rad);
+    out.alt_m = p.alt_m;
+    out.p_ned_m = navmath::to_array(wgs84::ned_from_geodetic(origin_, p));
+    out.validity |= kNavPositionValid;
+    out.health |= kHealthDeadReckoning;  // the seed never corrects the displacement
+  } else {
+    out.lat_deg = out.lon_deg = out.alt_m = kNaN;
+    out.p_ned_m = kNaN3;
+  }
+  out.origin_lat_deg = origin_set_ ? navmath::rad_to_deg(origin_.lat_rad) : kNaN;
+  out.origin_lon_deg = origin_set_ ? navmath::rad_to_deg(origin_.lon_rad) : kNaN;
+  out.origin_alt_m = origin_set_ ? origin_.alt_m : kNaN;
+  out.att_var_rad2 = out.vel_var_m2_s2 = out.pos_var_m2 = kNaN3;
+  out.gyro_bias_var = out.accel_bias_var = kNaN3;
+  std::memset(out.estimator, 0, sizeof(out.estimator));
+  std::memcpy(out.estimator, "ekf/seed", 8);
+}
+
+void SeedPosition::reinitialise(const insd::NavState& from) {
+  const std::int64_t t = t_ns_;
+  const bool had = have_imu_;
+  reset();
+  have_imu_ = had;
+  t_ns_ = t;
+  if (from.validity & kNavAttitudeValid) {
+    q_nb_ = navmath::to_eigen(from.q_nb).normalized();
+    attitude_init_ = true;
+    heading_init_ = (from.validity & kNavHeadingValid) != 0;
+  }
+  if ((from.validity & kNavPositionValid) && std::isfinite(from.lat_deg) &&
+      std::isfinite(from.lon_deg)) {
+    anchor_ = {navmath::deg_to_rad(from.lat_deg), navmath::deg_to_rad(from.lon_deg),
+               std::isfinite(from.alt_m) ? from.alt_m : 0.0};
+    anchored_ = true;
+    if (!origin_set_) {
+      origin_ = anchor_;
+      origin_set_ = true;
+    }
+  }
+}
+
+}  // namespace insd::ins

@@ -1,0 +1,12 @@
+# Drive replay helper shared by the accuracy tests and the report tool.
+add_library(insd_ins_drive STATIC drive_runner.cpp)
+insd_target_defaults(insd_ins_drive)
+target_include_directories(insd_ins_drive PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(insd_ins_drive PUBLIC insd_ins insd_asl insd_eval insd_nmea)
+
+# Accuracy table of both position models on the nav drives (not a test: prints figures).
+if(NOT INSD_CONCURRENCY_ONLY)
+  add_executable(ins_drive_report ins_drive_report.cpp)
+  insd_target_defaults(ins_drive_report)
+  target_link_libraries(ins_drive_report PRIVATE insd_ins_drive)
+endif()

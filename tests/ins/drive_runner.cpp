@@ -1,0 +1,141 @@
+#include "drive_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdlib>
+
+#include "insd/navmath/angles.hpp"
+#include "insd/navmath/rotation.hpp"
+#include "insd/navmath/wgs84.hpp"
+#include "insd/nmea/fix_assembler.hpp"
+
+namespace insd::ins::testing {
+
+namespace wgs84 = navmath::wgs84;
+
+std::filesystem::path data_dir() {
+  const char* d = std::getenv("INSD_DATA_DIR");
+  return d != nullptr ? std::filesystem::path(d) : std::filesystem::path("/work/shared/data");
+}
+
+DriveData load_drive(const std::filesystem::path& folder) {
+  DriveData d;
+  d.info = asl::read_dataset_info(folder);
+  d.imu = asl::read_imu(folder);
+  if (std::filesystem::exists(folder / "mag0" / "data.csv")) d.mag = asl::read_mag(folder);
+  d.nmea = asl::read_nmea_log(folder);
+  d.truth = eval::truth_in_ned(asl::read_truth(folder), d.info);
+  return d;
+}
+
+namespace {
+
+bool in_outage(std::int64_t t_ns, std::int64_t t0_ns, const std::vector<Outage>& outages) {
+  const double t = static_cast<double>(t_ns - t0_ns) * 1e-9;
+  for (const Outage& o : outages) {
+    if (t >= o.start_s && t < o.end_s) return true;
+  }
+  return false;
+}
+
+}  // namespace
+
+DriveRun run_drive(Estimator& est, const DriveData& data, const std::vector<Outage>& outages) {
+  DriveRun run;
+  run.track.reserve(data.imu.size());
+  run.nav.reserve(data.imu.size());
+  nmea::FixAssembler fixes;
+  const std::int64_t t0 = data.imu.empty() ? 0 : data.imu.front().t_ns;
+  std::size_t im = 0, ig = 0;
+  for (const ImuSample& s : data.imu) {
+    // Everything received up to this IMU sample's time goes first.
+    while (im < data.mag.size() && data.mag[im].t_ns <= s.t_ns) est.on_mag(data.mag[im++]);
+    while (ig < data.nmea.size() && data.nmea[ig].t_ns <= s.t_ns) {
+      const std::int64_t t = data.nmea[ig].t_ns;
+      const bool drop = in_outage(t, t0, outages);
+      // A burst's sentences share their reception time: the epoch is complete after the last.
+      for (; ig < data.nmea.size() && data.nmea[ig].t_ns == t; ++ig) {
+        if (drop) continue;
+        if (auto f = fixes.feed(data.nmea[ig].sentence, t)) est.on_gnss(*f);
+      }
+      if (!drop) {
+        if (auto f = fixes.poll(t, true)) est.on_gnss(*f);
+      }
+    }
+    est.on_imu(s);
+    NavState nav;
+    est.output(nav);
+    if ((nav.validity & kNavPositionValid) == 0) continue;
+    eval::EstimateSample e;
+    e.t_ns = nav.t_ns;
+    e.q_nb = nav.q_nb;
+    e.p_ned_m = nav.p_ned_m;
+    e.v_ned_m_s = nav.v_ned_m_s;
+    e.lla = {nav.lat_deg, nav.lon_deg, nav.alt_m};
+    e.att_var_rad2 = nav.att_var_rad2;
+    e.pos_var_m2 = nav.pos_var_m2;
+    run.track.push_back(e);
+    run.nav.push_back(nav);
+  }
+  return run;
+}
+
+eval::Evaluation score(const DriveData& data, const DriveRun& run) {
+  eval::EvalOptions opt;
+  opt.estimate_body_frame = BodyFrame::kFrd;
+  opt.estimate_body_frame_known = true;
+  return eval::evaluate(data.truth, data.info, eval::EstimateTrack(run.track), opt);
+}
+
+namespace {
+
+// Horizontal error of a run's sample against the truth at the same time (truth at IMU rate).
+double horizontal_error_at(const DriveData& data, const NavState& nav) {
+  auto it = std::lower_bound(data.truth.begin(), data.truth.end(), nav.t_ns,
+                             [](const eval::TruthSample& a, std::int64_t t) { return a.t_ns < t; });
+  if (it == data.truth.end()) return kNaN;
+  const wgs84::Geodetic origin{navmath::deg_to_rad(data.info.origin_lat_deg),
+                               navmath::deg_to_rad(data.info.origin_lon_deg),
+                               data.info.origin_alt_m};
+  const Eigen::Vector3d p = wgs84::ned_from_geodetic(
+      origin, {navmath::deg_to_rad(nav.lat_deg), navmath::deg_to_rad(nav.lon_deg), nav.alt_m});
+  return std::hypot(p.x() - it->p_ned_m[0], p.y() - it->p_ned_m[1]);
+}
+
+}  // namespace
+
+std::vector<OutageError> outage_errors(const DriveData& data, const DriveRun& run,
+                                       const std::vector<Outage>& outages) {
+  std::vector<OutageError> out;
+  const std::int64_t t0 = data.imu.empty() ? 0 : data.imu.front().t_ns;
+  for (const Outage& o : outages) {
+    const std::int64_t t_end = t0 + static_cast<std::int64_t>(o.end_s * 1e9);
+    // The last estimate before the first fix after the outage could be processed.
+    const NavState* last = nullptr;
+    for (const NavState& n : run.nav) {
+      if (n.t_ns > t_end) break;
+      last = &n;
+    }
+    out.push_back({last != nullptr ? horizontal_error_at(data, *last) : kNaN});
+  }
+  return out;
+}
+
+double heading_rmse_moving_deg(const DriveData& data, const DriveRun& run, double min_speed) {
+  double sum = 0.0;
+  std::size_t n = 0, j = 0;
+  for (const NavState& nav : run.nav) {
+    while (j < data.truth.size() && data.truth[j].t_ns < nav.t_ns) ++j;
+    if (j >= data.truth.size()) break;
+    const eval::TruthSample& t = data.truth[j];
+    if (std::hypot(t.v_ned_m_s[0], t.v_ned_m_s[1]) < min_speed) continue;
+    const double yt = navmath::euler_from_quat(t.q_nb).z();
+    const double ye = nav.euler_rad[2];
+    const double e = navmath::rad_to_deg(navmath::wrap_pi(ye - yt));
+    sum += e * e;
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sum / static_cast<double>(n)) : kNaN;
+}
+
+}  // namespace insd::ins::testing
