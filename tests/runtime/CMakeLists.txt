@@ -31,3 +31,8 @@ set_target_properties(test_gyro2_estimator PROPERTIES OUTPUT_NAME insd_test_gyro
 insd_add_test(test_service SOURCES service_test.cpp LIBS insd_runtime TIMEOUT 300)
 target_compile_definitions(test_service PRIVATE TEST_PLUGIN_DIR="${test_plugin_dir}")
 add_dependencies(test_service test_imu_source test_gyro_estimator test_gyro2_estimator)
+
+# Counts heap allocations on the estimator thread (replaces global operator new).
+insd_add_test(test_realtime_alloc SOURCES realtime_alloc_test.cpp LIBS insd_runtime TIMEOUT 300)
+target_compile_definitions(test_realtime_alloc PRIVATE TEST_PLUGIN_DIR="${test_plugin_dir}")
+add_dependencies(test_realtime_alloc test_imu_source test_gyro_estimator)

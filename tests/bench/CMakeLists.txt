@@ -1,0 +1,6 @@
+find_package(Boost REQUIRED)
+insd_add_bench(bench_ring SOURCES ring_bench.cpp LIBS insd_interfaces Boost::boost)
+if(TARGET bench_ring)
+  target_include_directories(bench_ring PRIVATE ${CMAKE_SOURCE_DIR}/runtime/core/include)
+endif()
+insd_add_bench(bench_cycle SOURCES cycle_bench.cpp LIBS insd_runtime)

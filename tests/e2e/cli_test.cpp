@@ -1,0 +1,126 @@
+// The insd binary as a user runs it: the default configuration, the documented flags and exit
+// codes, clean shutdown on a signal, and deterministic lockstep runs of the simulated robot.
+#include <gtest/gtest.h>
+
+#include <fstream>
+#include <regex>
+
+#include "run_process.hpp"
+
+using insd::test::insd_binary;
+using insd::test::run_process;
+using insd::test::source_dir;
+
+namespace {
+
+std::string default_config() { return source_dir() + "/config/default.toml"; }
+
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  std::ofstream(path) << text;
+  return path;
+}
+
+// The default configuration with the simulator as fast as possible: a deterministic drive.
+std::string lockstep_config(double duration_s) {
+  std::ifstream in(default_config());
+  std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::regex speed(R"(\nspeed\s*=\s*[^\n]*)");
+  const std::regex duration(R"(\nduration_s\s*=\s*[^\n]*)");
+  text = std::regex_replace(text, speed, "");
+  text = std::regex_replace(text, duration, "");
+  const auto at = text.find("plugin = \"sim\"");
+  text.insert(at + std::string("plugin = \"sim\"").size(),
+              "\nspeed = \"max\"\nduration_s = " + std::to_string(duration_s));
+  return write_temp("lockstep_" + std::to_string(static_cast<int>(duration_s)) + ".toml", text);
+}
+
+double summary_value(const std::string& out, const std::string& key) {
+  const std::regex re("summary:.*" + key + "=([0-9.eE+-]+)");
+  std::smatch m;
+  if (!std::regex_search(out, m, re)) return -1.0;
+  return std::stod(m[1]);
+}
+
+}  // namespace
+
+TEST(Cli, VersionAndHelpExitZero) {
+  auto r = run_process({insd_binary(), "--version"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("insd "), std::string::npos);
+  r = run_process({insd_binary(), "--help"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("--check-config"), std::string::npos);
+}
+
+TEST(Cli, UnknownArgumentIsAUsageError) {
+  const auto r = run_process({insd_binary(), "--frobnicate"});
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.output.find("unknown argument '--frobnicate'"), std::string::npos);
+}
+
+TEST(Cli, CheckConfigAcceptsTheDefault) {
+  const auto r = run_process({insd_binary(), "--check-config", default_config()});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("valid"), std::string::npos);
+}
+
+TEST(Cli, CheckConfigNamesFileLineAndKeyOfAMistake) {
+  const std::string path = write_temp("typo.toml", "[runtime]\nrate_hz = 100\npriorty = 80\n[[source]]\nplugin = \"sim\"\n");
+  const auto r = run_process({insd_binary(), "--check-config", path});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.output.find(path + ":3"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("priorty"), std::string::npos);
+  EXPECT_NE(r.output.find("priority"), std::string::npos);  // the closest valid key
+}
+
+TEST(Cli, MissingPluginSaysWhereItLooked) {
+  const std::string path = write_temp("missing.toml", "[[source]]\nplugin = \"no_such_source\"\n");
+  const auto r = run_process({insd_binary(), "--check-config", path});
+  EXPECT_EQ(r.exit_code, 3);
+  EXPECT_NE(r.output.find("no_such_source"), std::string::npos);
+  EXPECT_NE(r.output.find("searched"), std::string::npos) << r.output;
+}
+
+TEST(Cli, ListAndDescribePlugins) {
+  auto r = run_process({insd_binary(), "--list-plugins"});
+  EXPECT_EQ(r.exit_code, 0);
+  for (const char* name : {"sim", "complementary", "console"}) EXPECT_NE(r.output.find(name), std::string::npos) << name;
+  r = run_process({insd_binary(), "--describe", "sim"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("rate_hz"), std::string::npos) << r.output;
+  r = run_process({insd_binary(), "--describe", "runtime"});
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.output.find("priority"), std::string::npos);
+}
+
+TEST(Cli, DefaultConfigRunsAndPrintsStatusLines) {
+  const auto r = run_process({insd_binary(), "--config", default_config(), "--duration", "5"});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_LT(r.seconds, 9.0);
+  // One status line a second, with the attitude and its error against the simulator's truth.
+  const std::regex status(R"(roll)");
+  const auto lines = std::distance(std::sregex_iterator(r.output.begin(), r.output.end(), status), std::sregex_iterator());
+  EXPECT_GE(lines, 3) << r.output;
+}
+
+TEST(Cli, SigintStopsWithinOneSecondAndExitsZero) {
+  const auto r = run_process({insd_binary(), "--config", default_config()}, 2.0);
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_LT(r.seconds_after_signal, 1.0);
+}
+
+// The simulated 5-minute drive in lockstep: attitude error (heading included) after the first
+// 5 s under 2 deg RMS, and two runs agree to the last digit.
+TEST(Cli, LockstepDriveIsAccurateAndDeterministic) {
+  const std::string cfg = lockstep_config(300.0);
+  const auto a = run_process({insd_binary(), "--config", cfg});
+  ASSERT_EQ(a.exit_code, 0) << a.output;
+  const double rms = summary_value(a.output, "attitude_rms_deg");
+  ASSERT_GE(rms, 0.0) << a.output;
+  EXPECT_LT(rms, 2.0);
+  const auto b = run_process({insd_binary(), "--config", cfg});
+  ASSERT_EQ(b.exit_code, 0);
+  EXPECT_EQ(summary_value(b.output, "attitude_rms_deg"), rms);
+  EXPECT_EQ(summary_value(b.output, "heading_rms_deg"), summary_value(a.output, "heading_rms_deg"));
+}
