@@ -330,6 +330,13 @@ TEST(ServiceConfig, EstimatorNeedsAPrimaryOfTheEstimatorKind) {
   EXPECT_NE(b.message.find("not a estimator plugin"), std::string::npos) << b.message;
 }
 
+TEST(ServiceConfig, EmptyPrimaryIsRefused) {
+  const std::string text = kMinimal + "[estimator]\nprimary = \"\"\n";
+  const Issue i = only_issue(text);
+  EXPECT_EQ(i.line, line_of(text, "primary"));
+  EXPECT_EQ(i.key, "primary");
+}
+
 TEST(ServiceConfig, SupervisorValueOutOfRange) {
   const std::string text = kMinimal +
                            "[estimator]\nprimary = \"test_estimator\"\n"

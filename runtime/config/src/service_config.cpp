@@ -317,6 +317,11 @@ std::optional<EstimatorConfig> parse_estimator(const toml::table& root, const Co
     s.innovation_window_s = get_double(*sup, "innovation_window_s", s.innovation_window_s);
     s.innovation_limit = get_double(*sup, "innovation_limit", s.innovation_limit);
   }
+  if (const toml::node* primary = est->get("primary");
+      primary != nullptr && primary->is_string() && e.primary.empty()) {
+    ctx.add(primary->source(), "[estimator]", "primary",
+            "must name an estimator plugin, got \"\" (leave out [estimator] to run without one)");
+  }
   if (!e.primary.empty()) {
     e.primary_options = estimator_plugin_options(*est, e.primary, "primary", ctx);
   }
