@@ -5,6 +5,7 @@
 
 #include "../eval/temp_dir.hpp"
 #include "fake_source_context.hpp"
+#include "record_bytes.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "insd/replay/replay_source.hpp"
 
@@ -164,36 +165,6 @@ TEST(ReplaySource, AxisRemapMatrixMustBeARotation) {
   EXPECT_NE(st.message().find("not a rotation"), std::string::npos) << st.message();
 }
 
-// The bytes of every field of a record (padding left out: it carries no value and is not copied
-// deterministically), so two runs can be compared bit for bit.
-std::string value_bytes(const SensorRecord& r) {
-  std::string out;
-  auto put = [&out](const auto& field) {
-    out.append(reinterpret_cast<const char*>(&field), sizeof field);
-  };
-  put(r.kind);
-  switch (r.kind) {
-    case RecordKind::kImu:
-      put(r.imu.t_ns), put(r.imu.gyro_rad_s), put(r.imu.accel_m_s2), put(r.imu.counter), put(r.imu.source_id),
-          put(r.imu.flags);
-      break;
-    case RecordKind::kMag:
-      put(r.mag.t_ns), put(r.mag.mag_uT), put(r.mag.counter), put(r.mag.source_id), put(r.mag.flags);
-      break;
-    case RecordKind::kGnss: {
-      const GnssFix& g = r.gnss;
-      put(g.t_ns), put(g.utc_ns), put(g.lat_deg), put(g.lon_deg), put(g.alt_hae_m), put(g.alt_msl_m),
-          put(g.speed_m_s), put(g.course_deg), put(g.hdop), put(g.vdop), put(g.pdop), put(g.fix_type),
-          put(g.gga_quality), put(g.satellites), put(g.flags), put(g.source_id);
-      break;
-    }
-    default:
-      put(r.truth.t_ns), put(r.truth.q_nb), put(r.truth.p_ned_m), put(r.truth.v_ned_m_s), put(r.truth.flags),
-          put(r.truth.source_id);
-  }
-  return out;
-}
-
 TEST(ReplaySource, TwoMaxSpeedRunsAreBitIdentical) {
   const toml::table o{{"path", gnss_ins_sim()}, {"stop_s", 30.0}};
   const FakeSourceContext a = run_replay(o);
@@ -202,7 +173,7 @@ TEST(ReplaySource, TwoMaxSpeedRunsAreBitIdentical) {
   ASSERT_GT(a.records.size(), 3000u);
   std::size_t gnss = 0;
   for (std::size_t i = 0; i < a.records.size(); ++i) {
-    ASSERT_EQ(value_bytes(a.records[i]), value_bytes(b.records[i])) << "record " << i;
+    ASSERT_EQ(test::value_bytes(a.records[i]), test::value_bytes(b.records[i])) << "record " << i;
     gnss += a.records[i].kind == RecordKind::kGnss ? 1 : 0;
   }
   EXPECT_GT(gnss, 250u);

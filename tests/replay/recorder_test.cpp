@@ -1,0 +1,198 @@
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <fstream>
+#include <sstream>
+
+#include "../eval/temp_dir.hpp"
+#include "fake_source_context.hpp"
+#include "insd/asl/dataset_info.hpp"
+#include "insd/eval/recording.hpp"
+#include "insd/recorder/recorder_sink.hpp"
+#include "insd/replay/replay_source.hpp"
+#include "record_bytes.hpp"
+
+namespace insd::recorder {
+namespace {
+
+using test::FakeSourceContext;
+using test::TempDir;
+
+std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+FakeSourceContext replay(const std::filesystem::path& path, double stop_s) {
+  replay::ReplaySource src;
+  const toml::table o{{"path", path.string()}, {"stop_s", stop_s}};
+  const Status c = src.configure(PluginConfig{o, "replay", "", {}});
+  EXPECT_TRUE(c.is_ok()) << c.message();
+  FakeSourceContext ctx;
+  const Status r = src.run(ctx);
+  EXPECT_TRUE(r.is_ok()) << r.message();
+  return ctx;
+}
+
+OutputRecord as_output(const SensorRecord& s) {
+  OutputRecord o;
+  o.kind = s.kind;
+  switch (s.kind) {
+    case RecordKind::kImu: o.imu = s.imu; break;
+    case RecordKind::kMag: o.mag = s.mag; break;
+    case RecordKind::kGnss: o.gnss = s.gnss; break;
+    default: o.truth = s.truth; break;
+  }
+  return o;
+}
+
+// A stand-in navigation output: a deterministic function of the IMU record.
+NavState nav_from(const ImuSample& s) {
+  NavState n;
+  n.t_ns = s.t_ns;
+  const double a = static_cast<double>(s.counter) * 1e-3;
+  n.q_nb = {std::cos(a), 0.0, 0.0, std::sin(a)};
+  n.euler_rad = {0.0, 0.0, 2.0 * a};
+  n.lat_deg = -32.830774 + a * 1e-6;
+  n.lon_deg = -68.792782;
+  n.alt_m = 700.125;
+  n.p_ned_m = {a, -a, 0.5};
+  n.v_ned_m_s = {1.0 / 3.0, 0.0, 0.0};
+  n.att_var_rad2 = {1e-6, 2e-6, 3e-6};
+  std::strncpy(n.estimator, "ekf", sizeof n.estimator);
+  n.health = kHealthAtRest;
+  return n;
+}
+
+struct RecordedRun {
+  TempDir dir;
+  std::vector<SensorRecord> input;
+  std::vector<NavState> nav;
+};
+
+// Replays `data` for `stop_s` into a recorder (raw on) with a NavState after every IMU sample.
+void record(const std::filesystem::path& data, double stop_s, RecordedRun& run, SiteInfo site = {}) {
+  run.input = replay(data, stop_s).records;
+  RecorderSink sink;
+  const std::filesystem::path cfg = run.dir.write("run.toml", "[runtime]\nrate_hz = 100\n");
+  const toml::table o{{"path", (run.dir.path() / "rec").string()}, {"raw", true}};
+  ASSERT_TRUE(sink.configure(PluginConfig{o, "recorder", cfg.string(), site}).is_ok());
+  ASSERT_TRUE(sink.start().is_ok());
+  for (const SensorRecord& s : run.input) {
+    sink.consume(as_output(s));
+    if (s.kind == RecordKind::kImu) {
+      OutputRecord nav;
+      nav.kind = RecordKind::kNav;
+      nav.nav = nav_from(s.imu);
+      run.nav.push_back(nav.nav);
+      sink.consume(nav);
+    }
+  }
+  OutputRecord d;
+  d.kind = RecordKind::kDiagnostics;
+  d.diag.n_sources = 1;
+  std::strncpy(d.diag.sources[0].name, "replay", kStreamNameLen);
+  d.diag.sources[0].records_in = 42;
+  sink.consume(d);
+  sink.stop();
+  EXPECT_EQ(sink.errors(), 0u);
+}
+
+TEST(Recorder, NavHeaderStartsWithTheAslColumnsAndWgs84) {
+  RecordedRun run;
+  record(test::data_dir() / "broad" / "02_undisturbed_slow_rotation_B", 0.5, run);
+  const std::string nav = read_text(run.dir.path() / "rec" / "nav0" / "data.csv");
+  const std::string expected =
+      "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z [],"
+      "v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1],lat [deg],lon [deg],alt [m]";
+  EXPECT_EQ(nav.substr(0, expected.size()), expected);
+  EXPECT_NE(nav.find(",ekf,"), std::string::npos);
+  const std::string diag = read_text(run.dir.path() / "rec" / "diagnostics0" / "data.csv");
+  EXPECT_NE(diag.find("replay:42/"), std::string::npos) << diag;
+  EXPECT_EQ(read_text(run.dir.path() / "rec" / "config.toml"), "[runtime]\nrate_hz = 100\n");
+}
+
+TEST(Recorder, UnknownValuesAreLeftEmpty) {
+  TempDir dir;
+  RecorderSink sink;
+  const toml::table o{{"path", dir.path().string()}, {"raw", false}};
+  ASSERT_TRUE(sink.configure(PluginConfig{o, "recorder", "", {}}).is_ok());
+  EXPECT_EQ(sink.wanted_kinds() & kind_bit(RecordKind::kImu), 0u);
+  ASSERT_TRUE(sink.start().is_ok());
+  OutputRecord r;
+  r.kind = RecordKind::kNav;
+  r.nav.t_ns = 7;  // p, v, lat/lon/alt are NaN by default
+  sink.consume(r);
+  sink.stop();
+  const std::string nav = read_text(dir.path() / "nav0" / "data.csv");
+  const std::string row = nav.substr(nav.find('\n') + 1);
+  EXPECT_EQ(row.substr(0, 14), "7,,,,1,0,0,0,,") << row;
+  EXPECT_FALSE(std::filesystem::exists(dir.path() / "imu0"));
+}
+
+TEST(Recorder, ReplayingARecordingGivesTheSameSensorDataAndTruth) {
+  const auto data = test::data_dir() / "nav" / "gnss_ins_sim_mid_accuracy";
+  RecordedRun run;
+  SiteInfo site = asl::site_info_of(asl::read_dataset_info(data));
+  record(data, 30.0, run, site);
+  const FakeSourceContext again = replay(run.dir.path() / "rec", 1e6);
+  ASSERT_EQ(again.records.size(), run.input.size());
+  std::size_t gnss = 0;
+  for (std::size_t i = 0; i < run.input.size(); ++i) {
+    const SensorRecord& a = run.input[i];
+    const SensorRecord& b = again.records[i];
+    ASSERT_EQ(a.kind, b.kind) << i;
+    if (a.kind == RecordKind::kGnss) {
+      // Regenerated NMEA: the same fix to the sentence's resolution.
+      ++gnss;
+      EXPECT_EQ(a.gnss.t_ns, b.gnss.t_ns);
+      EXPECT_NEAR(a.gnss.lat_deg, b.gnss.lat_deg, 1e-9);
+      EXPECT_NEAR(a.gnss.lon_deg, b.gnss.lon_deg, 1e-9);
+      EXPECT_DOUBLE_EQ(a.gnss.alt_msl_m, b.gnss.alt_msl_m);
+      EXPECT_NEAR(a.gnss.speed_m_s, b.gnss.speed_m_s, 1e-12);
+      EXPECT_EQ(a.gnss.utc_ns, b.gnss.utc_ns);
+      EXPECT_EQ(a.gnss.fix_type, b.gnss.fix_type);
+    } else {
+      ASSERT_EQ(test::value_bytes(a), test::value_bytes(b)) << "record " << i;  // bit-identical
+    }
+  }
+  EXPECT_GT(gnss, 250u);
+  const asl::DatasetInfo info = asl::read_dataset_info(run.dir.path() / "rec");
+  EXPECT_EQ(info.body_frame, BodyFrame::kFrd);
+  EXPECT_EQ(info.world_frame, asl::WorldFrame::kNed);
+  EXPECT_EQ(info.truth, asl::TruthKind::kNavigation);
+  EXPECT_DOUBLE_EQ(info.origin_lat_deg, 32.0);
+  EXPECT_NEAR(info.imu_rate_hz, 100.0, 1e-6);
+  EXPECT_NEAR(info.magnetic_declination_deg, -6.544, 1e-12);
+}
+
+TEST(Recorder, NavigationOutputReadsBackExactlyForScoring) {
+  RecordedRun run;
+  record(test::data_dir() / "broad" / "02_undisturbed_slow_rotation_B", 2.0, run);
+  const eval::Recording rec = eval::read_recording(run.dir.path() / "rec");
+  ASSERT_EQ(rec.track.size(), run.nav.size());
+  for (std::size_t i = 0; i < run.nav.size(); ++i) {
+    const eval::EstimateSample& s = rec.track.samples()[i];
+    ASSERT_EQ(s.t_ns, run.nav[i].t_ns);
+    ASSERT_EQ(s.q_nb, run.nav[i].q_nb);  // shortest round-trip text: exact
+    ASSERT_EQ(s.lla[0], run.nav[i].lat_deg);
+    ASSERT_EQ(s.att_var_rad2, run.nav[i].att_var_rad2);
+  }
+  EXPECT_EQ(rec.imu.size(), run.nav.size());
+  EXPECT_EQ(rec.info.body_frame, BodyFrame::kFrd);  // the default site: FRD
+}
+
+TEST(Recorder, UnwritableFolderIsAStartError) {
+  RecorderSink sink;
+  const toml::table o{{"path", "/proc/insd-cannot-write-here"}};
+  ASSERT_TRUE(sink.configure(PluginConfig{o, "recorder", "", {}}).is_ok());
+  const Status st = sink.start();
+  EXPECT_FALSE(st.is_ok());
+  EXPECT_NE(st.message().find("/proc/insd-cannot-write-here"), std::string::npos) << st.message();
+}
+
+}  // namespace
+}  // namespace insd::recorder
