@@ -1,0 +1,85 @@
+// insd-nmea, run as a program: its TPV lines must read like gpsd's own for the same capture.
+#include <gtest/gtest.h>
+
+#include <cstdio>
+#include <cstdlib>
+#include <string>
+#include <vector>
+
+#include "test_data.hpp"
+
+namespace insd::nmea {
+namespace {
+
+std::string tool() {
+  const char* bin = std::getenv("INSD_BIN_DIR");
+  if (bin == nullptr) throw std::runtime_error("INSD_BIN_DIR is not set (run through ctest)");
+  return std::string(bin) + "/insd-nmea";
+}
+
+// Runs a shell command line and returns its output lines.
+std::vector<std::string> run_shell(const std::string& command) {
+  FILE* p = popen(command.c_str(), "r");
+  if (p == nullptr) throw std::runtime_error("cannot run insd-nmea");
+  std::vector<std::string> lines;
+  char buf[4096];
+  while (std::fgets(buf, sizeof buf, p) != nullptr) {
+    std::string l(buf);
+    if (!l.empty() && l.back() == '\n') l.pop_back();
+    lines.push_back(l);
+  }
+  EXPECT_EQ(pclose(p), 0);
+  return lines;
+}
+
+// The raw text of a JSON member ("lat":51.484371667 -> "51.484371667").
+std::string member(const std::string& j, const std::string& key) {
+  const auto p = j.find("\"" + key + "\":");
+  if (p == std::string::npos) return "<absent>";
+  const auto start = p + key.size() + 3;
+  return j.substr(start, j.find_first_of(",}", start) - start);
+}
+
+TEST(InsdNmeaTool, PrintsGpsdTpvFieldsWithGpsdValuesForAReceiverCapture) {
+  const std::string base = testing::data_dir() + "/nmea/gpsd/mtk-3329.log";
+  const auto out = run_shell(tool() + " " + base);
+  // gpsd's complete fix of each epoch is the TPV it printed after the epoch's RMC.
+  std::vector<std::string> gpsd;
+  const auto chk = testing::read_lines(base + ".chk");
+  for (std::size_t i = 0; i + 1 < chk.size(); ++i) {
+    if (chk[i].rfind("$GPRMC", 0) == 0 && chk[i + 1].find("\"class\":\"TPV\"") != std::string::npos) {
+      gpsd.push_back(chk[i + 1]);
+    }
+  }
+  ASSERT_EQ(gpsd.size(), 5u);
+  ASSERT_EQ(out.size(), gpsd.size() + 1);
+  for (std::size_t i = 0; i < gpsd.size(); ++i) {
+    EXPECT_EQ(member(out[i], "class"), "\"TPV\"");
+    for (const char* k : {"mode", "time", "lat", "lon", "altHAE", "altMSL", "speed", "track"}) {
+      EXPECT_EQ(member(out[i], k), member(gpsd[i], k)) << "fix " << i << " field " << k;
+    }
+  }
+  // The summary: the two PMTK replies are valid but unused.
+  EXPECT_EQ(member(out.back(), "class"), "\"SUMMARY\"");
+  EXPECT_EQ(member(out.back(), "fixes"), "5");
+  EXPECT_EQ(member(out.back(), "unsupported"), "2");
+  EXPECT_EQ(member(out.back(), "checksum_mismatch"), "0");
+}
+
+TEST(InsdNmeaTool, ReadsTimestampedLogsFromStdinAndSummarisesRejectsByReason) {
+  const std::string log = testing::data_dir() + "/nav/navego_synthetic_adis16405/gnss0/nmea.log";
+  // 20 lines = 10 epochs, plus a corrupted copy of the first sentence.
+  const auto out = run_shell("(head -20 '" + log + "'; echo '999999999999,$GPGGA,1*00') | " + tool() + " -");
+  ASSERT_FALSE(out.empty());
+  EXPECT_EQ(member(out.back(), "fixes"), "10");
+  EXPECT_EQ(member(out.back(), "checksum_mismatch"), "1");
+  EXPECT_EQ(member(out.front(), "time"), "\"2024-03-01T12:00:00.000Z\"");
+}
+
+TEST(InsdNmeaTool, FailsClearlyOnAMissingFile) {
+  const int rc = std::system((tool() + " /nonexistent/capture.log 2>/dev/null").c_str());
+  EXPECT_NE(rc, 0);
+}
+
+}  // namespace
+}  // namespace insd::nmea
