@@ -15,3 +15,7 @@ add_dependencies(test_dds_loopback insd-echo)
 insd_add_test(test_dds_failure SOURCES failure_test.cpp LIBS insd_dds_sink TIMEOUT 180)
 target_compile_definitions(test_dds_failure PRIVATE ${dds_test_defs})
 add_dependencies(test_dds_failure insd-echo)
+
+insd_add_bench(bench_dds SOURCES bench_dds.cpp LIBS insd_dds_sink GTest::gtest)
+target_compile_definitions(bench_dds PRIVATE ${dds_test_defs})
+add_dependencies(bench_dds insd-echo)

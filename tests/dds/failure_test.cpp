@@ -21,12 +21,12 @@ std::int64_t longest_consume_ns(insd::dds::DdsSink& sink, int n, std::uint32_t f
   return longest;
 }
 
-toml::table reliable_imu(const std::string& ns, int depth) {
+toml::table reliable_imu(const std::string& ns, int depth, const char* history = "keep_last") {
   toml::table o = sink_options(ns);
   o.insert("topics", toml::array{"imu"});
   o.insert("max_blocking_ms", 5.0);
   toml::table qos;
-  qos.insert("imu", toml::table{{"reliability", "reliable"}, {"depth", depth}});
+  qos.insert("imu", toml::table{{"reliability", "reliable"}, {"depth", depth}, {"history", history}});
   o.insert("qos", std::move(qos));
   return o;
 }
@@ -62,33 +62,52 @@ TEST(DdsSinkFailure, LateSubscriberGetsOnlyNewSamples) {
   EXPECT_EQ(sink->counts().write_failures, 0u);
 }
 
-TEST(DdsSinkFailure, StuckReliableSubscriberNeverHoldsTheSinkUpAndEveryRecordIsAccounted) {
-  const std::string ns = unique_namespace("stuck");
-  // A deep keep-last history lets unacknowledged data pile up: should Cyclone throttle the writer,
-  // each write waits max_blocking_ms at most and fails, and the sink counts the drop. (With
-  // Cyclone 0.10's default WHC limits 20000 IMU samples are not enough to throttle: the drops then
-  // happen at the stopped reader, whose keep-last history overwrites what it does not read.)
-  auto sink = started_sink(reliable_imu(ns, 10000));
+// Runs insd-echo as a reliable subscriber, lets it receive, then stops it dead (SIGSTOP: no reads,
+// no acknowledgements) and feeds the sink `n` records as fast as it takes them.
+struct StuckRun {
+  std::uint64_t written = 0, failures = 0;
+  std::int64_t longest_consume_ns = 0;
+};
+StuckRun run_with_stuck_subscriber(const char* history, int depth, int n) {
+  const std::string ns = unique_namespace(std::string("stuck_") + history);
+  auto sink = started_sink(reliable_imu(ns, depth, history));
   auto echo = spawn_echo({"--namespace", ns, "--topic", "imu", "--reliable", "--json", "--timeout", "60"});
-  // Let it match and receive for a while, then stop it dead (no reads, no acks).
   std::uint32_t i = 0;
   for (auto end = std::chrono::steady_clock::now() + 3s; std::chrono::steady_clock::now() < end; ++i) {
     sink->consume(imu_record(mono_now_ns(), i));
     std::this_thread::sleep_for(2ms);
   }
-  ASSERT_FALSE(echo->poll()) << "insd-echo exited early";
-  ASSERT_GT(echo->lines().size(), 0u) << "the subscriber never matched";
-  ASSERT_EQ(kill(echo->pid, SIGSTOP), 0);
+  EXPECT_FALSE(echo->poll()) << "insd-echo exited early";
+  EXPECT_GT(echo->lines().size(), 0u) << "the subscriber never matched";
+  EXPECT_EQ(kill(echo->pid, SIGSTOP), 0);
   const std::uint64_t written_before = sink->counts().written;
-  const std::int64_t longest = longest_consume_ns(*sink, 20000, i);
+  const std::uint64_t failures_before = sink->counts().write_failures;
+  StuckRun r;
+  r.longest_consume_ns = longest_consume_ns(*sink, n, i);
   kill(echo->pid, SIGCONT);
-  const auto& c = sink->counts();
-  EXPECT_EQ(c.written - written_before + c.write_failures, 20000u) << "every record is written or counted";
-  EXPECT_LT(longest, 500'000'000) << "one write waited " << longest << " ns for a stuck subscriber";
-  RecordProperty("write_failures", std::to_string(c.write_failures));
-  RecordProperty("longest_write_ns", std::to_string(c.longest_write_ns));
-  std::printf("stuck subscriber: %llu of 20000 dropped, longest write %.2f ms\n",
-              static_cast<unsigned long long>(c.write_failures), static_cast<double>(c.longest_write_ns) * 1e-6);
+  r.written = sink->counts().written - written_before;
+  r.failures = sink->counts().write_failures - failures_before;
+  std::printf("stuck subscriber, %s depth %d: %llu of %d dropped, longest consume %.2f ms\n", history, depth,
+              static_cast<unsigned long long>(r.failures), n, static_cast<double>(r.longest_consume_ns) * 1e-6);
+  return r;
+}
+
+TEST(DdsSinkFailure, StuckSubscriberWithKeepLastNeverHoldsTheSinkUp) {
+  // ROS 2's default: the writer's history overwrites, so it never waits; what the stopped reader
+  // misses is lost at the reader (insd-echo --stats shows the gaps), not at the sink.
+  const StuckRun r = run_with_stuck_subscriber("keep_last", 10, 5000);
+  EXPECT_EQ(r.written + r.failures, 5000u) << "every record is written or counted";
+  EXPECT_LT(r.longest_consume_ns, 500'000'000);
+}
+
+TEST(DdsSinkFailure, StuckSubscriberWithKeepAllWaitsAtMostMaxBlockingThenDropsAndCounts) {
+  // Unacknowledged samples fill the history; then a write waits up to max_blocking_ms (5 ms) and
+  // fails. How many get through depends on Cyclone's writer-history bookkeeping (about 60 % in
+  // runs here), so the test asserts what must hold: drops happen, each is counted, none is slow.
+  const StuckRun r = run_with_stuck_subscriber("keep_all", 100, 1000);
+  EXPECT_EQ(r.written + r.failures, 1000u);
+  EXPECT_GT(r.failures, 0u);
+  EXPECT_LT(r.longest_consume_ns, 500'000'000) << "a write waited far beyond max_blocking_ms";
 }
 
 TEST(DdsSinkConfig, RejectsUnknownTopicWithTheKnownOnes) {

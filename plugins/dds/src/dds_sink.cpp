@@ -28,6 +28,12 @@ Status read_qos(const toml::table& qos_table, SinkSettings& s) {
         return Status::error("dds: qos." + std::string(key.str()) + ".reliability must be reliable or best_effort, not " + *rel);
       }
     }
+    if (const auto history = (*t)["history"].value<std::string>()) {
+      if (*history != "keep_last" && *history != "keep_all") {
+        return Status::error("dds: qos." + std::string(key.str()) + ".history must be keep_last or keep_all, not " + *history);
+      }
+      q.keep_all = *history == "keep_all";
+    }
     if (const auto depth = (*t)["depth"].value<std::int64_t>()) {
       if (*depth < 1 || *depth > 10000) return Status::error("dds: qos." + std::string(key.str()) + ".depth must be 1..10000");
       q.depth = static_cast<std::int32_t>(*depth);

@@ -83,7 +83,12 @@ dds_qos_t* make_qos(const QosSettings& settings) {
   } else {
     dds_qset_reliability(qos, DDS_RELIABILITY_BEST_EFFORT, 0);
   }
-  dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, settings.depth);
+  if (settings.keep_all) {
+    dds_qset_history(qos, DDS_HISTORY_KEEP_ALL, 0);
+    dds_qset_resource_limits(qos, settings.depth, DDS_LENGTH_UNLIMITED, settings.depth);
+  } else {
+    dds_qset_history(qos, DDS_HISTORY_KEEP_LAST, settings.depth);
+  }
   dds_qset_durability(qos, DDS_DURABILITY_VOLATILE);
   const dds_data_representation_id_t xcdr1 = DDS_DATA_REPRESENTATION_XCDR1;
   dds_qset_data_representation(qos, 1, &xcdr1);

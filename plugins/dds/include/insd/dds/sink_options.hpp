@@ -10,7 +10,10 @@ inline constexpr OptionSpec kQosTopicOptions[] = {
      .meaning = "reliable or best_effort (default: ROS 2's profile for the topic)",
      .choices = "reliable|best_effort"},
     {.key = "depth", .type = OptionType::kInteger, .default_toml = "",
-     .meaning = "keep-last history depth (default: 5 for raw sensors, 10 for the rest)", .min = 1, .max = 10000},
+     .meaning = "history depth (default: 5 for raw sensors, 10 for the rest)", .min = 1, .max = 10000},
+    {.key = "history", .type = OptionType::kEnum, .default_toml = "",
+     .meaning = "keep_last (overwrite, ROS 2's default) or keep_all (wait up to max_blocking_ms, then drop and count)",
+     .choices = "keep_last|keep_all"},
 };
 
 #define INSD_DDS_QOS_TOPIC(NAME)                                                                   \

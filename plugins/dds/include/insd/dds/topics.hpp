@@ -43,13 +43,17 @@ std::optional<std::string> normalise_namespace(std::string_view ns);
 
 struct QosSettings {
   bool reliable = true;
+  // keep_all: a reliable writer keeps up to `depth` unacknowledged samples and then waits (up to
+  // max_blocking_ns) for a reader to acknowledge, instead of overwriting: a stuck subscriber then
+  // shows up as counted write failures rather than as samples silently lost at the reader.
+  bool keep_all = false;
   std::int32_t depth = 10;
   std::int64_t max_blocking_ns = 10'000'000;  // only for reliable writers with a full history
 };
 
 QosSettings default_qos(QosProfile profile);
 
-// A qos for topics, writers and readers: reliability, keep-last depth, volatile, XCDR1.
+// A qos for topics, writers and readers: reliability, history, volatile, XCDR1.
 // XCDR1 is forced because a ROS 2 reader only accepts it (XCDR2 would not match).
 dds_qos_t* make_qos(const QosSettings& settings);
 

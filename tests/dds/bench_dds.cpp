@@ -1,0 +1,159 @@
+// bench_dds: what publishing on DDS costs and how late a sample arrives in another process.
+//
+//   BM_ConsumeImu / BM_ConsumeNavState / BM_ConsumeDiagnostics: CPU time of one consume() (convert
+//     + dds_write) with a subscriber attached in another process, i.e. the sink thread's load.
+//   BM_LoopbackLatency/<rate_hz>: the sink publishes IMU samples at that rate for a few seconds;
+//     insd-echo --stats in another process reports, per sample, acquisition stamp -> reception
+//     (the stamp is CLOCK_REALTIME at acquisition, the same clock as the reception time).
+//     Counters p50_us, p99_us, max_us; received/sent.
+//   BM_DdsperfRoundTrip/<rate_hz>: Cyclone's own ddsperf ping/pong over the same loopback config in
+//     the same run, for comparison: its round trip (two one-way trips) p50/p99/max.
+//
+// Run: build-<x>/bin/bench_dds (set INSD_SOURCE_DIR/INSD_BIN_DIR or run from the build tree).
+#include <signal.h>
+
+#include <cstdio>
+#include <fstream>
+#include <regex>
+
+#include <benchmark/benchmark.h>
+
+#include "dds_test_support.hpp"
+
+namespace {
+
+using namespace insd::dds::test;
+using namespace std::chrono_literals;
+
+// Google Benchmark has no gtest context: report failures through the state instead.
+bool parse_stats(const std::string& line, double& p50, double& p99, double& max, double& received) {
+  static const std::regex re(
+      R"re("received":(\d+).*"stamp_age_ms":\{"p50":([-0-9.e]+),"p99":([-0-9.e]+),"max":([-0-9.e]+)\})re");
+  std::smatch m;
+  if (!std::regex_search(line, m, re)) return false;
+  received = std::stod(m[1]);
+  p50 = std::stod(m[2]);
+  p99 = std::stod(m[3]);
+  max = std::stod(m[4]);
+  return true;
+}
+
+std::unique_ptr<insd::dds::DdsSink> bench_sink(const std::string& ns) {
+  toml::table o = sink_options(ns);
+  return started_sink(o);
+}
+
+void BM_LoopbackLatency(benchmark::State& state) {
+  const auto rate_hz = static_cast<int>(state.range(0));
+  const std::string ns = unique_namespace("lat" + std::to_string(rate_hz));
+  auto sink = bench_sink(ns);
+  constexpr double kSeconds = 5.0;
+  for (auto _ : state) {
+    auto echo = spawn_echo({"--namespace", ns, "--topic", "imu", "--stats", "--json", "--duration",
+                            std::to_string(kSeconds + 2.0)});
+    std::this_thread::sleep_for(1500ms);  // discovery and matching before measuring
+    const auto period = std::chrono::nanoseconds(1'000'000'000 / rate_hz);
+    auto next = std::chrono::steady_clock::now();
+    const auto end = next + std::chrono::milliseconds(static_cast<int>(kSeconds * 1000));
+    std::uint32_t sent = 0;
+    while (next < end) {
+      std::this_thread::sleep_until(next);
+      sink->consume(imu_record(mono_now_ns(), sent++));
+      next += period;
+    }
+    echo->wait_for(10s);
+    double p50 = 0, p99 = 0, max = 0, received = 0;
+    bool found = false;
+    for (const auto& l : echo->lines()) found = found || parse_stats(l, p50, p99, max, received);
+    if (!found) {
+      state.SkipWithError("insd-echo --stats reported nothing");
+      return;
+    }
+    state.SetIterationTime(kSeconds);
+    state.counters["p50_us"] = p50 * 1e3;
+    state.counters["p99_us"] = p99 * 1e3;
+    state.counters["max_us"] = max * 1e3;
+    // The first samples went out before matching completed: received can be a little below sent.
+    state.counters["received"] = received;
+    state.counters["sent"] = sent;
+  }
+}
+BENCHMARK(BM_LoopbackLatency)->Arg(100)->Arg(1000)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+// ddsperf's round-trip line: "... 50% 41.679us 90% 54.743us 99% 110.079us max 461.952us cnt 995".
+void BM_DdsperfRoundTrip(benchmark::State& state) {
+  const std::string rate = std::to_string(state.range(0)) + "Hz";
+  const std::string domain = std::to_string(test_domain());
+  const std::string uri = "CYCLONEDDS_URI=file://" + loopback_config();
+  for (auto _ : state) {
+    const std::string pong = "env " + uri + " ddsperf -i " + domain + " -D 7 pong >/dev/null 2>&1 &";
+    if (std::system(pong.c_str()) != 0) {
+      state.SkipWithError("cannot start ddsperf pong");
+      return;
+    }
+    std::this_thread::sleep_for(500ms);
+    const std::string ping = "env " + uri + " ddsperf -i " + domain + " -D 5 ping " + rate + " 2>/dev/null";
+    FILE* p = popen(ping.c_str(), "r");
+    if (p == nullptr) {
+      state.SkipWithError("cannot run ddsperf ping (cyclonedds-tools installed?)");
+      return;
+    }
+    static const std::regex re(R"re(50% ([0-9.]+)us 90% [0-9.]+us 99% ([0-9.]+)us max ([0-9.]+)us cnt (\d+))re");
+    double p50 = 0, p99 = 0, max = 0, cnt = 0;
+    char buf[512];
+    while (std::fgets(buf, sizeof buf, p) != nullptr) {
+      std::cmatch m;
+      if (std::regex_search(buf, m, re)) {  // keep the last full second
+        p50 = std::stod(m[1].str());
+        p99 = std::stod(m[2].str());
+        max = std::stod(m[3].str());
+        cnt = std::stod(m[4].str());
+      }
+    }
+    pclose(p);
+    std::this_thread::sleep_for(2500ms);  // let pong run out
+    if (cnt == 0) {
+      state.SkipWithError("ddsperf reported no round trips");
+      return;
+    }
+    state.SetIterationTime(5.0);
+    state.counters["rtt_p50_us"] = p50;
+    state.counters["rtt_p99_us"] = p99;
+    state.counters["rtt_max_us"] = max;
+    state.counters["roundtrips_last_s"] = cnt;
+  }
+}
+BENCHMARK(BM_DdsperfRoundTrip)->Arg(100)->Arg(1000)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+
+// The CPU cost of one consume() with a live subscriber in another process.
+template <typename MakeRecord>
+void consume_cost(benchmark::State& state, const char* topic, MakeRecord make) {
+  const std::string ns = unique_namespace(std::string("cpu_") + topic);
+  auto sink = bench_sink(ns);
+  auto echo = spawn_echo({"--namespace", ns, "--topic", topic, "--stats", "--json", "--duration", "600"});
+  std::this_thread::sleep_for(1500ms);
+  std::uint32_t i = 0;
+  for (auto _ : state) {
+    sink->consume(make(mono_now_ns(), i++));
+  }
+  state.counters["write_failures"] = static_cast<double>(sink->counts().write_failures);
+  kill(echo->pid, SIGTERM);
+  echo->wait_for(5s);
+}
+
+void BM_ConsumeImu(benchmark::State& state) {
+  consume_cost(state, "imu", [](std::int64_t t, std::uint32_t i) { return imu_record(t, i); });
+}
+void BM_ConsumeNavState(benchmark::State& state) {
+  consume_cost(state, "nav_state", [](std::int64_t t, std::uint32_t) { return nav_record(t); });
+}
+void BM_ConsumeDiagnostics(benchmark::State& state) {
+  consume_cost(state, "diagnostics", [](std::int64_t t, std::uint32_t) { return diag_record(t); });
+}
+BENCHMARK(BM_ConsumeImu);
+BENCHMARK(BM_ConsumeNavState);
+BENCHMARK(BM_ConsumeDiagnostics);
+
+}  // namespace
+
+BENCHMARK_MAIN();
