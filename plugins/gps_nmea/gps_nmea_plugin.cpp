@@ -39,7 +39,8 @@ constexpr OptionSpec kOptions[] = {
     {.key = "require_checksum", .type = OptionType::kBool, .default_toml = "true",
      .meaning = "reject sentences without a *hh checksum (a wrong checksum is always rejected)"},
     {.key = "epoch_timeout_ms", .type = OptionType::kFloat, .default_toml = "150.0",
-     .meaning = "close a receiver epoch after this much silence (raise it for slow bauds)", .min = 10.0,
+     .meaning = "close a receiver epoch after this much silence (at least two longest sentences at the baud)",
+     .min = 10.0,
      .max = 5000.0},
     {.key = "max_sentence_len", .type = OptionType::kInteger, .default_toml = "120",
      .meaning = "longest accepted sentence in characters (longer ones are dropped and counted)", .min = 82,
@@ -76,6 +77,11 @@ class GpsNmeaSource final : public Source {
     options_.require_checksum = o["require_checksum"].value_or(true);
     options_.epoch_timeout_ns = ms_to_ns(o["epoch_timeout_ms"].value_or(150.0));
     options_.max_len = static_cast<std::size_t>(o["max_sentence_len"].value_or(std::int64_t{120}));
+    // At low bauds one sentence takes longer than the timeout to arrive (80 characters at 4800
+    // baud: 167 ms), which would cut an epoch in two: never wait less than two longest sentences.
+    const std::int64_t two_sentences_ns =
+        static_cast<std::int64_t>(2.0 * static_cast<double>(options_.max_len) * 10.0 / baud_ * 1e9);
+    options_.epoch_timeout_ns = std::max(options_.epoch_timeout_ns, two_sentences_ns);
     reopen_min_ns_ = ms_to_ns(o["reopen_min_ms"].value_or(250.0));
     reopen_max_ns_ = std::max(reopen_min_ns_, ms_to_ns(o["reopen_max_ms"].value_or(5000.0)));
     ack_timeout_ns_ = ms_to_ns(o["mtk_ack_timeout_ms"].value_or(1000.0));

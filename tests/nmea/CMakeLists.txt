@@ -47,3 +47,5 @@ if(NOT INSD_CONCURRENCY_ONLY)
   endif()
   set_tests_properties(fuzz_nmea PROPERTIES TIMEOUT 120 LABELS "nmea;fuzz")
 endif()
+
+insd_add_bench(bench_nmea SOURCES bench_nmea.cpp LIBS insd_nmea)
