@@ -17,6 +17,7 @@
 #include "insd/imu_io/axis_map.hpp"
 #include "insd/imu_io/i2c_transport.hpp"
 #include "insd/imu_io/imu_chip.hpp"
+#include "insd/imu_io/monotonic_clock.hpp"
 #include "insd/plugin.hpp"
 
 namespace insd::imu_io {
@@ -103,7 +104,5 @@ class I2cImuSampler {
   std::uint32_t last_sample_counter_ = 0;
   int gyro_device_ = -1, accel_device_ = -1, mag_device_ = -1;
 };
-
-std::int64_t monotonic_now_ns();
 
 }  // namespace insd::imu_io
