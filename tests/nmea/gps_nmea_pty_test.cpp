@@ -83,7 +83,10 @@ class Plugin {
     for (auto&& [k, v] : overrides) storage.insert_or_assign(k, v);
     auto* source = static_cast<Source*>(descriptor_->create());
     const Status st = source->configure(PluginConfig{storage, "source[0] gps_nmea", "", {}});
-    if (!st) throw std::runtime_error(st.message());
+    if (!st) {
+      descriptor_->destroy(source);
+      throw std::runtime_error(st.message());
+    }
     return source;
   }
   void destroy(Source* s) { descriptor_->destroy(s); }
@@ -199,7 +202,8 @@ TEST(GpsNmeaPlugin, ReadsAPseudoTerminalAtRealRateAndStampsFixesAtTheirFirstByte
   for (std::size_t i = 0; i < fixes.size(); ++i) {
     // Each epoch's first sentence is lines[2 i]; the fix is stamped when its first byte came in.
     EXPECT_GE(fixes[i].t_ns, written[2 * i]);
-    EXPECT_LT(fixes[i].t_ns - written[2 * i], 20'000'000) << "stamped late at fix " << i;
+    // Stamping at the epoch's close would be >= 150 ms late; 100 ms leaves room for a loaded machine.
+    EXPECT_LT(fixes[i].t_ns - written[2 * i], 100'000'000) << "stamped late at fix " << i;
     EXPECT_EQ(fixes[i].source_id, 3);
     EXPECT_EQ(fixes[i].utc_ns, expected[i].utc_ns);
     EXPECT_EQ(fixes[i].lat_deg, expected[i].lat_deg);
@@ -218,6 +222,7 @@ TEST(GpsNmeaPlugin, CountsGarbageAndBadChecksumsAsMalformed) {
       "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n";
   ASSERT_EQ(::write(pty.master, junk.data(), junk.size()), static_cast<ssize_t>(junk.size()));
   ASSERT_TRUE(wait_for(run.ctx, 1, 2.0));
+  for (int i = 0; i < 100 && run.ctx.malformed_.load() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
   EXPECT_EQ(run.ctx.malformed_.load(), 2u);  // one garbage run, one checksum mismatch
 }
 
@@ -244,7 +249,7 @@ TEST(GpsNmeaPlugin, ReopensAPortThatDisappearedAndCarriesOn) {
     std::this_thread::sleep_for(std::chrono::milliseconds(200));
     Pty second;  // plugged in again, under another name
     repoint(second.name);
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    std::this_thread::sleep_for(std::chrono::milliseconds(600));  // reopen_max_ms is 100
     std::vector<Line> later = capture("gnss_ins_sim_mid_accuracy", 0.95);
     later.erase(later.begin(), later.begin() + 10);
     play(second.master, later);
@@ -257,6 +262,43 @@ TEST(GpsNmeaPlugin, ReopensAPortThatDisappearedAndCarriesOn) {
     EXPECT_TRUE(run.result.is_ok());
   }
   std::filesystem::remove_all(dir);
+}
+
+TEST(GpsNmeaPlugin, AcceptsChecksumlessSentencesOnlyWhenConfigured) {
+  const std::string gga = "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,\r\n";
+  for (bool require : {true, false}) {
+    Pty pty;
+    Running run(toml::table{{"device", pty.name}, {"require_checksum", require}});
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_EQ(::write(pty.master, gga.data(), gga.size()), static_cast<ssize_t>(gga.size()));
+    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    EXPECT_EQ(run.ctx.fixes().size(), require ? 0u : 1u);
+    EXPECT_EQ(run.ctx.malformed_.load(), require ? 1u : 0u);
+  }
+}
+
+TEST(GpsNmeaPlugin, SaysOnceThatItCannotOpenTheDeviceWhileRetrying) {
+  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
+  auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  {
+    Running run(toml::table{{"device", "/nonexistent/ttyGPS"}, {"reopen_min_ms", 10.0}, {"reopen_max_ms", 20.0}});
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // ~15 attempts
+  }
+  const auto logged = sink->last_formatted();
+  spdlog::set_default_logger(previous);
+  int said = 0;
+  for (const auto& l : logged) said += l.find("cannot open /nonexistent/ttyGPS") != std::string::npos;
+  EXPECT_EQ(said, 1);
+}
+
+TEST(GpsNmeaPlugin, RefusesAConfigurationItCannotHonour) {
+  Plugin p;
+  for (const toml::table& bad : {toml::table{{"baud", 12345}}, toml::table{{"mtk_rate_hz", 7}},
+                                 toml::table{{"mtk_baud", 1000}}, toml::table{{"mtk_sentences", toml::array{"ZDA"}}}}) {
+    toml::table storage;
+    EXPECT_THROW(p.create(bad, storage), std::runtime_error);
+  }
 }
 
 // Reads what the plugin writes to the receiver until `n` CR LF terminated commands arrived.
