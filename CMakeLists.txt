@@ -55,3 +55,13 @@ foreach(area libs runtime plugins tools tests)
     endif()
   endforeach()
 endforeach()
+
+# `cmake --build <dir> --target concurrency_tests`: only what the ThreadSanitizer run needs.
+get_property(concurrency_tests GLOBAL PROPERTY INSD_CONCURRENCY_TESTS)
+add_custom_target(concurrency_tests)
+if(concurrency_tests)
+  add_dependencies(concurrency_tests ${concurrency_tests})
+endif()
+
+# Install rules and CPack (.deb), owned by the deployment work.
+include(cmake/Packaging.cmake OPTIONAL)

@@ -36,7 +36,7 @@ test-asan:
 
 test-tsan:
 	@$(CMAKE) -S . -B $(TSAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINSD_SANITIZE=thread -DINSD_CONCURRENCY_ONLY=ON -DINSD_WERROR=$(WERROR) >/dev/null
-	@$(CMAKE) --build $(TSAN) -j $(JOBS)
+	@$(CMAKE) --build $(TSAN) -j $(JOBS) --target concurrency_tests
 	cd $(TSAN) && ctest --output-on-failure -j $(JOBS) -L concurrency
 
 bench: release

@@ -65,6 +65,7 @@ function(insd_add_test name)
   set(labels ${A_LABELS})
   if(A_CONCURRENCY)
     list(APPEND labels concurrency)
+    set_property(GLOBAL APPEND PROPERTY INSD_CONCURRENCY_TESTS ${name})
   endif()
   add_test(NAME ${name} COMMAND ${name})
   set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${labels}"
