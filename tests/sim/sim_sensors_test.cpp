@@ -7,6 +7,7 @@
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "insd/navmath/wgs84.hpp"
+#include "insd/sim/nmea_writer.hpp"
 #include "sim_fixture.hpp"
 
 namespace insd::sim {
@@ -207,6 +208,55 @@ TEST(SimGps, PositionErrorIsCorrelatedOverTheConfiguredTime) {
 TEST(SimGps, IdealFixesAreTheTruth) {
   const GpsRun run = gps_run("ideal_sensors = true\nduration_s = 63.0\n");
   for (const Eigen::Vector3d& err : run.error_ned_m) ASSERT_LT(err.norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace insd::sim
+
+namespace insd::sim {
+namespace {
+
+TEST(SimNmea, SentencesCarryTheReceiversFieldsAndAValidChecksum) {
+  NmeaEpoch e;
+  e.utc_ns = 1402585200LL * 1'000'000'000 + 123'000'000;  // 2014-06-12T15:00:00.123Z
+  e.lat_deg = -0.2105;
+  e.lon_deg = -78.4889;
+  e.alt_msl_m = 2823.04;
+  e.geoid_separation_m = 27.0;
+  e.speed_m_s = 1.5;
+  e.course_deg = 75.25;
+  e.hdop = 1.2f;
+  e.satellites = 8;
+  char gga[kNmeaMaxLen], rmc[kNmeaMaxLen];
+  const std::string g(gga, format_gga(e, gga)), r(rmc, format_rmc(e, rmc));
+  EXPECT_EQ(g.rfind("$GPGGA,150000.123,0012.6300,S,07829.3340,W,1,08,1.20,2823.0,M,27.0,M,,*", 0), 0u) << g;
+  EXPECT_EQ(r.rfind("$GPRMC,150000.123,A,0012.6300,S,07829.3340,W,2.92,75.25,120614,,,A*", 0), 0u) << r;
+  for (const std::string& s : {g, r}) {
+    unsigned sum = 0;
+    for (std::size_t i = 1; i < s.size() - 3; ++i) sum ^= static_cast<unsigned char>(s[i]);
+    EXPECT_EQ(std::stoul(s.substr(s.size() - 2), nullptr, 16), sum) << s;
+  }
+}
+
+TEST(SimNmea, FixesDecodedFromNmeaMatchTheDirectFixes) {
+  const std::string opts = "duration_s = 63.0\ngps_pos_noise_m = 2.5\n";
+  const GpsRun direct = gps_run(opts);
+  const GpsRun decoded = gps_run(opts + "gps_via_nmea = true\n");
+  ASSERT_EQ(decoded.fixes.size(), direct.fixes.size());
+  ASSERT_EQ(decoded.fixes.size(), 315u);
+  for (std::size_t i = 0; i < direct.fixes.size(); ++i) {
+    const GnssFix& a = direct.fixes[i];
+    const GnssFix& b = decoded.fixes[i];
+    ASSERT_EQ(a.t_ns, b.t_ns);
+    ASSERT_EQ(a.utc_ns, b.utc_ns);  // same date and time of day, to the millisecond
+    // NMEA's resolution: 1e-4 arc minute (0.19 m), 0.1 m of altitude, 0.01 kn.
+    ASSERT_LT((decoded.error_ned_m[i] - direct.error_ned_m[i]).head<2>().norm(), 0.2);
+    ASSERT_NEAR(a.alt_msl_m, b.alt_msl_m, 0.051);
+    ASSERT_NEAR(a.speed_m_s, b.speed_m_s, 0.006);
+    ASSERT_EQ(b.fix_type, FixType::k3D);
+    ASSERT_EQ(b.satellites, a.satellites);
+    ASSERT_EQ(b.source_id, 3);
+  }
 }
 
 }  // namespace

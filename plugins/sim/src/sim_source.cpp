@@ -9,6 +9,8 @@
 #include <string>
 
 #include "insd/navmath/angles.hpp"
+#include "insd/nmea/fix_assembler.hpp"
+#include "insd/sim/nmea_writer.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "insd/sim/sim_options.hpp"
 #include "insd/sim/truth_model.hpp"
@@ -209,6 +211,11 @@ Status SimSource::run(SourceContext& ctx) {
   TriadErrorModel gyro(s.gyro, gyro_rng), accel(s.accel, accel_rng), mag(s.mag, mag_rng);
   GpsModel gps(s.gps, origin, gps_rng);
   const Eigen::Matrix3d soft_iron_distortion = s.mag_soft_iron.inverse();
+  nmea::FixAssembler::Options nmea_options;
+  nmea_options.source_id = ctx.source_id();
+  nmea_options.rollover_pivot_utc_ns = 0;  // simulated dates are real dates: never roll them over
+  nmea::FixAssembler assembler(nmea_options);
+  char sentence[kNmeaMaxLen];
 
   const std::uint16_t id = ctx.source_id();
   const std::int64_t end_ns = end_time_ns();
@@ -281,7 +288,26 @@ Status SimSource::run(SourceContext& ctx) {
       f.t_ns = t_ns;
       f.utc_ns = s.start_utc_ns + t;
       f.source_id = id;
-      if (!push(SensorRecord::of(f))) return Status::ok();
+      bool have_fix = true;
+      if (s.gps_via_nmea) {
+        // Through the real parser: what reaches the estimator is what a receiver's text gives.
+        const NmeaEpoch epoch{f.utc_ns, f.lat_deg, f.lon_deg, f.alt_msl_m,
+                              s.gps.geoid_separation_m, f.speed_m_s, f.course_deg, f.hdop,
+                              f.satellites};
+        std::optional<GnssFix> decoded;
+        for (auto* format : {&format_gga, &format_rmc}) {
+          const std::size_t n = format(epoch, sentence);
+          if (auto out = assembler.feed(std::string_view(sentence, n), t_ns)) decoded = out;
+        }
+        if (auto out = assembler.poll(t_ns, true)) decoded = out;  // the epoch is complete
+        if (decoded) {
+          f = *decoded;
+        } else {
+          ctx.count_malformed();  // our own sentences refused: a bug, counted, never pushed
+        }
+        have_fix = decoded.has_value();
+      }
+      if (have_fix && !push(SensorRecord::of(f))) return Status::ok();
       last_gps = t;
       next_gps = sample_time_ns(gps_t0_ns, ++k_gps, s.gps_rate_hz);
     }
