@@ -1,0 +1,90 @@
+#include "report.hpp"
+
+#include <cmath>
+#include <cstdio>
+#include <iomanip>
+
+namespace insd::eval_tool {
+
+namespace {
+
+std::string num(double v, int decimals) {
+  if (!std::isfinite(v)) return "-";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.*f", decimals, v);
+  return buf;
+}
+
+std::string json_num(double v) {
+  if (!std::isfinite(v)) return "null";
+  char buf[64];
+  std::snprintf(buf, sizeof buf, "%.9g", v);
+  return buf;
+}
+
+}  // namespace
+
+std::string json_escape(const std::string& s) {
+  std::string out;
+  for (const char c : s) {
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += c;
+    } else if (static_cast<unsigned char>(c) < 0x20) {
+      char buf[8];
+      std::snprintf(buf, sizeof buf, "\\u%04x", c);
+      out += buf;
+    } else {
+      out += c;
+    }
+  }
+  return out;
+}
+
+void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Evaluation& ev,
+                std::int64_t time_offset_ns) {
+  const eval::Scores& s = ev.scores;
+  out << "data set   " << info.name << " (metric " << s.metric << ", truth " << asl::to_string(info.truth)
+      << ", body " << asl::to_string(info.body_frame) << ")\n";
+  out << "scored     " << s.scored << " of " << s.truth_samples << " truth samples";
+  if (time_offset_ns != 0) out << " (estimate times shifted by " << time_offset_ns << " ns)";
+  out << "\n";
+  out << "attitude   total " << num(s.total_rmse_deg, 3) << " deg, heading " << num(s.heading_rmse_deg, 3)
+      << " deg, inclination " << num(s.inclination_rmse_deg, 3) << " deg (RMSE)\n";
+  if (s.metric == "navigation") {
+    out << "position   horizontal RMSE " << num(s.horizontal_rmse_m, 3) << " m (max " << num(s.horizontal_max_m, 3)
+        << "), vertical RMSE " << num(s.vertical_rmse_m, 3) << " m (max " << num(s.vertical_max_m, 3) << "), "
+        << s.position_scored << " samples\n";
+    out << "velocity   RMSE " << num(s.velocity_rmse_m_s, 3) << " m/s\n";
+    out << "euler      roll " << num(s.roll_rmse_deg, 3) << " deg, pitch " << num(s.pitch_rmse_deg, 3)
+        << " deg, heading " << num(s.yaw_rmse_deg, 3) << " deg (RMSE)\n";
+  }
+  if (std::isfinite(s.nees_attitude) || std::isfinite(s.nees_position)) {
+    out << "NEES       attitude " << num(s.nees_attitude, 2) << ", position " << num(s.nees_position, 2)
+        << " (mean; 3 is consistent)\n";
+  }
+}
+
+void print_json(std::ostream& out, const asl::DatasetInfo& info, const eval::Evaluation& ev,
+                std::int64_t time_offset_ns) {
+  const eval::Scores& s = ev.scores;
+  out << "{\"dataset\": \"" << json_escape(info.name) << "\", \"metric\": \"" << s.metric << "\"";
+  if (!ev.ok) {
+    out << ", \"error\": \"" << json_escape(ev.problem) << "\"}\n";
+    return;
+  }
+  out << ", \"scored\": " << s.scored << ", \"truth_samples\": " << s.truth_samples
+      << ", \"time_offset_ns\": " << time_offset_ns << ", \"total_rmse_deg\": " << json_num(s.total_rmse_deg)
+      << ", \"heading_rmse_deg\": " << json_num(s.heading_rmse_deg)
+      << ", \"inclination_rmse_deg\": " << json_num(s.inclination_rmse_deg)
+      << ", \"horizontal_rmse_m\": " << json_num(s.horizontal_rmse_m)
+      << ", \"horizontal_max_m\": " << json_num(s.horizontal_max_m)
+      << ", \"vertical_rmse_m\": " << json_num(s.vertical_rmse_m)
+      << ", \"vertical_max_m\": " << json_num(s.vertical_max_m)
+      << ", \"velocity_rmse_m_s\": " << json_num(s.velocity_rmse_m_s)
+      << ", \"roll_rmse_deg\": " << json_num(s.roll_rmse_deg) << ", \"pitch_rmse_deg\": " << json_num(s.pitch_rmse_deg)
+      << ", \"yaw_rmse_deg\": " << json_num(s.yaw_rmse_deg) << ", \"nees_attitude\": " << json_num(s.nees_attitude)
+      << ", \"nees_position\": " << json_num(s.nees_position) << "}\n";
+}
+
+}  // namespace insd::eval_tool

@@ -1,0 +1,18 @@
+// Printing an evaluation: a table for people, JSON for scripts (NaN -> null).
+#pragma once
+
+#include <ostream>
+#include <string>
+
+#include "insd/asl/dataset_info.hpp"
+#include "insd/eval/evaluate.hpp"
+
+namespace insd::eval_tool {
+
+void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Evaluation& ev,
+                std::int64_t time_offset_ns);
+void print_json(std::ostream& out, const asl::DatasetInfo& info, const eval::Evaluation& ev,
+                std::int64_t time_offset_ns);
+std::string json_escape(const std::string& s);
+
+}  // namespace insd::eval_tool
