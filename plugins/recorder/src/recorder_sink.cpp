@@ -295,7 +295,7 @@ void RecorderSink::stop() {
   if (!started_) return;
   flush();
   try {
-    if (raw_) write_dataset_toml();
+    write_dataset_toml();  // the frames of nav0 too, so insd-eval can check them
   } catch (const std::exception&) {
     ++errors_;
   }

@@ -6,8 +6,9 @@
 //   <path>/diagnostics0/data.csv   Diagnostics rows (deadline statistics, streams, failover)
 //   with raw = true, what the sources delivered, readable by the replay source:
 //   <path>/imu0/data.csv, mag0/data.csv, gnss0/nmea.log (GGA + RMC regenerated from each fix),
-//   state_groundtruth_estimate0/data.csv (Truth records: q body->NED, NED position), and
+//   state_groundtruth_estimate0/data.csv (Truth records: q body->NED, NED position);
 //   <path>/dataset.toml            frames (world NED, the source's body frame), origin, field
+//                                  (always: insd-eval checks the frames of nav0 against it)
 //   <path>/config.toml             a copy of the config the run used (config_copy, or the file
 //                                  the runtime loaded)
 // Numbers are written in shortest round-trip form (std::to_chars), so replaying a recording gives
