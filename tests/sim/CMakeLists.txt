@@ -1,5 +1,6 @@
 insd_add_test(test_sim
   SOURCES sim_run_test.cpp sim_kinematics_test.cpp sim_sensors_test.cpp sim_options_test.cpp
+          sim_allocation_test.cpp
   LIBS insd_sim insd_navmath ${CMAKE_DL_LIBS}
   TIMEOUT 300)
 if(TARGET test_sim AND TARGET insd_plugin_sim)
