@@ -10,3 +10,12 @@ if(NOT INSD_CONCURRENCY_ONLY)
   insd_target_defaults(ins_drive_report)
   target_link_libraries(ins_drive_report PRIVATE insd_ins_drive)
 endif()
+
+add_library(insd_ins_synthetic STATIC synthetic.cpp)
+insd_target_defaults(insd_ins_synthetic)
+target_include_directories(insd_ins_synthetic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
+target_link_libraries(insd_ins_synthetic PUBLIC insd_ins)
+
+insd_add_test(test_ins_mechanisation SOURCES mechanisation_test.cpp LIBS insd_ins_synthetic TIMEOUT 120)
+insd_add_test(test_ins_jacobians SOURCES jacobian_test.cpp LIBS insd_ins TIMEOUT 60)
+insd_add_test(test_ins_estimator SOURCES estimator_test.cpp LIBS insd_ins_synthetic TIMEOUT 120)

@@ -1,12 +1,17 @@
 // Prints the accuracy table of both position models on the nav drives, with and without GNSS
 // outages: `build-ins/bin/ins_drive_report [data_dir]`.
+#include <cmath>
 #include <cstdio>
+#include <cstdlib>
 #include <string>
 
 #include "drive_runner.hpp"
 #include "insd/asl/dataset_info.hpp"
 #include "insd/ins/ins_estimator.hpp"
 #include "insd/ins/seed_position.hpp"
+#include "insd/navmath/angles.hpp"
+#include "insd/navmath/rotation.hpp"
+#include "insd/navmath/wgs84.hpp"
 
 using namespace insd::ins;
 using namespace insd::ins::testing;
@@ -28,6 +33,34 @@ void report(const char* model, const DriveData& data, const std::vector<Outage>&
     return;
   }
   const DriveRun run = run_drive(est, data, outages);
+  if (const char* dump = std::getenv("INS_DUMP"); dump != nullptr && outages.empty()) {
+    // Errors once a second, for looking at convergence: t roll pitch yaw (deg) horiz vert (m).
+    std::FILE* f = std::fopen((std::string(dump) + "_" + model + ".txt").c_str(), "a");
+    std::size_t j = 0;
+    std::int64_t next = 0;
+    for (const insd::NavState& n : run.nav) {
+      if (n.t_ns < next) continue;
+      next = n.t_ns + static_cast<std::int64_t>(std::atof(std::getenv("INS_DUMP_DT") ? std::getenv("INS_DUMP_DT") : "1") * 1e9);
+      while (j < data.truth.size() && data.truth[j].t_ns < n.t_ns) ++j;
+      if (j >= data.truth.size()) break;
+      const auto& t = data.truth[j];
+      const Eigen::Vector3d te = insd::navmath::euler_from_quat(t.q_nb);
+      const insd::navmath::wgs84::Geodetic o{insd::navmath::deg_to_rad(data.info.origin_lat_deg),
+                                             insd::navmath::deg_to_rad(data.info.origin_lon_deg),
+                                             data.info.origin_alt_m};
+      const Eigen::Vector3d p = insd::navmath::wgs84::ned_from_geodetic(
+          o, {insd::navmath::deg_to_rad(n.lat_deg), insd::navmath::deg_to_rad(n.lon_deg), n.alt_m});
+      std::fprintf(f, "%.1f %.3f %.3f %.3f %.3f %.3f  ba %.3f %.3f %.3f bg %.4f %.4f %.4f sd_vD %.4f sd_pD %.3f sd_th %.4f %.4f\n",
+                   static_cast<double>(n.t_ns) * 1e-9,
+                   insd::navmath::rad_to_deg(insd::navmath::wrap_pi(n.euler_rad[0] - te.x())),
+                   insd::navmath::rad_to_deg(insd::navmath::wrap_pi(n.euler_rad[1] - te.y())),
+                   insd::navmath::rad_to_deg(insd::navmath::wrap_pi(n.euler_rad[2] - te.z())),
+                   std::hypot(p.x() - t.p_ned_m[0], p.y() - t.p_ned_m[1]), p.z() - t.p_ned_m[2],
+                   n.accel_bias_m_s2[0], n.accel_bias_m_s2[1], n.accel_bias_m_s2[2],
+                   n.gyro_bias_rad_s[0], n.gyro_bias_rad_s[1], n.gyro_bias_rad_s[2], std::sqrt(n.vel_var_m2_s2[2]), std::sqrt(n.pos_var_m2[2]), insd::navmath::rad_to_deg(std::sqrt(n.att_var_rad2[0])), insd::navmath::rad_to_deg(std::sqrt(n.att_var_rad2[1])));
+    }
+    std::fclose(f);
+  }
   const insd::eval::Evaluation ev = score(data, run);
   const auto& s = ev.scores;
   std::printf("%-5s %-9s horiz %.3f m (max %.2f)  vert %.3f m  vel %.3f m/s  roll %.3f  pitch %.3f"
@@ -62,8 +95,9 @@ int main(int argc, char** argv) {
   for (const Drive& d : drives) {
     const DriveData data = load_drive(root / d.folder);
     std::printf("== %s\n", d.folder);
-    toml::table none;
-    toml::table reanchor{{"reanchor_on_fix", true}};
+    toml::table none = argc > 3 ? toml::parse(argv[3]) : toml::table{};
+    toml::table reanchor = none;
+    reanchor.insert_or_assign("reanchor_on_fix", true);
     if (only.empty() || only == "ins") {
       report<InsEstimator>("ins", data, {}, none);
       report<InsEstimator>("ins", data, d.outages, none);

@@ -59,6 +59,7 @@ void InsEstimator::configure(const InsParams& params, const insd::SiteInfo& site
   thr.window_s = params_.rest_window_s;
   thr.gyro_std_rad_s = params_.rest_gyro_std_rad_s;
   thr.accel_std_m_s2 = params_.rest_accel_std_m_s2;
+  thr.accel_shift_m_s2 = params_.rest_accel_shift_m_s2;
   rest_.configure(thr);
   reset_state();
 }
@@ -88,9 +89,9 @@ void InsEstimator::reset_state() {
   gyro_.setZero();
   accel_.setZero();
   accel_n_.setZero();
-  f_sum_.setZero();
-  f_sum_s_ = 0.0;
-  have_prev_vel_ = false;
+  f_integral_.setZero();
+  f_time_s_ = 0.0;
+  n_marks_ = next_mark_ = 0;
   mag_seen_ = mag_disturbed_ = mag_rejected_ = false;
   mag_mean_b_.setZero();
   t_mag_update_ns_ = 0;
@@ -167,8 +168,10 @@ void InsEstimator::on_imu(const insd::ImuSample& s) {
   if (dt > kMaxImuGap_s) return;  // resume from here: the gap cannot be integrated
 
   rest_.update(gyro, accel, dt);
-  f_sum_ += accel * dt;
-  f_sum_s_ += dt;
+  if (!aligned_) {
+    f_integral_ += accel * dt;
+    f_time_s_ += dt;
+  }
 
   // Rest needs a quiet IMU and, where known, small estimated and GNSS speeds.
   bool rest = rest_.at_rest();
@@ -224,7 +227,9 @@ void InsEstimator::apply_rest_updates() {
 
 void InsEstimator::apply_nhc() {
   const Observation<2> o = observe_body_lateral_vertical_velocity(kf_.x);
-  const Matrix2d r = Matrix2d::Identity() * (params_.nhc_noise_m_s * params_.nhc_noise_m_s);
+  const Vector2d var(params_.nhc_noise_m_s * params_.nhc_noise_m_s,
+                     params_.nhc_vertical_noise_m_s * params_.nhc_vertical_noise_m_s);
+  const Matrix2d r = var.asDiagonal();
   kf_.update<2>(-o.predicted, o.h, r, 1e6);
 }
 
@@ -311,17 +316,27 @@ void InsEstimator::initialise_position(const insd::GnssFix& fix, const wgs84::Ge
 }
 
 bool InsEstimator::try_in_motion_alignment(const insd::GnssFix& fix, const Vector2d& v_ne) {
-  // Two velocities close in time give the acceleration; the specific force summed over the
-  // same interval carries gravity plus that acceleration.
-  const bool usable = have_prev_vel_ && f_sum_s_ > 0.0 &&
-                      fix.t_ns > prev_vel_t_ns_ &&
-                      static_cast<double>(fix.t_ns - prev_vel_t_ns_) * kNsToS < 1.0 &&
-                      v_ne.norm() >= params_.align_speed_m_s;
-  if (!usable) return false;
-  const double dt = static_cast<double>(fix.t_ns - prev_vel_t_ns_) * kNsToS;
-  const Vector3d a_n((v_ne - prev_vel_ne_).x() / dt, (v_ne - prev_vel_ne_).y() / dt, 0.0);
+  // The velocity change since a fix about a second ago gives the mean acceleration (two fixes
+  // 0.2 s apart would turn 0.05 m/s of velocity noise into 2 deg of tilt); the specific force
+  // integrated over the same interval carries gravity plus that acceleration.
+  constexpr double kBaseline_s = 1.0, kMinBaseline_s = 0.3;
+  if (v_ne.norm() < params_.align_speed_m_s) return false;
+  const VelocityMark* best = nullptr;
+  double best_dt = 0.0;
+  for (int i = 0; i < n_marks_; ++i) {
+    const VelocityMark& m = marks_[static_cast<std::size_t>(i)];
+    const double dt = static_cast<double>(fix.t_ns - m.t_ns) * kNsToS;
+    if (dt >= kMinBaseline_s && dt <= kBaseline_s + 0.05 && dt > best_dt) {
+      best = &m;
+      best_dt = dt;
+    }
+  }
+  if (best == nullptr || f_time_s_ - best->f_time_s <= 0.0) return false;
+  const Vector2d dv = v_ne - best->v_ne;
+  const Vector3d a_n(dv.x() / best_dt, dv.y() / best_dt, 0.0);
+  const Vector3d f_mean = (f_integral_ - best->f_integral) / (f_time_s_ - best->f_time_s);
   const double yaw = std::atan2(v_ne.y(), v_ne.x());  // heading = course (no sideslip)
-  const RollPitch rp = level_in_motion(f_sum_ / f_sum_s_, a_n, yaw);
+  const RollPitch rp = level_in_motion(f_mean, a_n, yaw);
   // Velocity now: the fix's velocity moved on by the acceleration over the reception delay.
   const double lag = std::clamp(
       static_cast<double>(t_imu_ns_ - fix.t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
@@ -366,16 +381,12 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
       t_gnss_accept_ns_ = fix.t_ns;
     }
     if (has_vel) {
-      have_prev_vel_ = true;
-      prev_vel_t_ns_ = fix.t_ns;
-      prev_vel_ne_ = v_ne;
+      marks_[static_cast<std::size_t>(next_mark_)] = {fix.t_ns, v_ne, f_integral_, f_time_s_};
+      next_mark_ = (next_mark_ + 1) % kVelocityMarks;
+      n_marks_ = std::min(n_marks_ + 1, kVelocityMarks);
     }
-    f_sum_.setZero();
-    f_sum_s_ = 0.0;
     return;
   }
-  f_sum_.setZero();
-  f_sum_s_ = 0.0;
 
   if (!heading_known_) {
     if (has_vel && v_ne.norm() >= params_.align_speed_m_s) {

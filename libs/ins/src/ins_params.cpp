@@ -33,9 +33,9 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "1-sigma of heading right after alignment (deg)", .min = 0.01, .max = 90.0},
     {.key = "gnss_uere_m", .type = OptionType::kFloat, .default_toml = "5.5",
      .meaning = "user-equivalent range error: position sigma = DOP x UERE per axis (m)", .min = 0.01, .max = 100.0},
-    {.key = "gnss_vdop_per_hdop", .type = OptionType::kFloat, .default_toml = "1.5",
+    {.key = "gnss_vdop_per_hdop", .type = OptionType::kFloat, .default_toml = "2.0",
      .meaning = "VDOP assumed as a multiple of HDOP when the receiver gives none", .min = 0.5, .max = 10.0},
-    {.key = "gnss_vel_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.1",
+    {.key = "gnss_vel_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.05",
      .meaning = "1-sigma of the GNSS horizontal velocity per axis (m/s)", .min = 0.001, .max = 10.0},
     {.key = "gnss_latency_s", .type = OptionType::kFloat, .default_toml = "0.05",
      .meaning = "delay from the fix's epoch to its reception (s)", .min = 0.0, .max = 1.0},
@@ -59,12 +59,16 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "gyro spread below which the IMU looks at rest (rad/s)", .min = 1e-5, .max = 1.0},
     {.key = "rest_accel_std_m_s2", .type = OptionType::kFloat, .default_toml = "0.15",
      .meaning = "accelerometer spread below which the IMU looks at rest (m/s^2)", .min = 1e-4, .max = 5.0},
+    {.key = "rest_accel_shift_m_s2", .type = OptionType::kFloat, .default_toml = "0.05",
+     .meaning = "a shift of the mean specific force this large since the rest began ends it (m/s^2)", .min = 1e-4, .max = 5.0},
     {.key = "rest_max_speed_m_s", .type = OptionType::kFloat, .default_toml = "0.3",
      .meaning = "rest also needs estimated and GNSS speed below this (m/s)", .min = 0.01, .max = 5.0},
     {.key = "nhc", .type = OptionType::kBool, .default_toml = "true",
      .meaning = "non-holonomic constraint: no sideways or vertical body velocity (ground vehicle, FRD)"},
     {.key = "nhc_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.05",
-     .meaning = "1-sigma of the non-holonomic pseudo-measurement (m/s)", .min = 1e-4, .max = 10.0},
+     .meaning = "1-sigma of the sideways part of the non-holonomic pseudo-measurement (m/s)", .min = 1e-4, .max = 10.0},
+    {.key = "nhc_vertical_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.05",
+     .meaning = "1-sigma of the vertical part of the non-holonomic pseudo-measurement (m/s)", .min = 1e-4, .max = 10.0},
     {.key = "nhc_rate_hz", .type = OptionType::kFloat, .default_toml = "10.0",
      .meaning = "rate of non-holonomic updates (Hz)", .min = 0.1, .max = 1000.0},
     {.key = "mag_heading", .type = OptionType::kBool, .default_toml = "true",
@@ -141,9 +145,11 @@ insd::Status load_ins_params(const toml::table& t, InsParams& p) {
   read(t, "rest_window_s", p.rest_window_s);
   read(t, "rest_gyro_std_rad_s", p.rest_gyro_std_rad_s);
   read(t, "rest_accel_std_m_s2", p.rest_accel_std_m_s2);
+  read(t, "rest_accel_shift_m_s2", p.rest_accel_shift_m_s2);
   read(t, "rest_max_speed_m_s", p.rest_max_speed_m_s);
   read(t, "nhc", p.nhc);
   read(t, "nhc_noise_m_s", p.nhc_noise_m_s);
+  read(t, "nhc_vertical_noise_m_s", p.nhc_vertical_noise_m_s);
   read(t, "nhc_rate_hz", p.nhc_rate_hz);
   read(t, "mag_heading", p.mag_heading);
   read(t, "mag_heading_noise_deg", p.mag_heading_noise_deg);

@@ -30,9 +30,11 @@ bool RestDetector::update(const Eigen::Vector3d& gyro, const Eigen::Vector3d& ac
   gyro_var_ = (1.0 - alpha) * (gyro_var_ + alpha * dg.cwiseAbs2());
   accel_var_ = (1.0 - alpha) * (accel_var_ + alpha * da.cwiseAbs2());
   warmup_s_ += dt;
-  const bool quiet = warmup_s_ >= thr_.window_s &&
-                     std::sqrt(gyro_var_.sum() / 3.0) < thr_.gyro_std_rad_s &&
-                     std::sqrt(accel_var_.sum() / 3.0) < thr_.accel_std_m_s2;
+  bool quiet = warmup_s_ >= thr_.window_s &&
+               std::sqrt(gyro_var_.sum() / 3.0) < thr_.gyro_std_rad_s &&
+               std::sqrt(accel_var_.sum() / 3.0) < thr_.accel_std_m_s2;
+  if (quiet && rest_s_ == 0.0) accel_at_rest_start_ = accel_mean_;
+  if (quiet && (accel_mean_ - accel_at_rest_start_).norm() > thr_.accel_shift_m_s2) quiet = false;
   rest_s_ = quiet ? rest_s_ + dt : 0.0;
   at_rest_ = quiet;
   return at_rest_;

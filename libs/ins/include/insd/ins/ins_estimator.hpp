@@ -14,6 +14,7 @@
 // Everything after configure() is allocation-free (fixed-size Eigen), for the real-time thread.
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <limits>
 
@@ -81,12 +82,20 @@ class InsEstimator final : public insd::Estimator {
   Eigen::Vector3d accel_n_ = Eigen::Vector3d::Zero();  // estimated acceleration over ground
   std::uint64_t dropped_ = 0;
 
-  // Specific force accumulated between GNSS fixes (in-motion alignment).
-  Eigen::Vector3d f_sum_ = Eigen::Vector3d::Zero();
-  double f_sum_s_ = 0.0;
-  bool have_prev_vel_ = false;
-  std::int64_t prev_vel_t_ns_ = 0;
-  Eigen::Vector2d prev_vel_ne_ = Eigen::Vector2d::Zero();
+  // Specific force integrated since the start and recent GNSS velocities with the integral's
+  // value at their time: the in-motion alignment compares the two over about a second.
+  struct VelocityMark {
+    std::int64_t t_ns = 0;
+    Eigen::Vector2d v_ne = Eigen::Vector2d::Zero();
+    Eigen::Vector3d f_integral = Eigen::Vector3d::Zero();
+    double f_time_s = 0.0;
+  };
+  static constexpr int kVelocityMarks = 32;
+  std::array<VelocityMark, kVelocityMarks> marks_{};
+  int n_marks_ = 0;
+  int next_mark_ = 0;
+  Eigen::Vector3d f_integral_ = Eigen::Vector3d::Zero();
+  double f_time_s_ = 0.0;
 
   // Magnetometer.
   bool mag_seen_ = false;

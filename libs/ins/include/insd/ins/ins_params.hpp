@@ -4,7 +4,8 @@
 // The defaults are one set for every vehicle insd targets, taken from sensor physics rather than
 // tuned to a data set: noise densities of a consumer/industrial MEMS IMU (ADIS16405 class),
 // uncalibrated MEMS bias magnitudes (a few deg/s, half a m/s^2) as the initial uncertainty, a
-// civil single-frequency receiver (UERE ~5.5 m, 0.05-0.1 m/s velocity, ~50 ms output delay).
+// civil single-frequency receiver (UERE ~5.5 m, VDOP ~2 HDOP, 0.05 m/s velocity, ~50 ms output
+// delay).
 // The test InsOptions.DefaultsMatchParams keeps the table and the struct from drifting apart.
 #pragma once
 
@@ -31,8 +32,8 @@ struct InsParams {
   double align_heading_sigma_deg = 5.0;
   // GNSS.
   double gnss_uere_m = 5.5;
-  double gnss_vdop_per_hdop = 1.5;
-  double gnss_vel_noise_m_s = 0.1;
+  double gnss_vdop_per_hdop = 2.0;
+  double gnss_vel_noise_m_s = 0.05;
   double gnss_latency_s = 0.05;
   Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero();  // antenna from the IMU, body FRD
   double gnss_gate_scale = 1.0;
@@ -45,10 +46,12 @@ struct InsParams {
   double rest_window_s = 0.5;
   double rest_gyro_std_rad_s = 0.02;
   double rest_accel_std_m_s2 = 0.15;
+  double rest_accel_shift_m_s2 = 0.05;
   double rest_max_speed_m_s = 0.3;
   // Non-holonomic constraint (ground vehicles).
   bool nhc = true;
-  double nhc_noise_m_s = 0.05;
+  double nhc_noise_m_s = 0.05;           // sideways
+  double nhc_vertical_noise_m_s = 0.05;  // vertical (road slope changes, suspension)
   double nhc_rate_hz = 10.0;
   // Magnetometer heading.
   bool mag_heading = true;

@@ -14,6 +14,9 @@ class RestDetector {
     double window_s = 0.5;
     double gyro_std_rad_s = 0.02;    // RMS over axes of the gyro's spread
     double accel_std_m_s2 = 0.15;    // RMS over axes of the accelerometer's spread
+    // A vehicle that starts to move smoothly (a simulation, a gentle start) stays quiet; its mean
+    // specific force shifts, though, from the value it had when the rest began.
+    double accel_shift_m_s2 = 0.05;
   };
 
   void configure(const Thresholds& t) { thr_ = t; reset(); }
@@ -32,6 +35,7 @@ class RestDetector {
   Eigen::Vector3d accel_mean_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d gyro_var_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_var_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_at_rest_start_ = Eigen::Vector3d::Zero();
   double warmup_s_ = 0.0;
   double rest_s_ = 0.0;
   bool at_rest_ = false;

@@ -1,0 +1,363 @@
+// InsEstimator behaviour on synthetic data: alignment (static, in motion), validity before and
+// after the first fix, ZUPT, NHC, dead reckoning, gating, failover, options.
+#include <cmath>
+#include <cstdlib>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "insd/ins/ins_estimator.hpp"
+#include "insd/navmath/angles.hpp"
+#include "insd/navmath/rotation.hpp"
+#include "synthetic.hpp"
+
+namespace insd::ins::testing {
+namespace {
+
+namespace wgs84 = navmath::wgs84;
+using Eigen::Vector3d;
+
+const Vector3d kField(22.0, 3.0, 40.0);  // NED, uT: declination atan2(3, 22) = 7.8 deg
+
+struct Feed {
+  double imu_hz = 100.0;
+  double gnss_hz = 5.0;      // 0: none
+  double gnss_from_s = 0.0;
+  double gnss_until_s = 1e9;
+  double mag_hz = 0.0;       // 0: no magnetometer
+  SensorErrors err{};
+};
+
+// Feeds [t0, t1) of the trajectory into the estimator in timestamp order.
+void feed(InsEstimator& est, const Trajectory& traj, double t0, double t1, const Feed& f) {
+  const int n = static_cast<int>(std::lround((t1 - t0) * f.imu_hz));
+  const int gnss_every = f.gnss_hz > 0.0 ? static_cast<int>(std::lround(f.imu_hz / f.gnss_hz)) : 0;
+  const int mag_every = f.mag_hz > 0.0 ? static_cast<int>(std::lround(f.imu_hz / f.mag_hz)) : 0;
+  for (int i = 0; i < n; ++i) {
+    const double t = t0 + i / f.imu_hz;
+    if (mag_every > 0 && i % mag_every == 0) est.on_mag(mag_at(traj, t, kField));
+    if (gnss_every > 0 && i % gnss_every == 0 && t >= f.gnss_from_s && t < f.gnss_until_s) {
+      GnssFix fix = fix_at(traj, t - est.params().gnss_latency_s);  // epoch before reception
+      fix.t_ns = to_ns(t);
+      est.on_gnss(fix);
+    }
+    est.on_imu(imu_at(traj, t, f.err));
+  }
+}
+
+SiteInfo site_with_field() {
+  SiteInfo s;
+  s.field_ned_uT = navmath::to_array(kField);
+  s.declination_rad = std::atan2(kField.y(), kField.x());
+  return s;
+}
+
+Trajectory still(double roll, double pitch, double yaw) {
+  return [=](double) {
+    Kinematics k;
+    k.rpy_rad = {roll, pitch, yaw};
+    return k;
+  };
+}
+
+// Rest for `rest_s`, then along `yaw` with constant acceleration a up to v_max, then cruise.
+Trajectory drive(double yaw, double rest_s, double a, double v_max) {
+  return [=](double t) {
+    Kinematics k;
+    k.rpy_rad = {0.0, 0.0, yaw};
+    const double tm = std::max(0.0, t - rest_s);
+    const double t_acc = v_max / a;
+    double s = 0.0, v = 0.0, acc = 0.0;
+    if (tm < t_acc) {
+      s = 0.5 * a * tm * tm;
+      v = a * tm;
+      acc = tm > 0.0 ? a : 0.0;
+    } else {
+      s = 0.5 * a * t_acc * t_acc + v_max * (tm - t_acc);
+      v = v_max;
+    }
+    const Vector3d dir(std::cos(yaw), std::sin(yaw), 0.0);
+    k.p_ned_m = s * dir;
+    k.v_ned_m_s = v * dir;
+    k.a_ned_m_s2 = acc * dir;
+    return k;
+  };
+}
+
+double yaw_of(const NavState& n) { return n.euler_rad[2]; }
+
+TEST(InsEstimator, StaticAlignmentLevelsAndTakesHeadingFromMagnetometer) {
+  InsEstimator est;
+  est.configure(InsParams{}, site_with_field());
+  const double roll = navmath::deg_to_rad(4.0), pitch = navmath::deg_to_rad(-3.0),
+               yaw = navmath::deg_to_rad(130.0);
+  Feed f;
+  f.gnss_hz = 0.0;
+  f.mag_hz = 50.0;
+  feed(est, still(roll, pitch, yaw), 0.0, 3.0, f);
+  NavState n;
+  est.output(n);
+  ASSERT_TRUE(n.validity & kNavAttitudeValid);
+  EXPECT_TRUE(n.validity & kNavHeadingValid);
+  EXPECT_NEAR(n.euler_rad[0], roll, navmath::deg_to_rad(0.1));
+  EXPECT_NEAR(n.euler_rad[1], pitch, navmath::deg_to_rad(0.1));
+  EXPECT_NEAR(navmath::wrap_pi(yaw_of(n) - yaw), 0.0, navmath::deg_to_rad(0.5));
+  // no fix yet: attitude only
+  EXPECT_FALSE(n.validity & kNavPositionValid);
+  EXPECT_TRUE(std::isnan(n.lat_deg));
+  EXPECT_TRUE(n.health & kHealthAtRest);
+}
+
+TEST(InsEstimator, StaticAlignmentWithoutMagnetometerTakesHeadingFromCourseOnceMoving) {
+  InsEstimator est;
+  est.configure(InsParams{}, SiteInfo{});
+  const double yaw = navmath::deg_to_rad(-120.0);
+  const Trajectory traj = drive(yaw, 5.0, 1.0, 8.0);
+  Feed f;
+  feed(est, traj, 0.0, 4.0, f);
+  NavState n;
+  est.output(n);
+  EXPECT_TRUE(n.validity & kNavAttitudeValid);
+  EXPECT_FALSE(n.validity & kNavHeadingValid);
+  EXPECT_TRUE(n.health & kHealthInitialising);
+  EXPECT_TRUE(n.health & kHealthNoMag);
+  feed(est, traj, 4.0, 20.0, f);
+  est.output(n);
+  EXPECT_TRUE(n.validity & kNavHeadingValid);
+  EXPECT_NEAR(navmath::wrap_pi(yaw_of(n) - yaw), 0.0, navmath::deg_to_rad(1.0));
+  EXPECT_FALSE(n.health & kHealthInitialising);
+}
+
+TEST(InsEstimator, AlignsInMotionFromGnssWhenNeverAtRest) {
+  InsEstimator est;
+  est.configure(InsParams{}, SiteInfo{});
+  const double yaw = navmath::deg_to_rad(60.0);
+  const Trajectory traj = [yaw](double t) {  // already rolling at 1 m/s, accelerating at 1 m/s^2
+    Kinematics k = drive(yaw, 0.0, 1.0, 1e9)(t + 1.0);
+    k.p_ned_m -= drive(yaw, 0.0, 1.0, 1e9)(1.0).p_ned_m;
+    return k;
+  };
+  Feed f;
+  f.err.gyro_bias_rad_s = {0.0, 0.0, 0.0};
+  feed(est, traj, 0.0, 0.8, f);
+  EXPECT_FALSE(est.aligned());  // below align_speed_m_s
+  feed(est, traj, 0.8, 5.0, f);
+  ASSERT_TRUE(est.aligned());
+  NavState n;
+  est.output(n);
+  EXPECT_TRUE(n.validity & kNavPositionValid);
+  EXPECT_NEAR(navmath::wrap_pi(yaw_of(n) - yaw), 0.0, navmath::deg_to_rad(1.0));
+  EXPECT_NEAR(n.euler_rad[0], 0.0, navmath::deg_to_rad(1.0));
+  EXPECT_NEAR(n.euler_rad[1], 0.0, navmath::deg_to_rad(1.0));
+  const Kinematics k = traj(5.0 - 0.01);
+  EXPECT_LT((navmath::to_eigen(n.v_ned_m_s) - k.v_ned_m_s).norm(), 0.2);
+}
+
+TEST(InsEstimator, FirstFixIsTheOriginAndPositionFollowsGnss) {
+  InsEstimator est;
+  est.configure(InsParams{}, SiteInfo{});
+  const Trajectory traj = drive(0.3, 3.0, 1.0, 5.0);
+  Feed f;
+  feed(est, traj, 0.0, 30.0, f);
+  NavState n;
+  est.output(n);
+  ASSERT_TRUE(n.validity & kNavPositionValid);
+  // origin = first fix (taken at t = 0 minus the latency: still at rest at the start)
+  const wgs84::Geodetic o = wgs84::geodetic_from_ned(kTestOrigin, traj(0.0).p_ned_m);
+  EXPECT_NEAR(n.origin_lat_deg, navmath::rad_to_deg(o.lat_rad), 1e-9);
+  EXPECT_NEAR(n.origin_lon_deg, navmath::rad_to_deg(o.lon_rad), 1e-9);
+  const Vector3d truth = traj(30.0 - 0.01).p_ned_m;
+  EXPECT_LT((navmath::to_eigen(n.p_ned_m) - truth).norm(), 0.2);
+  EXPECT_TRUE(std::isfinite(n.pos_var_m2[0]));
+}
+
+TEST(InsEstimator, UsesFixedOriginFromSite) {
+  InsEstimator est;
+  SiteInfo site;
+  site.origin_lat_deg = navmath::rad_to_deg(kTestOrigin.lat_rad) + 0.001;  // ~111 m south of it
+  site.origin_lon_deg = navmath::rad_to_deg(kTestOrigin.lon_rad);
+  site.origin_alt_m = kTestOrigin.alt_m;
+  est.configure(InsParams{}, site);
+  Feed f;
+  feed(est, still(0.0, 0.0, 0.0), 0.0, 5.0, f);
+  NavState n;
+  est.output(n);
+  ASSERT_TRUE(n.validity & kNavPositionValid);
+  EXPECT_NEAR(n.p_ned_m[0], -wgs84::meridian_radius_m(kTestOrigin.lat_rad) * navmath::deg_to_rad(0.001), 0.5);
+}
+
+TEST(InsEstimator, ZeroVelocityUpdatesHoldAStationaryVehicleAndLearnGyroBias) {
+  // A gyro bias tilts the solution and leaks gravity into velocity; at rest ZUPT + ZARU stop it.
+  Feed f;
+  f.gnss_hz = 0.0;
+  f.err.gyro_bias_rad_s = {0.004, -0.003, 0.002};
+  InsParams with{}, without{};
+  without.zupt = false;
+  InsEstimator a, b;
+  a.configure(with, SiteInfo{});
+  b.configure(without, SiteInfo{});
+  feed(a, still(0.0, 0.0, 0.5), 0.0, 30.0, f);
+  feed(b, still(0.0, 0.0, 0.5), 0.0, 30.0, f);
+  const Vector3d va = a.filter().x.nav.v_ned_m_s, vb = b.filter().x.nav.v_ned_m_s;
+  EXPECT_LT(va.norm(), 0.02);
+  EXPECT_GT(vb.norm(), 1.0);  // ~ g * b * t^2 / 2
+  EXPECT_LT((a.filter().x.gyro_bias_rad_s - f.err.gyro_bias_rad_s).head<2>().norm(), 2e-4);
+}
+
+double cross_track_after_outage(bool nhc) {
+  InsParams p{};
+  p.nhc = nhc;
+  InsEstimator est;
+  est.configure(p, SiteInfo{});
+  const double yaw = navmath::deg_to_rad(30.0);
+  const Trajectory traj = drive(yaw, 3.0, 1.0, 10.0);
+  Feed f;
+  f.gnss_until_s = 60.0;  // then 30 s without GNSS
+  f.err.accel_bias_m_s2 = {0.0, 0.03, 0.0};
+  f.err.gyro_bias_rad_s = {0.0, 0.0, 0.0005};
+  feed(est, traj, 0.0, 90.0, f);
+  NavState n;
+  est.output(n);
+  EXPECT_TRUE(n.health & kHealthDeadReckoning);
+  const Vector3d err = navmath::to_eigen(n.p_ned_m) - traj(90.0 - 0.01).p_ned_m;
+  const Vector3d side(-std::sin(yaw), std::cos(yaw), 0.0);
+  return std::abs(err.dot(side));
+}
+
+TEST(InsEstimator, NonHolonomicConstraintCutsSidewaysDriftInAnOutage) {
+  const double with = cross_track_after_outage(true);
+  const double without = cross_track_after_outage(false);
+  EXPECT_LT(with, 0.5 * without) << "with " << with << " m, without " << without << " m";
+}
+
+TEST(InsEstimator, DeadReckoningCovarianceGrowsAndRecoversWithGnss) {
+  InsEstimator est;
+  est.configure(InsParams{}, SiteInfo{});
+  const Trajectory traj = drive(1.0, 3.0, 1.0, 10.0);
+  Feed f;
+  f.gnss_until_s = 40.0;
+  feed(est, traj, 0.0, 40.0, f);
+  NavState n;
+  est.output(n);
+  EXPECT_FALSE(n.health & kHealthDeadReckoning);
+  double prev = n.pos_var_m2[0] + n.pos_var_m2[1];
+  const double at_loss = prev;
+  for (int k = 0; k < 20; ++k) {
+    feed(est, traj, 40.0 + k, 41.0 + k, f);
+    est.output(n);
+    const double now = n.pos_var_m2[0] + n.pos_var_m2[1];
+    EXPECT_GT(now, prev) << "second " << k;
+    prev = now;
+  }
+  EXPECT_TRUE(n.health & kHealthDeadReckoning);
+  EXPECT_GT(prev, 2.0 * at_loss);
+  f.gnss_until_s = 1e9;
+  feed(est, traj, 60.0, 65.0, f);
+  est.output(n);
+  EXPECT_FALSE(n.health & kHealthDeadReckoning);
+  EXPECT_LT(n.pos_var_m2[0] + n.pos_var_m2[1], prev);
+}
+
+TEST(InsEstimator, RejectsAnOutlierFixAndReportsItsTestRatio) {
+  InsEstimator est;
+  est.configure(InsParams{}, SiteInfo{});
+  const Trajectory traj = drive(0.0, 3.0, 1.0, 10.0);
+  Feed f;
+  feed(est, traj, 0.0, 30.0, f);
+  NavState before;
+  est.output(before);
+  GnssFix bad = fix_at(traj, 30.0);
+  bad.lat_deg += 0.005;  // ~550 m north
+  bad.t_ns = to_ns(30.0);
+  est.on_gnss(bad);
+  NavState after;
+  est.output(after);
+  EXPECT_GT(after.gnss_pos_test_ratio, 1.0f);
+  EXPECT_TRUE(after.health & kHealthGnssRejected);
+  EXPECT_LT(std::abs(after.p_ned_m[0] - before.p_ned_m[0]), 1.0);
+}
+
+TEST(InsEstimator, IgnoresFixesWithoutPositionAndBadImuSamples) {
+  InsEstimator est;
+  est.configure(InsParams{}, SiteInfo{});
+  GnssFix none;
+  none.t_ns = 1;
+  est.on_gnss(none);  // fix_type kNone, NaN position
+  ImuSample bad;
+  bad.t_ns = 2;
+  bad.gyro_rad_s = {kNaN, 0.0, 0.0};
+  est.on_imu(bad);
+  EXPECT_EQ(est.dropped_samples(), 1u);
+  NavState n;
+  est.output(n);
+  EXPECT_FALSE(n.validity & kNavPositionValid);
+}
+
+TEST(InsEstimator, ReinitialisesFromAnotherEstimate) {
+  InsEstimator est;
+  est.configure(InsParams{}, SiteInfo{});
+  NavState from;
+  from.validity = kNavAttitudeValid | kNavHeadingValid | kNavVelocityValid | kNavPositionValid;
+  from.q_nb = navmath::to_array(navmath::quat_from_euler(0.0, 0.0, 1.2));
+  from.v_ned_m_s = {3.0, 4.0, 0.0};
+  from.lat_deg = 30.0;
+  from.lon_deg = 10.0;
+  from.alt_m = 50.0;
+  from.pos_var_m2 = {4.0, 4.0, 9.0};
+  est.reinitialise(from);
+  NavState n;
+  est.output(n);
+  EXPECT_TRUE(n.validity & kNavPositionValid);
+  EXPECT_NEAR(n.lat_deg, 30.0, 1e-12);
+  EXPECT_NEAR(n.euler_rad[2], 1.2, 1e-9);
+  EXPECT_NEAR(n.v_ned_m_s[1], 4.0, 1e-12);
+}
+
+TEST(InsOptions, DefaultsMatchParams) {
+  // Every declared default, loaded over a struct of different values, gives the struct's defaults.
+  const OptionTable t = ins_options();
+  std::string doc;
+  for (std::size_t i = 0; i < t.size; ++i) {
+    if (t.specs[i].default_toml != nullptr && t.specs[i].default_toml[0] != '\0') {
+      doc += std::string(t.specs[i].key) + " = " + t.specs[i].default_toml + "\n";
+    }
+  }
+  const toml::table table = toml::parse(doc);
+  InsParams p{};
+  // Scramble the struct first so that loading really has to put each value back.
+  p.gyro_noise_rad_s_sqrt_hz = p.accel_noise_m_s2_sqrt_hz = p.gnss_uere_m = p.nhc_rate_hz = -1.0;
+  p.zupt = p.nhc = p.mag_heading = false;
+  p.gnss_reset_after_rejections = -1;
+  ASSERT_TRUE(load_ins_params(table, p).is_ok());
+  const InsParams d{};
+#define INSD_EXPECT_SAME(field) EXPECT_EQ(p.field, d.field) << #field
+  INSD_EXPECT_SAME(gyro_noise_rad_s_sqrt_hz); INSD_EXPECT_SAME(accel_noise_m_s2_sqrt_hz);
+  INSD_EXPECT_SAME(gyro_bias_walk_rad_s2_sqrt_hz); INSD_EXPECT_SAME(accel_bias_walk_m_s3_sqrt_hz);
+  INSD_EXPECT_SAME(gyro_bias_init_rad_s); INSD_EXPECT_SAME(accel_bias_init_m_s2);
+  INSD_EXPECT_SAME(align_static_s); INSD_EXPECT_SAME(align_speed_m_s);
+  INSD_EXPECT_SAME(align_tilt_sigma_deg); INSD_EXPECT_SAME(align_heading_sigma_deg);
+  INSD_EXPECT_SAME(gnss_uere_m); INSD_EXPECT_SAME(gnss_vdop_per_hdop);
+  INSD_EXPECT_SAME(gnss_vel_noise_m_s); INSD_EXPECT_SAME(gnss_latency_s);
+  INSD_EXPECT_SAME(gnss_gate_scale); INSD_EXPECT_SAME(gnss_reset_after_rejections);
+  INSD_EXPECT_SAME(gnss_timeout_s); INSD_EXPECT_SAME(zupt); INSD_EXPECT_SAME(zupt_noise_m_s);
+  INSD_EXPECT_SAME(zaru_noise_rad_s); INSD_EXPECT_SAME(rest_window_s);
+  INSD_EXPECT_SAME(rest_gyro_std_rad_s); INSD_EXPECT_SAME(rest_accel_std_m_s2);
+  INSD_EXPECT_SAME(rest_accel_shift_m_s2); INSD_EXPECT_SAME(rest_max_speed_m_s);
+  INSD_EXPECT_SAME(nhc); INSD_EXPECT_SAME(nhc_noise_m_s); INSD_EXPECT_SAME(nhc_vertical_noise_m_s);
+  INSD_EXPECT_SAME(nhc_rate_hz); INSD_EXPECT_SAME(mag_heading);
+  INSD_EXPECT_SAME(mag_heading_noise_deg); INSD_EXPECT_SAME(mag_norm_tolerance);
+  INSD_EXPECT_SAME(mag_dip_tolerance_deg); INSD_EXPECT_SAME(mag_rate_hz);
+#undef INSD_EXPECT_SAME
+  EXPECT_EQ(p.lever_arm_m, d.lever_arm_m);
+}
+
+TEST(InsOptions, RejectsOutOfRangeValue) {
+  const toml::table t = toml::parse("gnss_uere_m = -3.0");
+  InsParams p{};
+  const Status st = load_ins_params(t, p);
+  EXPECT_FALSE(st.is_ok());
+  EXPECT_NE(st.message().find("gnss_uere_m"), std::string::npos);
+}
+
+}  // namespace
+}  // namespace insd::ins::testing

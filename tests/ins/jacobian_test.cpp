@@ -1,0 +1,131 @@
+// The filter's linearisation against finite differences of the models it linearises: F against
+// the nominal mechanisation, each H against its measurement function.
+#include <cmath>
+
+#include <gtest/gtest.h>
+
+#include "insd/ins/error_state.hpp"
+#include "insd/ins/observations.hpp"
+#include "insd/navmath/angles.hpp"
+#include "insd/navmath/rotation.hpp"
+
+namespace insd::ins {
+namespace {
+
+using Eigen::Vector3d;
+
+// A moving, tilted state with biases: every block of F and H is non-zero here.
+FullState sample_state() {
+  FullState x;
+  x.nav.q_nb = navmath::quat_from_euler(0.1, -0.2, 2.3);
+  x.nav.v_ned_m_s = {12.0, -7.0, 0.8};
+  x.nav.lat_rad = 0.8;
+  x.nav.lon_rad = -1.3;
+  x.nav.alt_m = 420.0;
+  x.gyro_bias_rad_s = {0.01, -0.02, 0.005};
+  x.accel_bias_m_s2 = {0.1, -0.05, 0.2};
+  return x;
+}
+
+const Vector3d kGyro(0.3, -0.2, 0.5);
+const Vector3d kAccel(1.5, -2.0, -9.5);
+
+FullState perturbed(const FullState& x, int j, double eps) {
+  FullState y = x;
+  StateVec dx = StateVec::Zero();
+  dx(j) = eps;
+  inject(y, dx);
+  return y;
+}
+
+TEST(ErrorModel, TransitionMatchesFiniteDifferenceOfMechanisation) {
+  const FullState x = sample_state();
+  const double dt = 2e-4;
+  const StateMat f = error_dynamics(x, kGyro, kAccel);
+  const StateMat phi_model = StateMat::Identity() + f * dt + 0.5 * f * f * dt * dt;
+  FullState x_prop = x;
+  propagate_nominal(x_prop, kGyro, kAccel, dt);
+  for (int j = 0; j < kStates; ++j) {
+    // Central differences cancel the second-order terms, so the steps can be large enough for
+    // the rounding of latitude in radians (~1e-9 m) to stay far below the effects measured.
+    const double eps = (j >= kPos && j < kPos + 3) ? 1e-1 : 1e-3;
+    FullState xp = perturbed(x, j, eps), xm = perturbed(x, j, -eps);
+    propagate_nominal(xp, kGyro, kAccel, dt);
+    propagate_nominal(xm, kGyro, kAccel, dt);
+    const StateVec col = (error_between(x_prop, xp) - error_between(x_prop, xm)) / (2.0 * eps);
+    for (int i = 0; i < kStates; ++i) {
+      // Compare d(dx)/dt. Not in the model: the transport rate's and gravity's dependence on the
+      // horizontal position (~1e-7 per unit error) and the body's rotation within the step
+      // (dt |w| |f| ~ 1e-3).
+      const double num = (col(i) - (i == j ? 1.0 : 0.0)) / dt;
+      const double mod = (phi_model(i, j) - (i == j ? 1.0 : 0.0)) / dt;
+      EXPECT_NEAR(num, mod, 1e-3 + 2e-3 * std::abs(mod)) << "F(" << i << ", " << j << ")";
+    }
+  }
+}
+
+template <int M, typename Fn>
+void expect_jacobian_matches(const FullState& x, const Observation<M>& o, Fn observe,
+                             bool wrap_angles = false) {
+  for (int j = 0; j < kStates; ++j) {
+    const double eps = (j >= kPos && j < kPos + 3) ? 1e-3 : 1e-6;
+    const Eigen::Matrix<double, M, 1> hp = observe(perturbed(x, j, eps)).predicted;
+    const Eigen::Matrix<double, M, 1> hm = observe(perturbed(x, j, -eps)).predicted;
+    for (int i = 0; i < M; ++i) {
+      double diff = hp(i) - hm(i);
+      if (wrap_angles) diff = navmath::wrap_pi(diff);
+      const double num = diff / (2.0 * eps);
+      EXPECT_NEAR(num, o.h(i, j), 1e-5 + 1e-4 * std::abs(o.h(i, j))) << "H(" << i << ", " << j << ")";
+    }
+  }
+}
+
+TEST(Observations, AntennaPositionJacobianMatchesFiniteDifference) {
+  const FullState x = sample_state();
+  const Vector3d lever(0.8, -0.3, -1.2);
+  auto fn = [&](const FullState& y) { return observe_antenna_position(y, x.nav, lever); };
+  expect_jacobian_matches<3>(x, fn(x), fn);
+}
+
+TEST(Observations, AntennaVelocityJacobianMatchesFiniteDifference) {
+  const FullState x = sample_state();
+  const Vector3d lever(0.8, -0.3, -1.2);
+  auto fn = [&](const FullState& y) { return observe_antenna_velocity_ne(y, kGyro, lever); };
+  expect_jacobian_matches<2>(x, fn(x), fn);
+}
+
+TEST(Observations, ZeroVelocityJacobianMatchesFiniteDifference) {
+  const FullState x = sample_state();
+  auto fn = [](const FullState& y) { return observe_velocity_ned(y); };
+  expect_jacobian_matches<3>(x, fn(x), fn);
+}
+
+TEST(Observations, NonHolonomicJacobianMatchesFiniteDifference) {
+  const FullState x = sample_state();
+  auto fn = [](const FullState& y) { return observe_body_lateral_vertical_velocity(y); };
+  expect_jacobian_matches<2>(x, fn(x), fn);
+}
+
+TEST(Observations, YawJacobianMatchesFiniteDifference) {
+  const FullState x = sample_state();
+  auto fn = [](const FullState& y) { return observe_yaw(y); };
+  expect_jacobian_matches<1>(x, fn(x), fn, true);
+}
+
+TEST(Observations, GyroAtRestJacobianMatchesFiniteDifference) {
+  const FullState x = sample_state();
+  auto fn = [](const FullState& y) { return observe_gyro_at_rest(y); };
+  expect_jacobian_matches<3>(x, fn(x), fn);
+}
+
+TEST(ErrorModel, InjectAndErrorBetweenAreInverse) {
+  const FullState x = sample_state();
+  StateVec dx;
+  for (int i = 0; i < kStates; ++i) dx(i) = 1e-3 * (i + 1) * ((i % 2) ? -1.0 : 1.0);
+  FullState y = x;
+  inject(y, dx);
+  EXPECT_LT((error_between(x, y) - dx).norm(), 1e-6);
+}
+
+}  // namespace
+}  // namespace insd::ins
