@@ -19,3 +19,13 @@ add_dependencies(test_dds_failure insd-echo)
 insd_add_bench(bench_dds SOURCES bench_dds.cpp LIBS insd_dds_sink GTest::gtest)
 target_compile_definitions(bench_dds PRIVATE ${dds_test_defs})
 add_dependencies(bench_dds insd-echo)
+
+# End to end with the service itself (skips itself when insd is not built).
+insd_add_test(test_dds_end_to_end SOURCES end_to_end_test.cpp LIBS insd_dds_sink TIMEOUT 120)
+target_compile_definitions(test_dds_end_to_end PRIVATE ${dds_test_defs})
+add_dependencies(test_dds_end_to_end insd-echo)
+foreach(needed insd insd_plugin_sim insd_plugin_complementary)
+  if(TARGET ${needed})
+    add_dependencies(test_dds_end_to_end ${needed})
+  endif()
+endforeach()

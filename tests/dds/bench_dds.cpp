@@ -14,7 +14,6 @@
 
 #include <cstdio>
 #include <fstream>
-#include <regex>
 
 #include <benchmark/benchmark.h>
 
@@ -25,17 +24,13 @@ namespace {
 using namespace insd::dds::test;
 using namespace std::chrono_literals;
 
-// Google Benchmark has no gtest context: report failures through the state instead.
 bool parse_stats(const std::string& line, double& p50, double& p99, double& max, double& received) {
-  static const std::regex re(
-      R"re("received":(\d+).*"stamp_age_ms":\{"p50":([-0-9.e]+),"p99":([-0-9.e]+),"max":([-0-9.e]+)\})re");
-  std::smatch m;
-  if (!std::regex_search(line, m, re)) return false;
-  received = std::stod(m[1]);
-  p50 = std::stod(m[2]);
-  p99 = std::stod(m[3]);
-  max = std::stod(m[4]);
-  return true;
+  std::size_t at = 0;
+  received = number_after(line, "\"received\":");
+  p50 = number_after(line, "\"stamp_age_ms\":{\"p50\":", 0, &at);
+  p99 = number_after(line, "\"p99\":", at, &at);
+  max = number_after(line, "\"max\":", at);
+  return !std::isnan(received) && !std::isnan(p50) && !std::isnan(p99) && !std::isnan(max);
 }
 
 std::unique_ptr<insd::dds::DdsSink> bench_sink(const std::string& ns) {
@@ -98,17 +93,21 @@ void BM_DdsperfRoundTrip(benchmark::State& state) {
       state.SkipWithError("cannot run ddsperf ping (cyclonedds-tools installed?)");
       return;
     }
-    static const std::regex re(R"re(50% ([0-9.]+)us 90% [0-9.]+us 99% ([0-9.]+)us max ([0-9.]+)us cnt (\d+))re");
     double p50 = 0, p99 = 0, max = 0, cnt = 0;
     char buf[512];
     while (std::fgets(buf, sizeof buf, p) != nullptr) {
-      std::cmatch m;
-      if (std::regex_search(buf, m, re)) {  // keep the last full second
-        p50 = std::stod(m[1].str());
-        p99 = std::stod(m[2].str());
-        max = std::stod(m[3].str());
-        cnt = std::stod(m[4].str());
-      }
+      const std::string line = buf;
+      std::size_t at = 0;
+      const double l50 = number_after(line, " 50% ", 0, &at);
+      if (std::isnan(l50)) continue;
+      const double l99 = number_after(line, " 99% ", at, &at);
+      const double lmax = number_after(line, " max ", at, &at);
+      const double lcnt = number_after(line, " cnt ", at);
+      if (std::isnan(l99) || std::isnan(lmax) || std::isnan(lcnt)) continue;
+      p50 = l50;  // keep the last full second
+      p99 = l99;
+      max = lmax;
+      cnt = lcnt;
     }
     pclose(p);
     std::this_thread::sleep_for(2500ms);  // let pong run out

@@ -163,13 +163,10 @@ struct Child {
   }
 };
 
-inline std::unique_ptr<Child> spawn_echo(const std::vector<std::string>& extra) {
+inline std::unique_ptr<Child> spawn_process(std::vector<std::string> args) {
   auto child = std::make_unique<Child>();
   static int n = 0;
   child->out_path = "/tmp/insd_dds_test_" + std::to_string(getpid()) + "_" + std::to_string(n++) + ".out";
-  std::vector<std::string> args = {echo_binary(), "--domain", std::to_string(test_domain()), "--cyclone-config",
-                                   loopback_config()};
-  args.insert(args.end(), extra.begin(), extra.end());
   std::vector<char*> argv;
   for (auto& a : args) argv.push_back(a.data());
   argv.push_back(nullptr);
@@ -182,6 +179,32 @@ inline std::unique_ptr<Child> spawn_echo(const std::vector<std::string>& extra) 
   return child;
 }
 
+inline std::unique_ptr<Child> spawn_echo(const std::vector<std::string>& extra) {
+  std::vector<std::string> args = {echo_binary(), "--domain", std::to_string(test_domain()), "--cyclone-config",
+                                   loopback_config()};
+  args.insert(args.end(), extra.begin(), extra.end());
+  return spawn_process(std::move(args));
+}
+
 inline std::int64_t mono_now_ns() { return monotonic_now_ns(); }
+
+// The number right after the first `key` at or after `from` in a line of insd-echo JSON (or any
+// text); NaN when the key is absent. `next` receives where the number starts. (No std::regex:
+// GCC 12's <regex> trips -Wmaybe-uninitialized under -O2 with ASan.)
+inline double number_after(const std::string& line, const std::string& key, std::size_t from = 0,
+                           std::size_t* next = nullptr) {
+  const auto at = line.find(key, from);
+  if (at == std::string::npos) return std::nan("");
+  if (next != nullptr) *next = at + key.size();
+  return std::strtod(line.c_str() + at + key.size(), nullptr);
+}
+
+// The "topic" of a line of insd-echo --json output ("" when it has none).
+inline std::string json_topic(const std::string& line) {
+  const std::string key = "{\"topic\":\"";
+  if (line.rfind(key, 0) != 0) return "";
+  const auto end = line.find('"', key.size());
+  return end == std::string::npos ? "" : line.substr(key.size(), end - key.size());
+}
 
 }  // namespace insd::dds::test

@@ -1,7 +1,6 @@
 // The sink in this process, subscribers in other processes (insd-echo), over loopback only.
 #include <csignal>
 #include <map>
-#include <regex>
 #include <set>
 
 #include "dds_test_support.hpp"
@@ -39,18 +38,14 @@ int publish_until_done(insd::dds::DdsSink& sink, std::vector<Child*> children, s
 }
 
 std::int64_t stamp_of(const std::string& line) {
-  static const std::regex header(R"("stamp":\{"sec":(-?\d+),"nanosec":(\d+)\})");
-  static const std::regex insd(R"("utc_ns":(-?\d+))");
-  std::smatch m;
-  if (std::regex_search(line, m, header)) return std::stoll(m[1]) * 1'000'000'000 + std::stoll(m[2]);
-  if (std::regex_search(line, m, insd)) return std::stoll(m[1]);
-  return -1;
-}
-
-double number_after(const std::string& line, const std::string& key) {
-  const auto at = line.find(key);
-  if (at == std::string::npos) return std::nan("");
-  return std::strtod(line.c_str() + at + key.size(), nullptr);
+  std::size_t next = 0;
+  const double sec = number_after(line, "\"stamp\":{\"sec\":", 0, &next);
+  if (!std::isnan(sec)) {
+    return static_cast<std::int64_t>(sec) * 1'000'000'000 +
+           static_cast<std::int64_t>(number_after(line, "\"nanosec\":", next));
+  }
+  const auto at = line.find("\"utc_ns\":");
+  return at == std::string::npos ? -1 : std::strtoll(line.c_str() + at + 9, nullptr, 10);
 }
 
 TEST(DdsLoopback, AnotherProcessReceivesEveryTopicWithIncreasingStampsAndRosValues) {
@@ -63,10 +58,9 @@ TEST(DdsLoopback, AnotherProcessReceivesEveryTopicWithIncreasingStampsAndRosValu
   EXPECT_TRUE(echo->succeeded()) << "insd-echo did not receive " << kSamples << " samples of every topic";
 
   std::map<std::string, std::vector<std::string>> by_topic;
-  static const std::regex topic_re(R"re(^\{"topic":"([^"]+)")re");
   for (const auto& line : echo->lines()) {
-    std::smatch m;
-    if (std::regex_search(line, m, topic_re)) by_topic[m[1]].push_back(line);
+    const std::string topic = json_topic(line);
+    if (!topic.empty()) by_topic[topic].push_back(line);
   }
   for (const auto& info : insd::dds::topic_catalogue()) {
     const std::string name = "rt/" + ns + "/" + info.key;
