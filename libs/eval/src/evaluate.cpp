@@ -167,11 +167,14 @@ Evaluation evaluate(const std::vector<TruthSample>& truth, const asl::DatasetInf
   }
   ev.scores.scored = inclinations.size();
   if (inclinations.empty()) {
+    const std::int64_t est_first = estimate.samples().front().t_ns - options.time_offset_ns;
+    const std::int64_t est_last = estimate.samples().back().t_ns - options.time_offset_ns;
+    const bool overlap = !truth.empty() && est_first <= truth.back().t_ns && est_last >= truth.front().t_ns;
     std::ostringstream msg;
-    msg << "no sample to score: the estimate covers [" << estimate.samples().front().t_ns << ", "
-        << estimate.samples().back().t_ns << "] ns";
+    msg << "no sample to score: the estimate covers [" << est_first << ", " << est_last << "] ns";
     if (!truth.empty()) msg << ", the truth [" << truth.front().t_ns << ", " << truth.back().t_ns << "] ns";
-    msg << " (a real-time recording must be aligned to the data set's clock)";
+    msg << (overlap ? " (no moving sample with a finite truth where they overlap)"
+                    : " (a real-time recording must be aligned to the data set's clock)");
     ev.problem = msg.str();
     return ev;
   }
