@@ -29,3 +29,7 @@ foreach(needed insd insd_plugin_sim insd_plugin_complementary)
     add_dependencies(test_dds_end_to_end ${needed})
   endif()
 endforeach()
+
+# insd-echo's YAML/JSON writer, compiled straight from the tool's folder.
+insd_add_test(test_dds_echo_emitter SOURCES emitter_test.cpp ${CMAKE_SOURCE_DIR}/tools/insd-echo/emitter.cpp TIMEOUT 30)
+target_include_directories(test_dds_echo_emitter PRIVATE ${CMAKE_SOURCE_DIR}/tools/insd-echo)
