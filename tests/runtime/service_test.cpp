@@ -5,7 +5,13 @@
 
 #include <time.h>
 
+#include <signal.h>
+#include <unistd.h>
+
 #include <atomic>
+#include <chrono>
+#include <cstdio>
+#include <thread>
 #include <cstring>
 #include <mutex>
 #include <vector>
@@ -211,4 +217,57 @@ recovery_s = 5.0
   // 5 s of health later the primary is back.
   EXPECT_EQ(capture->nav[800].active, 0);
   EXPECT_EQ(capture->nav[800].failovers, 2);
+}
+
+namespace {
+
+std::string write_file(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/" + name;
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  return path;
+}
+
+std::string realtime_config(const std::string& primary) {
+  return with_plugins("[[source]]\nplugin = \"test_imu\"\nsamples = 0\nfast = false\n\n[estimator]\nprimary = \"" +
+                      primary + "\"\n");
+}
+
+}  // namespace
+
+// SIGHUP re-reads the file and swaps the estimators between two cycles; the source and the
+// sink keep running (no record lost from the ring, the output never stops).
+TEST(Service, SighupSwapsEstimatorsAndRefusesABadConfig) {
+  const std::string path = write_file("reload.toml", realtime_config("test_gyro"));
+  loader::PluginLoader loader;
+  config::LoadResult cfg = config::load_service_config(path, loader);
+  ASSERT_TRUE(cfg.config) << config::format_issues(cfg.issues);
+  core::Service service(std::move(*cfg.config), loader);
+  auto sink = std::make_unique<CaptureSink>();
+  CaptureSink* capture = sink.get();
+  service.add_sink("capture", std::move(sink), 1 << 14);
+  ASSERT_TRUE(service.build().is_ok());
+  ASSERT_TRUE(service.start().is_ok());
+  std::thread operator_([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    write_file("reload.toml", realtime_config("no_such_estimator"));  // a bad edit first
+    kill(getpid(), SIGHUP);
+    std::this_thread::sleep_for(std::chrono::milliseconds(500));
+    write_file("reload.toml", realtime_config("test_gyro2"));
+    kill(getpid(), SIGHUP);
+  });
+  EXPECT_EQ(service.run_until_stopped(2.0), 0);
+  operator_.join();
+  EXPECT_EQ(service.estimator_swaps(), 1u);  // only the good edit was taken
+  ASSERT_GT(capture->nav.size(), 100u);
+  EXPECT_STREQ(capture->nav.front().estimator, "test_gyro");
+  EXPECT_STREQ(capture->nav.back().estimator, "test_gyro2");
+  // Continuous output across the swap: no gap longer than a few cycles in validity time.
+  for (std::size_t i = 1; i < capture->nav.size(); ++i)
+    EXPECT_LT(capture->nav[i].t_ns - capture->nav[i - 1].t_ns, 100'000'000) << i;
+  // The new estimator started from the published attitude, so yaw goes on, not from zero.
+  EXPECT_GT(capture->nav.back().euler_rad[2], 0.15);
+  const Diagnostics& d = capture->diag.back();
+  EXPECT_EQ(d.sources[0].records_in, d.sources[0].consumed + d.sources[0].dropped);
 }

@@ -113,6 +113,7 @@ void EstimatorStage::publish(std::int64_t now_ns, const DeadlineStats& deadline)
     } else {
       nav.utc_ns = 0;
     }
+    last_nav_ = nav;
     forward(scratch_);
     ++published_;
   }

@@ -67,10 +67,8 @@ Service::Service(config::ServiceConfig config, loader::PluginLoader& loader)
     : config_(std::move(config)), loader_(loader) {}
 
 Service::~Service() {
-  if (estimator_.joinable() || !sources_.empty()) {
-    request_stop();
-    shutdown();
-  }
+  request_stop();
+  shutdown();
 }
 
 void Service::add_sink(std::string name, std::unique_ptr<Sink> sink, std::size_t ring_capacity) {
@@ -126,37 +124,11 @@ Status Service::build() {
   }
 
   // Estimators.
-  if (std::isfinite(config_.estimator.declination_deg))
-    site.declination_rad = navmath::deg_to_rad(config_.estimator.declination_deg);
-  auto make_estimator = [&](const std::string& name, const toml::table& options,
-                            loader::PluginPtr<Estimator>& out) -> Status {
-    const PluginDescriptor* d = loader_.load(name, PluginKind::kEstimator, err);
-    if (d == nullptr) return Status::error(err);
-    out = loader::PluginLoader::instantiate<Estimator>(*d);
-    if (!out) return Status::error("could not instantiate estimator plugin '" + name + "'");
-    try {
-      const Status st = out->configure(PluginConfig{options, "estimator " + name, config_.path, site});
-      if (!st) return Status::error("estimator " + name + ": " + st.message());
-    } catch (const std::exception& e) {
-      return Status::error("estimator " + name + ": configure threw: " + e.what());
-    }
-    return Status::ok();
-  };
-  const auto& ec = config_.estimator;
-  if (!ec.primary.empty()) {
-    if (Status st = make_estimator(ec.primary, ec.primary_options, primary_); !st) return st;
-    if (!ec.fallback.empty())
-      if (Status st = make_estimator(ec.fallback, ec.fallback_options, fallback_); !st) return st;
-    SupervisorParams p;
-    p.disagreement_rad = navmath::deg_to_rad(ec.supervisor.disagreement_deg);
-    p.disagreement_s = ec.supervisor.disagreement_s;
-    p.recovery_s = ec.supervisor.recovery_s;
-    // Lockstep output must not depend on how fast this machine is: no update-time verdicts there.
-    p.max_update_ns = lockstep_ ? std::numeric_limits<double>::infinity() : ec.supervisor.max_update_us * 1e3;
-    p.innovation_window_s = ec.supervisor.innovation_window_s;
-    p.innovation_limit = ec.supervisor.innovation_limit;
-    supervisor_ = std::make_unique<Supervisor>(primary_.get(), ec.primary.c_str(), fallback_.get(),
-                                               ec.fallback.c_str(), p);
+  site_ = site;
+  if (!config_.estimator.primary.empty()) {
+    std::unique_ptr<EstimatorSet> set;
+    if (Status st = make_estimator_set(config_.estimator, set); !st) return st;
+    current_set_.store(set.release(), std::memory_order_release);
   }
 
   // Sinks from the config (sinks added in code are already in sinks_).
@@ -189,6 +161,101 @@ Status Service::build() {
   return Status::ok();
 }
 
+Status Service::make_estimator_set(const config::EstimatorConfig& ec, std::unique_ptr<EstimatorSet>& out) {
+  SiteInfo site = site_;
+  if (std::isfinite(ec.declination_deg)) site.declination_rad = navmath::deg_to_rad(ec.declination_deg);
+  auto set = std::make_unique<EstimatorSet>();
+  set->primary_name = ec.primary;
+  set->fallback_name = ec.fallback;
+  std::string err;
+  auto make = [&](const std::string& name, const toml::table& options,
+                  loader::PluginPtr<Estimator>& est) -> Status {
+    const PluginDescriptor* d = loader_.load(name, PluginKind::kEstimator, err);
+    if (d == nullptr) return Status::error(err);
+    est = loader::PluginLoader::instantiate<Estimator>(*d);
+    if (!est) return Status::error("could not instantiate estimator plugin '" + name + "'");
+    try {
+      const Status st = est->configure(PluginConfig{options, "estimator " + name, config_.path, site});
+      if (!st) return Status::error("estimator " + name + ": " + st.message());
+    } catch (const std::exception& e) {
+      return Status::error("estimator " + name + ": configure threw: " + e.what());
+    }
+    return Status::ok();
+  };
+  if (Status st = make(ec.primary, ec.primary_options, set->primary); !st) return st;
+  if (!ec.fallback.empty())
+    if (Status st = make(ec.fallback, ec.fallback_options, set->fallback); !st) return st;
+  SupervisorParams p;
+  p.disagreement_rad = navmath::deg_to_rad(ec.supervisor.disagreement_deg);
+  p.disagreement_s = ec.supervisor.disagreement_s;
+  p.recovery_s = ec.supervisor.recovery_s;
+  // Lockstep output must not depend on how fast this machine is: no update-time verdicts there.
+  p.max_update_ns = lockstep_ ? std::numeric_limits<double>::infinity() : ec.supervisor.max_update_us * 1e3;
+  p.innovation_window_s = ec.supervisor.innovation_window_s;
+  p.innovation_limit = ec.supervisor.innovation_limit;
+  set->supervisor = std::make_unique<Supervisor>(set->primary.get(), set->primary_name.c_str(),
+                                                 set->fallback.get(), set->fallback_name.c_str(), p);
+  out = std::move(set);
+  return Status::ok();
+}
+
+bool Service::reload(const std::string& path) {
+  config::LoadResult loaded = config::load_service_config(path, loader_);
+  if (!loaded.config) {
+    spdlog::error("SIGHUP: {} is not valid; the running configuration stays:\n{}", path,
+                  config::format_issues(loaded.issues));
+    return false;
+  }
+  const config::EstimatorConfig& ec = loaded.config->estimator;
+  if (ec.primary.empty()) {
+    spdlog::error("SIGHUP: the new configuration has no estimator; the running one stays");
+    return false;
+  }
+  std::unique_ptr<EstimatorSet> set;
+  if (Status st = make_estimator_set(ec, set); !st) {
+    spdlog::error("SIGHUP: {}; the running estimators stay", st.message());
+    return false;
+  }
+  if (loaded.config->sources.size() != config_.sources.size() || loaded.config->sinks.size() != config_.sinks.size())
+    spdlog::warn("SIGHUP: sources and sinks are not changed by a reload (restart the service for that)");
+  // Hand the new set to the estimator thread, which swaps it in at a cycle boundary.
+  delete pending_set_.exchange(set.release(), std::memory_order_acq_rel);  // a reload not yet taken
+  spdlog::info("SIGHUP: estimators {}{} configured; swapping at the next cycle", ec.primary,
+               ec.fallback.empty() ? "" : " + " + ec.fallback);
+  ++reloads_;
+  return true;
+}
+
+void Service::collect_retired_sets() {
+  delete retired_set_.exchange(nullptr, std::memory_order_acq_rel);
+}
+
+// On the estimator thread, between cycles: the new estimators start from the last published
+// estimate, so the attitude stays continuous across the swap.
+void Service::take_pending_set(EstimatorStage& stage) {
+  EstimatorSet* next = pending_set_.exchange(nullptr, std::memory_order_acq_rel);
+  if (next == nullptr) return;
+  if (retired_set_.load(std::memory_order_acquire) != nullptr) {
+    // The main thread has not freed the previous one yet: try again next cycle.
+    pending_set_.store(next, std::memory_order_release);
+    return;
+  }
+  EstimatorSet* old = current_set_.load(std::memory_order_relaxed);
+  if (stage.has_published()) {
+    next->primary->reinitialise(stage.last_nav());
+    if (next->fallback) next->fallback->reinitialise(stage.last_nav());
+  }
+  stage.set_supervisor(next->supervisor.get(), next->primary_name.c_str(), next->fallback_name.c_str());
+  current_set_.store(next, std::memory_order_release);
+  retired_set_.store(old, std::memory_order_release);
+  swaps_.fetch_add(1, std::memory_order_relaxed);
+}
+
+Supervisor* Service::supervisor() {
+  EstimatorSet* set = current_set_.load(std::memory_order_acquire);
+  return set ? set->supervisor.get() : nullptr;
+}
+
 Status Service::start() {
   if (!built_) return Status::error("start() before build()");
   // Signals are taken by the main thread only (sigtimedwait), never by a worker mid-cycle.
@@ -196,6 +263,7 @@ Status Service::start() {
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
   pthread_sigmask(SIG_BLOCK, &set, nullptr);
 
   if (config_.runtime.lock_memory) {
@@ -315,7 +383,8 @@ void Service::estimator_thread() {
   params.lockstep = lockstep_;
   params.realtime_flags = flags;
   params.priority = static_cast<std::uint8_t>(rt.priority);
-  EstimatorStage stage(source_channels_, sink_channels_, supervisor_.get(), params, estimator_stop_);
+  EstimatorSet* set = current_set_.load(std::memory_order_acquire);
+  EstimatorStage stage(source_channels_, sink_channels_, set ? set->supervisor.get() : nullptr, params, estimator_stop_);
   stage.name_estimators(config_.estimator.primary.c_str(), config_.estimator.fallback.c_str());
   if (lockstep_)
     lockstep_loop(stage);
@@ -334,6 +403,7 @@ void Service::realtime_loop(EstimatorStage& stage) {
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
     }
     const std::int64_t woke = monotonic_ns();
+    take_pending_set(stage);
     stage.drain(std::numeric_limits<std::int64_t>::max());
     stage.publish(woke, monitor.stats());
     if (stage.diagnostics_composed() != diag_seen) {
@@ -373,6 +443,7 @@ void Service::lockstep_loop(EstimatorStage& stage) {
       continue;
     }
     const std::int64_t start = monotonic_ns();
+    take_pending_set(stage);
     stage.drain(cycle_end);
     if (!ready) continue;  // a full ring was relieved; the cycle is not complete yet
     stage.publish(cycle_end, monitor.stats());
@@ -414,6 +485,7 @@ int Service::run_until_stopped(double duration_s) {
   sigemptyset(&set);
   sigaddset(&set, SIGINT);
   sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
   const std::int64_t deadline = duration_s > 0 ? monotonic_ns() + static_cast<std::int64_t>(duration_s * 1e9) : 0;
   while (!stop_requested_.load(std::memory_order_relaxed)) {
     const timespec wait{0, 50'000'000};
@@ -422,6 +494,13 @@ int Service::run_until_stopped(double duration_s) {
       spdlog::info("signal {}: stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
       break;
     }
+    if (sig == SIGHUP) {
+      if (config_.path.empty())
+        spdlog::warn("SIGHUP: no configuration file to re-read");
+      else
+        reload(config_.path);
+    }
+    collect_retired_sets();
     log_new_diagnostics();
     if (deadline != 0 && monotonic_ns() >= deadline) break;
     if (estimator_done_.load(std::memory_order_acquire)) break;  // data exhausted
@@ -440,6 +519,10 @@ void Service::shutdown() {
   estimator_done_.store(true, std::memory_order_release);
   for (auto& s : sinks_)
     if (s.thread.joinable()) s.thread.join();
+  collect_retired_sets();
+  delete pending_set_.exchange(nullptr);
+  // Sinks first (above), then the estimators: nothing uses them any more.
+  delete current_set_.exchange(nullptr);
 }
 
 }  // namespace insd::core

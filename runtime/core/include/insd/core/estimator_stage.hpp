@@ -48,6 +48,13 @@ class EstimatorStage {
   const Diagnostics& last_diagnostics() const { return diag_; }
   std::uint64_t diagnostics_composed() const { return diag_count_; }
   void name_estimators(const char* primary, const char* fallback);
+  // Between cycles only (the estimator thread): the estimators after a reload.
+  void set_supervisor(Supervisor* supervisor, const char* primary, const char* fallback) {
+    supervisor_ = supervisor;
+    name_estimators(primary, fallback);
+  }
+  bool has_published() const { return published_ > 0; }
+  const NavState& last_nav() const { return last_nav_; }
   std::uint64_t cycles_published() const { return published_; }
   void set_realtime(std::uint8_t flags, std::uint8_t priority) {
     params_.realtime_flags = flags;
@@ -67,6 +74,7 @@ class EstimatorStage {
 
   OutputRecord scratch_{};  // reused: OutputRecord is large, keep it off the stack per record
   Diagnostics diag_{};
+  NavState last_nav_{};
   std::int64_t next_diag_ns_ = 0;
   std::int64_t last_diag_ns_ = 0;
   bool have_imu_ = false;

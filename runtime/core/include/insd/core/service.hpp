@@ -50,7 +50,14 @@ class Service {
   void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
 
   bool lockstep() const { return lockstep_; }
-  Supervisor* supervisor() { return supervisor_.get(); }
+  // The supervisor of the estimators now running (changes after a reload).
+  Supervisor* supervisor();
+  // SIGHUP: re-reads `path`; if it is valid, configures new estimators on the calling thread and
+  // hands them to the estimator thread, which swaps them in between two cycles without stopping
+  // sources or sinks. A bad config is reported and the running estimators stay. Returns whether
+  // the new estimators were accepted.
+  bool reload(const std::string& path);
+  std::uint64_t estimator_swaps() const { return swaps_.load(std::memory_order_relaxed); }
   // The latest Diagnostics the estimator produced (copied for the main thread).
   Diagnostics latest_diagnostics() const;
 
@@ -90,9 +97,25 @@ class Service {
   std::vector<SinkSlot> sinks_;
   std::vector<SourceChannel*> source_channels_;
   std::vector<SinkChannel*> sink_channels_;
-  loader::PluginPtr<Estimator> primary_;
-  loader::PluginPtr<Estimator> fallback_;
-  std::unique_ptr<Supervisor> supervisor_;
+  // The estimators and their supervisor, swapped as a whole on reload. Ownership: the main
+  // thread creates a set and publishes it in pending_set_; the estimator thread moves it to
+  // current_set_ and the old one to retired_set_; the main thread deletes retired sets. So the
+  // real-time thread never allocates or frees.
+  struct EstimatorSet {
+    loader::PluginPtr<Estimator> primary;
+    loader::PluginPtr<Estimator> fallback;
+    std::unique_ptr<Supervisor> supervisor;
+    std::string primary_name, fallback_name;
+  };
+  Status make_estimator_set(const config::EstimatorConfig& ec, std::unique_ptr<EstimatorSet>& out);
+  void take_pending_set(EstimatorStage& stage);
+  void collect_retired_sets();
+  std::atomic<EstimatorSet*> current_set_{nullptr};
+  std::atomic<EstimatorSet*> pending_set_{nullptr};
+  std::atomic<EstimatorSet*> retired_set_{nullptr};
+  std::atomic<std::uint64_t> swaps_{0};
+  std::uint64_t reloads_ = 0;
+  SiteInfo site_{};
 
   std::atomic<bool> stop_requested_{false};  // from a signal, the duration, or a fatal error
   std::atomic<bool> sources_stop_{false};    // tells source run() loops to return
