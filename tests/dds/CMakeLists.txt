@@ -33,3 +33,4 @@ endforeach()
 # insd-echo's YAML/JSON writer, compiled straight from the tool's folder.
 insd_add_test(test_dds_echo_emitter SOURCES emitter_test.cpp ${CMAKE_SOURCE_DIR}/tools/insd-echo/emitter.cpp TIMEOUT 30)
 target_include_directories(test_dds_echo_emitter PRIVATE ${CMAKE_SOURCE_DIR}/tools/insd-echo)
+insd_add_test(test_dds_messages SOURCES messages_test.cpp LIBS insd_dds_sink TIMEOUT 30)

@@ -209,7 +209,11 @@ void DdsSink::consume(const OutputRecord& record) {
 
 void DdsSink::on_imu(const ImuSample& s) {
   if (!enabled(TopicId::kImu)) return;
-  if (!fill_imu(s, have_nav_ ? &latest_nav_ : nullptr, clock_.at(s.t_ns), settings_.frame_id, imu_msg_)) {
+  // The estimate trails the raw samples by a cycle or two; an older one (estimator stalled or
+  // failed) would attach a stale orientation, so the message then says "no orientation".
+  constexpr std::int64_t kOrientationMaxAge_ns = 500'000'000;
+  const bool fresh = have_nav_ && s.t_ns - latest_nav_.t_ns < kOrientationMaxAge_ns;
+  if (!fill_imu(s, fresh ? &latest_nav_ : nullptr, clock_.at(s.t_ns), settings_.frame_id, imu_msg_)) {
     ++counts_.unconverted;
     return;
   }
