@@ -99,7 +99,7 @@ TEST(Cli, DefaultConfigRunsAndPrintsStatusLines) {
   EXPECT_EQ(r.exit_code, 0) << r.output;
   EXPECT_LT(r.seconds, 9.0);
   // One status line a second, with the attitude and its error against the simulator's truth.
-  const std::regex status(R"(roll)");
+  const std::regex status(R"(rpy_deg=[-0-9.]+,[-0-9.]+,[-0-9.]+ .*att_err_deg=[-0-9.]+)");
   const auto lines = std::distance(std::sregex_iterator(r.output.begin(), r.output.end(), status), std::sregex_iterator());
   EXPECT_GE(lines, 3) << r.output;
 }
