@@ -1,0 +1,42 @@
+# Cross toolchain for aarch64 Debian / Raspberry Pi OS (64-bit), on a Debian amd64 host with
+#   crossbuild-essential-arm64 and the dependencies as multiarch :arm64 packages
+#   (deploy/cross-deps.sh installs them). Usage:
+#   cmake -S . -B build/aarch64 -DCMAKE_TOOLCHAIN_FILE=deploy/aarch64-linux-gnu.cmake
+#
+# Multiarch, not a sysroot: the :arm64 -dev packages put their libraries and CMake package files
+# in /usr/lib/aarch64-linux-gnu, which CMake searches once CMAKE_LIBRARY_ARCHITECTURE names it,
+# and the headers in /usr/include are the same for both architectures (Multi-Arch: same).
+set(CMAKE_SYSTEM_NAME Linux)
+set(CMAKE_SYSTEM_PROCESSOR aarch64)
+set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
+
+set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)
+set(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++)
+
+# Search only the target's library folders for libraries and packages, only the host for programs
+# (idlc, the Cyclone IDL compiler, runs at build time: it must be the host's /usr/bin/idlc).
+set(CMAKE_FIND_ROOT_PATH /usr/aarch64-linux-gnu)
+set(CMAKE_FIND_ROOT_PATH_MODE_PROGRAM NEVER)
+set(CMAKE_FIND_ROOT_PATH_MODE_LIBRARY BOTH)
+set(CMAKE_FIND_ROOT_PATH_MODE_INCLUDE BOTH)
+set(CMAKE_FIND_ROOT_PATH_MODE_PACKAGE BOTH)
+set(CMAKE_IGNORE_PREFIX_PATH /usr/lib/x86_64-linux-gnu)
+set(CMAKE_IGNORE_PATH /usr/lib/x86_64-linux-gnu/cmake)
+
+# pkg-config (libsystemd): only the arm64 .pc files.
+set(ENV{PKG_CONFIG_LIBDIR} "/usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig")
+set(ENV{PKG_CONFIG_PATH} "")
+
+# The IDL compiler of the host. CycloneDDS's package (target side) declares CycloneDDS::idlc as an
+# imported executable at the arm64 path; point it at the host's binary, which is the same version.
+set(INSD_HOST_IDLC /usr/bin/idlc CACHE FILEPATH "host idlc for the cross build")
+
+# ctest runs every test through user-mode emulation (binfmt_misc is not mounted here, so the
+# emulator is named explicitly). The arm64 loader and libc are those of the multiarch libc6:arm64.
+find_program(INSD_QEMU_AARCH64 NAMES qemu-aarch64 qemu-aarch64-static)
+if(INSD_QEMU_AARCH64)
+  set(CMAKE_CROSSCOMPILING_EMULATOR ${INSD_QEMU_AARCH64} -L /usr/aarch64-linux-gnu)
+endif()
+
+# Packages built from this tree are for arm64.
+set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE arm64)
