@@ -107,6 +107,18 @@ TEST(I2cSampler, RetriesANackedTransferAndCountsTheRetry) {
   EXPECT_EQ(b.sampler.stats().failures, 0u);
 }
 
+TEST(I2cSampler, GivesUpAfterTheRetriesAndCountsAFailedTransfer) {
+  SeedBoard b;
+  ASSERT_TRUE(b.open());
+  b.publish_all();
+  b.accel.io_error_next = 3;  // first attempt + 2 retries all fail with EIO
+  EXPECT_FALSE(b.tick_now().has_imu);
+  EXPECT_EQ(b.sampler.stats().retries, 2u);
+  EXPECT_EQ(b.sampler.stats().failures, 1u);
+  EXPECT_FALSE(b.sampler.stale(1)) << "one failed tick is not yet stale";
+  EXPECT_TRUE(b.tick_now().has_imu) << "the sample waiting in the chip is read on the next tick";
+}
+
 TEST(I2cSampler, DeclaresASilentDeviceStaleAndRecoversItByReprobing) {
   SeedBoard b;
   ASSERT_TRUE(b.open());
