@@ -39,7 +39,7 @@ inline SensorModel seed_chips() {
   m.accel_noise_m_s2 = 3.9e-3 * 9.81;
   m.mag_noise_uT = 0.3;
   m.gyro_bias_rad_s = Eigen::Vector3d(0.03, -0.05, 0.02) * 3.14159265358979 / 180.0;
-  m.accel_bias_m_s2 = Eigen::Vector3d(10e-3, -7e-3, 5e-3) * 9.81;  // up to 10 mg
+  m.accel_bias_m_s2 = Eigen::Vector3d(7e-3, -7e-3, 5e-3) * 9.81;  // 9.9 mg horizontal
   return m;
 }
 
