@@ -27,9 +27,9 @@ set(CMAKE_IGNORE_PATH /usr/lib/x86_64-linux-gnu/cmake)
 set(ENV{PKG_CONFIG_LIBDIR} "/usr/lib/aarch64-linux-gnu/pkgconfig:/usr/share/pkgconfig")
 set(ENV{PKG_CONFIG_PATH} "")
 
-# The IDL compiler of the host. CycloneDDS's package (target side) declares CycloneDDS::idlc as an
-# imported executable at the arm64 path; point it at the host's binary, which is the same version.
-set(INSD_HOST_IDLC /usr/bin/idlc CACHE FILEPATH "host idlc for the cross build")
+# The IDL compiler: Cyclone's idlc_generate() looks for the `idlc` program outside the find root
+# when CMAKE_CROSSCOMPILING, so it runs the host's /usr/bin/idlc (cyclonedds-tools, same version
+# as the arm64 library), never the arm64 binary.
 
 # ctest runs every test through user-mode emulation (binfmt_misc is not mounted here, so the
 # emulator is named explicitly). The arm64 loader and libc are those of the multiarch libc6:arm64.
