@@ -2,6 +2,11 @@
 
 set(INSD_WARNINGS -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor -Wcast-align -Wunused
     -Wconversion -Wno-sign-conversion -Wdouble-promotion -Wformat=2 -Wimplicit-fallthrough)
+# GCC 12 reports -Wrestrict inside libstdc++'s own std::string code at -O2/-O3 (GCC PR105651), a
+# false positive in no code of ours; silence that one diagnostic rather than the build.
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  list(APPEND INSD_WARNINGS -Wno-restrict)
+endif()
 if(INSD_WERROR)
   list(APPEND INSD_WARNINGS -Werror)
 endif()

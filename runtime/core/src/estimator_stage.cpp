@@ -11,9 +11,11 @@ namespace {
 
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 
-void copy_name(char (&dst)[kStreamNameLen], const std::string& src) {
-  std::strncpy(dst, src.c_str(), kStreamNameLen - 1);
-  dst[kStreamNameLen - 1] = '\0';
+template <std::size_t N>
+void copy_name(char (&dst)[N], const char* src) {
+  const std::size_t n = src ? std::min<std::size_t>(std::strlen(src), N - 1) : 0;
+  std::memcpy(dst, src, n);
+  dst[n] = '\0';
 }
 
 std::int64_t realtime_minus_monotonic_ns() {
@@ -149,7 +151,7 @@ void EstimatorStage::compose_diagnostics(std::int64_t now_ns, const DeadlineStat
   for (std::size_t i = 0; i < d.n_sources; ++i) {
     const SourceChannel& s = *sources_[i];
     StreamStats& st = d.sources[i];
-    copy_name(st.name, s.name());
+    copy_name(st.name, s.name().c_str());
     st.dropped = s.ring.dropped();
     st.records_in = s.ring.pushed() + st.dropped;
     st.consumed = s.ring.popped();
@@ -166,7 +168,7 @@ void EstimatorStage::compose_diagnostics(std::int64_t now_ns, const DeadlineStat
   for (std::size_t i = 0; i < d.n_sinks; ++i) {
     const SinkChannel& s = *sinks_[i];
     StreamStats& st = d.sinks[i];
-    copy_name(st.name, s.name);
+    copy_name(st.name, s.name.c_str());
     st.dropped = s.ring.dropped();
     st.records_in = s.ring.pushed() + st.dropped;
     st.consumed = s.ring.popped();
@@ -184,8 +186,8 @@ void EstimatorStage::compose_diagnostics(std::int64_t now_ns, const DeadlineStat
 }
 
 void EstimatorStage::name_estimators(const char* primary, const char* fallback) {
-  std::strncpy(diag_.primary, primary ? primary : "", kEstimatorNameLen - 1);
-  std::strncpy(diag_.fallback, fallback ? fallback : "", kEstimatorNameLen - 1);
+  copy_name(diag_.primary, primary);
+  copy_name(diag_.fallback, fallback);
 }
 
 bool EstimatorStage::sources_done() const {

@@ -5,6 +5,7 @@
 #include <sys/mman.h>
 #include <sys/resource.h>
 
+#include <algorithm>
 #include <cerrno>
 #include <cstring>
 #include <string>
@@ -64,8 +65,8 @@ void prefault_stack(std::size_t bytes) {
 }
 
 void name_current_thread(const char* name) {
-  char shortened[16] = {};
-  std::strncpy(shortened, name, sizeof(shortened) - 1);
+  char shortened[16] = {};  // the kernel's limit, terminator included
+  std::memcpy(shortened, name, std::min<std::size_t>(std::strlen(name), sizeof(shortened) - 1));
   pthread_setname_np(pthread_self(), shortened);
 }
 

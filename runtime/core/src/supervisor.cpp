@@ -26,8 +26,9 @@ bool finite_attitude(const NavState& s) {
 }
 
 void copy_name(char (&dst)[kEstimatorNameLen], const char* src) {
-  std::strncpy(dst, src ? src : "", kEstimatorNameLen - 1);
-  dst[kEstimatorNameLen - 1] = '\0';
+  const std::size_t n = src ? std::min<std::size_t>(std::strlen(src), kEstimatorNameLen - 1) : 0;
+  std::memcpy(dst, src, n);
+  dst[n] = '\0';
 }
 
 }  // namespace

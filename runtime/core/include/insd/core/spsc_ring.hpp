@@ -80,10 +80,13 @@ class SpscRing {
   }
 
   bool try_pop(T& out) {
-    const T* f = front();
-    if (f == nullptr) return false;
-    out = *f;
-    pop();
+    const std::uint64_t tail = consumer_.tail.load(std::memory_order_relaxed);
+    if (tail == consumer_.head_cache) {
+      consumer_.head_cache = producer_.head.load(std::memory_order_acquire);
+      if (tail == consumer_.head_cache) return false;
+    }
+    out = slots_[tail & mask_];
+    consumer_.tail.store(tail + 1, std::memory_order_release);
     return true;
   }
 
