@@ -4,7 +4,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
-#include <regex>
+#include <algorithm>
+#include <cstdio>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -64,16 +65,15 @@ struct Summary {
   long samples = -1;
 };
 
+// Parses the summary line the way a test script would; samples = -1 when it is missing.
 Summary parse_summary(const std::string& out) {
-  static const std::regex re(
-      R"(summary: attitude_rms_deg=(\S+) heading_rms_deg=(\S+) samples=(\d+) after_s=(\S+)\n)");
-  std::smatch m;
   Summary s;
-  if (std::regex_search(out, m, re)) {
-    s.attitude_rms_deg = std::stod(m[1]);
-    s.heading_rms_deg = std::stod(m[2]);
-    s.samples = std::stol(m[3]);
-    s.after_s = std::stod(m[4]);
+  const std::size_t at = out.find("summary: ");
+  if (at == std::string::npos || out.back() != '\n') return s;
+  if (std::sscanf(out.c_str() + at,
+                  "summary: attitude_rms_deg=%lf heading_rms_deg=%lf samples=%ld after_s=%lf",
+                  &s.attitude_rms_deg, &s.heading_rms_deg, &s.samples, &s.after_s) != 4) {
+    s.samples = -1;
   }
   return s;
 }

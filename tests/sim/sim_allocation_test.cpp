@@ -1,24 +1,9 @@
-// The sim allocates nothing per sample: a run's heap allocations do not grow with its length.
-// This file replaces the global operator new of the test binary with a counting one.
-#include <atomic>
-#include <cstdlib>
-#include <new>
-
+// The sim allocates nothing per sample: a run's heap allocations do not grow with its length
+// (counted by the test binary's operator new, counting_new.cpp).
 #include <gtest/gtest.h>
 
+#include "counting_new.hpp"
 #include "sim_fixture.hpp"
-
-namespace {
-std::atomic<std::size_t> g_allocations{0};
-}  // namespace
-
-void* operator new(std::size_t n) {
-  g_allocations.fetch_add(1, std::memory_order_relaxed);
-  if (void* p = std::malloc(n == 0 ? 1 : n)) return p;
-  throw std::bad_alloc();
-}
-void operator delete(void* p) noexcept { std::free(p); }
-void operator delete(void* p, std::size_t) noexcept { std::free(p); }
 
 namespace insd::sim {
 namespace {
@@ -38,10 +23,10 @@ std::size_t allocations_of_run(const std::string& options, std::size_t& pushed) 
   SimSource sim;
   EXPECT_TRUE(testing::configure(sim, "speed = \"max\"\n" + options).is_ok());
   CountingContext ctx;
-  const std::size_t before = g_allocations.load();
+  const std::size_t before = testing::allocation_count();
   EXPECT_TRUE(sim.run(ctx).is_ok());
   pushed = ctx.pushed;
-  return g_allocations.load() - before;
+  return testing::allocation_count() - before;
 }
 
 TEST(SimSource, RunAllocatesNothingPerSample) {

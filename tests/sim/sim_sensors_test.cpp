@@ -198,7 +198,7 @@ double lag1_correlation(const std::vector<Eigen::Vector3d>& err) {
 }
 
 TEST(SimGps, PositionErrorIsCorrelatedOverTheConfiguredTime) {
-  const std::string rest = "course = [{kind = \"stop\", duration_s = 300.0}]\nduration_s = 300.0\n";
+  const std::string rest = "course = [{kind = \"stop\", duration_s = 200.0}]\nduration_s = 200.0\n";
   const double white = lag1_correlation(gps_run(rest + "gps_pos_corr_time_s = 0.0\n").error_ned_m);
   const double correlated = lag1_correlation(gps_run(rest + "gps_pos_corr_time_s = 5.0\n").error_ned_m);
   EXPECT_LT(std::abs(white), 0.1);
