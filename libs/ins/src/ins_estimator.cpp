@@ -101,6 +101,7 @@ void InsEstimator::reset_state() {
   gnss_rejected_ = false;
   t_rest_update_ns_ = t_nhc_ns_ = 0;
   numerical_fault_ = false;
+  have_fix_before_alignment_ = false;
   mag_ratio_ = pos_ratio_ = vel_ratio_ = std::numeric_limits<float>::quiet_NaN();
 }
 
@@ -175,7 +176,12 @@ void InsEstimator::on_imu(const insd::ImuSample& s) {
 
   // Rest needs a quiet IMU and, where known, small estimated and GNSS speeds.
   bool rest = rest_.at_rest();
-  if (aligned_ && kf_.x.nav.v_ned_m_s.norm() > params_.rest_max_speed_m_s) rest = false;
+  // The estimated speed must allow rest too, within its own uncertainty (after a long outage the
+  // velocity may be off, and the IMU's quiet is then the better witness).
+  const double speed_sd = std::sqrt(std::max(0.0, kf_.p(kVel, kVel) + kf_.p(kVel + 1, kVel + 1)));
+  if (aligned_ && kf_.x.nav.v_ned_m_s.head<2>().norm() > params_.rest_max_speed_m_s + 3.0 * speed_sd) {
+    rest = false;
+  }
   if (std::isfinite(last_gnss_speed_m_s_) &&
       static_cast<double>(s.t_ns - t_gnss_speed_ns_) * kNsToS < kKnownRecentGnss_s &&
       last_gnss_speed_m_s_ > params_.rest_max_speed_m_s) {
@@ -195,6 +201,16 @@ void InsEstimator::on_imu(const insd::ImuSample& s) {
       }
       kf_.x.nav.v_ned_m_s.setZero();
       align(navmath::quat_from_euler(rp.roll_rad, rp.pitch_rad, yaw), heading);
+      // A fix taken during this rest still says where the vehicle is.
+      const double rested_since_fix_s =
+          static_cast<double>(s.t_ns - fix_before_alignment_.t_ns) * kNsToS;
+      if (have_fix_before_alignment_ && rested_since_fix_s <= rest_.rest_duration_s()) {
+        const GnssFix& f = fix_before_alignment_;
+        const bool has_alt = std::isfinite(f.alt_hae_m) && f.fix_type == FixType::k3D;
+        initialise_position(f, {navmath::deg_to_rad(f.lat_deg), navmath::deg_to_rad(f.lon_deg),
+                                has_alt ? f.alt_hae_m : kf_.x.nav.alt_m});
+        t_gnss_accept_ns_ = s.t_ns;
+      }
     }
     return;
   }
@@ -208,7 +224,7 @@ void InsEstimator::on_imu(const insd::ImuSample& s) {
     apply_rest_updates();
     t_rest_update_ns_ = s.t_ns;
   }
-  if (params_.nhc && heading_known_ && s.t_ns - t_nhc_ns_ >= period_ns(params_.nhc_rate_hz)) {
+  if (params_.nhc && s.t_ns - t_nhc_ns_ >= period_ns(params_.nhc_rate_hz)) {
     apply_nhc();
     t_nhc_ns_ = s.t_ns;
   }
@@ -376,6 +392,8 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
                             has_alt ? alt : kf_.x.nav.alt_m};
 
   if (!aligned_) {
+    fix_before_alignment_ = fix;
+    have_fix_before_alignment_ = true;
     if (has_vel && try_in_motion_alignment(fix, v_ne)) {
       initialise_position(fix, ant);
       t_gnss_accept_ns_ = fix.t_ns;

@@ -183,10 +183,9 @@ void SeedPosition::on_imu(const insd::ImuSample& s) {
   const bool rest = rest_.at_rest();
   for (int i = 0; i < 3; ++i) {
     double v = v_hp(i);
-    if (rest) sign_latch_(i) = 0;
-    if (sign_latch_(i) == 0 && std::abs(v) > params_.sign_deadband_m_s && !rest) {
-      sign_latch_(i) = v > 0.0 ? 1 : -1;
-    }
+    const bool inside = std::abs(v) <= params_.sign_deadband_m_s;
+    if (sign_latch_(i) == 0 && !inside) sign_latch_(i) = v > 0.0 ? 1 : -1;
+    if (sign_latch_(i) != 0 && rest && inside) sign_latch_(i) = 0;  // stopped: forget the direction
     if (sign_latch_(i) == 0 || v * sign_latch_(i) < 0.0) v = 0.0;
     v_corr_b_(i) = v;
   }

@@ -105,6 +105,8 @@ class InsEstimator final : public insd::Estimator {
   std::int64_t t_mag_update_ns_ = 0;
 
   // GNSS.
+  insd::GnssFix fix_before_alignment_{};  // the newest fix seen before alignment (at rest: still valid)
+  bool have_fix_before_alignment_ = false;
   std::int64_t t_gnss_accept_ns_ = 0;
   double last_gnss_speed_m_s_ = kNaN;
   std::int64_t t_gnss_speed_ns_ = 0;

@@ -36,7 +36,7 @@ class RestDetector {
   Eigen::Vector3d gyro_var_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_var_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_at_rest_start_ = Eigen::Vector3d::Zero();
-  double warmup_s_ = 0.0;
+  double quiet_s_ = 0.0;
   double rest_s_ = 0.0;
   bool at_rest_ = false;
   bool started_ = false;

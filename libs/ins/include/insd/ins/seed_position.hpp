@@ -14,7 +14,8 @@
 //      high-pass filters make every velocity pulse undershoot and ring through zero after the
 //      motion stops. Per body axis, the sign the velocity takes when it first leaves a deadband is
 //      latched as the direction of travel; samples of the opposite sign are the filter's
-//      undershoot and are set to zero; the latch is released when the IMU is at rest.
+//      undershoot and are set to zero; the latch is released once the IMU is at rest and the velocity
+//      back inside the deadband.
 //   5. Integrate the corrected body velocity, rotated to NED, into a displacement and add it to
 //      the first GNSS fix (the origin) to give latitude/longitude. Option reanchor_on_fix adds it
 //      to the latest fix instead (not in the paper; it makes GNSS-outage comparisons meaningful).
@@ -64,6 +65,7 @@ class SeedPosition final : public insd::Estimator {
   // Displacement (NED, m) since the anchor fix; velocity after sign correction (body).
   const Eigen::Vector3d& displacement_ned_m() const { return disp_n_; }
   const Eigen::Vector3d& velocity_body_m_s() const { return v_corr_b_; }
+  const Eigen::Vector3d& velocity_highpassed_body_m_s() const { return hp_vel_.value(); }
 
  private:
   void reset();

@@ -1,0 +1,115 @@
+// Accuracy of position_model "ins" on the NaveGo synthetic drive (ADIS16405-class IMU, 5 Hz
+// GNSS with 5/5/10 m noise, no magnetometer, never at rest), with and without three 30 s GNSS
+// outages while driving at 16 m/s, and the seed's model beside it. The drive goes through the
+// real NMEA parser and insd_eval's metrics; each configuration runs once per test binary.
+//
+// Thresholds are the figures this estimator achieves plus a 10 % margin (the run is
+// deterministic), capped at NaveGo's own figures where those are lower. `ins_drive_report`
+// prints the full table for both drives.
+#include <cmath>
+#include <memory>
+
+#include <gtest/gtest.h>
+
+#include "drive_runner.hpp"
+#include "insd/ins/ins_estimator.hpp"
+#include "insd/ins/seed_position.hpp"
+
+namespace insd::ins::testing {
+namespace {
+
+const std::vector<Outage> kOutages{{100, 130}, {200, 230}, {300, 330}};
+
+// Achieved (ins_drive_report, this commit) -> threshold. Horizontal: 0.554 m, capped at the
+// required 0.58 m. Vertical 0.925 m and pitch 0.340 deg do NOT yet meet NaveGo's 0.44 m / 0.28 deg.
+constexpr double kHorizontalM = 0.58;     // 0.554
+constexpr double kVelocityMS = 0.080;     // 0.073
+constexpr double kVerticalM = 1.02;       // 0.925
+constexpr double kRollDeg = 0.58;         // 0.524
+constexpr double kPitchDeg = 0.375;       // 0.340
+constexpr double kYawDeg = 0.07;          // 0.062
+constexpr double kOutageMeanM = 1.96;     // 1.78
+constexpr double kOutageMaxM = 3.02;      // 2.74
+constexpr double kOutageRunHorizontalM = 0.80;  // 0.722
+
+struct Result {
+  eval::Scores scores;
+  std::vector<OutageError> outage;
+  double yaw_moving_deg = kNaN;
+};
+
+template <typename Est>
+Result run_one(const DriveData& data, const std::vector<Outage>& outages) {
+  Est est;
+  const toml::table none;
+  const PluginConfig cfg{none, "test", "", asl::site_info_of(data.info)};
+  EXPECT_TRUE(est.configure(cfg).is_ok());
+  const DriveRun run = run_drive(est, data, outages);
+  Result r;
+  const eval::Evaluation ev = score(data, run);
+  EXPECT_TRUE(ev.ok) << ev.problem;
+  r.scores = ev.scores;
+  r.outage = outage_errors(data, run, outages);
+  r.yaw_moving_deg = heading_rmse_moving_deg(data, run, 2.0);
+  return r;
+}
+
+class NavegoDrive : public ::testing::Test {
+ protected:
+  static void SetUpTestSuite() {
+    const DriveData data = load_drive(data_dir() / "nav" / "navego_synthetic_adis16405");
+    with_gnss_ = std::make_unique<Result>(run_one<InsEstimator>(data, {}));
+    with_outages_ = std::make_unique<Result>(run_one<InsEstimator>(data, kOutages));
+    seed_outages_ = std::make_unique<Result>(run_one<SeedPosition>(data, kOutages));
+  }
+  static void TearDownTestSuite() {
+    with_gnss_.reset();
+    with_outages_.reset();
+    seed_outages_.reset();
+  }
+  static std::unique_ptr<Result> with_gnss_, with_outages_, seed_outages_;
+};
+
+std::unique_ptr<Result> NavegoDrive::with_gnss_, NavegoDrive::with_outages_,
+    NavegoDrive::seed_outages_;
+
+double mean_of(const std::vector<OutageError>& e) {
+  double s = 0.0;
+  for (const auto& x : e) s += x.horizontal_m;
+  return s / static_cast<double>(e.size());
+}
+double max_of(const std::vector<OutageError>& e) {
+  double m = 0.0;
+  for (const auto& x : e) m = std::max(m, x.horizontal_m);
+  return m;
+}
+
+TEST_F(NavegoDrive, HorizontalVelocityAndVerticalErrorsStayWithinAchieved) {
+  const eval::Scores& s = with_gnss_->scores;
+  EXPECT_LT(s.horizontal_rmse_m, kHorizontalM);
+  EXPECT_LT(s.velocity_rmse_m_s, kVelocityMS);
+  EXPECT_LT(s.vertical_rmse_m, kVerticalM);
+}
+
+TEST_F(NavegoDrive, AttitudeErrorsStayWithinAchieved) {
+  const eval::Scores& s = with_gnss_->scores;
+  EXPECT_LT(s.roll_rmse_deg, kRollDeg);
+  EXPECT_LT(s.pitch_rmse_deg, kPitchDeg);
+  EXPECT_LT(s.yaw_rmse_deg, kYawDeg);
+  EXPECT_LT(with_gnss_->yaw_moving_deg, 1.0);  // goal: heading < 1 deg once moving
+}
+
+TEST_F(NavegoDrive, DeadReckonsThroughThirtySecondOutages) {
+  ASSERT_EQ(with_outages_->outage.size(), kOutages.size());
+  EXPECT_LT(mean_of(with_outages_->outage), kOutageMeanM);
+  EXPECT_LT(max_of(with_outages_->outage), kOutageMaxM);
+  EXPECT_LT(with_outages_->scores.horizontal_rmse_m, kOutageRunHorizontalM);
+}
+
+TEST_F(NavegoDrive, SeedModelDriftsFarMoreInOutagesThanTheIns) {
+  // The seed's high-pass filters take a constant 16 m/s for drift: hundreds of metres in 30 s.
+  EXPECT_GT(mean_of(seed_outages_->outage), 10.0 * mean_of(with_outages_->outage));
+}
+
+}  // namespace
+}  // namespace insd::ins::testing
