@@ -3,3 +3,12 @@
 insd_add_test(test_systemd_notifier SOURCES systemd_notifier_test.cpp LIBS insd_system TIMEOUT 60)
 insd_add_test(test_system_check SOURCES system_check_test.cpp LIBS insd_system TIMEOUT 60)
 target_include_directories(test_system_check PRIVATE ${CMAKE_SOURCE_DIR}/runtime/system/src)
+insd_add_test(test_systemd_unit SOURCES systemd_unit_test.cpp TIMEOUT 60)
+if(TARGET insd)
+  add_dependencies(test_systemd_unit insd)
+endif()
+# Runs cpack on this build tree: everything installable must be built first (it is, in `make test`).
+insd_add_test(test_deb_package SOURCES deb_package_test.cpp LABELS package TIMEOUT 300)
+if(TARGET insd)
+  add_dependencies(test_deb_package insd)
+endif()
