@@ -47,3 +47,12 @@ accuracy: release
 
 clean:
 	rm -rf build
+
+# aarch64 (Raspberry Pi OS 64-bit / Debian arm64): cross build into build/aarch64 with its .deb,
+# and its unit tests under qemu-aarch64 user-mode emulation (deploy/README.md).
+.PHONY: cross cross-test
+cross:
+	deploy/cross-build.sh build/aarch64
+
+cross-test:
+	deploy/cross-test.sh build/aarch64
