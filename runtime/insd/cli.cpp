@@ -9,6 +9,8 @@ const char* usage() {
   return R"(usage: insd [options]
   --config FILE          run the service described by FILE (TOML)
   --check-config FILE    validate FILE and every plugin table in it, start nothing
+  --check-system FILE    can this machine run FILE's set-up? (real-time permissions, kernel,
+                         CPU isolation, governor, clock source, the configured devices)
   --list-plugins         list the plugins found on the search path
   --describe NAME        print a plugin's options (or "runtime" for the runtime's own tables)
   --duration SECONDS     with --config: stop by itself after SECONDS of wall time
@@ -17,7 +19,9 @@ const char* usage() {
 Plugin search path: $INSD_PLUGIN_PATH (colon-separated), then [runtime] plugin_path, then
 <insd's folder>/../lib/insd/plugins.
 Exit codes: 0 ok, 1 a required plugin failed while running, 2 bad command line,
-3 invalid config, 4 a plugin could not be loaded, configured or started.
+3 invalid config, 4 a plugin could not be loaded, configured or started,
+5 (--check-system) this machine cannot run the configured set-up.
+Signals: SIGINT/SIGTERM stop cleanly; SIGHUP re-reads the config and swaps the estimators.
 )";
 }
 
@@ -26,7 +30,7 @@ std::optional<Options> parse(const std::vector<std::string>& args, std::string& 
   bool have_action = false;
   auto set_action = [&](Action a) {
     if (have_action && o.action != a) {
-      error = "choose one of --config, --check-config, --list-plugins, --describe, --version, --help";
+      error = "choose one of --config, --check-config, --check-system, --list-plugins, --describe, --version, --help";
       return false;
     }
     o.action = a;
@@ -47,6 +51,8 @@ std::optional<Options> parse(const std::vector<std::string>& args, std::string& 
       if (!set_action(Action::kRun) || !value(o.config_path)) return std::nullopt;
     } else if (a == "--check-config") {
       if (!set_action(Action::kCheckConfig) || !value(o.config_path)) return std::nullopt;
+    } else if (a == "--check-system") {
+      if (!set_action(Action::kCheckSystem) || !value(o.config_path)) return std::nullopt;
     } else if (a == "--list-plugins") {
       if (!set_action(Action::kListPlugins)) return std::nullopt;
     } else if (a == "--describe") {

@@ -13,8 +13,9 @@ inline constexpr int kExitRuntimeError = 1;  // a required plugin failed while r
 inline constexpr int kExitUsage = 2;         // bad command line
 inline constexpr int kExitBadConfig = 3;     // the config file is invalid (nothing was started)
 inline constexpr int kExitStartFailed = 4;   // a plugin could not be loaded, configured or started
+inline constexpr int kExitSystemUnfit = 5;   // --check-system: this machine cannot run the set-up
 
-enum class Action { kRun, kCheckConfig, kListPlugins, kDescribe, kVersion, kHelp };
+enum class Action { kRun, kCheckConfig, kCheckSystem, kListPlugins, kDescribe, kVersion, kHelp };
 
 struct Options {
   Action action = Action::kHelp;

@@ -1,4 +1,5 @@
 // insd: the real-time strapdown inertial navigation service.
+#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -11,6 +12,8 @@
 #include "insd/config/service_config.hpp"
 #include "insd/core/service.hpp"
 #include "insd/loader/plugin_loader.hpp"
+#include "insd/system/system_check.hpp"
+#include "insd/system/systemd_notifier.hpp"
 
 namespace {
 
@@ -62,6 +65,13 @@ int run(const cli::Options& opt) {
                  loaded.issues.size(), loaded.issues.size() == 1 ? "" : "s");
     return cli::kExitBadConfig;
   }
+  if (opt.action == cli::Action::kCheckSystem) {
+    const sys::SystemCheck check = sys::check_system(*loaded.config);
+    std::fputs(check.report.c_str(), stdout);
+    std::printf("%s\n", check.can_run ? "this machine can run the configured set-up"
+                                      : "this machine cannot run the configured set-up");
+    return check.can_run ? cli::kExitOk : cli::kExitSystemUnfit;
+  }
   if (opt.action == cli::Action::kCheckConfig) {
     std::printf("%s: valid (%zu source(s), estimator %s, %zu sink(s))\n", opt.config_path.c_str(),
                 loaded.config->sources.size(),
@@ -72,6 +82,26 @@ int run(const cli::Options& opt) {
 
   spdlog::set_level(spdlog::level::from_str(loaded.config->runtime.log_level));
   core::Service service(std::move(*loaded.config), loader);
+  // systemd (Type=notify): READY once every plugin runs, WATCHDOG only while the pipeline is
+  // healthy, fed from the main thread (the real-time thread does no socket I/O).
+  sys::SystemdNotifier notifier;
+  core::ServiceHooks hooks;
+  if (notifier.enabled()) {
+    const std::int64_t every_ns = notifier.watchdog_interval_ns() / 2;
+    hooks.on_tick = [&notifier, every_ns, last = std::int64_t{0}](bool healthy) mutable {
+      if (every_ns <= 0 || !healthy) return;
+      const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
+                                   std::chrono::steady_clock::now().time_since_epoch()).count();
+      if (now - last >= every_ns) {
+        notifier.watchdog();
+        last = now;
+      }
+    };
+    hooks.on_reloading = [&notifier] { notifier.reloading(); };
+    hooks.on_reloaded = [&notifier] { notifier.ready(); };
+    hooks.on_stopping = [&notifier] { notifier.stopping(); };
+  }
+  service.set_hooks(std::move(hooks));
   if (Status st = service.build(); !st) {
     spdlog::error("{}", st.message());
     return cli::kExitStartFailed;
@@ -80,6 +110,8 @@ int run(const cli::Options& opt) {
     spdlog::error("{}", st.message());
     return cli::kExitStartFailed;
   }
+  notifier.ready();
+  notifier.status(service.lockstep() ? "running (lockstep)" : "running");
   return service.run_until_stopped(opt.duration_s);
 }
 

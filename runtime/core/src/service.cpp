@@ -412,6 +412,7 @@ void Service::realtime_loop(EstimatorStage& stage) {
     }
     if (hooks_.on_cycle) hooks_.on_cycle(stage.cycles_published());
     const std::int64_t end = monotonic_ns();
+    last_cycle_ns_.store(end, std::memory_order_relaxed);
     monitor.record(next, woke, end);
     next = monitor.next_wakeup(next, end);
     if (stage.sources_done()) break;  // e.g. a real-time replay reached its end
@@ -453,7 +454,9 @@ void Service::lockstep_loop(EstimatorStage& stage) {
     }
     if (hooks_.on_cycle) hooks_.on_cycle(stage.cycles_published());
     // Wake-up latency has no meaning on the data's clock; execution time does.
-    monitor.record(start, start, monotonic_ns());
+    const std::int64_t end = monotonic_ns();
+    monitor.record(start, start, end);
+    last_cycle_ns_.store(end, std::memory_order_relaxed);
     cycle_end += period_ns;
     if (stage.sources_done()) break;
   }
@@ -461,9 +464,19 @@ void Service::lockstep_loop(EstimatorStage& stage) {
   diag_out_.try_push(stage.last_diagnostics());
 }
 
+bool Service::pipeline_healthy() const {
+  const std::int64_t last = last_cycle_ns_.load(std::memory_order_relaxed);
+  if (last == 0 || monotonic_ns() - last > 500'000'000) return false;  // the cycle has stalled
+  // Most of the last report interval's cycles on time.
+  const std::uint64_t cycles = last_diag_.deadline.cycles - prev_diag_.deadline.cycles;
+  const std::uint64_t misses = last_diag_.deadline.misses - prev_diag_.deadline.misses;
+  return cycles == 0 || misses * 2 <= cycles;
+}
+
 void Service::log_new_diagnostics() {
   Diagnostics d;
   while (diag_out_.try_pop(d)) {
+    prev_diag_ = last_diag_;
     last_diag_ = d;
     if (d.deadline.misses > logged_misses_) {
       spdlog::warn("estimator cycle: {} deadline miss(es) so far ({} skipped periods, longest run {})",
@@ -495,16 +508,20 @@ int Service::run_until_stopped(double duration_s) {
       break;
     }
     if (sig == SIGHUP) {
+      if (hooks_.on_reloading) hooks_.on_reloading();
       if (config_.path.empty())
         spdlog::warn("SIGHUP: no configuration file to re-read");
       else
         reload(config_.path);
+      if (hooks_.on_reloaded) hooks_.on_reloaded();
     }
     collect_retired_sets();
     log_new_diagnostics();
+    if (hooks_.on_tick) hooks_.on_tick(pipeline_healthy());
     if (deadline != 0 && monotonic_ns() >= deadline) break;
     if (estimator_done_.load(std::memory_order_acquire)) break;  // data exhausted
   }
+  if (hooks_.on_stopping) hooks_.on_stopping();
   shutdown();
   log_new_diagnostics();
   return fatal_.load() ? 1 : 0;

@@ -29,6 +29,13 @@ namespace insd::core {
 struct ServiceHooks {
   // Called on the estimator thread after every published cycle (tests count allocations there).
   std::function<void(std::uint64_t cycle)> on_cycle;
+  // Called on the main (non-real-time) thread about every 50 ms with the pipeline's health:
+  // cycles keep coming and most of the last second's cycles met their deadline. The systemd
+  // watchdog is fed from here, so a hung estimator stops the feeding and systemd restarts us.
+  std::function<void(bool healthy)> on_tick;
+  std::function<void()> on_reloading;  // SIGHUP taken, before the config is re-read
+  std::function<void()> on_reloaded;   // after it (accepted or refused: the service runs on)
+  std::function<void()> on_stopping;   // shutdown begins
 };
 
 class Service {
@@ -58,6 +65,8 @@ class Service {
   // the new estimators were accepted.
   bool reload(const std::string& path);
   std::uint64_t estimator_swaps() const { return swaps_.load(std::memory_order_relaxed); }
+  // The health the watchdog is fed on (main thread).
+  bool pipeline_healthy() const;
   // The latest Diagnostics the estimator produced (copied for the main thread).
   Diagnostics latest_diagnostics() const;
 
@@ -114,6 +123,8 @@ class Service {
   std::atomic<EstimatorSet*> pending_set_{nullptr};
   std::atomic<EstimatorSet*> retired_set_{nullptr};
   std::atomic<std::uint64_t> swaps_{0};
+  std::atomic<std::int64_t> last_cycle_ns_{0};  // CLOCK_MONOTONIC end of the latest cycle
+  Diagnostics prev_diag_{};
   std::uint64_t reloads_ = 0;
   SiteInfo site_{};
 
