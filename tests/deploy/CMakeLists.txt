@@ -8,7 +8,8 @@ if(TARGET insd)
   add_dependencies(test_systemd_unit insd)
 endif()
 # Runs cpack on this build tree: everything installable must be built first (it is, in `make test`).
-insd_add_test(test_deb_package SOURCES deb_package_test.cpp LABELS package TIMEOUT 300)
+# `spawns`: it starts the packaged insd, which user-mode emulation cannot do (cross-test skips it).
+insd_add_test(test_deb_package SOURCES deb_package_test.cpp LABELS package spawns TIMEOUT 300)
 if(TARGET insd)
   add_dependencies(test_deb_package insd)
 endif()

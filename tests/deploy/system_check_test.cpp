@@ -110,7 +110,10 @@ TEST(SystemCheck, AccessibleSerialDeviceCanRun) {
 }
 
 TEST(SystemCheck, ARegularFileIsNotTakenForADevice) {
-  const auto check = insd::sys::check_system(config_with({source("gps_nmea", toml::table{{"device", "/etc/hostname"}})}));
+  const fs::path file = fs::temp_directory_path() / ("insd-not-a-tty-" + std::to_string(getpid()));
+  std::ofstream(file) << "plain file\n";
+  const auto check = insd::sys::check_system(config_with({source("gps_nmea", toml::table{{"device", file.string()}})}));
+  fs::remove(file);
   EXPECT_TRUE(has(check, Severity::kWarning, "device", "not a character device")) << check.report;
 }
 
