@@ -55,6 +55,15 @@ TEST(CsvTable, CountsAndSkipsNanAndNonMonotonicTimestamps) {
   EXPECT_DOUBLE_EQ(t.at(2, 0), 6.0);
 }
 
+TEST(CsvTable, ReadLimitStopsAfterTheGivenTime) {
+  TempDir d;
+  const auto f = d.write("l.csv", "#timestamp [ns],a []\n100,1\n200,2\n300,3\n400,x\n");
+  constexpr std::array<ColumnRequest, 1> cols{{{"a"}}};
+  EXPECT_EQ(read_csv(f, cols, ReadLimit{200, false}).rows(), 2u);  // the bad row 400 is never read
+  EXPECT_EQ(read_csv(f, cols, ReadLimit{200, true}).rows(), 3u);   // 200 ns after the first row
+  EXPECT_THROW((void)read_csv(f, cols), DataError);
+}
+
 TEST(CsvTable, MissingRequiredColumnIsAnErrorAndOptionalIsNaN) {
   TempDir d;
   const auto f = d.write("c.csv", "#timestamp [ns],a []\n1,2\n");

@@ -12,10 +12,10 @@ void merge(ReadStats* out, const ReadStats& in) {
 }
 }  // namespace
 
-std::vector<ImuSample> read_imu(const std::filesystem::path& folder, ReadStats* stats) {
+std::vector<ImuSample> read_imu(const std::filesystem::path& folder, ReadStats* stats, ReadLimit limit) {
   static constexpr std::array<ColumnRequest, 6> kColumns{{{"w_RS_S_x"}, {"w_RS_S_y"}, {"w_RS_S_z"},
                                                           {"a_RS_S_x"}, {"a_RS_S_y"}, {"a_RS_S_z"}}};
-  const CsvTable t = read_csv(folder / "imu0" / "data.csv", kColumns);
+  const CsvTable t = read_csv(folder / "imu0" / "data.csv", kColumns, limit);
   std::vector<ImuSample> out(t.rows());
   for (std::size_t i = 0; i < t.rows(); ++i) {
     ImuSample& s = out[i];
@@ -28,9 +28,9 @@ std::vector<ImuSample> read_imu(const std::filesystem::path& folder, ReadStats* 
   return out;
 }
 
-std::vector<MagSample> read_mag(const std::filesystem::path& folder, ReadStats* stats) {
+std::vector<MagSample> read_mag(const std::filesystem::path& folder, ReadStats* stats, ReadLimit limit) {
   static constexpr std::array<ColumnRequest, 3> kColumns{{{"m_x"}, {"m_y"}, {"m_z"}}};
-  const CsvTable t = read_csv(folder / "mag0" / "data.csv", kColumns);
+  const CsvTable t = read_csv(folder / "mag0" / "data.csv", kColumns, limit);
   std::vector<MagSample> out(t.rows());
   for (std::size_t i = 0; i < t.rows(); ++i) {
     out[i].t_ns = t.t_ns(i);
@@ -45,7 +45,7 @@ std::filesystem::path truth_file(const std::filesystem::path& folder) {
   return folder / "state_groundtruth_estimate0" / "data.csv";
 }
 
-TruthTable read_truth(const std::filesystem::path& folder, ReadStats* stats) {
+TruthTable read_truth(const std::filesystem::path& folder, ReadStats* stats, ReadLimit limit) {
   static constexpr std::array<ColumnRequest, 11> kColumns{{{"p_RS_R_x", false},
                                                            {"p_RS_R_y", false},
                                                            {"p_RS_R_z", false},
@@ -57,7 +57,7 @@ TruthTable read_truth(const std::filesystem::path& folder, ReadStats* stats) {
                                                            {"v_RS_R_y", false},
                                                            {"v_RS_R_z", false},
                                                            {"moving", false}}};
-  const CsvTable t = read_csv(truth_file(folder), kColumns);
+  const CsvTable t = read_csv(truth_file(folder), kColumns, limit);
   TruthTable out;
   out.has_position = t.has(0) && t.has(1) && t.has(2);
   out.has_velocity = t.has(7) && t.has(8) && t.has(9);

@@ -58,7 +58,7 @@ std::string_view column_name(std::string_view field) {
   return trim(field);
 }
 
-CsvTable read_csv(const std::filesystem::path& file, std::span<const ColumnRequest> columns) {
+CsvTable read_csv(const std::filesystem::path& file, std::span<const ColumnRequest> columns, ReadLimit limit) {
   std::ifstream in(file);
   if (!in) throw_data_error(file, 0, "cannot open (missing or unreadable)");
 
@@ -121,6 +121,13 @@ CsvTable read_csv(const std::filesystem::path& file, std::span<const ColumnReque
       ++table.stats_.skipped_time;
       continue;
     }
+    if (limit.from_first) {
+      // Saturating: a limit near the int64 maximum means "no limit".
+      limit.until_ns = t > std::numeric_limits<std::int64_t>::max() - limit.until_ns ? std::numeric_limits<std::int64_t>::max()
+                                                                                     : t + limit.until_ns;
+      limit.from_first = false;
+    }
+    if (t > limit.until_ns) break;
     const std::size_t base = table.values_.size();
     table.values_.resize(base + index.size());
     for (std::size_t c = 0; c < index.size(); ++c) {

@@ -86,12 +86,15 @@ std::vector<Truth> convert_truth(const asl::TruthTable& table, const asl::Datase
 ReplayData ReplayData::load(const ReplayOptions& o, const asl::DatasetInfo& info, std::uint16_t source_id) {
   ReplayData d;
   asl::ReadStats st;
-  d.imu_ = asl::read_imu(o.path, &st);
+  // With stop_s, nothing after it is even read (a short replay of a long recording stays fast).
+  const bool stops = std::isfinite(o.stop_s);
+  d.imu_ = asl::read_imu(o.path, &st, stops ? asl::ReadLimit{seconds_to_ns(o.stop_s), true} : asl::ReadLimit{});
   d.malformed_ += st.skipped_time;
   if (d.imu_.empty()) asl::throw_data_error(o.path / "imu0" / "data.csv", 0, "no IMU sample");
   const std::int64_t t0 = d.imu_.front().t_ns;
   const std::int64_t from = t0 + seconds_to_ns(o.start_s);
-  const std::int64_t to = std::isfinite(o.stop_s) ? t0 + seconds_to_ns(o.stop_s) : std::numeric_limits<std::int64_t>::max();
+  const std::int64_t to = stops ? t0 + seconds_to_ns(o.stop_s) : std::numeric_limits<std::int64_t>::max();
+  const asl::ReadLimit until{to, false};
 
   for (ImuSample& s : d.imu_) {
     s.source_id = source_id;
@@ -101,7 +104,7 @@ ReplayData ReplayData::load(const ReplayOptions& o, const asl::DatasetInfo& info
     }
   }
   if (o.mag && std::filesystem::exists(o.path / "mag0" / "data.csv")) {
-    d.mag_ = asl::read_mag(o.path, &st);
+    d.mag_ = asl::read_mag(o.path, &st, until);
     d.malformed_ += st.skipped_time;
     for (MagSample& s : d.mag_) {
       s.source_id = source_id;
@@ -117,7 +120,7 @@ ReplayData ReplayData::load(const ReplayOptions& o, const asl::DatasetInfo& info
     });
   }
   if (o.truth && info.truth != asl::TruthKind::kNone && std::filesystem::exists(asl::truth_file(o.path))) {
-    d.truth_ = convert_truth(asl::read_truth(o.path, &st), info, o, source_id);
+    d.truth_ = convert_truth(asl::read_truth(o.path, &st, until), info, o, source_id);
     d.malformed_ += st.skipped_time;
   }
   crop(d.imu_, from, to);

@@ -9,16 +9,17 @@
 #include <filesystem>
 #include <vector>
 
+#include "insd/asl/csv_table.hpp"
 #include "insd/asl/data_error.hpp"
 #include "insd/records.hpp"
 
 namespace insd::asl {
 
 // <folder>/imu0/data.csv: w_RS_S_{x,y,z} [rad/s], a_RS_S_{x,y,z} [m/s^2]. counter = row index.
-std::vector<ImuSample> read_imu(const std::filesystem::path& folder, ReadStats* stats = nullptr);
+std::vector<ImuSample> read_imu(const std::filesystem::path& folder, ReadStats* stats = nullptr, ReadLimit limit = {});
 
 // <folder>/mag0/data.csv: m_{x,y,z} [uT].
-std::vector<MagSample> read_mag(const std::filesystem::path& folder, ReadStats* stats = nullptr);
+std::vector<MagSample> read_mag(const std::filesystem::path& folder, ReadStats* stats = nullptr, ReadLimit limit = {});
 
 // One row of state_groundtruth_estimate0/data.csv, in the data set's world frame.
 struct TruthRow {
@@ -37,6 +38,6 @@ struct TruthTable {
 };
 
 std::filesystem::path truth_file(const std::filesystem::path& folder);
-TruthTable read_truth(const std::filesystem::path& folder, ReadStats* stats = nullptr);
+TruthTable read_truth(const std::filesystem::path& folder, ReadStats* stats = nullptr, ReadLimit limit = {});
 
 }  // namespace insd::asl

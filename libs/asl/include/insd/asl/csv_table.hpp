@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <limits>
 #include <span>
 #include <string>
 #include <string_view>
@@ -25,6 +26,13 @@ struct ColumnRequest {
   bool required = true;   // a missing required column is an error naming the file
 };
 
+// Where to stop reading a time-ordered file early (a replay's stop_s on a long recording): rows
+// after `until_ns` are not read. With from_first, until_ns counts from the file's first timestamp.
+struct ReadLimit {
+  std::int64_t until_ns = std::numeric_limits<std::int64_t>::max();
+  bool from_first = false;
+};
+
 // Row-major table of the requested columns (same order as requested), one timestamp per row.
 class CsvTable {
  public:
@@ -37,7 +45,7 @@ class CsvTable {
   const ReadStats& stats() const { return stats_; }
 
  private:
-  friend CsvTable read_csv(const std::filesystem::path&, std::span<const ColumnRequest>);
+  friend CsvTable read_csv(const std::filesystem::path&, std::span<const ColumnRequest>, ReadLimit);
   std::vector<std::int64_t> t_ns_;
   std::vector<double> values_;
   std::vector<bool> present_;
@@ -45,7 +53,7 @@ class CsvTable {
 };
 
 // Reads `file`; the timestamp column ("timestamp") is always read. Throws DataError.
-CsvTable read_csv(const std::filesystem::path& file, std::span<const ColumnRequest> columns);
+CsvTable read_csv(const std::filesystem::path& file, std::span<const ColumnRequest> columns, ReadLimit limit = {});
 
 // The name part of a header field: "#timestamp [ns]" -> "timestamp", " q_RS_w []" -> "q_RS_w".
 std::string_view column_name(std::string_view header_field);
