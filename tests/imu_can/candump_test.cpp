@@ -7,10 +7,12 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <thread>
 
 #include "../imu_i2c/fake_source_context.hpp"
 #include "insd/imu_io/can_acquisition.hpp"
 #include "insd/imu_io/candump.hpp"
+#include "insd/imu_io/monotonic_clock.hpp"
 #include "mbed_traffic.hpp"
 
 namespace insd::test {
@@ -166,6 +168,53 @@ TEST_F(CandumpReplay, RunsTwiceToIdenticalRecordsAtFullSpeed) {
     EXPECT_EQ(runs[0][i].t_ns, runs[1][i].t_ns);
     EXPECT_EQ(runs[0][i].gyro_rad_s, runs[1][i].gyro_rad_s);
   }
+}
+
+TEST_F(CandumpReplay, PacedReplayKeepsTheLogsSpacingScaledBySpeed) {
+  std::ofstream log(path_);
+  for (std::uint16_t n = 0; n < 5; ++n)
+    for (const auto& f : frames_of(mbed_sample(n, n * 20'000u)))
+      log << log_line(1'000'000'000'000 + n * 20'000 + 300, f);  // 20 ms apart
+  log.close();
+  imu_io::CandumpSource source(path_, 2.0);
+  ASSERT_TRUE(source.open());
+  EXPECT_FALSE(source.as_fast_as_possible());
+  imu_io::MbedFrameAssembler assembler;
+  imu_io::CanSourceConfig config;
+  config.replay = true;
+  config.replay_speed = 2.0;
+  config.stats_interval_s = 0.0;
+  FakeSourceContext ctx;
+  const std::int64_t start = imu_io::monotonic_now_ns();
+  ASSERT_TRUE(imu_io::run_can_acquisition(ctx, source, assembler, config));
+  ASSERT_EQ(ctx.imu.size(), 5u);
+  EXPECT_GE(imu_io::monotonic_now_ns() - start, 4 * 10'000'000 * 9 / 10) << "twice as fast: 10 ms apart";
+  EXPECT_GE(ctx.imu.front().t_ns, start) << "paced replay is rebased onto CLOCK_MONOTONIC";
+  for (std::size_t i = 1; i < ctx.imu.size(); ++i) EXPECT_GT(ctx.imu[i].t_ns, ctx.imu[i - 1].t_ns);
+}
+
+TEST_F(CandumpReplay, PacedReplayStopsDuringALongPauseInTheLog) {
+  std::ofstream log(path_);
+  for (const auto& f : frames_of(mbed_sample(0, 0))) log << log_line(1'000'000'000'000, f);
+  for (const auto& f : frames_of(mbed_sample(1, 10'000))) log << log_line(1'000'100'000'000, f);  // 100 s later
+  log.close();
+  imu_io::CandumpSource source(path_, 1.0);
+  ASSERT_TRUE(source.open());
+  imu_io::MbedFrameAssembler assembler;
+  imu_io::CanSourceConfig config;
+  config.replay = true;
+  config.replay_speed = 1.0;
+  config.stats_interval_s = 0.0;
+  FakeSourceContext ctx;
+  std::thread stopper([&] {
+    std::this_thread::sleep_for(std::chrono::milliseconds(150));
+    ctx.stop = true;
+  });
+  const std::int64_t start = imu_io::monotonic_now_ns();
+  ASSERT_TRUE(imu_io::run_can_acquisition(ctx, source, assembler, config));
+  stopper.join();
+  EXPECT_LT(imu_io::monotonic_now_ns() - start, 5'000'000'000);
+  EXPECT_EQ(ctx.imu.size(), 1u);
 }
 
 TEST_F(CandumpReplay, OpenFailsNamingAMissingFile) {

@@ -6,7 +6,7 @@
 #include <cstdlib>
 #include <fstream>
 #include <map>
-#include <regex>
+#include <cstdio>
 #include <sstream>
 #include <string>
 
@@ -26,40 +26,41 @@ struct DbcSignal {
   int dlc = 0;
 };
 
-// A small DBC reader: BO_ and SG_ lines, which is all this protocol uses.
+// A small DBC reader: BO_ and SG_ lines, which is all this protocol uses. (sscanf, not
+// std::regex: GCC 12's <regex> trips -Wmaybe-uninitialized in optimised sanitizer builds.)
 std::map<std::string, DbcSignal> read_dbc(const std::string& path) {
   std::ifstream in(path);
   EXPECT_TRUE(in.good()) << path;
-  const std::regex bo(R"re(^BO_ (\d+) (\w+): (\d+) \w+)re");
-  const std::regex sg(R"re(^ SG_ (\w+) : (\d+)\|(\d+)@([01])([+-]) \(([-0-9.eE]+),([-0-9.eE]+)\) \[([-0-9.eE]+)\|([-0-9.eE]+)\] "([^"]*)" \w+)re");
   std::map<std::string, DbcSignal> out;
   std::string line, frame;
   std::uint32_t id = 0;
   int dlc = 0;
-  std::smatch m;
   while (std::getline(in, line)) {
-    if (std::regex_search(line, m, bo)) {
-      id = static_cast<std::uint32_t>(std::stoul(m[1]));
-      frame = m[2];
-      dlc = std::stoi(m[3]);
-    } else if (std::regex_search(line, m, sg)) {
-      DbcSignal s;
-      s.frame_id = id;
-      s.frame = frame;
-      s.dlc = dlc;
-      s.start = std::stoi(m[2]);
-      s.length = std::stoi(m[3]);
-      s.little_endian = m[4] == "1";
-      s.is_signed = m[5] == "-";
-      s.factor = std::stod(m[6]);
-      s.offset = std::stod(m[7]);
-      s.min = std::stod(m[8]);
-      s.max = std::stod(m[9]);
-      s.unit = m[10];
-      out[frame + "." + std::string(m[1])] = s;
-    } else if (line.rfind(" SG_", 0) == 0) {
-      ADD_FAILURE() << "unparsed signal line: " << line;
+    char name[64] = {}, unit[64] = {};
+    unsigned bo_id = 0;
+    int bo_dlc = 0;
+    if (std::sscanf(line.c_str(), "BO_ %u %63[^:]: %d", &bo_id, name, &bo_dlc) == 3) {
+      id = bo_id;
+      frame = name;
+      dlc = bo_dlc;
+      continue;
     }
+    if (line.rfind(" SG_", 0) != 0) continue;
+    DbcSignal s;
+    char order = 0, sign = 0;
+    const int n = std::sscanf(line.c_str(), " SG_ %63s : %d|%d@%c%c (%lf,%lf) [%lf|%lf] \"%63[^\"]\"", name, &s.start,
+                              &s.length, &order, &sign, &s.factor, &s.offset, &s.min, &s.max, unit);
+    if (n < 9) {
+      ADD_FAILURE() << "unparsed signal line: " << line;
+      continue;
+    }
+    s.frame_id = id;
+    s.frame = frame;
+    s.dlc = dlc;
+    s.little_endian = order == '1';
+    s.is_signed = sign == '-';
+    s.unit = unit;
+    out[frame + "." + name] = s;
   }
   return out;
 }

@@ -32,7 +32,10 @@ Status run_can_acquisition(SourceContext& ctx, CanFrameSource& source, MbedFrame
   assembler.set_source_id(ctx.source_id());
   const auto stats_every_ns = static_cast<std::int64_t>(config.stats_interval_s * 1e9);
   std::int64_t next_stats_ns = ctx.now_ns() + stats_every_ns;
-  std::int64_t last_frame_ns = ctx.now_ns();
+  // On the log's clock (full-speed replay) the first frame starts the heartbeat watch; live, the
+  // start does, so an mbed silent from the beginning is reported too.
+  const bool log_clock = config.replay && source.as_fast_as_possible();
+  std::int64_t last_frame_ns = log_clock ? -1 : ctx.now_ns();
   bool down = false, silent = false;
   std::uint64_t malformed_reported = 0, bad_lines = 0;
   CanBusState state = CanBusState::kActive;
@@ -57,7 +60,7 @@ Status run_can_acquisition(SourceContext& ctx, CanFrameSource& source, MbedFrame
       if (++bad_lines <= 5 || bad_lines % 1000 == 0) spdlog::warn("imu_can: dropped malformed input ({} so far): {}", bad_lines, source.error());
       continue;
     }
-    const std::int64_t now_ns = config.replay && source.as_fast_as_possible() ? rx.t_ns : ctx.now_ns();
+    const std::int64_t now_ns = log_clock ? rx.t_ns : ctx.now_ns();
     if (st == CanReadStatus::kFrame) {
       if (down) spdlog::info("imu_can {}: interface back up", config.interface);
       down = false;
@@ -78,7 +81,7 @@ Status run_can_acquisition(SourceContext& ctx, CanFrameSource& source, MbedFrame
     // A silent mbed: no status frame (or nothing at all) within the heartbeat timeout.
     const std::int64_t last_status = assembler.stream().last_status_t_ns;
     const std::int64_t heard_ns = last_status != 0 ? last_status : last_frame_ns;
-    const bool now_silent = now_ns - heard_ns > config.heartbeat_timeout_ns;
+    const bool now_silent = heard_ns >= 0 && now_ns - heard_ns > config.heartbeat_timeout_ns;
     if (now_silent && !silent) spdlog::warn("imu_can {}: no MBED_STATUS heartbeat for {:.1f} s", config.interface, static_cast<double>(now_ns - heard_ns) * 1e-9);
     if (!now_silent && silent) spdlog::info("imu_can {}: mbed heartbeat back", config.interface);
     silent = now_silent;

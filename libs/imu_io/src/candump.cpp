@@ -105,7 +105,19 @@ bool CandumpSource::open() {
   return true;
 }
 
-CanReadStatus CandumpSource::next(CanRx& out, int /*timeout_ms*/) {
+CanReadStatus CandumpSource::next(CanRx& out, int timeout_ms) {
+  if (has_pending_) {
+    // Sleep at most timeout_ms per call, so a long pause in the log does not hide a stop request.
+    const std::int64_t wait_ns = pending_.t_ns - monotonic_ns();
+    const std::int64_t slice_ns = static_cast<std::int64_t>(timeout_ms) * 1'000'000;
+    const std::int64_t until_ns = wait_ns > slice_ns ? monotonic_ns() + slice_ns : pending_.t_ns;
+    const timespec wake{.tv_sec = static_cast<time_t>(until_ns / 1'000'000'000), .tv_nsec = static_cast<long>(until_ns % 1'000'000'000)};
+    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
+    if (wait_ns > slice_ns) return CanReadStatus::kTimeout;
+    has_pending_ = false;
+    out = pending_;
+    return CanReadStatus::kFrame;
+  }
   std::string line;
   if (!std::getline(in_, line)) return CanReadStatus::kEnd;
   ++line_number_;
@@ -126,10 +138,10 @@ CanReadStatus CandumpSource::next(CanRx& out, int /*timeout_ms*/) {
     first_log_ns_ = parsed.t_ns;
     start_mono_ns_ = monotonic_ns();
   }
-  out.t_ns = start_mono_ns_ + static_cast<std::int64_t>(static_cast<double>(parsed.t_ns - first_log_ns_) / speed_);
-  const timespec wake{.tv_sec = static_cast<time_t>(out.t_ns / 1'000'000'000), .tv_nsec = static_cast<long>(out.t_ns % 1'000'000'000)};
-  clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
-  return CanReadStatus::kFrame;
+  pending_ = out;
+  pending_.t_ns = start_mono_ns_ + static_cast<std::int64_t>(static_cast<double>(parsed.t_ns - first_log_ns_) / speed_);
+  has_pending_ = true;
+  return next(out, timeout_ms);
 }
 
 }  // namespace insd::imu_io

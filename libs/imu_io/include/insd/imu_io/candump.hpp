@@ -41,6 +41,8 @@ class CandumpSource final : public CanFrameSource {
   std::ifstream in_;
   std::string error_;
   std::uint64_t line_number_ = 0;
+  CanRx pending_{};           // paced: a frame whose time has not come yet
+  bool has_pending_ = false;
   std::int64_t first_log_ns_ = -1;
   std::int64_t start_mono_ns_ = 0;
 };
