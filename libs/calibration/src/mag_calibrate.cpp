@@ -30,6 +30,18 @@ Points select(const Points& pts, const std::vector<bool>& keep) {
   return out;
 }
 
+// The fit runs on at most this many points, evenly strided through the recording: a minute at
+// 300 Hz adds no information over 4000 readings but costs seconds of SVD and LM iterations.
+constexpr std::size_t kMaxFitPoints = 4000;
+
+Points decimate(const Points& pts) {
+  if (pts.size() <= kMaxFitPoints) return pts;
+  Points out;
+  out.reserve(kMaxFitPoints);
+  for (std::size_t k = 0; k < kMaxFitPoints; ++k) out.push_back(pts[k * pts.size() / kMaxFitPoints]);
+  return out;
+}
+
 }  // namespace
 
 Outcome<MagReport> calibrate_mag(const Points& raw_uT, const MagOptions& options) {
@@ -42,14 +54,14 @@ Outcome<MagReport> calibrate_mag(const Points& raw_uT, const MagOptions& options
   MagModel model = MagModel::k3d;
   Outcome<MagFit> fit = Outcome<MagFit>::refuse("no fit");
   if (options.model == ModelChoice::k3d) {
-    fit = fit_ellipsoid_3d(raw_uT, options.field_uT);
+    fit = fit_ellipsoid_3d(decimate(raw_uT), options.field_uT);
     report.model_reason = "3-D model requested (--model 3d)";
   } else if (options.model == ModelChoice::k2d) {
     model = MagModel::k2d;
-    fit = fit_ellipse_2d(raw_uT, options.field_uT);
+    fit = fit_ellipse_2d(decimate(raw_uT), options.field_uT);
     report.model_reason = "2-D model requested (--model 2d)";
   } else {
-    fit = fit_ellipsoid_3d(raw_uT, options.field_uT);
+    fit = fit_ellipsoid_3d(decimate(raw_uT), options.field_uT);
     if (fit) {
       report.model_reason = "3-D: the readings span " +
                             fmt(100.0 * sphere_coverage(raw_uT, shape.centroid), 0) +
@@ -65,7 +77,7 @@ Outcome<MagReport> calibrate_mag(const Points& raw_uT, const MagOptions& options
       }
       model = MagModel::k2d;
       const std::string why3d = fit.refusal;
-      fit = fit_ellipse_2d(raw_uT, options.field_uT);
+      fit = fit_ellipse_2d(decimate(raw_uT), options.field_uT);
       report.model_reason = "2-D (eq. 10): the 3-D model is not determined (" + why3d +
                             "); the readings' plane is " + fmt(tilt_deg, 0) +
                             " deg from XY, as for a vehicle turning on the ground";
@@ -87,7 +99,7 @@ Outcome<MagReport> calibrate_mag(const Points& raw_uT, const MagOptions& options
     for (std::size_t i = 0; i < r.size(); ++i)
       keep[i] = std::abs(r[i] - med) <= options.outlier_sigmas * sigma;
     if (keep == report.inlier) break;
-    Outcome<MagFit> refit = fit_model(model, select(raw_uT, keep), options.field_uT);
+    Outcome<MagFit> refit = fit_model(model, decimate(select(raw_uT, keep)), options.field_uT);
     if (!refit) {
       return Outcome<MagReport>::refuse("after rejecting outliers: " + refit.refusal);
     }

@@ -1,5 +1,6 @@
 #include "insd/calibration/six_position.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <numbers>
 
