@@ -6,6 +6,9 @@ JOBS    ?= $(shell nproc)
 CMAKE   ?= cmake
 RELEASE := build/release
 ASAN    := build/asan
+# Sanitizer builds: -O1 keeps the tests quick and the stacks readable; -g1 (line tables only)
+# halves the compile time of the template-heavy estimator code against full debug info.
+SANFLAGS := -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG" -DCMAKE_C_FLAGS_RELWITHDEBINFO="-O1 -g1 -DNDEBUG"
 TSAN    := build/tsan
 WERROR  ?= $(if $(CI),ON,OFF)
 CONFIG  ?= config/default.toml
@@ -30,12 +33,12 @@ run: release
 test: deps-test test-asan test-tsan
 
 test-asan:
-	@$(CMAKE) -S . -B $(ASAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINSD_SANITIZE=address -DINSD_WERROR=$(WERROR) >/dev/null
+	@$(CMAKE) -S . -B $(ASAN) $(SANFLAGS) -DINSD_SANITIZE=address -DINSD_WERROR=$(WERROR) >/dev/null
 	@$(CMAKE) --build $(ASAN) -j $(JOBS)
 	cd $(ASAN) && ctest --output-on-failure -j $(JOBS)
 
 test-tsan:
-	@$(CMAKE) -S . -B $(TSAN) -DCMAKE_BUILD_TYPE=RelWithDebInfo -DINSD_SANITIZE=thread -DINSD_CONCURRENCY_ONLY=ON -DINSD_WERROR=$(WERROR) >/dev/null
+	@$(CMAKE) -S . -B $(TSAN) $(SANFLAGS) -DINSD_SANITIZE=thread -DINSD_CONCURRENCY_ONLY=ON -DINSD_WERROR=$(WERROR) >/dev/null
 	@$(CMAKE) --build $(TSAN) -j $(JOBS) --target concurrency_tests
 	cd $(TSAN) && ctest --output-on-failure -j $(JOBS) -L concurrency
 

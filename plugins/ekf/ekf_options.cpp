@@ -42,6 +42,8 @@ EkfConfig read_config(const PluginConfig& cfg) {
   EkfConfig c;
   c.model = o["attitude_model"].value_or(std::string("quaternion")) == "euler" ? AttitudeModel::kEuler
                                                                               : AttitudeModel::kQuaternion;
+  const std::string position = o["position_model"].value_or(std::string("ins"));
+  c.position = position == "none" ? PositionModel::kNone : position == "seed" ? PositionModel::kSeed : PositionModel::kIns;
   c.nominal_dt_s = 1.0 / o["imu_rate_hz"].value_or(100.0);
   read_common(o, cfg, c.mekf);
   read_common(o, cfg, c.euler);

@@ -7,6 +7,8 @@
 
 #include "insd/attitude/euler_ekf.hpp"
 #include "insd/attitude/mekf.hpp"
+#include "insd/ins/ins_params.hpp"
+#include "insd/ins/seed_position.hpp"
 #include "insd/options.hpp"
 #include "insd/plugin.hpp"
 
@@ -14,12 +16,22 @@ namespace insd::ekf_plugin {
 
 using OT = OptionType;
 
-inline constexpr OptionSpec kOptions[] = {
+// Not constexpr: the nested [estimator.ekf.ins] / [estimator.ekf.seed] tables take their option
+// lists from libs/ins, which owns them (initialised when the plugin is loaded).
+inline const OptionSpec kOptions[] = {
     {.key = "attitude_model", .type = OT::kEnum, .default_toml = "\"quaternion\"",
      .meaning = "quaternion: error-state EKF, no singularity; euler: the seed paper's Euler EKF (singular at +-90 deg pitch)",
      .choices = "quaternion|euler"},
-    {.key = "position_model", .type = OT::kEnum, .default_toml = "\"none\"",
-     .meaning = "velocity/position estimation (none: attitude only)", .choices = "none"},
+    {.key = "position_model", .type = OT::kEnum, .default_toml = "\"ins\"",
+     .meaning = "ins: 15-state INS/GNSS error-state EKF (attitude, velocity, position, biases); "
+                "seed: the paper's high-pass double integration from the first fix; none: attitude only",
+     .choices = "ins|seed|none"},
+    {.key = "ins", .type = OT::kTable, .default_toml = "{}",
+     .meaning = "options of position_model = \"ins\" ([estimator.ekf.ins])",
+     .children = ins::ins_options().specs, .n_children = ins::ins_options().size},
+    {.key = "seed", .type = OT::kTable, .default_toml = "{}",
+     .meaning = "options of position_model = \"seed\" ([estimator.ekf.seed])",
+     .children = ins::seed_options().specs, .n_children = ins::seed_options().size},
     {.key = "imu_rate_hz", .type = OT::kFloat, .default_toml = "100.0",
      .meaning = "nominal IMU rate (sample time when timestamps are unusable)", .min = 1.0, .max = 10000.0},
     {.key = "gravity_m_s2", .type = OT::kFloat, .default_toml = "9.81",
@@ -59,9 +71,11 @@ inline constexpr OptionSpec kOptions[] = {
 };
 
 enum class AttitudeModel { kQuaternion, kEuler };
+enum class PositionModel { kNone, kSeed, kIns };
 
 struct EkfConfig {
   AttitudeModel model = AttitudeModel::kQuaternion;
+  PositionModel position = PositionModel::kIns;
   double nominal_dt_s = 0.01;
   attitude::MekfParams mekf{};
   attitude::EulerEkfParams euler{};

@@ -1,6 +1,13 @@
 // The "ekf" estimator plugin: adapts the attitude EKF cores (libs/attitude) to the runtime.
 // attitude_model = "quaternion" (default, attitude::Mekf) or "euler" (the seed's method,
-// attitude::EulerEkf). position_model is declared for the INS library to come ("none" only).
+// attitude::EulerEkf), and position_model = "ins" (default, ins::InsEstimator: the 15-state
+// INS/GNSS filter) or "seed" (ins::SeedPosition: the paper's double integration) or "none".
+//
+// The attitude filter always runs. With "ins", the published estimate is the INS's as soon as
+// it has a position (GNSS-aided: its attitude, velocity and position are one consistent state);
+// before the first fix, and without GNSS, it is the attitude filter's, which needs no GNSS.
+// With "seed", attitude comes from the attitude filter and velocity/position from the seed's
+// integration (as in the paper).
 #include <cmath>
 #include <limits>
 
@@ -8,12 +15,21 @@
 #include "insd/attitude/euler_ekf.hpp"
 #include "insd/attitude/mekf.hpp"
 #include "insd/attitude/nav_output.hpp"
+#include "insd/ins/ins_estimator.hpp"
+#include "insd/ins/seed_position.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "insd/plugin.hpp"
 
 namespace {
 
 using insd::ekf_plugin::AttitudeModel;
+using insd::ekf_plugin::PositionModel;
+
+const toml::table& sub_table(const toml::table& t, const char* key) {
+  static const toml::table kEmpty;
+  const toml::table* sub = t[key].as_table();
+  return sub ? *sub : kEmpty;
+}
 
 // Without a magnetometer sample for this long, heading is free-running.
 constexpr std::int64_t kMagTimeout_ns = 1'000'000'000;
@@ -51,10 +67,21 @@ class EkfEstimator final : public insd::Estimator {
     euler_ = insd::attitude::EulerEkf(cfg_.euler);
     mekf_.set_site_field(cfg_.site_field_ned_uT);
     euler_.set_site_field(cfg_.site_field_ned_uT);
+    if (cfg_.position == PositionModel::kIns) {
+      const insd::Status st = ins_.configure(
+          insd::PluginConfig{sub_table(cfg.options, "ins"), cfg.instance_name, cfg.config_path, cfg.site});
+      if (!st) return insd::Status::error("[estimator.ekf.ins]: " + st.message());
+    } else if (cfg_.position == PositionModel::kSeed) {
+      const insd::Status st = seed_.configure(
+          insd::PluginConfig{sub_table(cfg.options, "seed"), cfg.instance_name, cfg.config_path, cfg.site});
+      if (!st) return insd::Status::error("[estimator.ekf.seed]: " + st.message());
+    }
     return insd::Status::ok();
   }
 
   void on_imu(const insd::ImuSample& s) override {
+    if (cfg_.position == PositionModel::kIns) ins_.on_imu(s);
+    if (cfg_.position == PositionModel::kSeed) seed_.on_imu(s);
     if ((s.flags & insd::kImuGyroValid) == 0) return;
     const double dt_s = imu_clock_.step(s.t_ns, cfg_.nominal_dt_s, 0.5);
     if (dt_s <= 0.0) return;  // out of order: dropped
@@ -70,6 +97,8 @@ class EkfEstimator final : public insd::Estimator {
   }
 
   void on_mag(const insd::MagSample& s) override {
+    if (cfg_.position == PositionModel::kIns) ins_.on_mag(s);
+    if (cfg_.position == PositionModel::kSeed) seed_.on_mag(s);
     if ((s.flags & insd::kMagValid) == 0 || (s.flags & insd::kMagSaturated) != 0) return;
     const double dt_s = mag_clock_.step(s.t_ns, cfg_.nominal_dt_s, 1.0);
     if (dt_s <= 0.0) return;
@@ -78,9 +107,37 @@ class EkfEstimator final : public insd::Estimator {
     cfg_.model == AttitudeModel::kEuler ? euler_.update_mag(m, dt_s) : mekf_.update_mag(m, dt_s);
   }
 
-  void on_gnss(const insd::GnssFix&) override {}
+  void on_gnss(const insd::GnssFix& fix) override {
+    if (cfg_.position == PositionModel::kIns) ins_.on_gnss(fix);
+    if (cfg_.position == PositionModel::kSeed) seed_.on_gnss(fix);
+  }
 
   void output(insd::NavState& out) const override {
+    attitude_output(out);
+    if (cfg_.position == PositionModel::kIns) {
+      ins_.output(position_scratch_);
+      if (position_scratch_.validity & insd::kNavPositionValid) {
+        out = position_scratch_;  // GNSS-aided: the INS's whole state
+        insd::attitude::set_estimator_name(out, "ekf");
+      }
+    } else if (cfg_.position == PositionModel::kSeed) {
+      seed_.output(position_scratch_);
+      const insd::NavState& p = position_scratch_;
+      out.v_ned_m_s = p.v_ned_m_s;
+      out.p_ned_m = p.p_ned_m;
+      out.lat_deg = p.lat_deg;
+      out.lon_deg = p.lon_deg;
+      out.alt_m = p.alt_m;
+      out.origin_lat_deg = p.origin_lat_deg;
+      out.origin_lon_deg = p.origin_lon_deg;
+      out.origin_alt_m = p.origin_alt_m;
+      out.vel_var_m2_s2 = p.vel_var_m2_s2;
+      out.pos_var_m2 = p.pos_var_m2;
+      out.validity |= p.validity & (insd::kNavVelocityValid | insd::kNavPositionValid);
+    }
+  }
+
+  void attitude_output(insd::NavState& out) const {
     const bool mag_fresh = last_mag_t_ns_ != 0 && last_imu_t_ns_ - last_mag_t_ns_ < kMagTimeout_ns;
     const insd::attitude::EkfHealth* h = nullptr;
     if (cfg_.model == AttitudeModel::kEuler) {
@@ -116,6 +173,8 @@ class EkfEstimator final : public insd::Estimator {
     } else {
       usable ? mekf_.reset_to(q, bias) : mekf_.reset();
     }
+    if (cfg_.position == PositionModel::kIns) ins_.reinitialise(from);
+    if (cfg_.position == PositionModel::kSeed) seed_.reinitialise(from);
   }
 
  private:
@@ -124,6 +183,9 @@ class EkfEstimator final : public insd::Estimator {
   insd::attitude::EulerEkf euler_;
   insd::attitude::SampleClock imu_clock_;
   insd::attitude::SampleClock mag_clock_;
+  insd::ins::InsEstimator ins_;
+  insd::ins::SeedPosition seed_;
+  mutable insd::NavState position_scratch_{};  // output() is const; kept off the stack (1 KB)
   std::int64_t last_imu_t_ns_ = 0;
   std::int64_t last_mag_t_ns_ = 0;
 };
@@ -131,5 +193,5 @@ class EkfEstimator final : public insd::Estimator {
 }  // namespace
 
 INSD_REGISTER_PLUGIN(kEstimator, EkfEstimator, "ekf", "1.0",
-                     "attitude EKF: quaternion error-state (default) or the seed's Euler model",
+                     "attitude EKF (quaternion error-state, or the seed's Euler model) with INS/GNSS or the seed's position",
                      insd::ekf_plugin::kOptions)
