@@ -29,6 +29,9 @@ std::string lockstep_config(double duration_s) {
   const std::regex duration(R"(\nduration_s\s*=\s*[^\n]*)");
   text = std::regex_replace(text, speed, "");
   text = std::regex_replace(text, duration, "");
+  // Files the default names relative to its own folder, for a copy that lives elsewhere.
+  const std::regex cyclone(R"re(cyclone_config\s*=\s*"([^"/]+)")re");
+  text = std::regex_replace(text, cyclone, "cyclone_config = \"" + source_dir() + "/config/$1\"");
   const auto at = text.find("plugin = \"sim\"");
   text.insert(at + std::string("plugin = \"sim\"").size(),
               "\nspeed = \"max\"\nduration_s = " + std::to_string(duration_s));
