@@ -9,6 +9,13 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(INSD_WERROR)
   list(APPEND INSD_WARNINGS -Werror)
+  # GCC's flow-based diagnostics change with the optimisation level (a build at -O1 reports what
+  # -O0 and -O2 do not, often wrongly): still shown, but they do not fail the build.
+  if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU")
+    list(APPEND INSD_WARNINGS -Wno-error=format-truncation -Wno-error=maybe-uninitialized
+         -Wno-error=stringop-truncation -Wno-error=stringop-overflow -Wno-error=array-bounds
+         -Wno-error=null-dereference -Wno-error=dangling-pointer)
+  endif()
 endif()
 
 if(INSD_SANITIZE STREQUAL "address")

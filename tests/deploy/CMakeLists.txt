@@ -1,5 +1,8 @@
 # Deployment tests: the insd_system library (systemd notification, --check-system), the systemd
 # unit (systemd-analyze verify) and the .deb package (installed into a scratch root and run).
+if(INSD_CONCURRENCY_ONLY)
+  return()
+endif()
 insd_add_test(test_systemd_notifier SOURCES systemd_notifier_test.cpp LIBS insd_system TIMEOUT 60)
 insd_add_test(test_system_check SOURCES system_check_test.cpp LIBS insd_system TIMEOUT 60)
 target_include_directories(test_system_check PRIVATE ${CMAKE_SOURCE_DIR}/runtime/system/src)

@@ -17,7 +17,7 @@ namespace {
 std::vector<std::string> make_epochs() {
   std::vector<std::string> out;
   for (int i = 0; i < 600; ++i) {
-    char t[16];
+    char t[32];  // room for any int, so the compiler can prove no truncation
     std::snprintf(t, sizeof t, "1021%02d.%d00", i / 10, i % 10);
     const std::string time(t);
     out.push_back(insd::nmea::nmea_command("GPGGA," + time + ",5129.0623,N,00632.2910,E,1,4,1.31,29.7,M,47.4,M,,") +
