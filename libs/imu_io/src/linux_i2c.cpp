@@ -16,6 +16,7 @@ I2cError from_errno(int e) {
   switch (e) {
     case ENXIO:      // i2c core: address not acknowledged
     case EREMOTEIO:  // many adapters report a NACK this way
+    case ENODEV:     // i2c-stub (and some SMBus adapters) answer an absent address so
       return I2cError::kNack;
     case ETIMEDOUT:
       return I2cError::kTimeout;
