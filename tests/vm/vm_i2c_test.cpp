@@ -139,12 +139,12 @@ TEST_F(VmI2c, WrongWhoAmIStopsWithBusAddressAndBothIds) {
 }
 
 // i2c-stub answers an address it does not serve with ENODEV, where real adapters say ENXIO or
-// EREMOTEIO (kernel Documentation/i2c/fault-codes.rst). LinuxI2cTransport maps ENODEV to kIo
-// today, so both are accepted here; once it maps ENODEV to kNack this test should require kNack.
+// EREMOTEIO (kernel Documentation/i2c/fault-codes.rst); LinuxI2cTransport maps all three to a
+// missing acknowledge.
 TEST_F(VmI2c, AbsentAddressFailsTheProbeNamingAddressAndStep) {
   std::uint8_t id = 0;
   const I2cError e = bus_.read_byte(kAbsent, 0x75, id);
-  EXPECT_TRUE(e == I2cError::kNack || e == I2cError::kIo) << to_string(e);
+  EXPECT_EQ(e, I2cError::kNack) << to_string(e);
   const Status s = sampler_.open(bus_, {mpu9250_at(kAbsent)}, timing_);
   ASSERT_FALSE(s);
   EXPECT_NE(s.message().find("/dev/i2c-0 address 0x69"), std::string::npos) << s.message();
