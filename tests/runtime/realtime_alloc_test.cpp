@@ -15,6 +15,12 @@ thread_local bool t_counting = false;
 std::atomic<std::uint64_t> g_rt_allocations{0};
 }  // namespace
 
+// These ARE the global allocation functions, so delete's free() matches new's malloc(); GCC
+// cannot see that and warns (-Wmismatched-new-delete) on the replacements themselves.
+#if defined(__GNUC__) && !defined(__clang__)
+#pragma GCC diagnostic ignored "-Wmismatched-new-delete"
+#endif
+
 void* operator new(std::size_t n) {
   if (t_counting) g_rt_allocations.fetch_add(1, std::memory_order_relaxed);
   if (void* p = std::malloc(n ? n : 1)) return p;
