@@ -17,8 +17,18 @@ bool same_bytes(const SensorRecord& a, const SensorRecord& b) {
   switch (a.kind) {
     case RecordKind::kImu: return std::memcmp(&a.imu, &b.imu, sizeof a.imu) == 0;
     case RecordKind::kMag: return std::memcmp(&a.mag, &b.mag, sizeof a.mag) == 0;
-    case RecordKind::kGnss: return std::memcmp(&a.gnss, &b.gnss, sizeof a.gnss) == 0;
-    default: return std::memcmp(&a.truth, &b.truth, sizeof a.truth) == 0;
+    case RecordKind::kGnss: {
+      const GnssFix &x = a.gnss, &y = b.gnss;  // field by field: the struct has padding
+      return x.t_ns == y.t_ns && x.utc_ns == y.utc_ns && x.lat_deg == y.lat_deg && x.lon_deg == y.lon_deg &&
+             x.alt_hae_m == y.alt_hae_m && x.alt_msl_m == y.alt_msl_m &&
+             std::memcmp(&x.speed_m_s, &y.speed_m_s, sizeof(double)) == 0 &&
+             std::memcmp(&x.course_deg, &y.course_deg, sizeof(double)) == 0 && x.hdop == y.hdop &&
+             x.fix_type == y.fix_type && x.satellites == y.satellites && x.flags == y.flags;
+    }
+    default:  // Truth has tail padding, whose bytes are not part of the record: compare fields
+      return a.truth.t_ns == b.truth.t_ns && a.truth.q_nb == b.truth.q_nb && a.truth.p_ned_m == b.truth.p_ned_m &&
+             a.truth.v_ned_m_s == b.truth.v_ned_m_s && a.truth.flags == b.truth.flags &&
+             a.truth.source_id == b.truth.source_id;
   }
 }
 

@@ -191,15 +191,23 @@ void EstimatorStage::name_estimators(const char* primary, const char* fallback) 
 }
 
 bool EstimatorStage::sources_done() const {
-  for (SourceChannel* s : sources_)
-    if (!s->finished.load(std::memory_order_acquire) || s->ring.size_approx() != 0) return false;
+  // A source that has declared "nothing more, ever" (watermark at the end of time) counts as
+  // finished already: otherwise the cycles between that declaration and its thread's return
+  // would be a race, and lockstep output would depend on thread timing.
+  for (SourceChannel* s : sources_) {
+    const bool ended = s->finished.load(std::memory_order_acquire) ||
+                       s->watermark.load(std::memory_order_acquire) == kNever;
+    if (!ended || s->ring.size_approx() != 0) return false;
+  }
   return true;
 }
 
 bool EstimatorStage::sources_reached(std::int64_t t_ns) const {
   for (SourceChannel* s : sources_) {
     if (s->finished.load(std::memory_order_acquire)) continue;
-    if (s->watermark.load(std::memory_order_acquire) < t_ns) return false;
+    // Strictly past t_ns: records with the same timestamp (an IMU and a magnetometer sample of
+    // one instant) may still be on their way, and must land in the same cycle every run.
+    if (s->watermark.load(std::memory_order_acquire) <= t_ns) return false;
   }
   return true;
 }
