@@ -222,7 +222,6 @@ bool Service::reload(const std::string& path) {
   delete pending_set_.exchange(set.release(), std::memory_order_acq_rel);  // a reload not yet taken
   spdlog::info("SIGHUP: estimators {}{} configured; swapping at the next cycle", ec.primary,
                ec.fallback.empty() ? "" : " + " + ec.fallback);
-  ++reloads_;
   return true;
 }
 

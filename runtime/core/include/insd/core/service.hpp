@@ -125,7 +125,6 @@ class Service {
   std::atomic<std::uint64_t> swaps_{0};
   std::atomic<std::int64_t> last_cycle_ns_{0};  // CLOCK_MONOTONIC end of the latest cycle
   Diagnostics prev_diag_{};
-  std::uint64_t reloads_ = 0;
   SiteInfo site_{};
 
   std::atomic<bool> stop_requested_{false};  // from a signal, the duration, or a fatal error
