@@ -25,11 +25,13 @@
 
 #include "insd/options.hpp"
 #include "insd/records.hpp"
+#include "insd/state.hpp"
 
 namespace insd {
 
 // Bumped whenever records.hpp, options.hpp or this file change in a way that breaks binaries.
-inline constexpr std::uint32_t kPluginAbiVersion = 1;
+// 2: Estimator::export_state / import_state (state.hpp) added to the vtable.
+inline constexpr std::uint32_t kPluginAbiVersion = 2;
 
 // The outcome of a lifecycle step: ok, or an error with a message meant for a person.
 class Status {
@@ -119,6 +121,19 @@ class Estimator {
   virtual void output(NavState& out) const = 0;
   // Forget everything and start again from another estimate (failover recovery).
   virtual void reinitialise(const NavState& from) = 0;
+  // State persistence across restarts (state.hpp). Both optional: the defaults keep nothing.
+  // export_state: on the estimator thread every cycle, so cheap and real-time (a few copies);
+  // fills what has been learnt so far and returns false while nothing is worth keeping yet.
+  virtual bool export_state(EstimatorState& out) const {
+    (void)out;
+    return false;
+  }
+  // After configure(), before the first sample: start from a state saved by an earlier run of
+  // the same plugin on the same IMU (the runtime checks that). Returns false when refused.
+  virtual bool import_state(const EstimatorState& saved) {
+    (void)saved;
+    return false;
+  }
 };
 
 // ---------------------------------------------------------------------------------------------

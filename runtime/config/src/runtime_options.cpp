@@ -29,6 +29,12 @@ constexpr OptionSpec kRuntime[] = {
      .choices = "trace|debug|info|warn|error|critical|off"},
     {.key = "diagnostics_period_s", .type = OptionType::kFloat, .default_toml = "1.0",
      .meaning = "interval between Diagnostics records", .min = 0.01, .max = 3600.0},
+    {.key = "state_file", .type = OptionType::kString, .default_toml = "\"\"",
+     .meaning = "estimator state (biases, field reference) saved here and loaded at start, so a "
+                "restart does not begin from zero bias (\"\" = not kept)"},
+    {.key = "state_save_period_s", .type = OptionType::kFloat, .default_toml = "60.0",
+     .meaning = "interval between saves of the estimator state (and once at a clean exit)",
+     .min = 1.0, .max = 86400.0},
 };
 
 constexpr OptionSpec kCalibration[] = {

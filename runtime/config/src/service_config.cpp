@@ -101,6 +101,8 @@ RuntimeConfig parse_runtime(const toml::table& root, const Context& ctx) {
   r.mode = get_string(v, "mode", r.mode);
   r.log_level = get_string(v, "log_level", r.log_level);
   r.diagnostics_period_s = get_double(v, "diagnostics_period_s", r.diagnostics_period_s);
+  r.state_file = get_string(v, "state_file", r.state_file);
+  r.state_save_period_s = get_double(v, "state_save_period_s", r.state_save_period_s);
   return r;
 }
 

@@ -76,6 +76,8 @@ struct RuntimeConfig {
   std::string mode = "auto";             // auto | realtime | lockstep
   std::string log_level = "info";
   double diagnostics_period_s = 1.0;
+  std::string state_file;             // "" = estimator state not kept across restarts
+  double state_save_period_s = 60.0;
 };
 
 struct ServiceConfig {

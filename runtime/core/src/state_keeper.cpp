@@ -1,0 +1,172 @@
+#include "insd/core/state_keeper.hpp"
+
+#include <time.h>
+#include <unistd.h>
+
+#include <algorithm>
+#include <cerrno>
+#include <cmath>
+#include <cstring>
+
+#include <spdlog/spdlog.h>
+
+namespace insd::core {
+namespace {
+
+// Option keys that say which physical device a source reads.
+constexpr const char* kDeviceKeys[] = {"bus", "address", "device", "interface", "chip", "can_id", "dataset", "path"};
+
+std::int64_t realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
+void copy_name(char (&dst)[kEstimatorNameLen], const char* src) {
+  const std::size_t n = src ? std::min<std::size_t>(std::strlen(src), kEstimatorNameLen - 1) : 0;
+  std::memcpy(dst, src, n);
+  std::memset(dst + n, 0, kEstimatorNameLen - n);
+}
+
+bool finite3(const Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
+
+// A saved state that holds NaN or absurd values is not "learnt": refuse it whatever its CRC says.
+std::string implausible(const EstimatorState& s) {
+  if ((s.valid & kStateGyroBias) && (!finite3(s.gyro_bias_rad_s) || std::abs(s.gyro_bias_rad_s[0]) > 1.0 ||
+                                     std::abs(s.gyro_bias_rad_s[1]) > 1.0 || std::abs(s.gyro_bias_rad_s[2]) > 1.0))
+    return "gyro bias not finite or beyond 1 rad/s";
+  if ((s.valid & kStateAccelBias) && (!finite3(s.accel_bias_m_s2) || std::abs(s.accel_bias_m_s2[0]) > 5.0 ||
+                                      std::abs(s.accel_bias_m_s2[1]) > 5.0 || std::abs(s.accel_bias_m_s2[2]) > 5.0))
+    return "accelerometer bias not finite or beyond 5 m/s^2";
+  if ((s.valid & kStateMagReference) && !(s.mag_ref_norm_uT > 1.0 && s.mag_ref_norm_uT < 1000.0 &&
+                                          std::abs(s.mag_ref_dip_rad) <= M_PI / 2))
+    return "magnetic reference out of range";
+  return {};
+}
+
+}  // namespace
+
+std::string imu_identity(std::string_view plugin, std::string_view name, const toml::table& options) {
+  std::string id = std::string(plugin) + "/" + std::string(name);
+  for (const char* key : kDeviceKeys) {
+    const toml::node* n = options.get(key);
+    if (n == nullptr) continue;
+    id += " ";
+    id += key;
+    id += "=";
+    if (auto s = n->value<std::string>())
+      id += *s;
+    else if (auto i = n->value<std::int64_t>())
+      id += std::to_string(*i);
+  }
+  return id;
+}
+
+int StateKeeper::restore(Estimator* primary, const std::string& primary_name, Estimator* fallback,
+                         const std::string& fallback_name) {
+  if (!enabled()) return 0;
+  if (::access(p_.path.c_str(), F_OK) != 0 && errno == ENOENT) {
+    spdlog::info("state file {}: none yet, the estimators start cold", p_.path);
+    return 0;
+  }
+  StateFile file;
+  if (std::string why = read_state_file(p_.path, file); !why.empty()) {
+    spdlog::warn("{}; the estimators start cold", why);
+    return 0;
+  }
+  if (file.source != p_.source_identity.substr(0, 127)) {
+    spdlog::warn("state file {} refused: saved for IMU source '{}', this configuration's is '{}'; "
+                 "the estimators start cold", p_.path, file.source, p_.source_identity);
+    return 0;
+  }
+  const double age_s = static_cast<double>(realtime_ns() - file.saved_utc_ns) * 1e-9;
+  int taken = 0;
+  auto give = [&](Estimator* e, const std::string& name) {
+    if (e == nullptr || name.empty()) return;
+    const std::string version = p_.version_of ? p_.version_of(name) : std::string{};
+    std::string why;
+    const SavedEstimator* saved = find_saved(file, name, version, why);
+    if (saved == nullptr) {
+      spdlog::warn("state file {}: {}; estimator {} starts cold", p_.path, why, name);
+      return;
+    }
+    if (std::string bad = implausible(saved->state); !bad.empty()) {
+      spdlog::warn("state file {} refused for estimator {}: {}; it starts cold", p_.path, name, bad);
+      return;
+    }
+    if (!e->import_state(saved->state)) {
+      spdlog::warn("state file {}: estimator {} did not take its saved state; it starts cold", p_.path, name);
+      return;
+    }
+    const auto& b = saved->state.gyro_bias_rad_s;
+    spdlog::info("state file {}: estimator {} starts from its state of {:.0f} s ago (gyro bias "
+                 "[{:.5f}, {:.5f}, {:.5f}] rad/s)", p_.path, name, age_s, b[0], b[1], b[2]);
+    ++taken;
+  };
+  give(primary, primary_name);
+  give(fallback, fallback_name);
+  return taken;
+}
+
+void StateKeeper::capture(const Estimator* primary, const char* primary_name, const Estimator* fallback,
+                          const char* fallback_name) noexcept {
+  if (!enabled()) return;
+  Captured c;
+  const Estimator* est[kSavedEstimators] = {primary, fallback};
+  const char* names[kSavedEstimators] = {primary_name, fallback_name};
+  for (std::size_t i = 0; i < kSavedEstimators; ++i) {
+    if (est[i] == nullptr || !est[i]->export_state(c.states[i])) continue;
+    // The runtime's name for it, not whatever the plugin wrote: that is what restore() matches.
+    copy_name(c.states[i].estimator, names[i]);
+    c.have |= 1u << i;
+  }
+  if (c.have != 0) latest_.store(c);
+}
+
+void StateKeeper::tick(std::int64_t now_ns) {
+  if (!enabled()) return;
+  if (last_save_ns_ == 0) last_save_ns_ = now_ns;  // the first save one period after the start
+  if (static_cast<double>(now_ns - last_save_ns_) < p_.save_period_s * 1e9) return;
+  last_save_ns_ = now_ns;
+  Captured c;
+  std::uint64_t version = 0;
+  if (!latest_.load(c, version) || version == saved_version_) return;
+  if (save(c)) saved_version_ = version;
+}
+
+void StateKeeper::save_final(const Estimator* primary, const char* primary_name, const Estimator* fallback,
+                             const char* fallback_name) {
+  if (!enabled()) return;
+  capture(primary, primary_name, fallback, fallback_name);
+  Captured c;
+  std::uint64_t version = 0;
+  if (latest_.load(c, version) && version != saved_version_ && save(c)) {
+    saved_version_ = version;
+    spdlog::info("state file {}: estimator state saved", p_.path);
+  }
+}
+
+bool StateKeeper::save(const Captured& c) {
+  StateFile file;
+  file.source = p_.source_identity;
+  file.saved_utc_ns = realtime_ns();
+  for (std::size_t i = 0; i < kSavedEstimators; ++i) {
+    if ((c.have & (1u << i)) == 0) continue;
+    const std::string name(c.states[i].estimator, strnlen(c.states[i].estimator, kEstimatorNameLen));
+    file.estimators.push_back(SavedEstimator{name, p_.version_of ? p_.version_of(name) : std::string{}, c.states[i]});
+  }
+  const std::string err = write_file_atomically(p_.path, encode_state_file(file));
+  if (!err.empty()) {
+    // Once per distinct failure: a read-only /var/lib must not fill the journal every minute.
+    if (err != last_error_) spdlog::error("estimator state not saved: {} (the previous file, if any, stays)", err);
+    last_error_ = err;
+    ++save_failures_;
+    return false;
+  }
+  if (!last_error_.empty()) spdlog::info("state file {}: saving again", p_.path);
+  last_error_.clear();
+  ++saves_;
+  return true;
+}
+
+}  // namespace insd::core
