@@ -1,7 +1,10 @@
 #include "insd/recorder/recorder_sink.hpp"
 
 #include <cmath>
+#include <cstring>
 #include <fstream>
+
+#include <spdlog/spdlog.h>
 
 #include "insd/asl/dataset_info.hpp"
 #include "insd/asl/nav_csv.hpp"
@@ -125,6 +128,23 @@ void RecorderSink::consume(const OutputRecord& r) {
   } catch (const std::exception&) {
     ++errors_;  // out of memory for a row: the row is lost, the recording goes on
   }
+  report_failures();
+}
+
+// Once per file: a full disk must not flood the journal with a line per record.
+void RecorderSink::report_failures() {
+  for (BufferedFile* f : files()) {
+    if (!f->failed() || f->failure_reported()) continue;
+    f->mark_failure_reported();
+    spdlog::error("recorder: cannot write {}: {}; it stays valid up to its last complete row, "
+                  "later rows are dropped and counted", f->path().string(), std::strerror(f->error()));
+  }
+}
+
+std::uint64_t RecorderSink::dropped_rows() const {
+  std::uint64_t n = 0;
+  for (const BufferedFile* f : {&nav_, &diag_, &imu_, &mag_, &gnss_, &truth_}) n += f->dropped_rows();
+  return n;
 }
 
 void RecorderSink::write_nav(const NavState& n) {
@@ -286,9 +306,10 @@ void RecorderSink::write_dataset_toml() {
 }
 
 void RecorderSink::flush() {
-  for (BufferedFile* f : {&nav_, &diag_, &imu_, &mag_, &gnss_, &truth_}) {
+  for (BufferedFile* f : files()) {
     if (f->is_open() && !f->flush()) ++errors_;
   }
+  report_failures();
 }
 
 void RecorderSink::stop() {
@@ -299,7 +320,10 @@ void RecorderSink::stop() {
   } catch (const std::exception&) {
     ++errors_;
   }
-  for (BufferedFile* f : {&nav_, &diag_, &imu_, &mag_, &gnss_, &truth_}) f->close();
+  for (BufferedFile* f : files()) f->close();
+  report_failures();
+  if (const std::uint64_t dropped = dropped_rows(); dropped > 0)
+    spdlog::warn("recorder: {} row(s) not recorded after write errors in {}", dropped, path_.string());
   started_ = false;
 }
 

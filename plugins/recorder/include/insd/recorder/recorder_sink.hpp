@@ -13,9 +13,11 @@
 //                                  the runtime loaded)
 // Numbers are written in shortest round-trip form (std::to_chars), so replaying a recording gives
 // the estimators bit-identical IMU and magnetometer data. All I/O happens on the sink's thread,
-// buffered, written out at flush() and stop().
+// buffered, written out at flush() and stop(). A write error (full disk) is reported once per
+// file; the file keeps its complete rows, later rows are dropped and counted (csv_writer.hpp).
 #pragma once
 
+#include <array>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -44,6 +46,8 @@ class RecorderSink final : public Sink {
   void stop() override;
 
   std::uint64_t errors() const { return errors_; }
+  // Rows lost to write errors (full disk, EIO), over all files.
+  std::uint64_t dropped_rows() const;
 
  private:
   void write_nav(const NavState& n);
@@ -53,6 +57,8 @@ class RecorderSink final : public Sink {
   void write_gnss(const GnssFix& f);
   void write_truth(const Truth& t);
   void write_dataset_toml();
+  void report_failures();
+  std::array<BufferedFile*, 6> files() { return {&nav_, &diag_, &imu_, &mag_, &gnss_, &truth_}; }
 
   std::filesystem::path path_;
   bool raw_ = true;
