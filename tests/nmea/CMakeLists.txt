@@ -18,34 +18,6 @@ if(TARGET insd_plugin_gps_nmea AND TARGET test_gps_nmea_pty)
   add_dependencies(test_gps_nmea_pty insd_plugin_gps_nmea)
 endif()
 
-# libFuzzer target for the framer + parser, built with clang++ directly (the library needs only
-# the standard library and interfaces/insd/records.hpp), seeded from the real files in the shared
-# nmea/ folder. ctest runs a bounded smoke run; for a real campaign run it by hand, e.g.
-#   mkdir -p /tmp/nmea-corpus && build-<you>/bin/fuzz_nmea -max_total_time=3600 -jobs=2 \
-#     -max_len=4096 /tmp/nmea-corpus /work/shared/data/nmea
-# (new inputs are written to the first corpus folder only; the shared data stays read-only).
-if(NOT INSD_CONCURRENCY_ONLY)
-  find_program(INSD_CLANGXX NAMES clang++ clang++-18 clang++-17 clang++-16 clang++-15 clang++-14)
-  set(fuzz_bin ${CMAKE_BINARY_DIR}/bin/fuzz_nmea)
-  set(fuzz_corpus ${CMAKE_CURRENT_BINARY_DIR}/fuzz_corpus)
-  if(INSD_CLANGXX)
-    file(GLOB nmea_headers ${CMAKE_SOURCE_DIR}/libs/nmea/include/insd/nmea/*.hpp)
-    add_custom_command(OUTPUT ${fuzz_bin}
-      COMMAND ${INSD_CLANGXX} -std=c++20 -g -O1 -fsanitize=fuzzer,address,undefined
-              -fno-sanitize-recover=undefined
-              -I${CMAKE_SOURCE_DIR}/libs/nmea/include -I${CMAKE_SOURCE_DIR}/interfaces
-              ${INSD_NMEA_SOURCES} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_nmea.cpp -o ${fuzz_bin}
-      DEPENDS ${INSD_NMEA_SOURCES} ${nmea_headers} ${CMAKE_CURRENT_SOURCE_DIR}/fuzz_nmea.cpp
-      COMMENT "libFuzzer target fuzz_nmea (clang++)" VERBATIM)
-    add_custom_target(fuzz_nmea ALL DEPENDS ${fuzz_bin})
-    file(MAKE_DIRECTORY ${fuzz_corpus})
-    add_test(NAME fuzz_nmea COMMAND ${fuzz_bin} -runs=20000 -max_total_time=60 -max_len=4096
-             ${fuzz_corpus} ${INSD_SHARED_DATA_DIR}/nmea)
-  else()
-    add_test(NAME fuzz_nmea COMMAND sh -c
-             "echo 'fuzz_nmea: clang++ not found: install clang (libFuzzer) to build and run the NMEA fuzzer' >&2; exit 1")
-  endif()
-  set_tests_properties(fuzz_nmea PROPERTIES TIMEOUT 120 LABELS "nmea;fuzz")
-endif()
+# The framer + parser fuzz target lives in tests/fuzz with the other parsers' targets.
 
 insd_add_bench(bench_nmea SOURCES bench_nmea.cpp LIBS insd_nmea)

@@ -61,7 +61,11 @@ std::string_view column_name(std::string_view field) {
 CsvTable read_csv(const std::filesystem::path& file, std::span<const ColumnRequest> columns, ReadLimit limit) {
   std::ifstream in(file);
   if (!in) throw_data_error(file, 0, "cannot open (missing or unreadable)");
+  return read_csv(in, file, columns, limit);
+}
 
+CsvTable read_csv(std::istream& in, const std::filesystem::path& file,
+                  std::span<const ColumnRequest> columns, ReadLimit limit) {
   std::string line;
   std::uint64_t line_no = 0;
   std::vector<std::string_view> fields;

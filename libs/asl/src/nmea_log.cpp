@@ -2,6 +2,7 @@
 
 #include <charconv>
 #include <fstream>
+#include <istream>
 #include <limits>
 
 namespace insd::asl {
@@ -25,6 +26,11 @@ std::vector<NmeaLine> read_nmea_log(const std::filesystem::path& folder, ReadSta
   const std::filesystem::path file = nmea_log_file(folder);
   std::ifstream in(file);
   if (!in) throw_data_error(file, 0, "cannot open (missing or unreadable)");
+  return read_nmea_log(in, file, stats);
+}
+
+std::vector<NmeaLine> read_nmea_log(std::istream& in, const std::filesystem::path& file,
+                                    ReadStats* stats) {
   std::vector<NmeaLine> out;
   ReadStats st;
   std::string line;

@@ -11,6 +11,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <iosfwd>
 #include <limits>
 #include <span>
 #include <string>
@@ -45,7 +46,8 @@ class CsvTable {
   const ReadStats& stats() const { return stats_; }
 
  private:
-  friend CsvTable read_csv(const std::filesystem::path&, std::span<const ColumnRequest>, ReadLimit);
+  friend CsvTable read_csv(std::istream&, const std::filesystem::path&, std::span<const ColumnRequest>,
+                           ReadLimit);
   std::vector<std::int64_t> t_ns_;
   std::vector<double> values_;
   std::vector<bool> present_;
@@ -54,6 +56,9 @@ class CsvTable {
 
 // Reads `file`; the timestamp column ("timestamp") is always read. Throws DataError.
 CsvTable read_csv(const std::filesystem::path& file, std::span<const ColumnRequest> columns, ReadLimit limit = {});
+// The same from an open stream; `file` only names it in errors (the fuzz target reads memory).
+CsvTable read_csv(std::istream& in, const std::filesystem::path& file,
+                  std::span<const ColumnRequest> columns, ReadLimit limit = {});
 
 // The name part of a header field: "#timestamp [ns]" -> "timestamp", " q_RS_w []" -> "q_RS_w".
 std::string_view column_name(std::string_view header_field);

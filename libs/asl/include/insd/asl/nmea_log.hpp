@@ -5,6 +5,7 @@
 
 #include <cstdint>
 #include <filesystem>
+#include <iosfwd>
 #include <optional>
 #include <string>
 #include <string_view>
@@ -32,5 +33,8 @@ std::optional<NmeaLineView> split_nmea_log_line(std::string_view line);
 // one epoch share a timestamp, so equal is fine).
 std::filesystem::path nmea_log_file(const std::filesystem::path& folder);
 std::vector<NmeaLine> read_nmea_log(const std::filesystem::path& folder, ReadStats* stats = nullptr);
+// The same from an open stream; `file` only names it in errors.
+std::vector<NmeaLine> read_nmea_log(std::istream& in, const std::filesystem::path& file,
+                                    ReadStats* stats = nullptr);
 
 }  // namespace insd::asl

@@ -1,7 +1,7 @@
 // libFuzzer entry for the NMEA framer and parser: arbitrary bytes go through everything a
 // receiver's bytes go through (LineFramer -> FixAssembler, MTK acknowledgement parsing), and
 // through the text-line parser in both modes. Any crash, sanitizer report or broken invariant
-// (below) is a bug. Built by tests/nmea/CMakeLists.txt with clang++ directly.
+// (below) is a bug. Built by tests/fuzz/CMakeLists.txt (libFuzzer with clang, else a corpus driver).
 #include <cmath>
 #include <cstddef>
 #include <cstdint>

@@ -1,0 +1,75 @@
+# Seeds every fuzz target's corpus from the real files, at test time (cmake -P):
+#   cmake -DDATA_DIR=<shared data> -DSOURCE_DIR=<repo> -DOUT_DIR=<build>/tests/fuzz/seeds -P seed_corpora.cmake
+# Large files are cut to their first kHeadBytes at a line end: a fuzzer learns the format from a
+# few dozen lines, and its mutations are cheaper on short inputs. The data stay read-only.
+cmake_minimum_required(VERSION 3.25)
+foreach(v DATA_DIR SOURCE_DIR OUT_DIR)
+  if(NOT DEFINED ${v})
+    message(FATAL_ERROR "seed_corpora.cmake: -D${v}=... is required")
+  endif()
+endforeach()
+set(kHeadBytes 6000)
+
+# seed(<target> <file> <name>): copies the head of <file> to OUT_DIR/<target>/<name>.
+function(seed target file name)
+  file(MAKE_DIRECTORY ${OUT_DIR}/${target})
+  file(SIZE ${file} size)
+  if(size LESS_EQUAL kHeadBytes)
+    file(COPY_FILE ${file} ${OUT_DIR}/${target}/${name} ONLY_IF_DIFFERENT)
+    return()
+  endif()
+  file(READ ${file} text LIMIT ${kHeadBytes})
+  string(FIND "${text}" "\n" last_newline REVERSE)
+  if(last_newline GREATER 0)
+    math(EXPR keep "${last_newline} + 1")
+    string(SUBSTRING "${text}" 0 ${keep} text)
+  endif()
+  file(WRITE ${OUT_DIR}/${target}/${name} "${text}")
+endfunction()
+
+# A name unique across data sets: "broad/02_x/imu0/data.csv" -> "broad_02_x_imu0_data.csv".
+function(flat_name file out)
+  file(RELATIVE_PATH rel ${DATA_DIR} ${file})
+  string(REPLACE "/" "_" rel "${rel}")
+  set(${out} ${rel} PARENT_SCOPE)
+endfunction()
+
+file(MAKE_DIRECTORY ${OUT_DIR})
+if(NOT IS_DIRECTORY ${DATA_DIR})
+  message(WARNING "seed_corpora: no data folder ${DATA_DIR}; only the committed corpora run")
+else()
+  file(GLOB_RECURSE csvs ${DATA_DIR}/*/data.csv)
+  foreach(f ${csvs})
+    flat_name(${f} n)
+    seed(asl_csv ${f} ${n})
+  endforeach()
+  file(GLOB_RECURSE logs ${DATA_DIR}/*/gnss0/nmea.log)
+  foreach(f ${logs})
+    flat_name(${f} n)
+    seed(nmea_log ${f} ${n})
+    seed(nmea ${f} ${n})
+  endforeach()
+  file(GLOB_RECURSE datasets ${DATA_DIR}/*/dataset.toml)
+  foreach(f ${datasets})
+    flat_name(${f} n)
+    seed(dataset ${f} ${n})
+    seed(config ${f} ${n})  # TOML all the same
+  endforeach()
+  file(GLOB_RECURSE nmea_files ${DATA_DIR}/nmea/*.txt ${DATA_DIR}/nmea/*.log)
+  foreach(f ${nmea_files})
+    flat_name(${f} n)
+    seed(nmea ${f} ${n})
+  endforeach()
+endif()
+
+# The shipped configurations are the config target's best seeds.
+file(GLOB configs ${SOURCE_DIR}/config/*.toml)
+foreach(f ${configs})
+  get_filename_component(n ${f} NAME)
+  seed(config ${f} shipped_${n})
+endforeach()
+
+# Every target gets a folder, even with no data, so the drivers always have something to read.
+foreach(t nmea nmea_log asl_csv dataset config candump can_frames)
+  file(MAKE_DIRECTORY ${OUT_DIR}/${t})
+endforeach()
