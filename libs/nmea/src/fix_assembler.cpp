@@ -1,6 +1,7 @@
 #include "insd/nmea/fix_assembler.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace insd::nmea {
 namespace {
@@ -8,6 +9,17 @@ namespace {
 constexpr std::int64_t kHalfDayNs = kNsPerDay / 2;
 
 bool has_position(double lat, double lon) { return !std::isnan(lat) && !std::isnan(lon); }
+
+// later - earlier, saturated instead of overflowing: receive times can come from a file (a
+// replayed nmea.log), so any two int64 values may meet here (found by tests/fuzz fuzz_nmea_log).
+std::int64_t elapsed_ns(std::int64_t later, std::int64_t earlier) {
+  std::int64_t d = 0;
+  if (__builtin_sub_overflow(later, earlier, &d)) {
+    return later > earlier ? std::numeric_limits<std::int64_t>::max()
+                           : std::numeric_limits<std::int64_t>::min();
+  }
+  return d;
+}
 
 }  // namespace
 
@@ -28,7 +40,7 @@ std::optional<insd::GnssFix> FixAssembler::feed(std::string_view sentence, std::
   }
 
   std::optional<insd::GnssFix> out;
-  if (epoch_.open && t_ns - epoch_.t_last_ns > options_.epoch_timeout_ns) out = close();
+  if (epoch_.open && elapsed_ns(t_ns, epoch_.t_last_ns) > options_.epoch_timeout_ns) out = close();
 
   const std::optional<TimeOfDay> time = m.time();
   if (time) {
@@ -59,7 +71,7 @@ std::optional<insd::GnssFix> FixAssembler::feed(std::string_view sentence, std::
 
 std::optional<insd::GnssFix> FixAssembler::poll(std::int64_t now_ns, bool force) {
   if (!epoch_.open) return std::nullopt;
-  if (!force && now_ns - epoch_.t_last_ns <= options_.epoch_timeout_ns) return std::nullopt;
+  if (!force && elapsed_ns(now_ns, epoch_.t_last_ns) <= options_.epoch_timeout_ns) return std::nullopt;
   return close();
 }
 
