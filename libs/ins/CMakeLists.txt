@@ -6,6 +6,7 @@ insd_add_library(insd_ins
     src/observations.cpp
     src/alignment.cpp
     src/rest_detector.cpp
+    src/option_reader.cpp
     src/ins_params.cpp
     src/ins_estimator.cpp
     src/seed_position.cpp

@@ -293,6 +293,30 @@ TEST(InsEstimator, IgnoresFixesWithoutPositionAndBadImuSamples) {
   EXPECT_FALSE(n.validity & kNavPositionValid);
 }
 
+TEST(InsEstimator, FixTypeNotGgaQualityDecidesWhetherAFixHasAPosition) {
+  // A source that fills GnssFix directly (the simulator), or a receiver sending RMC without GGA,
+  // leaves gga_quality at 0: the fix type alone says whether the fix carries a position.
+  const Trajectory traj = still(0.0, 0.0, 0.0);
+  for (const FixType type : {FixType::k3D, FixType::kNone}) {
+    InsEstimator est;
+    est.configure(InsParams{}, SiteInfo{});
+    for (int i = 0; i < 300; ++i) {
+      const double t = i * 0.01;
+      if (i % 20 == 0) {
+        GnssFix fix = fix_at(traj, t);
+        fix.gga_quality = 0;
+        fix.fix_type = type;
+        est.on_gnss(fix);
+      }
+      est.on_imu(imu_at(traj, t));
+    }
+    NavState n;
+    est.output(n);
+    EXPECT_EQ((n.validity & kNavPositionValid) != 0, type == FixType::k3D)
+        << "fix type " << static_cast<int>(type);
+  }
+}
+
 TEST(InsEstimator, ReinitialisesFromAnotherEstimate) {
   InsEstimator est;
   est.configure(InsParams{}, SiteInfo{});
@@ -357,6 +381,20 @@ TEST(InsOptions, RejectsOutOfRangeValue) {
   const Status st = load_ins_params(t, p);
   EXPECT_FALSE(st.is_ok());
   EXPECT_NE(st.message().find("gnss_uere_m"), std::string::npos);
+}
+
+TEST(InsOptions, RejectsWrongTypesAndOutOfRangeArrayElements) {
+  for (const char* doc : {"zupt = 1", "gnss_reset_after_rejections = 2.5",
+                          "lever_arm_m = [0.0, 0.0, 80.0]", "lever_arm_m = [0.0, 0.0]"}) {
+    InsParams p{};
+    const Status st = load_ins_params(toml::parse(doc), p);
+    EXPECT_FALSE(st.is_ok()) << doc;
+    const std::string key(doc, std::string(doc).find(' '));
+    EXPECT_NE(st.message().find(key), std::string::npos) << st.message();
+  }
+  InsParams p{};
+  ASSERT_TRUE(load_ins_params(toml::parse("lever_arm_m = [0.5, -0.2, 1]"), p).is_ok());
+  EXPECT_EQ(p.lever_arm_m, Vector3d(0.5, -0.2, 1.0));  // integers are valid floats
 }
 
 }  // namespace

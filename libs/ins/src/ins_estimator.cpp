@@ -362,7 +362,9 @@ bool InsEstimator::try_in_motion_alignment(const insd::GnssFix& fix, const Vecto
 }
 
 void InsEstimator::on_gnss(const insd::GnssFix& fix) {
-  if (fix.fix_type == FixType::kNone || fix.gga_quality == 0 || !std::isfinite(fix.lat_deg) ||
+  // The fix type is the authority on whether there is a position: an RMC/GNS-only receiver, or a
+  // source that fills GnssFix directly (the simulator), leaves the GGA quality at 0.
+  if (fix.fix_type == FixType::kNone || !std::isfinite(fix.lat_deg) ||
       !std::isfinite(fix.lon_deg) || std::abs(fix.lat_deg) > 90.0 ||
       std::abs(fix.lon_deg) > 180.0) {
     return;  // no position in it (the assembler already counted malformed sentences)

@@ -1,7 +1,6 @@
 #include "insd/ins/ins_params.hpp"
 
-#include <cmath>
-#include <string>
+#include "insd/ins/option_reader.hpp"
 
 namespace insd::ins {
 
@@ -53,12 +52,9 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "1-sigma of the zero-velocity pseudo-measurement (m/s)", .min = 1e-4, .max = 1.0},
     {.key = "zaru_noise_rad_s", .type = OptionType::kFloat, .default_toml = "0.001",
      .meaning = "1-sigma of the zero-angular-rate pseudo-measurement (rad/s)", .min = 1e-6, .max = 0.1},
-    {.key = "rest_window_s", .type = OptionType::kFloat, .default_toml = "0.5",
-     .meaning = "averaging window of the rest detector (s)", .min = 0.05, .max = 10.0},
-    {.key = "rest_gyro_std_rad_s", .type = OptionType::kFloat, .default_toml = "0.02",
-     .meaning = "gyro spread below which the IMU looks at rest (rad/s)", .min = 1e-5, .max = 1.0},
-    {.key = "rest_accel_std_m_s2", .type = OptionType::kFloat, .default_toml = "0.15",
-     .meaning = "accelerometer spread below which the IMU looks at rest (m/s^2)", .min = 1e-4, .max = 5.0},
+    kRestWindowOption,
+    kRestGyroStdOption,
+    kRestAccelStdOption,
     {.key = "rest_accel_shift_m_s2", .type = OptionType::kFloat, .default_toml = "0.05",
      .meaning = "a shift of the mean specific force this large since the rest began ends it (m/s^2)", .min = 1e-4, .max = 5.0},
     {.key = "rest_max_speed_m_s", .type = OptionType::kFloat, .default_toml = "0.3",
@@ -91,76 +87,52 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "fixed navigation origin ellipsoidal height", .min = -1000.0, .max = 100000.0},
 };
 
-template <typename T>
-void read(const toml::table& t, const char* key, T& value) {
-  value = t[key].value_or(value);
-}
-
 }  // namespace
 
 insd::OptionTable ins_options() { return insd::options_of(kInsOptions); }
 
 insd::Status load_ins_params(const toml::table& t, InsParams& p) {
-  for (const auto& spec : kInsOptions) {
-    const toml::node* n = t.get(spec.key);
-    if (n == nullptr) continue;
-    if ((spec.type == OptionType::kFloat || spec.type == OptionType::kInteger)) {
-      const auto v = n->value<double>();
-      if (!v || !(*v >= spec.min && *v <= spec.max)) {
-        return insd::Status::error(std::string("option ") + spec.key + ": expected a number in [" +
-                                   std::to_string(spec.min) + ", " + std::to_string(spec.max) + "]");
-      }
-    }
-  }
-  read(t, "gyro_noise_rad_s_sqrt_hz", p.gyro_noise_rad_s_sqrt_hz);
-  read(t, "accel_noise_m_s2_sqrt_hz", p.accel_noise_m_s2_sqrt_hz);
-  read(t, "gyro_bias_walk_rad_s2_sqrt_hz", p.gyro_bias_walk_rad_s2_sqrt_hz);
-  read(t, "accel_bias_walk_m_s3_sqrt_hz", p.accel_bias_walk_m_s3_sqrt_hz);
-  read(t, "gyro_bias_init_rad_s", p.gyro_bias_init_rad_s);
-  read(t, "accel_bias_init_m_s2", p.accel_bias_init_m_s2);
-  read(t, "align_static_s", p.align_static_s);
-  read(t, "align_speed_m_s", p.align_speed_m_s);
-  read(t, "align_tilt_sigma_deg", p.align_tilt_sigma_deg);
-  read(t, "align_heading_sigma_deg", p.align_heading_sigma_deg);
-  read(t, "gnss_uere_m", p.gnss_uere_m);
-  read(t, "gnss_vdop_per_hdop", p.gnss_vdop_per_hdop);
-  read(t, "gnss_vel_noise_m_s", p.gnss_vel_noise_m_s);
-  read(t, "gnss_latency_s", p.gnss_latency_s);
-  if (const toml::array* a = t["lever_arm_m"].as_array()) {
-    if (a->size() != 3) return insd::Status::error("option lever_arm_m: expected 3 numbers");
-    for (int i = 0; i < 3; ++i) {
-      const auto v = (*a)[static_cast<std::size_t>(i)].value<double>();
-      if (!v) return insd::Status::error("option lever_arm_m: expected 3 numbers");
-      p.lever_arm_m(i) = *v;
-    }
-  }
-  read(t, "gnss_gate_scale", p.gnss_gate_scale);
-  p.gnss_reset_after_rejections =
-      static_cast<int>(t["gnss_reset_after_rejections"].value_or(
-          static_cast<std::int64_t>(p.gnss_reset_after_rejections)));
-  read(t, "gnss_timeout_s", p.gnss_timeout_s);
-  read(t, "zupt", p.zupt);
-  read(t, "zupt_noise_m_s", p.zupt_noise_m_s);
-  read(t, "zaru_noise_rad_s", p.zaru_noise_rad_s);
-  read(t, "rest_window_s", p.rest_window_s);
-  read(t, "rest_gyro_std_rad_s", p.rest_gyro_std_rad_s);
-  read(t, "rest_accel_std_m_s2", p.rest_accel_std_m_s2);
-  read(t, "rest_accel_shift_m_s2", p.rest_accel_shift_m_s2);
-  read(t, "rest_max_speed_m_s", p.rest_max_speed_m_s);
-  read(t, "nhc", p.nhc);
-  read(t, "nhc_noise_m_s", p.nhc_noise_m_s);
-  read(t, "nhc_vertical_noise_m_s", p.nhc_vertical_noise_m_s);
-  read(t, "nhc_rate_hz", p.nhc_rate_hz);
-  read(t, "mag_heading", p.mag_heading);
-  read(t, "mag_heading_noise_deg", p.mag_heading_noise_deg);
-  read(t, "mag_norm_tolerance", p.mag_norm_tolerance);
-  read(t, "mag_dip_tolerance_deg", p.mag_dip_tolerance_deg);
-  read(t, "mag_rate_hz", p.mag_rate_hz);
-  read(t, "declination_deg", p.declination_deg);
-  read(t, "origin_lat_deg", p.origin_lat_deg);
-  read(t, "origin_lon_deg", p.origin_lon_deg);
-  read(t, "origin_alt_m", p.origin_alt_m);
-  return insd::Status::ok();
+  OptionReader r(t, ins_options());
+  r.read("gyro_noise_rad_s_sqrt_hz", p.gyro_noise_rad_s_sqrt_hz);
+  r.read("accel_noise_m_s2_sqrt_hz", p.accel_noise_m_s2_sqrt_hz);
+  r.read("gyro_bias_walk_rad_s2_sqrt_hz", p.gyro_bias_walk_rad_s2_sqrt_hz);
+  r.read("accel_bias_walk_m_s3_sqrt_hz", p.accel_bias_walk_m_s3_sqrt_hz);
+  r.read("gyro_bias_init_rad_s", p.gyro_bias_init_rad_s);
+  r.read("accel_bias_init_m_s2", p.accel_bias_init_m_s2);
+  r.read("align_static_s", p.align_static_s);
+  r.read("align_speed_m_s", p.align_speed_m_s);
+  r.read("align_tilt_sigma_deg", p.align_tilt_sigma_deg);
+  r.read("align_heading_sigma_deg", p.align_heading_sigma_deg);
+  r.read("gnss_uere_m", p.gnss_uere_m);
+  r.read("gnss_vdop_per_hdop", p.gnss_vdop_per_hdop);
+  r.read("gnss_vel_noise_m_s", p.gnss_vel_noise_m_s);
+  r.read("gnss_latency_s", p.gnss_latency_s);
+  r.read("lever_arm_m", p.lever_arm_m);
+  r.read("gnss_gate_scale", p.gnss_gate_scale);
+  r.read("gnss_reset_after_rejections", p.gnss_reset_after_rejections);
+  r.read("gnss_timeout_s", p.gnss_timeout_s);
+  r.read("zupt", p.zupt);
+  r.read("zupt_noise_m_s", p.zupt_noise_m_s);
+  r.read("zaru_noise_rad_s", p.zaru_noise_rad_s);
+  r.read("rest_window_s", p.rest_window_s);
+  r.read("rest_gyro_std_rad_s", p.rest_gyro_std_rad_s);
+  r.read("rest_accel_std_m_s2", p.rest_accel_std_m_s2);
+  r.read("rest_accel_shift_m_s2", p.rest_accel_shift_m_s2);
+  r.read("rest_max_speed_m_s", p.rest_max_speed_m_s);
+  r.read("nhc", p.nhc);
+  r.read("nhc_noise_m_s", p.nhc_noise_m_s);
+  r.read("nhc_vertical_noise_m_s", p.nhc_vertical_noise_m_s);
+  r.read("nhc_rate_hz", p.nhc_rate_hz);
+  r.read("mag_heading", p.mag_heading);
+  r.read("mag_heading_noise_deg", p.mag_heading_noise_deg);
+  r.read("mag_norm_tolerance", p.mag_norm_tolerance);
+  r.read("mag_dip_tolerance_deg", p.mag_dip_tolerance_deg);
+  r.read("mag_rate_hz", p.mag_rate_hz);
+  r.read("declination_deg", p.declination_deg);
+  r.read("origin_lat_deg", p.origin_lat_deg);
+  r.read("origin_lon_deg", p.origin_lon_deg);
+  r.read("origin_alt_m", p.origin_alt_m);
+  return r.status();
 }
 
 }  // namespace insd::ins

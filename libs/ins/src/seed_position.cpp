@@ -5,6 +5,7 @@
 #include <string>
 
 #include "insd/ins/alignment.hpp"
+#include "insd/ins/option_reader.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
 
@@ -31,49 +32,33 @@ constexpr OptionSpec kSeedOptions[] = {
      .meaning = "pull of heading towards the magnetometer (1/s)", .min = 0.0, .max = 10.0},
     {.key = "align_speed_m_s", .type = OptionType::kFloat, .default_toml = "2.0",
      .meaning = "GNSS speed above which the course gives the first heading (no magnetometer)", .min = 0.1, .max = 100.0},
-    {.key = "rest_window_s", .type = OptionType::kFloat, .default_toml = "0.5",
-     .meaning = "averaging window of the rest detector (s)", .min = 0.05, .max = 10.0},
-    {.key = "rest_gyro_std_rad_s", .type = OptionType::kFloat, .default_toml = "0.02",
-     .meaning = "gyro spread below which the IMU looks at rest (rad/s)", .min = 1e-5, .max = 1.0},
-    {.key = "rest_accel_std_m_s2", .type = OptionType::kFloat, .default_toml = "0.15",
-     .meaning = "accelerometer spread below which the IMU looks at rest (m/s^2)", .min = 1e-4, .max = 5.0},
+    kRestWindowOption,
+    kRestGyroStdOption,
+    kRestAccelStdOption,
     {.key = "declination_deg", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "magnetic declination (default: the site's)", .min = -180.0, .max = 180.0},
     {.key = "reanchor_on_fix", .type = OptionType::kBool, .default_toml = "false",
      .meaning = "add the displacement to the latest fix instead of the first (not in the paper)"},
 };
 
-template <typename T>
-void read(const toml::table& t, const char* key, T& value) {
-  value = t[key].value_or(value);
-}
-
 }  // namespace
 
 insd::OptionTable seed_options() { return insd::options_of(kSeedOptions); }
 
 insd::Status load_seed_params(const toml::table& t, SeedParams& p) {
-  for (const auto& spec : kSeedOptions) {
-    const toml::node* n = t.get(spec.key);
-    if (n == nullptr || spec.type != OptionType::kFloat) continue;
-    const auto v = n->value<double>();
-    if (!v || !(*v >= spec.min && *v <= spec.max)) {
-      return insd::Status::error(std::string("option ") + spec.key + ": expected a number in [" +
-                                 std::to_string(spec.min) + ", " + std::to_string(spec.max) + "]");
-    }
-  }
-  read(t, "accel_highpass_hz", p.accel_highpass_hz);
-  read(t, "velocity_highpass_hz", p.velocity_highpass_hz);
-  read(t, "sign_deadband_m_s", p.sign_deadband_m_s);
-  read(t, "tilt_gain", p.tilt_gain);
-  read(t, "heading_gain", p.heading_gain);
-  read(t, "align_speed_m_s", p.align_speed_m_s);
-  read(t, "rest_window_s", p.rest_window_s);
-  read(t, "rest_gyro_std_rad_s", p.rest_gyro_std_rad_s);
-  read(t, "rest_accel_std_m_s2", p.rest_accel_std_m_s2);
-  read(t, "declination_deg", p.declination_deg);
-  read(t, "reanchor_on_fix", p.reanchor_on_fix);
-  return insd::Status::ok();
+  OptionReader r(t, seed_options());
+  r.read("accel_highpass_hz", p.accel_highpass_hz);
+  r.read("velocity_highpass_hz", p.velocity_highpass_hz);
+  r.read("sign_deadband_m_s", p.sign_deadband_m_s);
+  r.read("tilt_gain", p.tilt_gain);
+  r.read("heading_gain", p.heading_gain);
+  r.read("align_speed_m_s", p.align_speed_m_s);
+  r.read("rest_window_s", p.rest_window_s);
+  r.read("rest_gyro_std_rad_s", p.rest_gyro_std_rad_s);
+  r.read("rest_accel_std_m_s2", p.rest_accel_std_m_s2);
+  r.read("declination_deg", p.declination_deg);
+  r.read("reanchor_on_fix", p.reanchor_on_fix);
+  return r.status();
 }
 
 insd::Status SeedPosition::configure(const insd::PluginConfig& config) {
