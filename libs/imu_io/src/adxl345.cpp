@@ -48,36 +48,25 @@ class Adxl345 final : public ImuChip {
     applied_.rate_hz = kRate_hz[rate];
     applied_.lpf_hz = applied_.rate_hz / 2.0;
     full_scale_lsb_ = static_cast<std::int32_t>(applied_.accel_range_g / kG_per_lsb * 0.999);
-    const struct { std::uint8_t reg, value; } writes[] = {
+    const RegisterWrite writes[] = {
         {kPowerCtl, 0x00},  // standby while changing the format (data sheet, "Power sequencing")
         {kDataFormat, static_cast<std::uint8_t>(0x08 | range)},
         {kBwRate, static_cast<std::uint8_t>(kFirstRateCode + rate)},
         {kIntEnable, 0x80},
         {kPowerCtl, 0x08},
     };
-    for (const auto& w : writes)
-      if (I2cError e = write_reg(bus, address_, w.reg, w.value); e != I2cError::kOk)
-        return bus_failure(bus, address_, name(), fmt::format("write of register 0x{:02x}", w.reg), e);
-    return Status::ok();
+    return write_sequence(bus, address_, name(), writes);
   }
 
   I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    std::uint8_t status = 0;
-    const I2cError e = bus.read_byte(address_, kIntSource, status);
-    ready = e == I2cError::kOk && (status & 0x80) != 0;
-    return e;
+    return read_ready_bit(bus, address_, kIntSource, 0x80, ready);
   }
 
   I2cError read(I2cTransport& bus, ChipReading& out) override {
     std::uint8_t raw[6];
     if (I2cError e = bus.read_block(address_, kDataX0, raw); e != I2cError::kOk) return e;
-    bool saturated = false;
-    for (int i = 0; i < 3; ++i) {
-      const std::int16_t v = le16(&raw[2 * i]);
-      saturated |= at_limit(v, full_scale_lsb_);
-      out.accel_m_s2[i] = v * kG_per_lsb * kStandardGravity_m_s2;
-    }
-    out.accel_saturated = saturated;
+    out.accel_saturated =
+        axes_to_si(raw, le16, full_scale_lsb_, kG_per_lsb * kStandardGravity_m_s2, out.accel_m_s2);
     return I2cError::kOk;
   }
 

@@ -62,6 +62,31 @@ inline I2cError read_reg(I2cTransport& bus, std::uint8_t address, std::uint8_t r
   return e;
 }
 
+// One register write of a chip's configuration sequence.
+struct RegisterWrite {
+  std::uint8_t reg;
+  std::uint8_t value;
+};
+
+// Writes a configuration sequence in data-sheet order; the first write that fails (after
+// write_reg's retries) stops it, and the error names the chip and the register.
+inline Status write_sequence(I2cTransport& bus, std::uint8_t address, std::string_view chip,
+                             std::span<const RegisterWrite> writes) {
+  for (const RegisterWrite& w : writes)
+    if (I2cError e = write_reg(bus, address, w.reg, w.value); e != I2cError::kOk)
+      return bus_failure(bus, address, chip, fmt::format("write of register 0x{:02x}", w.reg), e);
+  return Status::ok();
+}
+
+// Reads a status register and tests its data-ready bit. One attempt: the sampler retries.
+inline I2cError read_ready_bit(I2cTransport& bus, std::uint8_t address, std::uint8_t status_reg,
+                               std::uint8_t ready_mask, bool& ready) {
+  std::uint8_t status = 0;
+  const I2cError e = bus.read_byte(address, status_reg, status);
+  ready = e == I2cError::kOk && (status & ready_mask) != 0;
+  return e;
+}
+
 // Index of the smallest option >= wanted (the tightest range that still holds the signal);
 // -1 when wanted exceeds them all. wanted <= 0 picks `fallback`.
 template <std::size_t N>
@@ -97,5 +122,20 @@ int pick_bandwidth_below(double limit_hz, const double (&bandwidths)[N]) {
 }
 
 inline bool at_limit(std::int32_t raw, std::int32_t limit) { return raw >= limit || raw <= -limit; }
+
+// Converts three axes of raw counts, `stride` bytes apart, to SI units. `decode` turns the bytes
+// of one axis into signed counts (byte order and justification are the chip's). Returns true
+// when any axis sits at +-limit: a saturated axis must not be trusted by the estimator.
+template <class Decode>
+bool axes_to_si(const std::uint8_t* raw, Decode decode, std::int32_t limit, double si_per_count,
+                Vec3& out, int stride = 2) {
+  bool saturated = false;
+  for (int i = 0; i < 3; ++i) {
+    const std::int32_t counts = decode(raw + stride * i);
+    saturated |= at_limit(counts, limit);
+    out[static_cast<std::size_t>(i)] = counts * si_per_count;
+  }
+  return saturated;
+}
 
 }  // namespace insd::imu_io::detail

@@ -46,35 +46,23 @@ class Itg3200 final : public ImuChip {
     const auto divider = static_cast<std::uint8_t>(div < 0 ? 0 : (div > 255 ? 255 : div));
     applied_.rate_hz = internal_hz / (divider + 1);
     applied_.lpf_hz = kBandwidth_hz[dlpf];
-    const struct { std::uint8_t reg, value; } writes[] = {
+    const RegisterWrite writes[] = {
         {kPwrMgm, 0x01},  // clock from the X gyro PLL: more stable than the internal oscillator (sec. 8.9)
         {kSmplrtDiv, divider},
         {kDlpfFs, static_cast<std::uint8_t>(kFsSel2000 | dlpf)},
         {kIntCfg, 0x01},  // RAW_RDY_EN: keep the data-ready status bit updated
     };
-    for (const auto& w : writes)
-      if (I2cError e = write_reg(bus, address_, w.reg, w.value); e != I2cError::kOk)
-        return bus_failure(bus, address_, name(), fmt::format("write of register 0x{:02x}", w.reg), e);
-    return Status::ok();
+    return write_sequence(bus, address_, name(), writes);
   }
 
   I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    std::uint8_t status = 0;
-    const I2cError e = bus.read_byte(address_, kIntStatus, status);
-    ready = e == I2cError::kOk && (status & 0x01) != 0;
-    return e;
+    return read_ready_bit(bus, address_, kIntStatus, 0x01, ready);
   }
 
   I2cError read(I2cTransport& bus, ChipReading& out) override {
     std::uint8_t raw[6];
     if (I2cError e = bus.read_block(address_, kGyroXoutH, raw); e != I2cError::kOk) return e;
-    bool saturated = false;
-    for (int i = 0; i < 3; ++i) {
-      const std::int16_t v = be16(&raw[2 * i]);
-      saturated |= at_limit(v, 32767);
-      out.gyro_rad_s[i] = v / kLsbPerDegS * kDegToRad;
-    }
-    out.gyro_saturated = saturated;
+    out.gyro_saturated = axes_to_si(raw, be16, 32767, kDegToRad / kLsbPerDegS, out.gyro_rad_s);
     return I2cError::kOk;
   }
 

@@ -54,35 +54,25 @@ class Lsm303dlmAccel final : public ImuChip {
     applied_.rate_hz = kAccelRate_hz[rate];
     applied_.lpf_hz = kAccelCutoff_hz[rate];
     mg_per_digit_ = kAccelMgPerDigit[range];
-    const struct { std::uint8_t reg, value; } writes[] = {
+    const RegisterWrite writes[] = {
         // normal power mode (PM = 001), the data rate, all three axes on
         {kCtrlReg1A, static_cast<std::uint8_t>(0x20 | (rate << 3) | 0x07)},
         // BDU: the high and low bytes of one axis always come from the same sample
         {kCtrlReg4A, static_cast<std::uint8_t>(0x80 | kAccelFsBits[range])},
     };
-    for (const auto& w : writes)
-      if (I2cError e = write_reg(bus, address_, w.reg, w.value); e != I2cError::kOk)
-        return bus_failure(bus, address_, name(), fmt::format("write of register 0x{:02x}", w.reg), e);
-    return Status::ok();
+    return write_sequence(bus, address_, name(), writes);
   }
 
   I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    std::uint8_t status = 0;
-    const I2cError e = bus.read_byte(address_, kStatusRegA, status);
-    ready = e == I2cError::kOk && (status & 0x08) != 0;
-    return e;
+    return read_ready_bit(bus, address_, kStatusRegA, 0x08, ready);
   }
 
   I2cError read(I2cTransport& bus, ChipReading& out) override {
     std::uint8_t raw[6];
     if (I2cError e = bus.read_block(address_, kOutXLA | kAutoIncrement, raw); e != I2cError::kOk) return e;
-    bool saturated = false;
-    for (int i = 0; i < 3; ++i) {
-      const int v = le16(&raw[2 * i]) / 16;  // left-justified 12 bits
-      saturated |= at_limit(v, 2047);
-      out.accel_m_s2[i] = v * mg_per_digit_ * 1e-3 * kStandardGravity_m_s2;
-    }
-    out.accel_saturated = saturated;
+    const auto left_justified_12_bits = [](const std::uint8_t* p) { return le16(p) / 16; };
+    out.accel_saturated = axes_to_si(raw, left_justified_12_bits, 2047,
+                                     mg_per_digit_ * 1e-3 * kStandardGravity_m_s2, out.accel_m_s2);
     return I2cError::kOk;
   }
 
@@ -134,22 +124,16 @@ class Lsm303dlmMag final : public ImuChip {
     applied_.lpf_hz = 0.0;  // no digital filter on this magnetometer
     lsb_per_uT_xy_ = kMagLsbPerGaussXY[gain] / kUtPerGauss;
     lsb_per_uT_z_ = kMagLsbPerGaussZ[gain] / kUtPerGauss;
-    const struct { std::uint8_t reg, value; } writes[] = {
+    const RegisterWrite writes[] = {
         {kCraRegM, static_cast<std::uint8_t>(rate << 2)},
         {kCrbRegM, static_cast<std::uint8_t>((gain + 1) << 5)},
         {kMrRegM, 0x00},
     };
-    for (const auto& w : writes)
-      if (I2cError e = write_reg(bus, address_, w.reg, w.value); e != I2cError::kOk)
-        return bus_failure(bus, address_, name(), fmt::format("write of register 0x{:02x}", w.reg), e);
-    return Status::ok();
+    return write_sequence(bus, address_, name(), writes);
   }
 
   I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    std::uint8_t status = 0;
-    const I2cError e = bus.read_byte(address_, kSrRegM, status);
-    ready = e == I2cError::kOk && (status & 0x01) != 0;
-    return e;
+    return read_ready_bit(bus, address_, kSrRegM, 0x01, ready);
   }
 
   I2cError read(I2cTransport& bus, ChipReading& out) override {

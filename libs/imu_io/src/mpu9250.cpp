@@ -62,7 +62,7 @@ class Mpu9250 final : public ImuChip {
     applied_.lpf_hz = kGyroBandwidth_hz[dlpf];
     rad_s_per_lsb_ = kDegToRad / kGyroLsbPerDps[gyro_fs];
     m_s2_per_lsb_ = kStandardGravity_m_s2 / kAccelLsbPerG[accel_fs];
-    const struct { std::uint8_t reg, value; } writes[] = {
+    const RegisterWrite writes[] = {
         {kPwrMgmt1, 0x01},  // wake, clock from the gyro PLL when ready (RM 4.28)
         {kPwrMgmt2, 0x00},  // all axes on
         {kConfig, static_cast<std::uint8_t>(dlpf + 1)},
@@ -74,33 +74,19 @@ class Mpu9250 final : public ImuChip {
         {kIntPinCfg, 0x02},  // BYPASS_EN: the AK8963 appears on the host bus at 0x0C
         {kIntEnable, 0x01},
     };
-    for (const auto& w : writes)
-      if (I2cError e = write_reg(bus, address_, w.reg, w.value); e != I2cError::kOk)
-        return bus_failure(bus, address_, name(), fmt::format("write of register 0x{:02x}", w.reg), e);
-    return Status::ok();
+    return write_sequence(bus, address_, name(), writes);
   }
 
   I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    std::uint8_t status = 0;
-    const I2cError e = bus.read_byte(address_, kIntStatus, status);
-    ready = e == I2cError::kOk && (status & 0x01) != 0;
-    return e;
+    return read_ready_bit(bus, address_, kIntStatus, 0x01, ready);
   }
 
   I2cError read(I2cTransport& bus, ChipReading& out) override {
     std::uint8_t raw[14];
     if (I2cError e = bus.read_block(address_, kAccelXoutH, raw); e != I2cError::kOk) return e;
-    bool accel_sat = false, gyro_sat = false;
-    for (int i = 0; i < 3; ++i) {
-      const std::int16_t a = be16(&raw[2 * i]);
-      const std::int16_t g = be16(&raw[8 + 2 * i]);
-      accel_sat |= at_limit(a, 32767);
-      gyro_sat |= at_limit(g, 32767);
-      out.accel_m_s2[i] = a * m_s2_per_lsb_;
-      out.gyro_rad_s[i] = g * rad_s_per_lsb_;
-    }
-    out.accel_saturated = accel_sat;
-    out.gyro_saturated = gyro_sat;
+    // ACCEL_XOUT_H..ACCEL_ZOUT_L, TEMP_OUT_H/L, GYRO_XOUT_H..GYRO_ZOUT_L (RM 4.17-4.19)
+    out.accel_saturated = axes_to_si(&raw[0], be16, 32767, m_s2_per_lsb_, out.accel_m_s2);
+    out.gyro_saturated = axes_to_si(&raw[8], be16, 32767, rad_s_per_lsb_, out.gyro_rad_s);
     return I2cError::kOk;
   }
 
@@ -162,10 +148,7 @@ class Ak8963 final : public ImuChip {
   }
 
   I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    std::uint8_t status = 0;
-    const I2cError e = bus.read_byte(address_, kSt1, status);
-    ready = e == I2cError::kOk && (status & 0x01) != 0;
-    return e;
+    return read_ready_bit(bus, address_, kSt1, 0x01, ready);
   }
 
   I2cError read(I2cTransport& bus, ChipReading& out) override {
