@@ -196,7 +196,11 @@ TEST(I2cAcquisition, PacesSamplesAtTheConfiguredRateWithIncreasingTimestamps) {
   const std::int64_t span_ns = ctx.imu.back().t_ns - ctx.imu.front().t_ns;
   const std::uint32_t steps = ctx.imu.back().counter - ctx.imu.front().counter;
   EXPECT_GE(span_ns, static_cast<std::int64_t>(steps) * 5'000'000 * 9 / 10);
-  EXPECT_EQ(steps + 1, kSamples + (b.sampler.stats().missed)) << "every counter step is a sample or a counted miss";
+  // Every period is a sample or a counted miss. A loaded machine may also miss periods before the
+  // first or after the last kept sample, so the counter span is bounded by the total, not equal.
+  const auto& stats = b.sampler.stats();
+  EXPECT_EQ(stats.ticks, stats.imu_samples + stats.missed);
+  EXPECT_LE(steps + 1, kSamples + stats.missed) << "a counter step that is neither a sample nor a counted miss";
 }
 
 }  // namespace
