@@ -196,6 +196,7 @@ enum StreamFlags : std::uint16_t {
   kStreamFinished = 1u << 1,  // source ended (replay exhausted) or sink stopped
   kStreamFailed = 1u << 2,    // plugin reported an error
   kStreamDegraded = 1u << 3,  // rate outside its expected band, timestamps jumping
+  kStreamUnbalanced = 1u << 4,  // accounting broken: records_in != consumed + dropped + rejected
 };
 
 inline constexpr int kStreamNameLen = 24;
@@ -205,10 +206,18 @@ struct StreamStats {
   std::uint64_t records_in = 0;   // pushed into the ring
   std::uint64_t consumed = 0;     // popped from the ring
   std::uint64_t dropped = 0;      // refused because the ring was full
-  std::uint64_t malformed = 0;    // rejected by the plugin or the runtime (bad data)
+  std::uint64_t malformed = 0;    // bad data: refused by the plugin (never pushed), or by the
+                                  // runtime's value check (then also counted in `rejected`)
   float rate_hz = 0.0f;           // over the last report interval
   std::int64_t age_ns = -1;       // time since the newest record (-1 = none yet)
   std::uint16_t flags = 0;        // StreamFlags
+  // Added in ABI 2. Accounting of a ring: records_in = consumed + dropped + rejected (+ still
+  // queued while running; nothing is queued in the final Diagnostics of a run).
+  std::uint64_t rejected = 0;       // refused by the runtime before its ring (bad values or time)
+  std::uint64_t time_rejected = 0;  // of `rejected`: timestamp behind the stream's, or far ahead
+  std::uint32_t stalls = 0;         // times the stream went stale
+  std::uint32_t rate_faults = 0;    // times its rate left the band around the learned rate
+  float learned_rate_hz = 0.0f;     // the stream's own rate, learned from its timestamps (0 = not yet)
 };
 
 inline constexpr int kMaxStreams = 8;
@@ -236,6 +245,9 @@ struct Diagnostics {
   std::uint32_t fallback_health = 0;
   char primary[kEstimatorNameLen] = {};
   char fallback[kEstimatorNameLen] = {};
+  // Added in ABI 2: exceptions caught from the estimators (each one makes it unhealthy).
+  std::uint32_t primary_faults = 0;
+  std::uint32_t fallback_faults = 0;
 };
 
 // ---------------------------------------------------------------------------------------------

@@ -14,12 +14,14 @@ const char* usage() {
   --list-plugins         list the plugins found on the search path
   --describe NAME        print a plugin's options (or "runtime" for the runtime's own tables)
   --duration SECONDS     with --config: stop by itself after SECONDS of wall time
+  --allow-unsafe-config  development only: accept a config file writable by its group or by
+                         others (also INSD_ALLOW_UNSAFE_CONFIG=1); refused otherwise
   --version              print the version
   --help                 this text
 Plugin search path: $INSD_PLUGIN_PATH (colon-separated), then [runtime] plugin_path, then
 <insd's folder>/../lib/insd/plugins.
 Exit codes: 0 ok, 1 a required plugin failed while running, 2 bad command line,
-3 invalid config, 4 a plugin could not be loaded, configured or started,
+3 invalid or unsafe config, 4 a plugin could not be loaded, configured or started,
 5 (--check-system) this machine cannot run the configured set-up.
 Signals: SIGINT/SIGTERM stop cleanly; SIGHUP re-reads the config and swaps the estimators.
 )";
@@ -67,6 +69,8 @@ std::optional<Options> parse(const std::vector<std::string>& args, std::string& 
         return std::nullopt;
       }
       o.duration_s = d;
+    } else if (a == "--allow-unsafe-config") {
+      o.allow_unsafe_config = true;
     } else if (a == "--version") {
       if (!set_action(Action::kVersion)) return std::nullopt;
     } else if (a == "--help" || a == "-h") {

@@ -22,6 +22,7 @@ struct Options {
   std::string config_path;
   std::string describe_name;
   double duration_s = 0.0;  // 0 = until a signal or the end of the data
+  bool allow_unsafe_config = false;  // development: accept a group/world-writable config file
 };
 
 // Returns the options, or std::nullopt with `error` set.

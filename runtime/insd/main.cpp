@@ -11,6 +11,7 @@
 #include "insd/config/describe.hpp"
 #include "insd/config/service_config.hpp"
 #include "insd/core/service.hpp"
+#include "insd/loader/file_safety.hpp"
 #include "insd/loader/plugin_loader.hpp"
 #include "insd/system/system_check.hpp"
 #include "insd/system/systemd_notifier.hpp"
@@ -58,6 +59,15 @@ int run(const cli::Options& opt) {
   if (opt.action == cli::Action::kListPlugins) return list_plugins(loader);
   if (opt.action == cli::Action::kDescribe) return describe(loader, opt.describe_name);
 
+  // The config decides which code runs (plugin_path) and where files go: refused when others
+  // could have written it, before a byte of it is read.
+  const bool allow_unsafe = opt.allow_unsafe_config || loader::unsafe_config_allowed_by_env();
+  if (!allow_unsafe) {
+    if (const std::string unsafe = loader::check_config_file_safety(opt.config_path); !unsafe.empty()) {
+      std::fprintf(stderr, "insd: %s\n", unsafe.c_str());
+      return cli::kExitBadConfig;
+    }
+  }
   config::LoadResult loaded = config::load_service_config(opt.config_path, loader);
   if (!loaded.config) {
     std::fputs(config::format_issues(loaded.issues).c_str(), stderr);
@@ -82,6 +92,7 @@ int run(const cli::Options& opt) {
 
   spdlog::set_level(spdlog::level::from_str(loaded.config->runtime.log_level));
   core::Service service(std::move(*loaded.config), loader);
+  service.allow_unsafe_config(allow_unsafe);
   // systemd (Type=notify): READY once every plugin runs, WATCHDOG only while the pipeline is
   // healthy, fed from the main thread (the real-time thread does no socket I/O).
   sys::SystemdNotifier notifier;

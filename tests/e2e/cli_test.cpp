@@ -2,6 +2,9 @@
 // codes, clean shutdown on a signal, and deterministic lockstep runs of the simulated robot.
 #include <gtest/gtest.h>
 
+#include <sys/stat.h>
+
+#include <cstdlib>
 #include <fstream>
 #include <regex>
 
@@ -18,6 +21,7 @@ std::string default_config() { return source_dir() + "/config/default.toml"; }
 std::string write_temp(const std::string& name, const std::string& text) {
   const std::string path = ::testing::TempDir() + "/" + name;
   std::ofstream(path) << text;
+  chmod(path.c_str(), 0644);  // whatever the umask: insd refuses a config others could write
   return path;
 }
 
@@ -75,6 +79,27 @@ TEST(Cli, CheckConfigNamesFileLineAndKeyOfAMistake) {
   EXPECT_NE(r.output.find(path + ":3"), std::string::npos) << r.output;
   EXPECT_NE(r.output.find("priorty"), std::string::npos);
   EXPECT_NE(r.output.find("priority"), std::string::npos);  // the closest valid key
+}
+
+TEST(Cli, AConfigOthersCouldWriteIsRefusedWithTheFix) {
+  const std::string path = write_temp("group_writable.toml", "[[source]]\nplugin = \"sim\"\n");
+  chmod(path.c_str(), 0664);
+  const auto r = run_process({insd_binary(), "--check-config", path});
+  EXPECT_EQ(r.exit_code, 3) << r.output;
+  EXPECT_NE(r.output.find(path), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("chmod go-w"), std::string::npos) << r.output;
+}
+
+TEST(Cli, AnUnsafeConfigIsAcceptedOnlyWhenExplicitlyAllowed) {
+  const std::string path = write_temp("world_writable.toml", "[[source]]\nplugin = \"sim\"\n");
+  chmod(path.c_str(), 0666);
+  EXPECT_EQ(run_process({insd_binary(), "--check-config", path}).exit_code, 3);
+  const auto flag = run_process({insd_binary(), "--check-config", path, "--allow-unsafe-config"});
+  EXPECT_EQ(flag.exit_code, 0) << flag.output;
+  setenv("INSD_ALLOW_UNSAFE_CONFIG", "1", 1);
+  const auto env = run_process({insd_binary(), "--check-config", path});
+  unsetenv("INSD_ALLOW_UNSAFE_CONFIG");
+  EXPECT_EQ(env.exit_code, 0) << env.output;
 }
 
 TEST(Cli, MissingPluginSaysWhereItLooked) {

@@ -18,6 +18,12 @@ void copy_name(char (&dst)[N], const char* src) {
   dst[n] = '\0';
 }
 
+std::int64_t monotonic_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_MONOTONIC, &ts);
+  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
+}
+
 std::int64_t realtime_minus_monotonic_ns() {
   timespec rt{}, mono{};
   clock_gettime(CLOCK_REALTIME, &rt);
@@ -51,7 +57,7 @@ std::size_t EstimatorStage::drain(std::int64_t horizon_ns) {
     SensorRecord r = *best->ring.front();
     best->ring.pop();
     const std::size_t idx = static_cast<std::size_t>(best->source_id());
-    if (idx < kMaxStreams) last_t_ns_[idx] = best_t;
+    if (idx < kMaxStreams) health_[idx].on_record(best_t);
     best->calibrator.apply(r);
     feed(r);
     ++taken;
@@ -92,13 +98,28 @@ void EstimatorStage::forward(const OutputRecord& r) {
   const std::uint32_t bit = kind_bit(r.kind);
   for (SinkChannel* sink : sinks_) {
     if ((sink->wanted & bit) == 0) continue;
-    if (params_.lockstep) {
-      // Deterministic runs lose nothing: wait for the sink (bounded by the stop flag).
-      while (!sink->ring.has_space() && !stop_.load(std::memory_order_relaxed) &&
-             !sink->finished.load(std::memory_order_relaxed))
-        lockstep_backoff();
+    sink->offered.fetch_add(1, std::memory_order_relaxed);
+    if (params_.lockstep && !sink->stalled) wait_for_room(*sink);
+    if (sink->ring.try_push(r)) sink->stalled = false;  // it took records again: wait for it again
+  }
+}
+
+// Deterministic runs lose nothing: wait for the sink, bounded by the stop flag and by its
+// patience with a sink that takes nothing at all.
+void EstimatorStage::wait_for_room(SinkChannel& sink) {
+  std::int64_t since_ns = 0;
+  std::uint64_t popped = sink.ring.popped();
+  while (!sink.ring.has_space() && !stop_.load(std::memory_order_relaxed) &&
+         !sink.finished.load(std::memory_order_relaxed)) {
+    const std::int64_t now = monotonic_ns();
+    if (since_ns == 0 || sink.ring.popped() != popped) {
+      since_ns = now;
+      popped = sink.ring.popped();
+    } else if (now - since_ns > kLockstepSinkPatienceNs) {
+      sink.stalled = true;
+      return;
     }
-    sink->ring.try_push(r);
+    lockstep_backoff();
   }
 }
 
@@ -121,7 +142,7 @@ void EstimatorStage::publish(std::int64_t now_ns, const DeadlineStats& deadline)
   }
   if (next_diag_ns_ == 0) next_diag_ns_ = now_ns + params_.diagnostics_period_ns;
   if (now_ns >= next_diag_ns_) {
-    compose_diagnostics(now_ns, deadline);
+    compose_diagnostics(now_ns, deadline, false);
     ++diag_count_;
     scratch_.kind = RecordKind::kDiagnostics;
     scratch_.diag = diag_;
@@ -132,48 +153,26 @@ void EstimatorStage::publish(std::int64_t now_ns, const DeadlineStats& deadline)
 }
 
 void EstimatorStage::publish_final_diagnostics(std::int64_t now_ns, const DeadlineStats& deadline) {
-  compose_diagnostics(now_ns, deadline);
+  compose_diagnostics(now_ns, deadline, true);
   ++diag_count_;
   scratch_.kind = RecordKind::kDiagnostics;
   scratch_.diag = diag_;
   forward(scratch_);
 }
 
-void EstimatorStage::compose_diagnostics(std::int64_t now_ns, const DeadlineStats& deadline) {
+void EstimatorStage::compose_diagnostics(std::int64_t now_ns, const DeadlineStats& deadline, bool final) {
   Diagnostics& d = diag_;
-  const double interval_s =
+  double interval_s =
       last_diag_ns_ != 0 ? static_cast<double>(now_ns - last_diag_ns_) * 1e-9
                          : static_cast<double>(params_.diagnostics_period_ns) * 1e-9;
+  if (!(interval_s > 0.0)) interval_s = static_cast<double>(params_.diagnostics_period_ns) * 1e-9;
   last_diag_ns_ = now_ns;
   d.t_ns = now_ns;
   d.deadline = deadline;
   d.n_sources = static_cast<std::uint8_t>(std::min<std::size_t>(sources_.size(), kMaxStreams));
-  for (std::size_t i = 0; i < d.n_sources; ++i) {
-    const SourceChannel& s = *sources_[i];
-    StreamStats& st = d.sources[i];
-    copy_name(st.name, s.name().c_str());
-    st.dropped = s.ring.dropped();
-    st.records_in = s.ring.pushed() + st.dropped;
-    st.consumed = s.ring.popped();
-    st.malformed = s.malformed.load(std::memory_order_relaxed);
-    st.rate_hz = static_cast<float>(static_cast<double>(st.consumed - consumed_at_report_[i]) / interval_s);
-    consumed_at_report_[i] = st.consumed;
-    st.age_ns = st.consumed == 0 ? -1 : now_ns - last_t_ns_[i];
-    st.flags = 0;
-    if (s.finished.load(std::memory_order_acquire)) st.flags |= kStreamFinished;
-    if (s.failed.load(std::memory_order_relaxed)) st.flags |= kStreamFailed;
-    if (!(st.flags & kStreamFinished) && (st.age_ns < 0 || st.age_ns > 1'000'000'000)) st.flags |= kStreamStale;
-  }
+  for (std::size_t i = 0; i < d.n_sources; ++i) compose_source(i, now_ns, interval_s, final);
   d.n_sinks = static_cast<std::uint8_t>(std::min<std::size_t>(sinks_.size(), kMaxStreams));
-  for (std::size_t i = 0; i < d.n_sinks; ++i) {
-    const SinkChannel& s = *sinks_[i];
-    StreamStats& st = d.sinks[i];
-    copy_name(st.name, s.name.c_str());
-    st.dropped = s.ring.dropped();
-    st.records_in = s.ring.pushed() + st.dropped;
-    st.consumed = s.ring.popped();
-    st.flags = s.failed.load(std::memory_order_relaxed) ? kStreamFailed : 0;
-  }
+  for (std::size_t i = 0; i < d.n_sinks; ++i) compose_sink(i, final);
   d.realtime = params_.realtime_flags | (params_.lockstep ? kRtLockstep : 0);
   d.priority = params_.priority;
   if (supervisor_) {
@@ -183,6 +182,54 @@ void EstimatorStage::compose_diagnostics(std::int64_t now_ns, const DeadlineStat
     d.primary_health = supervisor_->primary_health();
     d.fallback_health = supervisor_->fallback_health();
   }
+  d.primary_faults = guards_[0] ? guards_[0]->faults() : 0;
+  d.fallback_faults = guards_[1] ? guards_[1]->faults() : 0;
+}
+
+void EstimatorStage::compose_source(std::size_t i, std::int64_t now_ns, double interval_s, bool final) {
+  const SourceChannel& s = *sources_[i];
+  StreamStats& st = diag_.sources[i];
+  copy_name(st.name, s.name().c_str());
+  // The outcomes first, the offers last: offered is counted before each outcome, so a reading
+  // taken while the source runs never shows more outcomes than offers.
+  st.dropped = s.ring.dropped();
+  st.rejected = s.rejected.load(std::memory_order_relaxed);
+  st.time_rejected = s.time_rejected.load(std::memory_order_relaxed);
+  st.consumed = s.ring.popped();
+  st.malformed = s.malformed.load(std::memory_order_relaxed);
+  st.records_in = s.offered.load(std::memory_order_relaxed);
+  st.rate_hz = static_cast<float>(static_cast<double>(st.consumed - consumed_at_report_[i]) / interval_s);
+  consumed_at_report_[i] = st.consumed;
+  st.flags = 0;
+  const bool finished = s.finished.load(std::memory_order_acquire);
+  if (finished) st.flags |= kStreamFinished;
+  if (s.failed.load(std::memory_order_relaxed)) st.flags |= kStreamFailed;
+  health_[i].report(now_ns, st.time_rejected, finished, st);
+  if (final && st.records_in != st.consumed + st.dropped + st.rejected) st.flags |= kStreamUnbalanced;
+}
+
+void EstimatorStage::compose_sink(std::size_t i, bool final) {
+  const SinkChannel& s = *sinks_[i];
+  StreamStats& st = diag_.sinks[i];
+  copy_name(st.name, s.name.c_str());
+  st.dropped = s.ring.dropped() + s.abandoned.load(std::memory_order_relaxed);
+  const std::uint64_t pushed = s.ring.pushed();
+  st.consumed = s.ring.popped();
+  st.records_in = s.offered.load(std::memory_order_relaxed);
+  st.flags = s.failed.load(std::memory_order_relaxed) ? kStreamFailed : 0;
+  if (s.finished.load(std::memory_order_acquire)) st.flags |= kStreamFinished;
+  // Sinks run on the wall clock whatever the mode: a consume() stuck that long is a blocked sink.
+  const std::int64_t busy_since = s.busy_since_ns.load(std::memory_order_relaxed);
+  const bool blocked = busy_since != 0 && monotonic_ns() - busy_since > kSinkBlockedNs;
+  if (blocked || s.stalled) st.flags |= kStreamStale;
+  if (blocked && !sink_blocked_[i]) ++sink_stalls_[i];
+  sink_blocked_[i] = blocked;
+  st.stalls = sink_stalls_[i];
+  if (st.dropped > sink_dropped_seen_[i]) st.flags |= kStreamDegraded;
+  sink_dropped_seen_[i] = st.dropped;
+  // A sink's ring still holds records when the final Diagnostics is composed (it is on its way
+  // to them): the balance there is offered = pushed + dropped.
+  if (final && st.records_in != pushed + s.ring.dropped()) st.flags |= kStreamUnbalanced;
 }
 
 void EstimatorStage::name_estimators(const char* primary, const char* fallback) {

@@ -11,7 +11,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "insd/core/accounting.hpp"
 #include "insd/core/realtime.hpp"
+#include "insd/loader/file_safety.hpp"
 #include "insd/navmath/angles.hpp"
 
 namespace insd::core {
@@ -72,11 +74,11 @@ Service::~Service() {
 }
 
 void Service::add_sink(std::string name, std::unique_ptr<Sink> sink, std::size_t ring_capacity) {
-  SinkSlot slot;
-  slot.sink = sink.get();
-  slot.owned = std::move(sink);
-  slot.channel = std::make_unique<SinkChannel>(std::move(name), ring_capacity, 0);
-  sinks_.push_back(std::move(slot));
+  auto worker = std::make_shared<SinkWorker>();
+  worker->sink = sink.get();
+  worker->owned = std::move(sink);
+  worker->channel = std::make_unique<SinkChannel>(std::move(name), ring_capacity, 0);
+  sinks_.push_back(std::move(worker));
 }
 
 Status Service::build() {
@@ -132,12 +134,13 @@ Status Service::build() {
   }
 
   // Sinks from the config (sinks added in code are already in sinks_).
-  std::vector<SinkSlot> configured;
+  std::vector<std::shared_ptr<SinkWorker>> configured;
   for (std::size_t i = 0; i < config_.sinks.size(); ++i) {
     const auto& kc = config_.sinks[i];
     const PluginDescriptor* d = loader_.load(kc.plugin, PluginKind::kSink, err);
     if (d == nullptr) return Status::error(err);
-    SinkSlot slot;
+    auto worker = std::make_shared<SinkWorker>();
+    SinkWorker& slot = *worker;
     slot.plugin = loader::PluginLoader::instantiate<Sink>(*d);
     if (!slot.plugin) return Status::error("could not instantiate sink plugin '" + kc.plugin + "'");
     slot.sink = slot.plugin.get();
@@ -152,11 +155,15 @@ Status Service::build() {
                                                  kc.ring_capacity, slot.sink->wanted_kinds());
     slot.priority = kc.priority;
     slot.cpu = kc.cpu;
-    configured.push_back(std::move(slot));
+    configured.push_back(std::move(worker));
   }
-  for (auto& s : sinks_) s.channel->wanted = s.sink->wanted_kinds();
+  for (auto& s : sinks_) s->channel->wanted = s->sink->wanted_kinds();
   for (auto& s : configured) sinks_.push_back(std::move(s));
-  for (auto& s : sinks_) sink_channels_.push_back(s.channel.get());
+  for (auto& s : sinks_) {
+    s->lockstep = lockstep_;
+    sink_channels_.push_back(s->channel.get());
+  }
+  source_reject_reported_.assign(sources_.size(), false);
   built_ = true;
   return Status::ok();
 }
@@ -185,6 +192,8 @@ Status Service::make_estimator_set(const config::EstimatorConfig& ec, std::uniqu
   if (Status st = make(ec.primary, ec.primary_options, set->primary); !st) return st;
   if (!ec.fallback.empty())
     if (Status st = make(ec.fallback, ec.fallback_options, set->fallback); !st) return st;
+  set->primary_guard = std::make_unique<GuardedEstimator>(*set->primary, set->primary_name);
+  if (set->fallback) set->fallback_guard = std::make_unique<GuardedEstimator>(*set->fallback, set->fallback_name);
   SupervisorParams p;
   p.disagreement_rad = navmath::deg_to_rad(ec.supervisor.disagreement_deg);
   p.disagreement_s = ec.supervisor.disagreement_s;
@@ -193,13 +202,19 @@ Status Service::make_estimator_set(const config::EstimatorConfig& ec, std::uniqu
   p.max_update_ns = lockstep_ ? std::numeric_limits<double>::infinity() : ec.supervisor.max_update_us * 1e3;
   p.innovation_window_s = ec.supervisor.innovation_window_s;
   p.innovation_limit = ec.supervisor.innovation_limit;
-  set->supervisor = std::make_unique<Supervisor>(set->primary.get(), set->primary_name.c_str(),
-                                                 set->fallback.get(), set->fallback_name.c_str(), p);
+  set->supervisor = std::make_unique<Supervisor>(set->primary_guard.get(), set->primary_name.c_str(),
+                                                 set->fallback_guard.get(), set->fallback_name.c_str(), p);
   out = std::move(set);
   return Status::ok();
 }
 
 bool Service::reload(const std::string& path) {
+  if (!allow_unsafe_config_) {
+    if (const std::string unsafe = loader::check_config_file_safety(path); !unsafe.empty()) {
+      spdlog::error("SIGHUP: {}; the running configuration stays", unsafe);
+      return false;
+    }
+  }
   config::LoadResult loaded = config::load_service_config(path, loader_);
   if (!loaded.config) {
     spdlog::error("SIGHUP: {} is not valid; the running configuration stays:\n{}", path,
@@ -245,6 +260,7 @@ void Service::take_pending_set(EstimatorStage& stage) {
     if (next->fallback) next->fallback->reinitialise(stage.last_nav());
   }
   stage.set_supervisor(next->supervisor.get(), next->primary_name.c_str(), next->fallback_name.c_str());
+  stage.set_guards(next->primary_guard.get(), next->fallback_guard.get());
   current_set_.store(next, std::memory_order_release);
   retired_set_.store(old, std::memory_order_release);
   swaps_.fetch_add(1, std::memory_order_relaxed);
@@ -270,7 +286,7 @@ Status Service::start() {
     memory_locked_ = lock_all_memory(warning);
     if (!memory_locked_) spdlog::warn("{}", warning);
   }
-  for (std::size_t i = 0; i < sinks_.size(); ++i) sinks_[i].thread = std::thread([this, i] { sink_thread(i); });
+  for (auto& w : sinks_) sink_threads_.push_back(start_sink_worker(w));
   estimator_ = std::thread([this] { estimator_thread(); });
   // Report what the estimator thread really obtained before the sources start producing.
   while (!rt_report_ready_.load(std::memory_order_acquire)) sleep_ns(100'000);
@@ -300,67 +316,15 @@ void Service::source_thread(std::size_t i) {
   }
   if (!st) {
     slot.channel->failed.store(true, std::memory_order_relaxed);
-    spdlog::error("source {} failed: {}", slot.channel->name(), st.message());
+    const std::string what = "source[" + std::to_string(i) + "] '" + slot.channel->name() + "' (plugin " +
+                             config_.sources[i].plugin + ") failed: " + st.message();
     if (slot.required) {
+      spdlog::critical("{}; it is required, so insd stops (set required = false in its [[source]] table "
+                       "to run on without it)", what);
       fatal_.store(true, std::memory_order_relaxed);
       request_stop();
-    }
-  }
-  slot.channel->finished.store(true, std::memory_order_release);
-}
-
-void Service::sink_thread(std::size_t i) {
-  SinkSlot& slot = sinks_[i];
-  name_current_thread(("sink:" + slot.channel->name).c_str());
-  if (slot.priority > 0 || slot.cpu >= 0) {
-    const RealtimeOutcome rt = make_current_thread_realtime(slot.priority, slot.cpu);
-    if (!rt.warning.empty()) spdlog::warn("sink {}: {}", slot.channel->name, rt.warning);
-  }
-  bool ok = true;
-  try {
-    const Status st = slot.sink->start();
-    if (!st) {
-      ok = false;
-      spdlog::error("sink {} failed to start: {}", slot.channel->name, st.message());
-    }
-  } catch (const std::exception& e) {
-    ok = false;
-    spdlog::error("sink {} threw at start: {}", slot.channel->name, e.what());
-  }
-  if (!ok) slot.channel->failed.store(true, std::memory_order_relaxed);
-  OutputRecord rec;
-  std::int64_t idle_since = 0;
-  bool flushed = true;
-  std::uint64_t errors = 0;
-  for (;;) {
-    if (slot.channel->ring.try_pop(rec)) {
-      if (ok) {
-        try {
-          slot.sink->consume(rec);
-        } catch (const std::exception& e) {
-          if (errors++ == 0) spdlog::error("sink {} threw while consuming: {} (further errors counted)", slot.channel->name, e.what());
-          slot.channel->failed.store(true, std::memory_order_relaxed);
-        }
-      }
-      flushed = false;
-      idle_since = 0;
-      continue;
-    }
-    if (estimator_done_.load(std::memory_order_acquire) && slot.channel->ring.size_approx() == 0) break;
-    const std::int64_t now = monotonic_ns();
-    if (idle_since == 0) idle_since = now;
-    if (!flushed && now - idle_since > 100'000'000) {
-      if (ok) slot.sink->flush();
-      flushed = true;
-    }
-    sleep_ns(lockstep_ ? 20'000 : 1'000'000);
-  }
-  if (ok) {
-    try {
-      slot.sink->flush();
-      slot.sink->stop();
-    } catch (const std::exception& e) {
-      spdlog::error("sink {} threw at stop: {}", slot.channel->name, e.what());
+    } else {
+      spdlog::error("{}; it is not required: flagged failed in the diagnostics, the rest goes on", what);
     }
   }
   slot.channel->finished.store(true, std::memory_order_release);
@@ -385,6 +349,7 @@ void Service::estimator_thread() {
   EstimatorSet* set = current_set_.load(std::memory_order_acquire);
   EstimatorStage stage(source_channels_, sink_channels_, set ? set->supervisor.get() : nullptr, params, estimator_stop_);
   stage.name_estimators(config_.estimator.primary.c_str(), config_.estimator.fallback.c_str());
+  if (set) stage.set_guards(set->primary_guard.get(), set->fallback_guard.get());
   if (lockstep_)
     lockstep_loop(stage);
   else
@@ -459,6 +424,10 @@ void Service::lockstep_loop(EstimatorStage& stage) {
     cycle_end += period_ns;
     if (stage.sources_done()) break;
   }
+  // Stopped early (signal, duration): the sources have all returned by now, so what is left in
+  // their rings is all there will be. Delivered, not silently left behind, so the accounting
+  // adds up (a run that reached its end has nothing left here).
+  stage.drain(std::numeric_limits<std::int64_t>::max());
   stage.publish_final_diagnostics(cycle_end, monitor.stats());
   diag_out_.try_push(stage.last_diagnostics());
 }
@@ -516,6 +485,7 @@ int Service::run_until_stopped(double duration_s) {
     }
     collect_retired_sets();
     log_new_diagnostics();
+    report_new_faults();
     if (hooks_.on_tick) hooks_.on_tick(pipeline_healthy());
     if (deadline != 0 && monotonic_ns() >= deadline) break;
     if (estimator_done_.load(std::memory_order_acquire)) break;  // data exhausted
@@ -523,18 +493,62 @@ int Service::run_until_stopped(double duration_s) {
   if (hooks_.on_stopping) hooks_.on_stopping();
   shutdown();
   log_new_diagnostics();
+  report_new_faults();
   return fatal_.load() ? 1 : 0;
 }
 
+// Every ring's final counts once all threads have stopped; the run's books must balance.
+void Service::check_final_accounting() {
+  Diagnostics& d = final_accounting_;
+  d.n_sources = static_cast<std::uint8_t>(std::min<std::size_t>(sources_.size(), kMaxStreams));
+  for (std::size_t i = 0; i < d.n_sources; ++i) {
+    d.sources[i] = final_counts(*sources_[i].channel);
+    if (const std::string e = accounting_error("source", d.sources[i]); !e.empty()) spdlog::error("accounting: {}", e);
+  }
+  d.n_sinks = static_cast<std::uint8_t>(std::min<std::size_t>(sinks_.size(), kMaxStreams));
+  for (std::size_t i = 0; i < d.n_sinks; ++i) {
+    d.sinks[i] = final_counts(*sinks_[i]->channel);
+    if (const std::string e = accounting_error("sink", d.sinks[i]); !e.empty()) spdlog::error("accounting: {}", e);
+  }
+}
+
+// On the main thread: the faults the worker threads only counted, each reported once with the
+// plugin's name.
+void Service::report_new_faults() {
+  for (std::size_t i = 0; i < sources_.size() && i < source_reject_reported_.size(); ++i) {
+    const SourceChannel& ch = *sources_[i].channel;
+    const auto why = static_cast<RejectReason>(ch.first_reject.load(std::memory_order_acquire));
+    if (why == RejectReason::kNone || source_reject_reported_[i]) continue;
+    source_reject_reported_[i] = true;
+    spdlog::error("source[{}] '{}' (plugin {}): refusing its records with a {} (first at t = {} ns); "
+                  "they never reach the estimators and are counted in the diagnostics "
+                  "(malformed / rejected / time_rejected)",
+                  i, ch.name(), config_.sources[i].plugin, reject_reason_name(why),
+                  ch.first_reject_t_ns.load(std::memory_order_relaxed));
+  }
+  EstimatorSet* set = current_set_.load(std::memory_order_acquire);
+  if (set == nullptr) return;
+  for (GuardedEstimator* g : {set->primary_guard.get(), set->fallback_guard.get()}) {
+    if (g == nullptr) continue;
+    const std::string first = g->take_first_report();
+    if (!first.empty())
+      spdlog::error("estimator {} {}; it is treated as unhealthy (the supervisor fails over to the "
+                    "fallback where there is one); further faults are only counted", g->name(), first);
+  }
+}
+
 void Service::shutdown() {
+  if (shut_down_) return;
+  shut_down_ = true;
   sources_stop_.store(true, std::memory_order_relaxed);
   for (auto& s : sources_)
     if (s.thread.joinable()) s.thread.join();
   estimator_stop_.store(true, std::memory_order_relaxed);
   if (estimator_.joinable()) estimator_.join();
   estimator_done_.store(true, std::memory_order_release);
-  for (auto& s : sinks_)
-    if (s.thread.joinable()) s.thread.join();
+  // A sink blocked for ever must not hang the shutdown: waited for, then abandoned.
+  stop_sink_workers(sinks_, sink_threads_, sink_stop_timeout_ns_);
+  if (built_) check_final_accounting();
   collect_retired_sets();
   delete pending_set_.exchange(nullptr);
   // Sinks first (above), then the estimators: nothing uses them any more.

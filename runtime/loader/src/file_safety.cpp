@@ -5,7 +5,9 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cstdlib>
 #include <cstring>
+#include <string_view>
 
 namespace insd::loader {
 namespace {
@@ -21,20 +23,10 @@ std::string user_name(uid_t uid) {
   return "uid " + std::to_string(uid);
 }
 
-}  // namespace
-
-std::string check_file_safety(const std::string& path) {
-  struct stat st {};
-  if (stat(path.c_str(), &st) != 0) {
-    return "cannot stat " + path + ": " + std::strerror(errno);
-  }
+// The checks both kinds of file share: present, regular, owned by root or by us.
+std::string check_common(const std::string& path, const struct stat& st) {
   if (!S_ISREG(st.st_mode)) {
     return "refusing " + path + ": not a regular file";
-  }
-  if ((st.st_mode & S_IWOTH) != 0) {
-    return "refusing " + path +
-           ": it is world-writable, so any user could replace the code insd runs; fix: chmod o-w " +
-           path;
   }
   const uid_t me = geteuid();
   if (st.st_uid != 0 && st.st_uid != me) {
@@ -43,6 +35,40 @@ std::string check_file_safety(const std::string& path) {
            "); fix: chown root " + path + " (or install it as " + user_name(me) + ")";
   }
   return {};
+}
+
+std::string stat_error(const std::string& path) {
+  return "cannot stat " + path + ": " + std::strerror(errno);
+}
+
+}  // namespace
+
+std::string check_file_safety(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return stat_error(path);
+  if ((st.st_mode & S_IWOTH) != 0 && S_ISREG(st.st_mode)) {
+    return "refusing " + path +
+           ": it is world-writable, so any user could replace the code insd runs; fix: chmod o-w " +
+           path;
+  }
+  return check_common(path, st);
+}
+
+std::string check_config_file_safety(const std::string& path) {
+  struct stat st {};
+  if (stat(path.c_str(), &st) != 0) return {};  // missing: the config reader says so in its words
+  if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0 && S_ISREG(st.st_mode)) {
+    return "refusing the configuration " + path + ": it is writable by " +
+           ((st.st_mode & S_IWOTH) != 0 ? "every user" : "its group") +
+           ", who could make insd load other plugins or write elsewhere; fix: chmod go-w " + path +
+           " (or, for development only, run with --allow-unsafe-config or INSD_ALLOW_UNSAFE_CONFIG=1)";
+  }
+  return check_common(path, st);
+}
+
+bool unsafe_config_allowed_by_env() {
+  const char* v = std::getenv("INSD_ALLOW_UNSAFE_CONFIG");
+  return v != nullptr && std::string_view(v) == "1";
 }
 
 }  // namespace insd::loader

@@ -1,6 +1,10 @@
 // The two kinds of stage boundary: a source's ring into the estimator stage, and a sink's ring
 // out of it, each with the counters the diagnostics report.
 //
+// Every record a source pushes is checked first (record_check.hpp): non-finite or impossible
+// values and timestamps out of the stream's order are refused before the ring and counted, so
+// the estimators only ever see sane records in time order.
+//
 // Real-time mode: a full ring refuses the new record and counts it (nobody ever waits).
 // Lockstep mode: the producer waits for space instead, so no record is ever lost and the run is
 // deterministic; the wait polls the stop flag, so shutdown is never blocked by a full ring.
@@ -12,6 +16,7 @@
 #include <string>
 
 #include "insd/core/calibrator.hpp"
+#include "insd/core/record_check.hpp"
 #include "insd/core/spsc_ring.hpp"
 #include "insd/plugin.hpp"
 
@@ -26,6 +31,8 @@ class SourceChannel final : public SourceContext {
                 const std::atomic<bool>& stop)
       : ring(capacity), name_(std::move(name)), id_(id), lockstep_(lockstep), stop_(stop) {}
 
+  // A refused record (bad values or time) is counted and reported as taken (true): the source
+  // goes on, and in lockstep false keeps its meaning "the service is stopping".
   bool push(const SensorRecord& record) override;
   void count_malformed(std::uint64_t n) override { malformed.fetch_add(n, std::memory_order_relaxed); }
   void advance_watermark(std::int64_t t_ns) override { watermark.store(t_ns, std::memory_order_release); }
@@ -43,8 +50,17 @@ class SourceChannel final : public SourceContext {
   std::atomic<bool> finished{false};  // run() returned: nothing more will be pushed
   std::atomic<bool> failed{false};
   std::atomic<std::uint64_t> malformed{0};
+  std::atomic<std::uint64_t> offered{0};        // every push() call: records_in of the stream
+  std::atomic<std::uint64_t> rejected{0};       // refused by the checks (values or time)
+  std::atomic<std::uint64_t> time_rejected{0};  // of which: time
+  // The first refusal's reason (RejectReason), for one message from a non-real-time thread.
+  std::atomic<std::uint8_t> first_reject{0};
+  std::atomic<std::int64_t> first_reject_t_ns{0};
 
  private:
+  void reject(RejectReason why, std::int64_t t_ns);
+
+  TimeGate time_gate_;  // producer side only
   std::string name_;
   std::uint16_t id_;
   bool lockstep_;
@@ -59,6 +75,13 @@ struct SinkChannel {
   std::uint32_t wanted;
   std::atomic<bool> failed{false};
   std::atomic<bool> finished{false};
+  std::atomic<std::uint64_t> offered{0};  // records the estimator tried to push: records_in
+  // CLOCK_MONOTONIC start of the consume() in progress, 0 when none: a sink stuck in consume()
+  // shows as stale in the diagnostics.
+  std::atomic<std::int64_t> busy_since_ns{0};
+  // Records still in the ring when shutdown gave up on a blocked sink: lost, counted as dropped.
+  std::atomic<std::uint64_t> abandoned{0};
+  bool stalled = false;  // estimator thread only: lockstep stopped waiting for this sink
 };
 
 }  // namespace insd::core

@@ -8,6 +8,14 @@
 //
 // Real-time: no allocation, no locks, no logging; every loop is bounded (a drain takes at most
 // the rings' capacity, so a producer that never stops cannot hold the cycle).
+//
+// Faults it reports rather than suffers: each source's stream health (stream_health.hpp:
+// stale, rate, refused timestamps), a sink stuck in consume() (stale) or losing records
+// (degraded), exceptions caught from the estimators (guarded_estimator.hpp), and in the final
+// Diagnostics any ring whose accounting does not add up (kStreamUnbalanced). In lockstep the
+// stage waits for a full sink ring, but not for ever: a sink that takes nothing for
+// kLockstepSinkPatienceNs of wall time is marked stalled and its records are dropped (counted)
+// until it has room again, so one blocked sink cannot freeze the estimator or the other sinks.
 #pragma once
 
 #include <atomic>
@@ -15,6 +23,8 @@
 #include <span>
 
 #include "insd/core/channels.hpp"
+#include "insd/core/guarded_estimator.hpp"
+#include "insd/core/stream_health.hpp"
 #include "insd/core/supervisor.hpp"
 
 namespace insd::core {
@@ -28,6 +38,9 @@ struct StageParams {
 
 class EstimatorStage {
  public:
+  static constexpr std::int64_t kLockstepSinkPatienceNs = 2'000'000'000;
+  static constexpr std::int64_t kSinkBlockedNs = 1'000'000'000;  // in one consume(): stale
+
   EstimatorStage(std::span<SourceChannel* const> sources, std::span<SinkChannel* const> sinks,
                  Supervisor* supervisor, const StageParams& params, const std::atomic<bool>& stop);
 
@@ -53,6 +66,11 @@ class EstimatorStage {
     supervisor_ = supervisor;
     name_estimators(primary, fallback);
   }
+  // The guards around the supervisor's estimators, whose fault counts the diagnostics report.
+  void set_guards(const GuardedEstimator* primary, const GuardedEstimator* fallback) {
+    guards_[0] = primary;
+    guards_[1] = fallback;
+  }
   bool has_published() const { return published_ > 0; }
   const NavState& last_nav() const { return last_nav_; }
   std::uint64_t cycles_published() const { return published_; }
@@ -64,7 +82,10 @@ class EstimatorStage {
  private:
   void feed(const SensorRecord& r);
   void forward(const OutputRecord& r);
-  void compose_diagnostics(std::int64_t now_ns, const DeadlineStats& deadline);
+  void compose_diagnostics(std::int64_t now_ns, const DeadlineStats& deadline, bool final);
+  void compose_source(std::size_t i, std::int64_t now_ns, double interval_s, bool final);
+  void compose_sink(std::size_t i, bool final);
+  void wait_for_room(SinkChannel& sink);
 
   std::span<SourceChannel* const> sources_;
   std::span<SinkChannel* const> sinks_;
@@ -83,7 +104,11 @@ class EstimatorStage {
   std::uint64_t published_ = 0;
   std::uint64_t diag_count_ = 0;
   std::uint64_t consumed_at_report_[kMaxStreams] = {};
-  std::int64_t last_t_ns_[kMaxStreams] = {};
+  StreamHealth health_[kMaxStreams];
+  const GuardedEstimator* guards_[2] = {nullptr, nullptr};
+  bool sink_blocked_[kMaxStreams] = {};
+  std::uint32_t sink_stalls_[kMaxStreams] = {};
+  std::uint64_t sink_dropped_seen_[kMaxStreams] = {};
 };
 
 }  // namespace insd::core

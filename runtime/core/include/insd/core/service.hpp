@@ -21,6 +21,8 @@
 #include "insd/core/channels.hpp"
 #include "insd/core/deadline_monitor.hpp"
 #include "insd/core/estimator_stage.hpp"
+#include "insd/core/guarded_estimator.hpp"
+#include "insd/core/sink_worker.hpp"
 #include "insd/core/supervisor.hpp"
 #include "insd/loader/plugin_loader.hpp"
 
@@ -69,10 +71,19 @@ class Service {
   bool pipeline_healthy() const;
   // The latest Diagnostics the estimator produced (copied for the main thread).
   Diagnostics latest_diagnostics() const;
+  // After run_until_stopped(): every ring's final counts, taken once all threads have stopped
+  // (sinks drained or abandoned), and whether each adds up (kStreamUnbalanced when not).
+  const Diagnostics& final_accounting() const { return final_accounting_; }
+  // A blocked sink is waited for this long at shutdown before its thread is abandoned.
+  void set_sink_stop_timeout(double seconds) { sink_stop_timeout_ns_ = static_cast<std::int64_t>(seconds * 1e9); }
+  // SIGHUP re-reads the config only if the file is safe (see loader::check_config_file_safety),
+  // unless this is set (the CLI's --allow-unsafe-config, for development).
+  void allow_unsafe_config(bool allow) { allow_unsafe_config_ = allow; }
 
  private:
   void source_thread(std::size_t i);
-  void sink_thread(std::size_t i);
+  void report_new_faults();
+  void check_final_accounting();
   void estimator_thread();
   void realtime_loop(EstimatorStage& stage);
   void lockstep_loop(EstimatorStage& stage);
@@ -93,17 +104,9 @@ class Service {
     int cpu = -1;
     std::thread thread;
   };
-  struct SinkSlot {
-    loader::PluginPtr<Sink> plugin;
-    std::unique_ptr<Sink> owned;  // sinks added in code
-    Sink* sink = nullptr;
-    std::unique_ptr<SinkChannel> channel;
-    int priority = 0;
-    int cpu = -1;
-    std::thread thread;
-  };
   std::vector<SourceSlot> sources_;
-  std::vector<SinkSlot> sinks_;
+  std::vector<std::shared_ptr<SinkWorker>> sinks_;
+  std::vector<std::thread> sink_threads_;
   std::vector<SourceChannel*> source_channels_;
   std::vector<SinkChannel*> sink_channels_;
   // The estimators and their supervisor, swapped as a whole on reload. Ownership: the main
@@ -113,6 +116,9 @@ class Service {
   struct EstimatorSet {
     loader::PluginPtr<Estimator> primary;
     loader::PluginPtr<Estimator> fallback;
+    // The supervisor drives the estimators through these, so their exceptions stay contained.
+    std::unique_ptr<GuardedEstimator> primary_guard;
+    std::unique_ptr<GuardedEstimator> fallback_guard;
     std::unique_ptr<Supervisor> supervisor;
     std::string primary_name, fallback_name;
   };
@@ -142,6 +148,11 @@ class Service {
   std::string rt_warning_;
   bool memory_locked_ = false;
   std::atomic<bool> rt_report_ready_{false};
+  std::vector<bool> source_reject_reported_;
+  Diagnostics final_accounting_{};
+  std::int64_t sink_stop_timeout_ns_ = 5'000'000'000;
+  bool allow_unsafe_config_ = false;
+  bool shut_down_ = false;
 };
 
 }  // namespace insd::core
