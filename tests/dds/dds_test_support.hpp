@@ -123,10 +123,11 @@ inline OutputRecord diag_record(std::int64_t t_ns) {
   return r;
 }
 
-// A child process writing its stdout to a file.
+// A child process writing its stdout (and, when asked, its stderr) to files.
 struct Child {
   pid_t pid = -1;
   std::string out_path;
+  std::string err_path;  // "" = stderr stays the test's
   int status = -1;
   bool exited = false;
 
@@ -144,9 +145,16 @@ struct Child {
     while (!poll() && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(std::chrono::milliseconds(10));
     return exited;
   }
+  // SIGINT (insd and insd-echo stop cleanly on it), then wait for the exit.
+  void interrupt_and_wait(std::chrono::milliseconds timeout = std::chrono::seconds(10)) {
+    if (!poll()) kill(pid, SIGINT);
+    wait_for(timeout);
+  }
   bool succeeded() const { return exited && WIFEXITED(status) && WEXITSTATUS(status) == 0; }
-  std::vector<std::string> lines() const {
-    std::ifstream in(out_path);
+  std::vector<std::string> lines() const { return lines_of(out_path); }
+  std::vector<std::string> error_lines() const { return lines_of(err_path); }
+  static std::vector<std::string> lines_of(const std::string& path) {
+    std::ifstream in(path);
     std::vector<std::string> out;
     for (std::string l; std::getline(in, l);) {
       if (!l.empty()) out.push_back(l);
@@ -160,10 +168,16 @@ struct Child {
       waitpid(pid, nullptr, 0);
     }
     if (!out_path.empty()) std::remove(out_path.c_str());
+    if (!err_path.empty()) std::remove(err_path.c_str());
   }
 };
 
-inline std::unique_ptr<Child> spawn_process(std::vector<std::string> args) {
+// Cross builds: the arm64 program starts behind the emulator ctest names (INSD_TEST_EXEC_WRAPPER).
+inline std::unique_ptr<Child> spawn_process(std::vector<std::string> args, bool capture_stderr = false) {
+  std::istringstream wrapper(env_or("INSD_TEST_EXEC_WRAPPER", ""));
+  std::vector<std::string> words;
+  for (std::string w; wrapper >> w;) words.push_back(w);
+  args.insert(args.begin(), words.begin(), words.end());
   auto child = std::make_unique<Child>();
   static int n = 0;
   child->out_path = "/tmp/insd_dds_test_" + std::to_string(getpid()) + "_" + std::to_string(n++) + ".out";
@@ -173,20 +187,70 @@ inline std::unique_ptr<Child> spawn_process(std::vector<std::string> args) {
   posix_spawn_file_actions_t fa;
   posix_spawn_file_actions_init(&fa);
   posix_spawn_file_actions_addopen(&fa, STDOUT_FILENO, child->out_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  if (capture_stderr) {
+    child->err_path = child->out_path + ".err";
+    posix_spawn_file_actions_addopen(&fa, STDERR_FILENO, child->err_path.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0600);
+  }
   const int rc = posix_spawn(&child->pid, argv[0], &fa, nullptr, argv.data(), environ);
   posix_spawn_file_actions_destroy(&fa);
   EXPECT_EQ(rc, 0) << "cannot run " << args[0];
   return child;
 }
 
-inline std::unique_ptr<Child> spawn_echo(const std::vector<std::string>& extra) {
+inline std::unique_ptr<Child> spawn_echo(const std::vector<std::string>& extra, bool capture_stderr = false) {
   std::vector<std::string> args = {echo_binary(), "--domain", std::to_string(test_domain()), "--cyclone-config",
                                    loopback_config()};
   args.insert(args.end(), extra.begin(), extra.end());
-  return spawn_process(std::move(args));
+  return spawn_process(std::move(args), capture_stderr);
 }
 
 inline std::int64_t mono_now_ns() { return monotonic_now_ns(); }
+
+// An insd config: the simulated robot in real time, the complementary filter, and the dds sink on
+// this test's domain and namespace over loopback; append more [sink] keys or tables after it.
+inline std::string service_config_text(const std::string& ns) {
+  std::ostringstream out;
+  out << "[runtime]\nrate_hz = 100\npriority = 1\nlock_memory = false\n\n"
+      << "[[source]]\nplugin = \"sim\"\nspeed = 1.0\nseed = 1\n\n"
+      << "[estimator]\nprimary = \"complementary\"\n\n"
+      << "[[sink]]\nplugin = \"dds\"\ndomain = " << test_domain() << "\nnamespace = \"" << ns << "\"\n"
+      << "cyclone_config = \"" << loopback_config() << "\"\n";
+  return out.str();
+}
+
+// Feeds the sink a 200 Hz IMU, 100 Hz estimate, 10 Hz mag/GNSS/diagnostics stream until `done()`
+// or the time runs out. Returns the number of IMU records published.
+template <typename Done>
+int publish_until(DdsSink& sink, Done done, std::chrono::milliseconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  int i = 0;
+  while (!done() && std::chrono::steady_clock::now() < end) {
+    const std::int64_t t = mono_now_ns();
+    sink.consume(imu_record(t, static_cast<std::uint32_t>(i)));
+    if (i % 2 == 0) sink.consume(nav_record(t));
+    if (i % 20 == 0) {
+      sink.consume(mag_record(t));
+      sink.consume(gnss_record(t));
+      sink.consume(diag_record(t));
+    }
+    ++i;
+    std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  }
+  return i;
+}
+
+// The same until every child has exited.
+inline int publish_until_done(DdsSink& sink, std::vector<Child*> children, std::chrono::milliseconds limit) {
+  return publish_until(
+      sink,
+      [&children] {
+        for (Child* c : children) {
+          if (!c->poll()) return false;
+        }
+        return true;
+      },
+      limit);
+}
 
 // The number right after the first `key` at or after `from` in a line of insd-echo JSON (or any
 // text); NaN when the key is absent. `next` receives where the number starts. (No std::regex:

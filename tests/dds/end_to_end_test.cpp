@@ -18,11 +18,7 @@ TEST(DdsEndToEnd, InsdWithSimAndDdsSinkPublishesToAnotherProcess) {
   const std::string config = "/tmp/insd_dds_e2e_" + std::to_string(getpid()) + ".toml";
   {
     std::ofstream out(config);
-    out << "[runtime]\nrate_hz = 100\npriority = 1\nlock_memory = false\n\n"
-        << "[[source]]\nplugin = \"sim\"\nspeed = 1.0\nseed = 1\n\n"
-        << "[estimator]\nprimary = \"complementary\"\n\n"
-        << "[[sink]]\nplugin = \"dds\"\ndomain = " << test_domain() << "\nnamespace = \"" << ns << "\"\n"
-        << "cyclone_config = \"" << loopback_config() << "\"\n";
+    out << service_config_text(ns);
   }
   auto echo = spawn_echo({"--namespace", ns, "--topic", "imu", "--topic", "odom", "--topic", "nav_state", "--topic",
                           "diagnostics", "--json", "--count", "3", "--timeout", "40"});

@@ -11,32 +11,6 @@ using namespace insd::dds::test;
 using namespace std::chrono_literals;
 using insd::OutputRecord;
 
-// Feeds the sink a 200 Hz IMU, 100 Hz estimate, 10 Hz mag/GNSS/diagnostics stream until every
-// child has exited or the time runs out. Returns the number of IMU records published.
-int publish_until_done(insd::dds::DdsSink& sink, std::vector<Child*> children, std::chrono::seconds limit) {
-  const auto end = std::chrono::steady_clock::now() + limit;
-  int i = 0;
-  auto all_exited = [&children] {
-    for (Child* c : children) {
-      if (!c->poll()) return false;
-    }
-    return true;
-  };
-  while (!all_exited() && std::chrono::steady_clock::now() < end) {
-    const std::int64_t t = mono_now_ns();
-    sink.consume(imu_record(t, static_cast<std::uint32_t>(i)));
-    if (i % 2 == 0) sink.consume(nav_record(t));
-    if (i % 20 == 0) {
-      sink.consume(mag_record(t));
-      sink.consume(gnss_record(t));
-      sink.consume(diag_record(t));
-    }
-    ++i;
-    std::this_thread::sleep_for(5ms);
-  }
-  return i;
-}
-
 std::int64_t stamp_of(const std::string& line) {
   std::size_t next = 0;
   const double sec = number_after(line, "\"stamp\":{\"sec\":", 0, &next);

@@ -4,7 +4,12 @@
 //   insd-echo [--topic NAME]... [--count N] [--json] [--domain D] [--namespace NS]
 //             [--stats] [--duration S] [--timeout S] [--cyclone-config FILE]
 //             [--reliable | --best-effort] [--list]
+//             [--security-dir DIR [--identity NAME] [--identity-ca F] [--certificate F]
+//              [--private-key F] [--permissions-ca F] [--governance F] [--permissions F]]
 //
+// DDS Security: --security-dir turns it on with the files of identity NAME (default
+// "subscriber") laid out as deploy/dds-security/make-test-pki.sh writes them; the other options
+// replace single files (relative to the current folder).
 // --count N: stop once every subscribed topic has delivered N samples (--list: N topics).
 // Exit status: 0 when --count samples arrived (or --duration/--stats ran out), 1 when --timeout
 // passed first, 2 for a usage error.
@@ -20,6 +25,7 @@
 #include <dds/dds.h>
 
 #include "emitter.hpp"
+#include "insd/dds/security.hpp"
 #include "insd/dds/topics.hpp"
 #include "insd/dds/utc_clock.hpp"
 #include "printers.hpp"
@@ -44,13 +50,29 @@ struct Args {
   double timeout_s = 0.0;
   std::string cyclone_config;
   std::optional<bool> reliable;
+  std::string security_dir;
+  std::string identity = "subscriber";
+  std::vector<std::pair<std::string, std::string>> security_files;  // --option, path
 };
+
+// The options that replace one file of the identity in --security-dir.
+std::string* security_file(insd::dds::SecurityFiles& f, const std::string& option) {
+  if (option == "--identity-ca") return &f.identity_ca;
+  if (option == "--certificate") return &f.identity_certificate;
+  if (option == "--private-key") return &f.private_key;
+  if (option == "--permissions-ca") return &f.permissions_ca;
+  if (option == "--governance") return &f.governance;
+  if (option == "--permissions") return &f.permissions;
+  return nullptr;
+}
 
 void usage() {
   std::fprintf(stderr,
                "usage: insd-echo [--topic NAME]... [--count N] [--json] [--domain D] [--namespace NS]\n"
                "                 [--stats] [--duration S] [--timeout S] [--cyclone-config FILE]\n"
                "                 [--reliable|--best-effort] [--list]\n"
+               "                 [--security-dir DIR [--identity NAME] [--identity-ca F] [--certificate F]\n"
+               "                  [--private-key F] [--permissions-ca F] [--governance F] [--permissions F]]\n"
                "topics:");
   for (const auto& t : insd::dds::topic_catalogue()) std::fprintf(stderr, " %s", t.key);
   std::fprintf(stderr, "\n");
@@ -76,6 +98,9 @@ std::optional<Args> parse(int argc, char** argv) {
     else if (k == "--duration") a.duration_s = std::strtod(v, nullptr);
     else if (k == "--timeout") a.timeout_s = std::strtod(v, nullptr);
     else if (k == "--cyclone-config") a.cyclone_config = v;
+    else if (k == "--security-dir") a.security_dir = v;
+    else if (k == "--identity") a.identity = v;
+    else if (insd::dds::SecurityFiles probe; security_file(probe, k) != nullptr) a.security_files.emplace_back(k, v);
     else return std::nullopt;
   }
   return a;
@@ -173,7 +198,19 @@ int main(int argc, char** argv) {
       return 2;
     }
   }
-  const dds_entity_t participant = dds_create_participant(static_cast<dds_domainid_t>(a.domain), nullptr, nullptr);
+  dds_qos_t* participant_qos = dds_create_qos();
+  if (!a.security_dir.empty() || !a.security_files.empty()) {
+    insd::dds::SecurityFiles files = insd::dds::security_files_in(a.security_dir, a.identity);
+    for (const auto& [option, path] : a.security_files) *security_file(files, option) = path;
+    if (const insd::Status st = insd::dds::resolve_security_files(files, ""); !st) {
+      std::fprintf(stderr, "insd-echo: %s\n", st.message().c_str());
+      return 2;
+    }
+    insd::dds::add_security_properties(participant_qos, files);
+  }
+  const dds_entity_t participant =
+      dds_create_participant(static_cast<dds_domainid_t>(a.domain), participant_qos, nullptr);
+  dds_delete_qos(participant_qos);
   if (participant < 0) {
     std::fprintf(stderr, "insd-echo: cannot create participant: %s\n", dds_strretcode(participant));
     return 2;
@@ -206,7 +243,9 @@ int main(int argc, char** argv) {
       const dds_entity_t reader = topic > 0 ? dds_create_reader(participant, topic, qos, nullptr) : topic;
       dds_delete_qos(qos);
       if (reader < 0) {
+        // With DDS Security, NOT_ALLOWED_BY_SECURITY: this identity's permissions do not grant it.
         std::fprintf(stderr, "insd-echo: cannot subscribe to %s: %s\n", name.c_str(), dds_strretcode(reader));
+        dds_delete(domain > 0 ? domain : participant);
         return 2;
       }
       const dds_entity_t cond = dds_create_readcondition(reader, DDS_ANY_STATE);

@@ -42,6 +42,26 @@ Status read_qos(const toml::table& qos_table, SinkSettings& s) {
   return Status::ok();
 }
 
+// [sink.security]: the files of this node's identity, resolved and checked now, so a missing or
+// unreadable one is a configuration error naming it rather than a failure at start.
+Status read_security(const toml::table& t, const std::filesystem::path& config_dir, SinkSettings& s) {
+  if (!t["enabled"].value_or(true)) return Status::ok();
+  std::filesystem::path dir(t["dir"].value_or<std::string>(""));
+  if (dir.is_relative()) dir = config_dir / dir;
+  SecurityFiles f = security_files_in(dir.string(), t["identity"].value_or<std::string>("insd"));
+  const std::pair<std::string*, const char*> keys[] = {
+      {&f.identity_ca, "identity_ca"},    {&f.identity_certificate, "certificate"}, {&f.private_key, "private_key"},
+      {&f.permissions_ca, "permissions_ca"}, {&f.governance, "governance"},        {&f.permissions, "permissions"},
+      {&f.plugin_dir, "plugin_dir"},
+  };
+  for (const auto& [path, key] : keys) {
+    if (const auto v = t[key].value<std::string>()) *path = *v;
+  }
+  if (Status st = resolve_security_files(f, dir.string()); !st) return st;
+  s.security = std::move(f);
+  return Status::ok();
+}
+
 }  // namespace
 
 DdsSink::~DdsSink() { stop(); }
@@ -82,17 +102,22 @@ Status DdsSink::configure(const PluginConfig& config) {
     if (Status st = read_qos(*qos, s); !st) return st;
   }
 
+  // Relative paths in this table are relative to the config file.
+  std::error_code ec;
+  const std::filesystem::path config_dir =
+      config.config_path.empty() ? std::filesystem::current_path(ec)
+                                 : std::filesystem::absolute(std::filesystem::path(config.config_path), ec).parent_path();
   const std::string cyclone = o["cyclone_config"].value_or<std::string>("");
   if (!cyclone.empty()) {
     std::filesystem::path p(cyclone);
-    if (p.is_relative() && !config.config_path.empty()) {
-      p = std::filesystem::path(config.config_path).parent_path() / p;
-    }
-    std::error_code ec;
+    if (p.is_relative()) p = config_dir / p;
     if (!std::filesystem::is_regular_file(p, ec)) {
       return Status::error("dds: cyclone_config " + p.string() + " is not a readable file");
     }
     s.cyclone_config = std::filesystem::absolute(p, ec).string();
+  }
+  if (const toml::table* security = o["security"].as_table()) {
+    if (Status st = read_security(*security, config_dir, s); !st) return st;
   }
   s.frame_id = o["frame_id"].value_or<std::string>("base_link");
   s.world_frame_id = o["world_frame_id"].value_or<std::string>("odom");
@@ -136,12 +161,20 @@ Status DdsSink::start() {
       return Status::error(format_error("dds: cannot create domain with " + settings_.cyclone_config, dom));
     }
   }
-  participant_ = dds_create_participant(static_cast<dds_domainid_t>(settings_.domain), nullptr, nullptr);
+  dds_qos_t* participant_qos = dds_create_qos();
+  if (settings_.security) add_security_properties(participant_qos, *settings_.security);
+  participant_ = dds_create_participant(static_cast<dds_domainid_t>(settings_.domain), participant_qos, nullptr);
+  dds_delete_qos(participant_qos);
   if (participant_ < 0) {
     const dds_return_t rc = participant_;
     participant_ = 0;
     stop();
-    return Status::error(format_error("dds: cannot create participant", rc));
+    // With security the usual cause is a file that does not verify (wrong CA, expired, a
+    // permissions subject that is not the certificate's); Cyclone's log line above says which.
+    return Status::error(format_error(settings_.security ? "dds: cannot create secure participant (see the "
+                                                           "security error above)"
+                                                         : "dds: cannot create participant",
+                                      rc));
   }
   for (const TopicInfo& info : topic_catalogue()) {
     const auto i = static_cast<std::size_t>(info.id);
@@ -157,7 +190,13 @@ Status DdsSink::start() {
     }
     writers_[i] = writer;
   }
-  spdlog::info("dds: publishing on domain {} under rt/{}", settings_.domain, settings_.ns);
+  if (settings_.security) {
+    spdlog::info("dds: publishing on domain {} under rt/{} with DDS Security (identity {}, permissions {})",
+                 settings_.domain, settings_.ns, settings_.security->identity_certificate,
+                 settings_.security->permissions);
+  } else {
+    spdlog::info("dds: publishing on domain {} under rt/{}", settings_.domain, settings_.ns);
+  }
   return Status::ok();
 }
 
@@ -171,6 +210,13 @@ void DdsSink::stop() {
   domain_ = 0;
   participant_ = 0;
   writers_.fill(0);
+}
+
+std::uint32_t DdsSink::matched_subscriptions(TopicId id) const {
+  const dds_entity_t writer = writers_[static_cast<std::size_t>(id)];
+  dds_publication_matched_status_t status{};
+  if (writer <= 0 || dds_get_publication_matched_status(writer, &status) != DDS_RETCODE_OK) return 0;
+  return status.current_count;
 }
 
 void DdsSink::publish(TopicId id, const void* sample) {

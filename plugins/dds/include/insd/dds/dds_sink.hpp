@@ -8,6 +8,7 @@
 #pragma once
 
 #include <array>
+#include <optional>
 #include <string>
 
 #include <dds/dds.h>
@@ -15,6 +16,7 @@
 #include "insd/dds/insd_messages.hpp"
 #include "insd/dds/publisher_counts.hpp"
 #include "insd/dds/ros_messages.hpp"
+#include "insd/dds/security.hpp"
 #include "insd/dds/topics.hpp"
 #include "insd/dds/utc_clock.hpp"
 #include "insd/plugin.hpp"
@@ -27,6 +29,7 @@ struct SinkSettings {
   std::array<bool, kTopicCount> enabled{};
   std::array<QosSettings, kTopicCount> qos{};
   std::string cyclone_config;  // absolute path, or "" for Cyclone's default
+  std::optional<SecurityFiles> security;  // resolved and checked; nullopt = no DDS Security
   std::string frame_id = "base_link";
   std::string world_frame_id = "odom";
   double gnss_uere_m = 4.0;
@@ -47,6 +50,9 @@ class DdsSink final : public Sink {
 
   const SinkSettings& settings() const { return settings_; }
   const PublisherCounts& counts() const { return counts_; }
+  // Readers the writer of a topic is matched with now (0 when it is off). With DDS Security only
+  // authenticated readers whose permissions allow the topic are ever matched.
+  std::uint32_t matched_subscriptions(TopicId id) const;
   // The DDS topic name of a topic under this sink's namespace.
   std::string topic_name(TopicId id) const;
 

@@ -26,6 +26,30 @@ inline constexpr OptionSpec kQosOptions[] = {
 };
 #undef INSD_DDS_QOS_TOPIC
 
+// [sink.security]: present = DDS Security on. File names are relative to `dir`.
+inline constexpr OptionSpec kSecurityOptions[] = {
+    {.key = "enabled", .type = OptionType::kBool, .default_toml = "true",
+     .meaning = "DDS Security on (false keeps the table but publishes without it)"},
+    {.key = "dir", .type = OptionType::kString, .default_toml = "\"\"",
+     .meaning = "folder of the files below (relative to the config file; \"\" = the config file's folder)"},
+    {.key = "identity", .type = OptionType::kString, .default_toml = "\"insd\"",
+     .meaning = "this node's name in the default file names <identity>_cert.pem, _key.pem, _permissions.p7s"},
+    {.key = "identity_ca", .type = OptionType::kString, .default_toml = "\"identity_ca.pem\"",
+     .meaning = "PEM certificate of the CA that signs every node's identity"},
+    {.key = "certificate", .type = OptionType::kString, .default_toml = "",
+     .meaning = "PEM identity certificate of this node (default <identity>_cert.pem)"},
+    {.key = "private_key", .type = OptionType::kString, .default_toml = "",
+     .meaning = "PEM private key of this node, not readable by others (default <identity>_key.pem)"},
+    {.key = "permissions_ca", .type = OptionType::kString, .default_toml = "\"permissions_ca.pem\"",
+     .meaning = "PEM certificate of the CA that signs governance and permissions"},
+    {.key = "governance", .type = OptionType::kString, .default_toml = "\"governance.p7s\"",
+     .meaning = "S/MIME-signed governance document (domain rules)"},
+    {.key = "permissions", .type = OptionType::kString, .default_toml = "",
+     .meaning = "S/MIME-signed permissions of this node (default <identity>_permissions.p7s)"},
+    {.key = "plugin_dir", .type = OptionType::kString, .default_toml = "\"\"",
+     .meaning = "folder of libdds_security_{auth,ac,crypto}.so (\"\" = beside libddsc)"},
+};
+
 inline constexpr OptionSpec kSinkOptions[] = {
     {.key = "domain", .type = OptionType::kInteger, .default_toml = "0", .meaning = "DDS domain id",
      .min = 0, .max = 232},
@@ -42,6 +66,9 @@ inline constexpr OptionSpec kSinkOptions[] = {
      .min = 0.0, .max = 1000.0},
     {.key = "cyclone_config", .type = OptionType::kString, .default_toml = "\"\"",
      .meaning = "Cyclone DDS XML file (relative to the config file); \"\" = Cyclone's default / CYCLONEDDS_URI"},
+    {.key = "security", .type = OptionType::kTable, .default_toml = "",
+     .meaning = "DDS Security (authentication, access control, encryption): see deploy/dds-security/README.md",
+     .children = kSecurityOptions, .n_children = std::size(kSecurityOptions)},
     {.key = "frame_id", .type = OptionType::kString, .default_toml = "\"base_link\"",
      .meaning = "frame id of the body (FLU) in the ROS messages"},
     {.key = "world_frame_id", .type = OptionType::kString, .default_toml = "\"odom\"",
