@@ -32,11 +32,18 @@ set(ENV{PKG_CONFIG_PATH} "")
 # as the arm64 library), never the arm64 binary.
 
 # ctest runs every test through user-mode emulation (binfmt_misc is not mounted here, so the
-# emulator is named explicitly). The arm64 loader and libc are those of the multiarch libc6:arm64.
+# emulator is named explicitly). The prefix is `/`, not /usr/aarch64-linux-gnu: the programs find
+# their libraries (libc.so.6 included) through ld.so.cache in the multiarch libc6:arm64 folders, so
+# the loader must be that package's /lib/ld-linux-aarch64.so.1 too. The cross package's loader is
+# another glibc build (libc6-arm64-cross lags libc6:arm64), and with a loader and a libc of two
+# builds every thread start and every fork() spins forever under qemu.
 find_program(INSD_QEMU_AARCH64 NAMES qemu-aarch64 qemu-aarch64-static)
 if(INSD_QEMU_AARCH64)
-  set(CMAKE_CROSSCOMPILING_EMULATOR ${INSD_QEMU_AARCH64} -L /usr/aarch64-linux-gnu)
+  set(CMAKE_CROSSCOMPILING_EMULATOR ${INSD_QEMU_AARCH64} -L /)
 endif()
+# qemu's TCG runs arm64 code several times slower than the host runs its own: the factor by which
+# tests stretch their wall-clock bounds (INSD_TEST_TIME_SCALE in their environment).
+set(INSD_TEST_TIME_SCALE 10 CACHE STRING "slow-down of the emulated tests against native runs")
 
 # Packages built from this tree are for arm64.
 set(CPACK_DEBIAN_PACKAGE_ARCHITECTURE arm64)

@@ -11,6 +11,7 @@
 
 #include "host_probe.hpp"
 #include "insd/system/system_check.hpp"
+#include "test_support.hpp"
 
 namespace {
 
@@ -197,6 +198,43 @@ TEST_F(FakeBoard, ReplayedCanLogNeedsNoInterface) {
   const auto check = insd::sys::check_system(config_, host_);
   EXPECT_TRUE(check.can_run) << check.report;
   EXPECT_TRUE(has(check, Severity::kInfo, "device", "no source uses"));
+}
+
+// ctest sets INSD_TEST_EXEC_WRAPPER exactly when this test itself runs under qemu-user.
+TEST(SystemCheck, SaysWhenItRunsUnderUserModeEmulation) {
+  const bool emulated = !insd::deploy_test::env_or_empty("INSD_TEST_EXEC_WRAPPER").empty();
+  const auto check = insd::sys::check_system(config_with({}));
+  EXPECT_EQ(has(check, Severity::kInfo, "realtime", "running under user-mode emulation"), emulated) << check.report;
+  EXPECT_EQ(insd::sys::detail::user_mode_emulator("/proc").has_value(), emulated);
+}
+
+// The default priority 80 is tried for real: granted or refused, the trial answers (a SCHED_FIFO
+// thread that stalls, as under a mismatched qemu loader, would be a warning, not a hang).
+TEST(SystemCheck, RealtimeTrialAnswersGrantedOrRefused) {
+  ServiceConfig config = config_with({});
+  config.runtime.priority = 80;
+  const auto check = insd::sys::check_system(config);
+  const bool granted = has(check, Severity::kOk, "realtime", "SCHED_FIFO at priority 80 obtained");
+  const bool refused = has(check, Severity::kWarning, "realtime", "SCHED_FIFO at priority 80 refused");
+  EXPECT_TRUE(granted != refused) << check.report;
+}
+
+TEST_F(FakeBoard, EmulatedProcessIsToldItsFindingsAreTheHosts) {
+  fs::create_directories(root_ / "proc/thread-self");
+  fs::create_symlink("/usr/bin/insd", root_ / "proc/self/exe");
+  fs::create_symlink("/usr/bin/qemu-aarch64", root_ / "proc/thread-self/exe");
+  const auto check = insd::sys::check_system(config_, host_);
+  EXPECT_TRUE(has(check, Severity::kInfo, "realtime", "user-mode emulation (/usr/bin/qemu-aarch64)")) << check.report;
+  EXPECT_TRUE(check.can_run);
+}
+
+TEST_F(FakeBoard, NativeProcessIsNotTakenForEmulated) {
+  fs::create_directories(root_ / "proc/thread-self");
+  fs::create_symlink("/usr/bin/insd", root_ / "proc/self/exe");
+  fs::create_symlink("/usr/bin/insd", root_ / "proc/thread-self/exe");
+  EXPECT_FALSE(insd::sys::detail::user_mode_emulator(host_.proc_root));
+  const auto check = insd::sys::check_system(config_, host_);
+  EXPECT_FALSE(has(check, Severity::kInfo, "realtime", "user-mode emulation")) << check.report;
 }
 
 TEST(CpuList, ParsesRangesAndSingles) {

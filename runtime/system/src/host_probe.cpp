@@ -1,6 +1,7 @@
 #include "host_probe.hpp"
 
 #include <charconv>
+#include <filesystem>
 #include <fstream>
 #include <sstream>
 
@@ -68,6 +69,15 @@ std::optional<bool> has_effective_capability(const std::string& proc_root, int c
   const auto [end, ec] = std::from_chars(hex.data(), hex.data() + hex.size(), mask, 16);
   if (ec != std::errc() || end != hex.data() + hex.size()) return std::nullopt;
   return ((mask >> capability) & 1U) != 0;
+}
+
+std::optional<std::string> user_mode_emulator(const std::string& proc_root) {
+  std::error_code error;
+  const auto program = std::filesystem::read_symlink(proc_root + "/self/exe", error);
+  if (error) return std::nullopt;
+  const auto executable = std::filesystem::read_symlink(proc_root + "/thread-self/exe", error);
+  if (error || executable == program) return std::nullopt;
+  return executable.string();
 }
 
 std::string preemption_model(std::string_view uname_version, std::optional<std::string> sys_kernel_realtime) {

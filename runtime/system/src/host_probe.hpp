@@ -24,6 +24,11 @@ std::optional<std::set<int>> parse_cpu_list(std::string_view text);
 // Bit `capability` (e.g. CAP_SYS_NICE = 23) of CapEff in <proc_root>/self/status.
 std::optional<bool> has_effective_capability(const std::string& proc_root, int capability);
 
+// The emulator this process runs under, when it is a user-mode emulator (qemu-aarch64 running an
+// arm64 insd on an amd64 host): such an emulator answers <proc_root>/self/exe with the emulated
+// program, but /thread-self/exe (which it does not rewrite) with itself. std::nullopt natively.
+std::optional<std::string> user_mode_emulator(const std::string& proc_root);
+
 // The findings collected by the checks.
 struct Findings {
   std::vector<Finding> items;

@@ -3,6 +3,8 @@
 // The SCHED_FIFO answer comes from a trial: a short-lived thread asks for the policy and reads it
 // back, because the rules (capability, RLIMIT_RTPRIO, the kernel's and the cgroup's RT budget)
 // interact in ways no reading of files predicts exactly. The files are then read to say *why*.
+// The trial is waited for with a time limit: a machine where a SCHED_FIFO thread stalls gets a
+// warning saying so, not a check that never returns.
 // mlockall is not tried (it would lock, or with munlockall unlock, the whole calling process);
 // its answer is inferred from CAP_IPC_LOCK and RLIMIT_MEMLOCK.
 #include <pthread.h>
@@ -11,7 +13,11 @@
 
 #include <algorithm>
 #include <cerrno>
+#include <chrono>
+#include <condition_variable>
 #include <cstring>
+#include <memory>
+#include <mutex>
 #include <string>
 #include <thread>
 
@@ -23,22 +29,45 @@ namespace {
 constexpr int kCapIpcLock = 14;  // linux/capability.h
 constexpr int kCapSysNice = 23;
 
-// 0 on success, else the errno of pthread_setschedparam (or -1 when the read-back disagrees).
+constexpr int kReadBackDiffers = -1;  // the call succeeded but the policy read back is not it
+constexpr int kNoAnswer = -2;         // the trial thread did not report back in time
+// Long enough for a loaded or emulated machine (the trial takes microseconds natively); short
+// enough that `insd --check-system` answers rather than hangs when a SCHED_FIFO thread stalls.
+constexpr auto kTrialTimeout = std::chrono::seconds(5);
+
+// 0 on success, else the errno of pthread_setschedparam, kReadBackDiffers or kNoAnswer.
 int try_fifo(int priority) {
-  int result = 0;
-  std::thread trial([&] {
+  struct Trial {
+    std::mutex mutex;
+    std::condition_variable reported;
+    bool done = false;
+    int result = 0;
+  };
+  const auto trial = std::make_shared<Trial>();  // shared: a thread that never answers keeps it
+  std::thread thread([trial, priority] {
     sched_param param{};
     param.sched_priority = priority;
-    result = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
-    if (result != 0) return;
+    int result = pthread_setschedparam(pthread_self(), SCHED_FIFO, &param);
     int policy = 0;
     sched_param back{};
-    if (pthread_getschedparam(pthread_self(), &policy, &back) != 0 || policy != SCHED_FIFO ||
-        back.sched_priority != priority)
-      result = -1;
+    if (result == 0 && (pthread_getschedparam(pthread_self(), &policy, &back) != 0 || policy != SCHED_FIFO ||
+                        back.sched_priority != priority))
+      result = kReadBackDiffers;
+    {
+      const std::lock_guard lock(trial->mutex);
+      trial->result = result;
+      trial->done = true;
+    }
+    trial->reported.notify_one();
   });
-  trial.join();
-  return result;
+  std::unique_lock lock(trial->mutex);
+  if (!trial->reported.wait_for(lock, kTrialTimeout, [&] { return trial->done; })) {
+    thread.detach();  // stuck at real-time priority: joining would hang the check with it
+    return kNoAnswer;
+  }
+  lock.unlock();
+  thread.join();
+  return trial->result;
 }
 
 std::string limit_text(rlim_t value) {
@@ -81,6 +110,11 @@ void check_cgroup_rt_budget(const HostPaths& host, Findings& out) {
 }  // namespace
 
 void check_realtime(const insd::config::ServiceConfig& config, const HostPaths& host, Findings& out) {
+  if (const auto emulator = user_mode_emulator(host.proc_root))
+    out.add(Severity::kInfo, "realtime",
+            "running under user-mode emulation (" + *emulator +
+                "): the real-time, kernel and CPU findings describe the host, not the board; run "
+                "--check-system on the board itself");
   int priority = config.runtime.priority;
   for (const auto& source : config.sources) priority = std::max(priority, source.priority);
   for (const auto& sink : config.sinks) priority = std::max(priority, sink.priority);
@@ -112,6 +146,11 @@ void check_realtime(const insd::config::ServiceConfig& config, const HostPaths& 
       out.add(Severity::kInfo, "realtime", what + " not tried (" + why + ")");
     } else if (const int error = try_fifo(priority); error == 0) {
       out.add(Severity::kOk, "realtime", what + " obtained by a trial thread (" + why + ")");
+    } else if (error == kNoAnswer) {
+      out.add(Severity::kWarning, "realtime",
+              what + ": the trial thread did not come back within " + std::to_string(kTrialTimeout.count()) +
+                  " s (" + why + "); a real-time thread stalls on this machine: run insd at normal priority "
+                  "(priority = 0) and find out what it waits for");
     } else {
       out.add(Severity::kWarning, "realtime",
               what + " refused" + (error > 0 ? std::string(" (") + std::strerror(error) + ")" : std::string()) +
