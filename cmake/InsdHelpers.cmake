@@ -80,8 +80,16 @@ function(insd_add_test name)
     set_property(GLOBAL APPEND PROPERTY INSD_CONCURRENCY_TESTS ${name})
   endif()
   add_test(NAME ${name} COMMAND ${name})
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${labels}"
-    ENVIRONMENT "INSD_PLUGIN_PATH=${INSD_PLUGIN_OUTPUT_DIR};INSD_SOURCE_DIR=${CMAKE_SOURCE_DIR};INSD_DATA_DIR=${INSD_SHARED_DATA_DIR};INSD_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+  set(environment "INSD_PLUGIN_PATH=${INSD_PLUGIN_OUTPUT_DIR}" "INSD_SOURCE_DIR=${CMAKE_SOURCE_DIR}"
+      "INSD_DATA_DIR=${INSD_SHARED_DATA_DIR}" "INSD_BIN_DIR=${CMAKE_BINARY_DIR}/bin")
+  # A cross build whose tests run under an emulator (deploy/aarch64-linux-gnu.cmake): ctest starts
+  # the test through it, and the test puts INSD_TEST_EXEC_WRAPPER in front of any program of this
+  # build it starts itself; wall-clock bounds stretch by INSD_TEST_TIME_SCALE.
+  if(CMAKE_CROSSCOMPILING_EMULATOR)
+    list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " wrapper)
+    list(APPEND environment "INSD_TEST_EXEC_WRAPPER=${wrapper}" "INSD_TEST_TIME_SCALE=${INSD_TEST_TIME_SCALE}")
+  endif()
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${labels}" ENVIRONMENT "${environment}")
 endfunction()
 
 # insd_add_tool(name SOURCES ... [LIBS ...]): a command-line tool in bin/.
