@@ -38,6 +38,12 @@ class InsEstimator final : public insd::Estimator {
   void output(insd::NavState& out) const override;
   void reinitialise(const insd::NavState& from) override;
 
+  // Start from biases learnt in an earlier run (state persistence), before the first sample.
+  void seed_biases(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& accel_m_s2) {
+    kf_.x.gyro_bias_rad_s = gyro_rad_s;
+    kf_.x.accel_bias_m_s2 = accel_m_s2;
+  }
+
   // Introspection for tests and tools.
   bool aligned() const { return aligned_; }
   bool heading_known() const { return heading_known_; }
