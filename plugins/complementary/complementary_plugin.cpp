@@ -141,6 +141,36 @@ class ComplementaryEstimator final : public insd::Estimator {
     }
   }
 
+  // State persistence: the gyro bias and the learnt field reference.
+  bool export_state(insd::EstimatorState& out) const override {
+    const auto& st = filter_.state();
+    if (st.health.initialising && !imported_) return false;
+    out = insd::EstimatorState{};
+    out.t_ns = last_imu_t_ns_;
+    out.gyro_bias_rad_s = insd::navmath::to_array(st.gyro_bias_rad_s);
+    out.valid = insd::kStateGyroBias;
+    if (st.mag_ref_valid) {
+      out.mag_ref_norm_uT = st.mag_ref_norm_uT;
+      out.mag_ref_dip_rad = st.mag_ref_dip_rad;
+      out.valid |= insd::kStateMagReference;
+    }
+    return true;
+  }
+
+  bool import_state(const insd::EstimatorState& saved) override {
+    if ((saved.valid & insd::kStateGyroBias) == 0) return false;
+    auto st = filter_.state();
+    st.gyro_bias_rad_s = insd::navmath::to_eigen(saved.gyro_bias_rad_s);
+    if (saved.valid & insd::kStateMagReference) {
+      st.mag_ref_norm_uT = saved.mag_ref_norm_uT;
+      st.mag_ref_dip_rad = saved.mag_ref_dip_rad;
+      st.mag_ref_valid = true;
+    }
+    filter_.set_state(st);
+    imported_ = true;
+    return true;
+  }
+
  private:
   insd::attitude::ComplementaryFilter filter_;
   insd::attitude::SampleClock imu_clock_;
@@ -148,6 +178,7 @@ class ComplementaryEstimator final : public insd::Estimator {
   double nominal_dt_s_ = 0.01;
   std::int64_t last_imu_t_ns_ = 0;
   std::int64_t last_mag_t_ns_ = 0;
+  bool imported_ = false;  // started from a saved state: worth saving again from the start
 };
 
 }  // namespace

@@ -177,6 +177,59 @@ class EkfEstimator final : public insd::Estimator {
     if (cfg_.position == PositionModel::kSeed) seed_.reinitialise(from);
   }
 
+  // State persistence: the attitude filter's gyro bias and learnt field reference, and the INS's
+  // biases once it is aligned (GNSS-aided, it separates the accelerometer bias from tilt).
+  bool export_state(insd::EstimatorState& out) const override {
+    const bool euler = cfg_.model == AttitudeModel::kEuler;
+    const insd::attitude::EkfHealth& h = euler ? euler_.state().health : mekf_.state().health;
+    if (h.initialising && !imported_) return false;
+    out = insd::EstimatorState{};
+    out.t_ns = last_imu_t_ns_;
+    out.gyro_bias_rad_s = insd::navmath::to_array(euler ? euler_.state().gyro_bias_rad_s : mekf_.state().gyro_bias_rad_s);
+    out.valid = insd::kStateGyroBias;
+    if (cfg_.position == PositionModel::kIns && ins_.aligned()) {
+      out.gyro_bias_rad_s = insd::navmath::to_array(ins_.filter().x.gyro_bias_rad_s);
+      out.accel_bias_m_s2 = insd::navmath::to_array(ins_.filter().x.accel_bias_m_s2);
+      out.valid |= insd::kStateAccelBias;
+    } else if (imported_ && (saved_.valid & insd::kStateAccelBias)) {
+      out.accel_bias_m_s2 = saved_.accel_bias_m_s2;  // not re-learnt yet: keep what was saved
+      out.valid |= insd::kStateAccelBias;
+    }
+    const insd::attitude::MagGateState& g = euler ? euler_.state().mag_gate : mekf_.state().mag_gate;
+    if (g.valid && !g.fixed) {
+      out.mag_ref_norm_uT = g.ref_norm_uT;
+      out.mag_ref_dip_rad = g.ref_dip_rad;
+      out.valid |= insd::kStateMagReference;
+    }
+    return true;
+  }
+
+  bool import_state(const insd::EstimatorState& saved) override {
+    if ((saved.valid & insd::kStateGyroBias) == 0) return false;
+    const Eigen::Vector3d bias = insd::navmath::to_eigen(saved.gyro_bias_rad_s);
+    auto apply = [&](auto& filter) {
+      auto st = filter.state();
+      st.gyro_bias_rad_s = bias;
+      // A site field is fixed and wins; a learnt reference is taken up where it was left.
+      if ((saved.valid & insd::kStateMagReference) && !st.mag_gate.fixed) {
+        st.mag_gate.ref_norm_uT = saved.mag_ref_norm_uT;
+        st.mag_gate.ref_dip_rad = saved.mag_ref_dip_rad;
+        st.mag_gate.valid = true;
+      }
+      filter.set_state(st);
+    };
+    cfg_.model == AttitudeModel::kEuler ? apply(euler_) : apply(mekf_);
+    if (cfg_.position == PositionModel::kIns) {
+      const Eigen::Vector3d accel_bias = (saved.valid & insd::kStateAccelBias)
+                                             ? insd::navmath::to_eigen(saved.accel_bias_m_s2)
+                                             : Eigen::Vector3d::Zero();
+      ins_.seed_biases(bias, accel_bias);
+    }
+    saved_ = saved;
+    imported_ = true;
+    return true;
+  }
+
  private:
   insd::ekf_plugin::EkfConfig cfg_;
   insd::attitude::Mekf mekf_;
@@ -188,6 +241,8 @@ class EkfEstimator final : public insd::Estimator {
   mutable insd::NavState position_scratch_{};  // output() is const; kept off the stack (1 KB)
   std::int64_t last_imu_t_ns_ = 0;
   std::int64_t last_mag_t_ns_ = 0;
+  insd::EstimatorState saved_{};  // what import_state() started from
+  bool imported_ = false;
 };
 
 }  // namespace
