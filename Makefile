@@ -55,7 +55,7 @@ clean:
 # and its unit tests under qemu-aarch64 user-mode emulation (deploy/README.md).
 .PHONY: cross cross-test
 cross:
-	deploy/cross-build.sh build/aarch64
+	INSD_WERROR=$(WERROR) JOBS=$(JOBS) deploy/cross-build.sh build/aarch64
 
 cross-test:
-	deploy/cross-test.sh build/aarch64
+	INSD_WERROR=$(WERROR) JOBS=$(JOBS) deploy/cross-test.sh build/aarch64
