@@ -14,7 +14,9 @@ namespace {
 std::string tool() {
   const char* bin = std::getenv("INSD_BIN_DIR");
   if (bin == nullptr) throw std::runtime_error("INSD_BIN_DIR is not set (run through ctest)");
-  return std::string(bin) + "/insd-nmea";
+  // Cross builds run the arm64 tool behind the emulator ctest names (INSD_TEST_EXEC_WRAPPER).
+  const char* wrapper = std::getenv("INSD_TEST_EXEC_WRAPPER");
+  return (wrapper != nullptr ? std::string(wrapper) + " " : std::string()) + bin + "/insd-nmea";
 }
 
 // Runs a shell command line and returns its output lines.

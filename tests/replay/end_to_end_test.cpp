@@ -42,6 +42,13 @@ std::string missing() {
   return "";
 }
 
+// A program of this build as a shell word, behind the emulator of a cross build's tests
+// (INSD_TEST_EXEC_WRAPPER, e.g. "qemu-aarch64 -L /") when there is one.
+std::string program(const char* name) {
+  const char* wrapper = std::getenv("INSD_TEST_EXEC_WRAPPER");
+  return (wrapper != nullptr ? std::string(wrapper) + " " : std::string()) + "'" + (bin_dir() / name).string() + "'";
+}
+
 // Runs `command`, output to `log`; returns its exit status.
 int run(const std::string& command, const std::filesystem::path& log) {
   const int rc = std::system((command + " > '" + log.string() + "' 2>&1").c_str());
@@ -62,7 +69,7 @@ int run_insd(const TempDir& dir, const std::string& name, const std::filesystem:
              const std::filesystem::path& out, double stop_s = 15.0) {
   const std::filesystem::path cfg = write_config(dir, name, data, out, stop_s);
   const std::filesystem::path log = dir.path() / (name + ".log");
-  const int rc = run("'" + (bin_dir() / "insd").string() + "' --config '" + cfg.string() + "'", log);
+  const int rc = run(program("insd") + " --config '" + cfg.string() + "'", log);
   EXPECT_EQ(rc, 0) << read_text(log);
   return rc;
 }
@@ -98,7 +105,7 @@ TEST(EndToEnd, InsdEvalScoresARecordingAndRejectsAnEnuReferencedOne) {
   TempDir dir;
   // Trial 02 starts with ~40 s at rest (not scored): run into its moving part.
   ASSERT_EQ(run_insd(dir, "run", kBroad02, dir.path() / "run", 55.0), 0);
-  const std::string eval = "'" + (bin_dir() / "insd-eval").string() + "' --truth '" + kBroad02.string() + "' --json";
+  const std::string eval = program("insd-eval") + " --truth '" + kBroad02.string() + "' --json";
   const std::filesystem::path log = dir.path() / "eval.json";
   ASSERT_EQ(run(eval + " --estimate '" + (dir.path() / "run").string() + "'", log), 0) << read_text(log);
   const std::string json = read_text(log);
