@@ -6,6 +6,8 @@
 //     insd-echo --stats in another process reports, per sample, acquisition stamp -> reception
 //     (the stamp is CLOCK_REALTIME at acquisition, the same clock as the reception time).
 //     Counters p50_us, p99_us, max_us; received/sent.
+//   .../secure: the same with DDS Security on both sides (test PKI made at start, nav_state and
+//     imu encrypted and signed; governance of deploy/dds-security/make-test-pki.sh), for its cost.
 //   BM_DdsperfRoundTrip/<rate_hz>: Cyclone's own ddsperf ping/pong over the same loopback config in
 //     the same run, for comparison: its round trip (two one-way trips) p50/p99/max.
 //
@@ -17,7 +19,7 @@
 
 #include <benchmark/benchmark.h>
 
-#include "dds_test_support.hpp"
+#include "../dds_security/security_support.hpp"
 
 namespace {
 
@@ -33,20 +35,57 @@ bool parse_stats(const std::string& line, double& p50, double& p99, double& max,
   return !std::isnan(received) && !std::isnan(p50) && !std::isnan(p99) && !std::isnan(max);
 }
 
-std::unique_ptr<insd::dds::DdsSink> bench_sink(const std::string& ns) {
-  toml::table o = sink_options(ns);
+// A sink on `ns`, or with `secure` on the test PKI's namespace as identity insd (all topics).
+std::unique_ptr<insd::dds::DdsSink> bench_sink(const std::string& ns, bool secure = false) {
+  toml::table o = secure ? secure_sink_options() : sink_options(ns);
+  if (secure) o.erase("topics");
   return started_sink(o);
+}
+
+// insd-echo on the bench's namespace, as the authorised subscriber when `secure`.
+std::unique_ptr<Child> bench_echo(const std::string& ns, bool secure, std::vector<std::string> args) {
+  std::vector<std::string> all = {"--namespace", secure ? pki().ns : ns};
+  if (secure) all.insert(all.end(), {"--security-dir", pki().dir, "--identity", "subscriber"});
+  all.insert(all.end(), args.begin(), args.end());
+  return spawn_echo(all);
+}
+
+// Waits until the sink's writer of `topic` has matched a reader (the handshake of a secure pair
+// takes longer than plain discovery); false after `limit`.
+bool wait_matched(const insd::dds::DdsSink& sink, const char* topic, std::chrono::milliseconds limit) {
+  const auto id = insd::dds::topic_by_key(topic);
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (sink.matched_subscriptions(*id) == 0) {
+    if (std::chrono::steady_clock::now() >= end) return false;
+    std::this_thread::sleep_for(20ms);
+  }
+  return true;
+}
+
+// A secure run needs the PKI (openssl and Cyclone's security plugins): false and skipped without.
+bool pki_ready(benchmark::State& state, bool secure) {
+  if (!secure) return true;
+  if (!pki().skip_reason.empty() || pki().dir.empty()) {
+    state.SkipWithError(pki().skip_reason.empty() ? "no test PKI" : pki().skip_reason.c_str());
+    return false;
+  }
+  return true;
 }
 
 void BM_LoopbackLatency(benchmark::State& state) {
   const auto rate_hz = static_cast<int>(state.range(0));
+  const bool secure = state.range(1) != 0;
+  if (!pki_ready(state, secure)) return;
   const std::string ns = unique_namespace("lat" + std::to_string(rate_hz));
-  auto sink = bench_sink(ns);
+  auto sink = bench_sink(ns, secure);
   constexpr double kSeconds = 5.0;
   for (auto _ : state) {
-    auto echo = spawn_echo({"--namespace", ns, "--topic", "imu", "--stats", "--json", "--duration",
-                            std::to_string(kSeconds + 2.0)});
-    std::this_thread::sleep_for(1500ms);  // discovery and matching before measuring
+    auto echo = bench_echo(ns, secure, {"--topic", "imu", "--stats", "--json", "--duration", std::to_string(kSeconds + 2.0)});
+    if (!wait_matched(*sink, "imu", 15s)) {
+      state.SkipWithError("insd-echo never matched the imu writer");
+      return;
+    }
+    std::this_thread::sleep_for(500ms);  // the reader side settles too
     const auto period = std::chrono::nanoseconds(1'000'000'000 / rate_hz);
     auto next = std::chrono::steady_clock::now();
     const auto end = next + std::chrono::milliseconds(static_cast<int>(kSeconds * 1000));
@@ -73,7 +112,15 @@ void BM_LoopbackLatency(benchmark::State& state) {
     state.counters["sent"] = sent;
   }
 }
-BENCHMARK(BM_LoopbackLatency)->Arg(100)->Arg(1000)->Iterations(1)->UseManualTime()->Unit(benchmark::kSecond);
+BENCHMARK(BM_LoopbackLatency)
+    ->ArgNames({"rate_hz", "secure"})
+    ->Args({100, 0})
+    ->Args({1000, 0})
+    ->Args({100, 1})
+    ->Args({1000, 1})
+    ->Iterations(1)
+    ->UseManualTime()
+    ->Unit(benchmark::kSecond);
 
 // ddsperf's round-trip line: "... 50% 41.679us 90% 54.743us 99% 110.079us max 461.952us cnt 995".
 void BM_DdsperfRoundTrip(benchmark::State& state) {
@@ -127,10 +174,15 @@ BENCHMARK(BM_DdsperfRoundTrip)->Arg(100)->Arg(1000)->Iterations(1)->UseManualTim
 // The CPU cost of one consume() with a live subscriber in another process.
 template <typename MakeRecord>
 void consume_cost(benchmark::State& state, const char* topic, MakeRecord make) {
+  const bool secure = state.range(0) != 0;
+  if (!pki_ready(state, secure)) return;
   const std::string ns = unique_namespace(std::string("cpu_") + topic);
-  auto sink = bench_sink(ns);
-  auto echo = spawn_echo({"--namespace", ns, "--topic", topic, "--stats", "--json", "--duration", "600"});
-  std::this_thread::sleep_for(1500ms);
+  auto sink = bench_sink(ns, secure);
+  auto echo = bench_echo(ns, secure, {"--topic", topic, "--stats", "--json", "--duration", "600"});
+  if (!wait_matched(*sink, topic, 15s)) {
+    state.SkipWithError("insd-echo never matched the writer");
+    return;
+  }
   std::uint32_t i = 0;
   for (auto _ : state) {
     sink->consume(make(mono_now_ns(), i++));
@@ -149,9 +201,9 @@ void BM_ConsumeNavState(benchmark::State& state) {
 void BM_ConsumeDiagnostics(benchmark::State& state) {
   consume_cost(state, "diagnostics", [](std::int64_t t, std::uint32_t) { return diag_record(t); });
 }
-BENCHMARK(BM_ConsumeImu);
-BENCHMARK(BM_ConsumeNavState);
-BENCHMARK(BM_ConsumeDiagnostics);
+BENCHMARK(BM_ConsumeImu)->ArgName("secure")->Arg(0)->Arg(1);
+BENCHMARK(BM_ConsumeNavState)->ArgName("secure")->Arg(0)->Arg(1);
+BENCHMARK(BM_ConsumeDiagnostics)->ArgName("secure")->Arg(0);
 
 }  // namespace
 
