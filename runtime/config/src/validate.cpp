@@ -142,7 +142,9 @@ class Checker {
       const std::optional<double> x =
           number(*a->get(i), s, key + "[" + std::to_string(i) + "]", integer_only);
       if (!x) ok = false;
-      else if (integer_only) out.push_back(static_cast<std::int64_t>(*x));
+      // The integer as written: through the double above, values beyond 2^53 round, and the
+      // largest ones round past INT64_MAX, which no cast back can hold (found by fuzz_config).
+      else if (integer_only) out.push_back(a->get(i)->as_integer()->get());
       else out.push_back(*x);
     }
     return ok ? std::optional<toml::array>{std::move(out)} : std::nullopt;
