@@ -69,6 +69,10 @@ std::int64_t parse_utc_iso8601(std::string_view s, const std::filesystem::path& 
   auto num = [&](std::size_t pos, std::size_t len) {
     int v = 0;
     if (pos + len > s.size()) fail();
+    // Digits only: from_chars would take "-1" as an hour.
+    for (std::size_t i = pos; i < pos + len; ++i) {
+      if (s[i] < '0' || s[i] > '9') fail();
+    }
     const auto [end, ec] = std::from_chars(s.data() + pos, s.data() + pos + len, v);
     if (ec != std::errc{} || end != s.data() + pos + len) fail();
     return v;
@@ -77,7 +81,13 @@ std::int64_t parse_utc_iso8601(std::string_view s, const std::filesystem::path& 
       s[16] != ':' || s.back() != 'Z') {
     fail();
   }
-  const std::chrono::year_month_day ymd{std::chrono::year{num(0, 4)},
+  // Nanoseconds since 1970 in an int64 reach from 1677 to 2262; a data set's clock is well inside
+  // 1900..2200, and a year outside it is a typo (found by fuzz_dataset: "4048-..." overflowed).
+  const int year = num(0, 4);
+  if (year < 1900 || year > 2200) {
+    throw_data_error(source, 0, "'" + std::string(s) + "': the year must be in 1900..2200");
+  }
+  const std::chrono::year_month_day ymd{std::chrono::year{year},
                                         std::chrono::month{static_cast<unsigned>(num(5, 2))},
                                         std::chrono::day{static_cast<unsigned>(num(8, 2))}};
   if (!ymd.ok()) fail();

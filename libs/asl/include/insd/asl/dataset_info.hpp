@@ -52,7 +52,8 @@ DatasetInfo parse_dataset_info(std::string_view toml_text, const std::filesystem
 // SiteInfo for the runtime: field converted to NED, declination in radians.
 SiteInfo site_info_of(const DatasetInfo& info);
 
-// "2024-03-01T12:00:00Z" -> ns since the Unix epoch; throws DataError naming `source`.
+// "2024-03-01T12:00:00Z" -> ns since the Unix epoch (years 1900..2200); throws DataError naming
+// `source`.
 std::int64_t parse_utc_iso8601(std::string_view text, const std::filesystem::path& source);
 
 std::string_view to_string(BodyFrame f);
