@@ -39,6 +39,10 @@ bool parse_candump_line(std::string_view line, CandumpLine& out, std::string& wh
   if (close == std::string_view::npos || dot == std::string_view::npos || dot > close) { why = "bad (seconds.fraction) timestamp"; return false; }
   std::int64_t sec = 0;
   if (auto r = std::from_chars(line.data() + 1, line.data() + dot, sec); r.ec != std::errc() || r.ptr != line.data() + dot) { why = "bad seconds in timestamp"; return false; }
+  // 1970..2100 keeps t_ns far from the int64 limit, so the replay's arithmetic on it (differences,
+  // the next statistics time) cannot overflow (found by fuzz_candump: "(170000000000.0)").
+  constexpr std::int64_t kMaxSeconds = 4'102'444'800;  // 2100-01-01
+  if (sec < 0 || sec > kMaxSeconds) { why = "timestamp outside 1970..2100"; return false; }
   const std::string_view frac = line.substr(dot + 1, close - dot - 1);
   if (frac.empty() || frac.size() > 9) { why = "bad fraction in timestamp"; return false; }
   std::int64_t frac_ns = 0;
