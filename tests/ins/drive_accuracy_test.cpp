@@ -4,8 +4,8 @@
 // real NMEA parser and insd_eval's metrics; each configuration runs once per test binary.
 //
 // Thresholds are the figures this estimator achieves plus a 10 % margin (the run is
-// deterministic), capped at NaveGo's own figures where those are lower. `ins_drive_report`
-// prints the full table for both drives.
+// deterministic); the horizontal one is also held at NaveGo's own 0.58 m, which it meets.
+// `ins_drive_report` prints the full table for both drives.
 #include <cmath>
 #include <memory>
 
@@ -20,17 +20,18 @@ namespace {
 
 const std::vector<Outage> kOutages{{100, 130}, {200, 230}, {300, 330}};
 
-// Achieved (ins_drive_report, this commit) -> threshold. Horizontal: 0.554 m, capped at the
-// required 0.58 m. Vertical 0.925 m and pitch 0.340 deg do NOT yet meet NaveGo's 0.44 m / 0.28 deg.
-constexpr double kHorizontalM = 0.58;     // 0.554
-constexpr double kVelocityMS = 0.080;     // 0.073
-constexpr double kVerticalM = 1.02;       // 0.925
-constexpr double kRollDeg = 0.58;         // 0.524
-constexpr double kPitchDeg = 0.375;       // 0.340
-constexpr double kYawDeg = 0.07;          // 0.062
+// Achieved (ins_drive_report, this commit) -> threshold. Vertical 0.934 m and pitch 0.341 deg do
+// NOT meet NaveGo's 0.44 m / 0.28 deg: NaveGo's run is given the true initial attitude, the
+// static biases and a GNSS vertical velocity, none of which reaches insd through GGA + RMC.
+constexpr double kHorizontalM = 0.58;     // 0.554 (x 1.1 = 0.609; NaveGo's 0.58 is the lower)
+constexpr double kVelocityMS = 0.084;     // 0.076
+constexpr double kVerticalM = 1.03;       // 0.934
+constexpr double kRollDeg = 0.58;         // 0.528
+constexpr double kPitchDeg = 0.375;       // 0.341
+constexpr double kYawDeg = 0.068;         // 0.062
 constexpr double kOutageMeanM = 1.96;     // 1.78
-constexpr double kOutageMaxM = 3.02;      // 2.74
-constexpr double kOutageRunHorizontalM = 0.80;  // 0.722
+constexpr double kOutageMaxM = 3.03;      // 2.75
+constexpr double kOutageRunHorizontalM = 0.79;  // 0.722
 
 struct Result {
   eval::Scores scores;

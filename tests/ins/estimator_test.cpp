@@ -192,6 +192,9 @@ TEST(InsEstimator, ZeroVelocityUpdatesHoldAStationaryVehicleAndLearnGyroBias) {
   f.gnss_hz = 0.0;
   f.err.gyro_bias_rad_s = {0.004, -0.003, 0.002};
   InsParams with{}, without{};
+  // The non-holonomic constraint also holds a still vehicle back (tilt shows as vertical body
+  // velocity): off in both, so the comparison is of ZUPT/ZARU alone.
+  with.nhc = without.nhc = false;
   without.zupt = false;
   InsEstimator a, b;
   a.configure(with, SiteInfo{});

@@ -112,6 +112,17 @@ TEST(Observations, YawJacobianMatchesFiniteDifference) {
   expect_jacobian_matches<1>(x, fn(x), fn, true);
 }
 
+TEST(Observations, MagHeadingJacobianIncludesTheLevellingOfTheField) {
+  const FullState x = sample_state();
+  const Vector3d mag_b(18.0, -9.0, 41.0);  // a dipping field seen by the tilted body
+  auto fn = [&](const FullState& y) { return observe_yaw_minus_mag_heading(y, mag_b, 0.1); };
+  const Observation<1> o = fn(x);
+  expect_jacobian_matches<1>(x, o, fn, true);
+  // The levelling term is real: the plain yaw observation's tilt columns differ from it.
+  const Observation<1> yaw_only = observe_yaw(x);
+  EXPECT_GT(std::abs(o.h(0, kAtt + 0) - yaw_only.h(0, kAtt + 0)), 0.1);
+}
+
 TEST(Observations, GyroAtRestJacobianMatchesFiniteDifference) {
   const FullState x = sample_state();
   auto fn = [](const FullState& y) { return observe_gyro_at_rest(y); };

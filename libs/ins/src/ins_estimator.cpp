@@ -113,6 +113,19 @@ void InsEstimator::initialise_covariance() {
                                      : navmath::deg_to_rad(params_.align_heading_sigma_deg) * 4.0;
   p(kAtt + 0, kAtt + 0) = p(kAtt + 1, kAtt + 1) = tilt * tilt;
   p(kAtt + 2, kAtt + 2) = head * head;
+  // Leveling reads gravity through the accelerometer, bias included, so the tilt it gives is off
+  // by the horizontal bias over g: dtheta_N = b_E / g, dtheta_E = -b_N / g (b in NED). Tilt and
+  // accelerometer bias therefore start correlated, and whatever is learnt of one corrects the other;
+  // align_tilt_sigma_deg is the leveling's error beyond that (noise, GNSS-derived acceleration).
+  const double ba0 = params_.accel_bias_init_m_s2;
+  const double g = earth_terms(kf_.x.nav).g_n.z();
+  const Matrix3d r_nb = kf_.x.nav.q_nb.toRotationMatrix();
+  Matrix3d tilt_per_bias = Matrix3d::Zero();
+  tilt_per_bias.row(0) = r_nb.row(1) / g;
+  tilt_per_bias.row(1) = -r_nb.row(0) / g;
+  p.block<3, 3>(kAtt, kAtt) += (ba0 * ba0) * tilt_per_bias * tilt_per_bias.transpose();
+  p.block<3, 3>(kAtt, kAccelBias) = (ba0 * ba0) * tilt_per_bias;
+  p.block<3, 3>(kAccelBias, kAtt) = (ba0 * ba0) * tilt_per_bias.transpose();
   const double sv = at_rest_ ? 0.1 : 2.0 * params_.gnss_vel_noise_m_s + 0.5;
   for (int i = 0; i < 3; ++i) {
     p(kVel + i, kVel + i) = sv * sv;
@@ -191,7 +204,9 @@ void InsEstimator::on_imu(const insd::ImuSample& s) {
 
   if (!aligned_) {
     if (at_rest_ && rest_.rest_duration_s() >= params_.align_static_s) {
-      const RollPitch rp = level_from_specific_force(rest_.accel_mean_m_s2());
+      // Level with the bias removed where one is already known (seeded from an earlier run).
+      const RollPitch rp =
+          level_from_specific_force(rest_.accel_mean_m_s2() - kf_.x.accel_bias_m_s2);
       bool heading = false;
       double yaw = 0.0;
       if (mag_seen_ && params_.mag_heading) {
@@ -298,9 +313,9 @@ void InsEstimator::on_mag(const insd::MagSample& m) {
     set_heading(navmath::wrap_pi(yaw_meas));
     return;
   }
-  const Observation<1> o = observe_yaw(kf_.x);
+  const Observation<1> o = observe_yaw_minus_mag_heading(kf_.x, mag_b, declination_rad_);
   Eigen::Matrix<double, 1, 1> innov;
-  innov(0) = navmath::wrap_pi(yaw_meas - o.predicted(0));
+  innov(0) = -o.predicted(0);  // measured: zero
   Eigen::Matrix<double, 1, 1> r;
   const double sd = navmath::deg_to_rad(params_.mag_heading_noise_deg);
   r(0) = sd * sd;
@@ -352,7 +367,7 @@ bool InsEstimator::try_in_motion_alignment(const insd::GnssFix& fix, const Vecto
   const Vector3d a_n(dv.x() / best_dt, dv.y() / best_dt, 0.0);
   const Vector3d f_mean = (f_integral_ - best->f_integral) / (f_time_s_ - best->f_time_s);
   const double yaw = std::atan2(v_ne.y(), v_ne.x());  // heading = course (no sideslip)
-  const RollPitch rp = level_in_motion(f_mean, a_n, yaw);
+  const RollPitch rp = level_in_motion(f_mean - kf_.x.accel_bias_m_s2, a_n, yaw);
   // Velocity now: the fix's velocity moved on by the acceleration over the reception delay.
   const double lag = std::clamp(
       static_cast<double>(t_imu_ns_ - fix.t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);

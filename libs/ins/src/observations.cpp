@@ -2,6 +2,8 @@
 
 #include <cmath>
 
+#include "insd/ins/alignment.hpp"
+#include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "insd/navmath/wgs84.hpp"
 
@@ -68,6 +70,31 @@ Observation<1> observe_yaw(const FullState& x) {
   o.h(0, kAtt + 0) = std::tan(pitch) * std::cos(yaw);
   o.h(0, kAtt + 1) = std::tan(pitch) * std::sin(yaw);
   o.h(0, kAtt + 2) = 1.0;
+  return o;
+}
+
+Observation<1> observe_yaw_minus_mag_heading(const FullState& x, const Vector3d& m,
+                                             double declination_rad) {
+  Observation<1> o = observe_yaw(x);
+  const Vector3d rpy = navmath::euler_from_quat(x.nav.q_nb);
+  const double roll = rpy.x(), pitch = rpy.y(), yaw = rpy.z();
+  const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch);
+  // The levelled field of eq. (7)-(8) and its derivatives in roll and pitch.
+  const double mx = m.x() * cp + (m.y() * sr + m.z() * cr) * sp;
+  const double my = m.y() * cr - m.z() * sr;
+  const double dmx_droll = my * sp, dmx_dpitch = -m.x() * sp + (m.y() * sr + m.z() * cr) * cp;
+  const double dmy_droll = -m.y() * sr - m.z() * cr;
+  const double n2 = mx * mx + my * my;
+  // heading = atan2(-my, mx), eq. (9)
+  const double dh_droll = (my * dmx_droll - mx * dmy_droll) / n2;
+  const double dh_dpitch = my * dmx_dpitch / n2;
+  o.predicted(0) =
+      navmath::wrap_pi(yaw - (tilt_compensated_heading(m, roll, pitch) + declination_rad));
+  // Roll and pitch errors from the NED attitude error: droll = (c_yaw dN + s_yaw dE) / c_pitch,
+  // dpitch = -s_yaw dN + c_yaw dE.
+  const double cy = std::cos(yaw), sy = std::sin(yaw);
+  o.h(0, kAtt + 0) -= dh_droll * cy / cp - dh_dpitch * sy;
+  o.h(0, kAtt + 1) -= dh_droll * sy / cp + dh_dpitch * cy;
   return o;
 }
 

@@ -35,6 +35,14 @@ Observation<2> observe_body_lateral_vertical_velocity(const FullState& x);
 // Heading (ZYX yaw from true north), as a tilt-compensated magnetometer measures it.
 Observation<1> observe_yaw(const FullState& x);
 
+// The state's yaw minus the heading of the measured field mag_b levelled with the state's own
+// roll and pitch (eq. 7-9) and corrected by the declination: zero for the true state. Levelling
+// with the estimated tilt moves the measured heading too, by up to tan(dip) per radian of tilt
+// error when the body is tilted, so a tilt error must not be read as a heading error: H carries
+// that dependence, which observe_yaw alone lacks.
+Observation<1> observe_yaw_minus_mag_heading(const FullState& x, const Eigen::Vector3d& mag_b,
+                                             double declination_rad);
+
 // Gyro reading at rest: the bias plus the Earth's rate seen in the body frame (zero angular-rate
 // update).
 Observation<3> observe_gyro_at_rest(const FullState& x);
