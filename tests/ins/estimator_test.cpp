@@ -320,6 +320,37 @@ TEST(InsEstimator, FixTypeNotGgaQualityDecidesWhetherAFixHasAPosition) {
   }
 }
 
+// Position variances after 10 s at rest with 5 Hz fixes of the given reported DOPs.
+Vector3d position_variance_with_dops(float hdop, float vdop) {
+  const Trajectory traj = still(0.0, 0.0, 0.0);
+  InsEstimator est;
+  est.configure(InsParams{}, SiteInfo{});
+  for (int i = 0; i < 1000; ++i) {
+    const double t = i * 0.01;
+    if (i % 20 == 0) {
+      GnssFix fix = fix_at(traj, t);
+      fix.hdop = hdop;
+      fix.vdop = vdop;
+      est.on_gnss(fix);
+    }
+    est.on_imu(imu_at(traj, t));
+  }
+  NavState n;
+  est.output(n);
+  EXPECT_TRUE(n.validity & kNavPositionValid);
+  return navmath::to_eigen(n.pos_var_m2);
+}
+
+TEST(InsEstimator, ReceiverReportedDopsSetTheWeightOfEachFix) {
+  const Vector3d good = position_variance_with_dops(0.9f, kNaN);
+  const Vector3d poor = position_variance_with_dops(4.0f, kNaN);
+  const Vector3d good_vdop = position_variance_with_dops(0.9f, 0.9f);
+  EXPECT_GT(poor.x(), 2.0 * good.x());  // a worse HDOP counts for less
+  EXPECT_GT(poor.z(), 2.0 * good.z());  // no VDOP: the vertical follows HDOP
+  EXPECT_LT(good_vdop.z(), 0.7 * good.z());  // a reported VDOP replaces the assumed 2 x HDOP
+  EXPECT_NEAR(good_vdop.x(), good.x(), 1e-9);
+}
+
 TEST(InsEstimator, ReinitialisesFromAnotherEstimate) {
   InsEstimator est;
   est.configure(InsParams{}, SiteInfo{});
