@@ -2,7 +2,7 @@
 # service drives (its own library, so its tests do not need the whole runtime).
 insd_add_library(insd_state
   SOURCES src/state_store.cpp src/state_keeper.cpp
-  LIBS insd_interfaces spdlog::spdlog)
+  LIBS insd_config insd_loader spdlog::spdlog)
 insd_add_library(insd_runtime
   SOURCES src/deadline_monitor.cpp src/realtime.cpp src/calibrator.cpp src/supervisor.cpp
           src/channels.cpp src/estimator_stage.cpp src/service.cpp

@@ -130,6 +130,9 @@ Status Service::build() {
   if (!config_.estimator.primary.empty()) {
     std::unique_ptr<EstimatorSet> set;
     if (Status st = make_estimator_set(config_.estimator, set); !st) return st;
+    // A restart in flight starts from the biases the last run learnt, not from zero.
+    state_ = make_state_keeper(config_, loader_);
+    state_->restore(set->primary.get(), set->primary_name, set->fallback.get(), set->fallback_name);
     current_set_.store(set.release(), std::memory_order_release);
   }
 
@@ -266,6 +269,15 @@ void Service::take_pending_set(EstimatorStage& stage) {
   swaps_.fetch_add(1, std::memory_order_relaxed);
 }
 
+// On the estimator thread, after each published cycle: the estimators' learnt state, copied for
+// the main thread to save (StateKeeper::capture: no I/O, no allocation).
+void Service::capture_state() {
+  EstimatorSet* set = current_set_.load(std::memory_order_relaxed);
+  if (state_ && set)
+    state_->capture(set->primary.get(), set->primary_name.c_str(), set->fallback.get(),
+                    set->fallback_name.c_str());
+}
+
 Supervisor* Service::supervisor() {
   EstimatorSet* set = current_set_.load(std::memory_order_acquire);
   return set ? set->supervisor.get() : nullptr;
@@ -370,6 +382,7 @@ void Service::realtime_loop(EstimatorStage& stage) {
     take_pending_set(stage);
     stage.drain(std::numeric_limits<std::int64_t>::max());
     stage.publish(woke, monitor.stats());
+    capture_state();
     if (stage.diagnostics_composed() != diag_seen) {
       diag_seen = stage.diagnostics_composed();
       diag_out_.try_push(stage.last_diagnostics());
@@ -412,6 +425,7 @@ void Service::lockstep_loop(EstimatorStage& stage) {
     stage.drain(cycle_end);
     if (!ready) continue;  // a full ring was relieved; the cycle is not complete yet
     stage.publish(cycle_end, monitor.stats());
+    capture_state();
     if (stage.diagnostics_composed() != diag_seen) {
       diag_seen = stage.diagnostics_composed();
       diag_out_.try_push(stage.last_diagnostics());
@@ -485,6 +499,7 @@ int Service::run_until_stopped(double duration_s) {
     }
     collect_retired_sets();
     log_new_diagnostics();
+    if (state_) state_->tick(monotonic_ns());
     report_new_faults();
     if (hooks_.on_tick) hooks_.on_tick(pipeline_healthy());
     if (deadline != 0 && monotonic_ns() >= deadline) break;
@@ -546,6 +561,10 @@ void Service::shutdown() {
   estimator_stop_.store(true, std::memory_order_relaxed);
   if (estimator_.joinable()) estimator_.join();
   estimator_done_.store(true, std::memory_order_release);
+  // After the estimator thread, before the estimators go: the state they end with is kept.
+  if (EstimatorSet* set = current_set_.load(std::memory_order_acquire); state_ && set)
+    state_->save_final(set->primary.get(), set->primary_name.c_str(), set->fallback.get(),
+                       set->fallback_name.c_str());
   // A sink blocked for ever must not hang the shutdown: waited for, then abandoned.
   stop_sink_workers(sinks_, sink_threads_, sink_stop_timeout_ns_);
   if (built_) check_final_accounting();

@@ -62,6 +62,23 @@ std::string imu_identity(std::string_view plugin, std::string_view name, const t
   return id;
 }
 
+std::unique_ptr<StateKeeper> make_state_keeper(const config::ServiceConfig& config,
+                                               loader::PluginLoader& loader) {
+  StateKeeperParams p;
+  p.path = config.runtime.state_file;
+  p.save_period_s = config.runtime.state_save_period_s;
+  if (!config.sources.empty()) {
+    const config::SourceConfig& imu = config.sources.front();
+    p.source_identity = imu_identity(imu.plugin, imu.name, imu.options);
+  }
+  p.version_of = [&loader](const std::string& plugin) {
+    std::string err;
+    const PluginDescriptor* d = loader.load(plugin, PluginKind::kEstimator, err);
+    return d != nullptr && d->version != nullptr ? std::string(d->version) : std::string{};
+  };
+  return std::make_unique<StateKeeper>(std::move(p));
+}
+
 int StateKeeper::restore(Estimator* primary, const std::string& primary_name, Estimator* fallback,
                          const std::string& fallback_name) {
   if (!enabled()) return 0;
@@ -94,7 +111,13 @@ int StateKeeper::restore(Estimator* primary, const std::string& primary_name, Es
       spdlog::warn("state file {} refused for estimator {}: {}; it starts cold", p_.path, name, bad);
       return;
     }
-    if (!e->import_state(saved->state)) {
+    bool took = false;
+    try {
+      took = e->import_state(saved->state);
+    } catch (const std::exception& ex) {
+      spdlog::warn("state file {}: estimator {} threw taking its saved state: {}", p_.path, name, ex.what());
+    }
+    if (!took) {
       spdlog::warn("state file {}: estimator {} did not take its saved state; it starts cold", p_.path, name);
       return;
     }
@@ -115,7 +138,12 @@ void StateKeeper::capture(const Estimator* primary, const char* primary_name, co
   const Estimator* est[kSavedEstimators] = {primary, fallback};
   const char* names[kSavedEstimators] = {primary_name, fallback_name};
   for (std::size_t i = 0; i < kSavedEstimators; ++i) {
-    if (est[i] == nullptr || !est[i]->export_state(c.states[i])) continue;
+    if (est[i] == nullptr) continue;
+    try {
+      if (!est[i]->export_state(c.states[i])) continue;
+    } catch (...) {
+      continue;  // a plugin's fault must not end the estimator thread; the state is just not kept
+    }
     // The runtime's name for it, not whatever the plugin wrote: that is what restore() matches.
     copy_name(c.states[i].estimator, names[i]);
     c.have |= 1u << i;

@@ -21,6 +21,7 @@
 #include "insd/core/channels.hpp"
 #include "insd/core/deadline_monitor.hpp"
 #include "insd/core/estimator_stage.hpp"
+#include "insd/core/state_keeper.hpp"
 #include "insd/core/guarded_estimator.hpp"
 #include "insd/core/sink_worker.hpp"
 #include "insd/core/supervisor.hpp"
@@ -124,11 +125,13 @@ class Service {
   };
   Status make_estimator_set(const config::EstimatorConfig& ec, std::unique_ptr<EstimatorSet>& out);
   void take_pending_set(EstimatorStage& stage);
+  void capture_state();
   void collect_retired_sets();
   std::atomic<EstimatorSet*> current_set_{nullptr};
   std::atomic<EstimatorSet*> pending_set_{nullptr};
   std::atomic<EstimatorSet*> retired_set_{nullptr};
   std::atomic<std::uint64_t> swaps_{0};
+  std::unique_ptr<StateKeeper> state_;  // the estimators' learnt state across restarts
   std::atomic<std::int64_t> last_cycle_ns_{0};  // CLOCK_MONOTONIC end of the latest cycle
   Diagnostics prev_diag_{};
   SiteInfo site_{};

@@ -13,8 +13,10 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
 #include <string>
 
+#include "insd/config/service_config.hpp"
 #include "insd/core/latest_value.hpp"
 #include "insd/core/state_store.hpp"
 #include "insd/plugin.hpp"
@@ -71,5 +73,11 @@ class StateKeeper {
   std::uint64_t save_failures_ = 0;
   std::string last_error_;
 };
+
+// The keeper a service configuration asks for ([runtime] state_file, state_save_period_s; the
+// IMU is the first source, whose records the estimators' biases describe). Plugin versions come
+// from `loader`, which must outlive the keeper. Disabled when state_file is "".
+std::unique_ptr<StateKeeper> make_state_keeper(const config::ServiceConfig& config,
+                                               loader::PluginLoader& loader);
 
 }  // namespace insd::core
