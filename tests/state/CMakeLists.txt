@@ -1,6 +1,6 @@
 # Estimator state persistence across restarts (issue #11, "Restart").
 # The file format, the atomic write, the seqlock (also under ThreadSanitizer).
-insd_add_test(test_state_store SOURCES state_store_test.cpp LIBS insd_state CONCURRENCY)
+insd_add_test(test_state_store SOURCES state_store_test.cpp state_keeper_test.cpp LIBS insd_state CONCURRENCY)
 
 if(INSD_CONCURRENCY_ONLY)
   return()
