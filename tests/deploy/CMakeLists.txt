@@ -10,9 +10,9 @@ insd_add_test(test_systemd_unit SOURCES systemd_unit_test.cpp TIMEOUT 60)
 if(TARGET insd)
   add_dependencies(test_systemd_unit insd)
 endif()
-# Runs cpack on this build tree: everything installable must be built first (it is, in `make test`).
-# `spawns`: it starts the packaged insd, which user-mode emulation cannot do (cross-test skips it).
-insd_add_test(test_deb_package SOURCES deb_package_test.cpp LABELS package spawns TIMEOUT 300)
+# Runs cpack on this build tree: everything installable must be built first (it is, in `make test`
+# and `make cross`). In the cross build it checks the arm64 package, its insd run under qemu.
+insd_add_test(test_deb_package SOURCES deb_package_test.cpp LABELS package TIMEOUT 300)
 if(TARGET insd)
   add_dependencies(test_deb_package insd)
 endif()

@@ -1,6 +1,8 @@
-// The amd64 .deb: CPack builds it from this build tree, `dpkg -x` unpacks it into a scratch root,
-// and the unpacked insd runs from there with only the unpacked plugins, which proves the
-// installed layout (bin/ beside lib/insd/plugins/) and the declared dependencies.
+// The .deb of this build (amd64 natively, arm64 in the cross build): CPack builds it from this
+// build tree, `dpkg -x` unpacks it into a scratch root, and the unpacked insd runs from there with
+// only the unpacked plugins, which proves the installed layout (bin/ beside lib/insd/plugins/)
+// and the declared dependencies. In the cross build the unpacked arm64 insd runs behind the
+// emulator ctest names (INSD_TEST_EXEC_WRAPPER).
 #include <unistd.h>
 
 #include <filesystem>
@@ -46,7 +48,8 @@ class DebPackage : public ::testing::Test {
 
   // Runs the unpacked insd without the build's plugin path, so only the package's plugins count.
   static insd::deploy_test::CommandResult insd(const std::string& arguments) {
-    return run("env -u INSD_PLUGIN_PATH " + quoted((scratch_ / "root/usr/bin/insd").string()) + " " + arguments);
+    return run("env -u INSD_PLUGIN_PATH " + insd::deploy_test::env_or_empty("INSD_TEST_EXEC_WRAPPER") + " " +
+               quoted((scratch_ / "root/usr/bin/insd").string()) + " " + arguments);
   }
 
   static inline fs::path build_, scratch_, deb_;
@@ -86,6 +89,25 @@ TEST_F(DebPackage, InstallsTheUnitAndAConfigThatNamesTheInstalledPluginFolder) {
   std::stringstream text;
   text << config.rdbuf();
   EXPECT_NE(text.str().find("plugin_path = [\"/usr/lib/insd/plugins\"]"), std::string::npos) << text.str();
+}
+
+// The Debian architecture of the machine code this test (and so the packaged insd) was built for.
+constexpr const char* kBuiltFor =
+#if defined(__aarch64__)
+    "arm64";
+#elif defined(__x86_64__)
+    "amd64";
+#else
+    "";
+#endif
+
+TEST_F(DebPackage, IsForTheArchitectureItWasBuiltFor) {
+  const auto architecture = run("dpkg-deb -f " + quoted(deb_.string()) + " Architecture");
+  ASSERT_EQ(architecture.exit_code, 0);
+  EXPECT_EQ(architecture.output.substr(0, architecture.output.find('\n')), kBuiltFor);
+  const auto file = run("file -b " + quoted((scratch_ / "root/usr/bin/insd").string()));
+  EXPECT_NE(file.output.find(std::string(kBuiltFor) == "arm64" ? "ARM aarch64" : "x86-64"), std::string::npos)
+      << file.output;
 }
 
 TEST_F(DebPackage, DeclaresItsSharedLibraryDependencies) {
