@@ -153,6 +153,17 @@ TEST(DdsSecurityConfig, PrivateKeyReadableByOthersIsRefused) {
   EXPECT_NE(st.message().find("private_key " + key + " is readable by every user"), std::string::npos) << st.message();
 }
 
+TEST(DdsSecurityConfig, PluginDirWithoutTheSecurityPluginsIsAConfigError) {
+  INSD_REQUIRE_PKI();
+  toml::table options = secure_sink_options();
+  options["security"].as_table()->insert_or_assign("plugin_dir", pki().dir);  // holds certificates only
+  insd::dds::DdsSink sink;
+  const insd::Status st = sink.configure({options, "sink[0] dds", "", {}});
+  ASSERT_FALSE(st);
+  EXPECT_NE(st.message().find("plugin_dir " + pki().dir + " does not hold libdds_security_auth.so"), std::string::npos)
+      << st.message();
+}
+
 TEST(DdsSecurityConfig, DisabledTableMeansNoSecurity) {
   INSD_REQUIRE_PKI();
   toml::table options = secure_sink_options();
