@@ -171,3 +171,45 @@ TEST(Supervisor, WithoutAFallbackThePrimaryIsAlwaysPublished) {
   EXPECT_EQ(out.active, 0);
   EXPECT_STREQ(out.estimator, "primary");
 }
+
+TEST(Supervisor, NumericalFaultReportedByTheEstimatorSwitchesAsNonFinite) {
+  Rig rig;
+  rig.run(10);
+  // Finite output, but the estimator says it caught a non-finite state and re-aligned.
+  const NavState out = rig.run(1, [](NavState& s) { s.health |= kHealthNumericalFault; });
+  EXPECT_EQ(out.active, 1);
+  EXPECT_EQ(out.failover_reason, static_cast<int>(FailoverReason::kNonFinite));
+}
+
+TEST(Supervisor, APrimaryThatDriftsAwayAgainWhileOutIsRestartedFromTheFallback) {
+  Rig rig;
+  rig.sup.force_failover();
+  rig.run(1);
+  ASSERT_EQ(rig.primary.reinitialised, 1);
+  // Out, the primary drifts off in yaw at 20 deg/s from wherever it was restarted.
+  NavState out = rig.run(400, [](NavState& s) {
+    const double yaw = navmath::euler_from_quat(navmath::to_eigen(s.q_nb)).z();
+    set_yaw(s, yaw + deg_to_rad(0.2));
+  });
+  EXPECT_EQ(out.active, 1);
+  EXPECT_GE(rig.primary.reinitialised, 2);  // restarted on the disagreement, not left to wander
+  EXPECT_EQ(out.failovers, 1);
+}
+
+TEST(Supervisor, AVariancePinnedAtTheLimitSwitches) {
+  Rig rig;
+  rig.run(10);
+  // A filter that bounds its covariance holds a blown-up variance exactly at its bound.
+  const NavState out = rig.run(1, [&](NavState& s) { s.att_var_rad2[0] = rig.params.variance_limit_rad2; });
+  EXPECT_EQ(out.failover_reason, static_cast<int>(FailoverReason::kCovariance));
+}
+
+TEST(Supervisor, HeadingVarianceMayGrowWhileNoMagnetometerObservesHeading) {
+  Rig rig;
+  const NavState out = rig.run(100, [](NavState& s) {
+    s.health |= kHealthNoMag;
+    s.att_var_rad2[2] = 9.0;
+  });
+  EXPECT_EQ(out.active, 0);
+  EXPECT_EQ(out.failovers, 0);
+}

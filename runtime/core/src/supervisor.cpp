@@ -59,13 +59,19 @@ void Supervisor::on_gnss(const GnssFix& f) {
 
 FailoverReason Supervisor::check(const NavState& p, const NavState* f, double dt_s) {
   if (!finite_attitude(p)) return FailoverReason::kNonFinite;
+  // A real filter catches a non-finite state itself and restarts from the accelerometer: its
+  // output is finite again, but it has lost its heading and bias, so it is no longer trusted.
+  if (p.health & kHealthNumericalFault) return FailoverReason::kNonFinite;
   const double norm = std::sqrt(p.q_nb[0] * p.q_nb[0] + p.q_nb[1] * p.q_nb[1] +
                                 p.q_nb[2] * p.q_nb[2] + p.q_nb[3] * p.q_nb[3]);
   if (std::abs(norm - 1.0) > 1e-3) return FailoverReason::kQuaternionNorm;
-  for (double v : p.att_var_rad2) {
-    // NaN means "not reported"; a reported variance must be positive and bounded.
-    if (std::isnan(v)) continue;
-    if (!(v > 0.0) || v > params_.variance_limit_rad2 || std::isinf(v)) return FailoverReason::kCovariance;
+  for (int i = 0; i < 3; ++i) {
+    // NaN means "not reported"; a reported variance must be positive and below the limit. At the
+    // limit counts: a filter that bounds its own covariance pins a blown-up variance there. The
+    // heading variance (about D) may grow while no magnetometer observes heading.
+    const double v = p.att_var_rad2[static_cast<std::size_t>(i)];
+    if (std::isnan(v) || (i == 2 && (p.health & kHealthNoMag))) continue;
+    if (!(v > 0.0) || v >= params_.variance_limit_rad2 || std::isinf(v)) return FailoverReason::kCovariance;
   }
 
   // Innovations: the smaller of the two ratios, averaged over the window.
@@ -126,8 +132,9 @@ void Supervisor::output(NavState& out) {
       primary_->output(primary_state_);
     } else if (active_ == 1) {
       healthy_for_s_ = verdict == FailoverReason::kNone ? healthy_for_s_ + dt_s : 0.0;
-      if (verdict != FailoverReason::kNone && verdict != FailoverReason::kDisagreement) {
-        // Still sick: start it again from the fallback rather than let it wander.
+      if (verdict != FailoverReason::kNone) {
+        // Still sick (or drifted away again): start it again from the fallback rather than let it
+        // wander; a filter whose gates now reject every measurement would never come back alone.
         primary_->reinitialise(fallback_state_);
         primary_->output(primary_state_);
       }

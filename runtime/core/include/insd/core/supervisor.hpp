@@ -1,14 +1,17 @@
 // Supervisor: runs a primary and an optional fallback estimator side by side, checks the
 // primary's health every cycle, and publishes the active one's estimate.
 //
-// Health of the primary (each a FailoverReason): finite attitude, unit quaternion, attitude
-// variance positive and bounded, innovation test ratios not persistently above the limit
+// Health of the primary (each a FailoverReason): finite attitude and no numerical fault reported
+// by the estimator itself (a filter that caught a NaN and re-aligned), unit quaternion, attitude
+// variance positive and below its limit (heading exempt while no magnetometer observes it), innovation test ratios not persistently above the limit
 // (exponential average over the window; both the accelerometer and magnetometer ratio must be
 // high, since rejecting one disturbed sensor is healthy behaviour), agreement with the fallback
 // within an angle for a time, and its own update time.
 //
 // On failure the output switches to the fallback and the primary is re-initialised from the
-// fallback's state; after `recovery_s` of continuous health it takes over again. Each switch
+// fallback's state (again whenever a check fails while it is out, disagreement included: a
+// filter whose gates reject every measurement would not come back by itself); after
+// `recovery_s` of continuous health it takes over again. Each switch
 // starts a short blend (the published attitude carries the offset between the old and the new
 // estimate and lets it decay to zero over `blend_s`), so the attitude an autopilot sees is
 // continuous. Times are the estimates' own validity times, so lockstep runs are deterministic.
