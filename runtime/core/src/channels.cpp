@@ -1,19 +1,12 @@
 #include "insd/core/channels.hpp"
 
-#include <time.h>
+#include "insd/core/clock.hpp"
 
 namespace insd::core {
 
-void lockstep_backoff() {
-  const timespec ts{0, 20'000};
-  nanosleep(&ts, nullptr);
-}
+void lockstep_backoff() { sleep_for_ns(20'000); }
 
-std::int64_t SourceChannel::now_ns() const {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
+std::int64_t SourceChannel::now_ns() const { return monotonic_ns(); }
 
 void SourceChannel::reject(RejectReason why, std::int64_t t_ns) {
   rejected.fetch_add(1, std::memory_order_relaxed);

@@ -6,6 +6,8 @@
 #include <cstring>
 #include <limits>
 
+#include "insd/core/clock.hpp"
+
 namespace insd::core {
 namespace {
 
@@ -16,12 +18,6 @@ void copy_name(char (&dst)[N], const char* src) {
   const std::size_t n = src ? std::min<std::size_t>(std::strlen(src), N - 1) : 0;
   std::memcpy(dst, src, n);
   dst[n] = '\0';
-}
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 std::int64_t realtime_minus_monotonic_ns() {

@@ -1,27 +1,15 @@
 #include "insd/core/sink_worker.hpp"
 
-#include <time.h>
-
 #include <exception>
 #include <string>
 
 #include <spdlog/spdlog.h>
 
+#include "insd/core/clock.hpp"
 #include "insd/core/realtime.hpp"
 
 namespace insd::core {
 namespace {
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-void sleep_ns(std::int64_t ns) {
-  const timespec ts{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
-  nanosleep(&ts, nullptr);
-}
 
 // Calls one of the sink's methods; an exception is logged once per sink and flags it failed.
 class Guard {
@@ -86,7 +74,7 @@ void run_sink_worker(SinkWorker& w) {
       if (ok) guard("flush", [&] { w.sink->flush(); });
       flushed = true;
     }
-    sleep_ns(w.lockstep ? 20'000 : 1'000'000);
+    sleep_for_ns(w.lockstep ? 20'000 : 1'000'000);
   }
   if (ok) {
     guard("flush", [&] { w.sink->flush(); });
@@ -112,7 +100,7 @@ std::size_t stop_sink_workers(std::vector<std::shared_ptr<SinkWorker>>& workers,
   for (std::size_t i = 0; i < workers.size() && i < threads.size(); ++i) {
     if (!threads[i].joinable()) continue;
     SinkWorker& w = *workers[i];
-    while (!w.exited.load(std::memory_order_acquire) && monotonic_ns() < give_up) sleep_ns(1'000'000);
+    while (!w.exited.load(std::memory_order_acquire) && monotonic_ns() < give_up) sleep_for_ns(1'000'000);
     if (w.exited.load(std::memory_order_acquire)) {
       threads[i].join();
       continue;
