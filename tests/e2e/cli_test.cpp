@@ -125,7 +125,7 @@ TEST(Cli, ListAndDescribePlugins) {
 TEST(Cli, DefaultConfigRunsAndPrintsStatusLines) {
   const auto r = run_process({insd_binary(), "--config", default_config(), "--duration", "5"});
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_LT(r.seconds, 9.0);
+  EXPECT_LT(r.seconds, 5.0 + 4.0 * insd::test::time_scale());  // the 5 s run, start-up and shut-down
   // One status line a second, with the attitude and its error against the simulator's truth.
   const std::regex status(R"(rpy_deg=[-0-9.]+,[-0-9.]+,[-0-9.]+ .*att_err_deg=[-0-9.]+)");
   const auto lines = std::distance(std::sregex_iterator(r.output.begin(), r.output.end(), status), std::sregex_iterator());
@@ -133,9 +133,10 @@ TEST(Cli, DefaultConfigRunsAndPrintsStatusLines) {
 }
 
 TEST(Cli, SigintStopsWithinOneSecondAndExitsZero) {
-  const auto r = run_process({insd_binary(), "--config", default_config()}, 2.0);
+  // Signalled once running (start-up takes longer under emulation: time_scale()).
+  const auto r = run_process({insd_binary(), "--config", default_config()}, 2.0 * insd::test::time_scale());
   EXPECT_EQ(r.exit_code, 0) << r.output;
-  EXPECT_LT(r.seconds_after_signal, 1.0);
+  EXPECT_LT(r.seconds_after_signal, 1.0 * insd::test::time_scale());
 }
 
 // The simulated 5-minute drive in lockstep: attitude error (heading included) after the first
