@@ -13,7 +13,7 @@ TSAN    := build/tsan
 WERROR  ?= $(if $(CI),ON,OFF)
 CONFIG  ?= config/default.toml
 
-.PHONY: all deps deps-test release run test test-asan test-tsan bench accuracy clean
+.PHONY: all deps deps-test release run test test-asan test-tsan bench load soak accuracy clean
 
 all: release
 
@@ -44,6 +44,21 @@ test-tsan:
 
 bench: release
 	@for b in $(RELEASE)/bin/bench_*; do echo "== $$b"; $$b; done
+
+# Load and soak (issue #11, tests/soak/): `make load` runs the real-time pipeline 600 s under
+# stress-ng beside cyclictest (DURATION=s to shorten); `make soak` runs 24 simulated hours in
+# lockstep on the release build (SIM_HOURS=h), then SOAK_ASAN_HOURS under ASan's leak checker.
+# Figures: the printed tables and $(RELEASE)/load.json, $(RELEASE)/soak.json, $(ASAN)/soak.json.
+SOAK_ASAN_HOURS ?= 2
+SOAK_ASAN_TARGETS := insd insd_plugin_sim insd_plugin_ekf insd_plugin_complementary insd_plugin_recorder insd_plugin_dds
+load: release
+	tests/soak/load_bench.py --build $(RELEASE) --json $(RELEASE)/load.json
+
+soak: release
+	tests/soak/soak.py --build $(RELEASE) --json $(RELEASE)/soak.json
+	@$(CMAKE) -S . -B $(ASAN) $(SANFLAGS) -DINSD_SANITIZE=address -DINSD_WERROR=$(WERROR) >/dev/null
+	@$(CMAKE) --build $(ASAN) -j $(JOBS) --target $(SOAK_ASAN_TARGETS)
+	tests/soak/soak.py --build $(ASAN) --sanitizer address --sim-hours $(SOAK_ASAN_HOURS) --json $(ASAN)/soak.json
 
 accuracy: release
 	$(RELEASE)/bin/insd-accuracy --build $(RELEASE)
