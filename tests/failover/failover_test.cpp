@@ -121,7 +121,7 @@ Eigen::Vector3d weave_rad_s(double t_s) {
 
 class Failover : public ::testing::Test {
  protected:
-  Outcome run(const std::string& ekf_options, Fault fault) {
+  Outcome run(const std::string& ekf_options, Fault fault, double fault_end_s = kFaultEnd_s) {
     Plugin primary(loader_, "ekf", "position_model = \"none\"\n" + ekf_options);
     Plugin fallback(loader_, "complementary", "");
     FaultyInput faulty(*primary.estimator);
@@ -141,7 +141,7 @@ class Failover : public ::testing::Test {
     const int n = static_cast<int>(kRun_s * kRate_hz);
     for (int k = 0; k < n; ++k) {
       const double t_s = static_cast<double>(k) / kRate_hz;
-      faulty.active = t_s >= kFaultStart_s && t_s < kFaultEnd_s;
+      faulty.active = t_s >= kFaultStart_s && t_s < fault_end_s;
       ImuSample imu;
       MagSample mag;
       sim.step(weave_rad_s(t_s), imu, mag);
@@ -231,6 +231,14 @@ TEST_F(Failover, WrongGyroScaleDivergesSwitchesAndRecovers) {
 // still while the body turns, and it is the disagreement that takes it out.
 TEST_F(Failover, PersistentNanGyroSwitchesAndRecovers) {
   expect_failover_and_recovery("nan gyro", run("", Fault::kNanGyro), FailoverReason::kDisagreement, 6.0);
+}
+
+// A short burst of bad samples is dropped by the primary and is no reason to switch.
+TEST_F(Failover, ABurstOfNanGyroSamplesIsDroppedWithoutASwitch) {
+  const Outcome o = run("", Fault::kNanGyro, kFaultStart_s + 0.1);
+  EXPECT_EQ(o.first_switch_cycle, -1);
+  EXPECT_EQ(o.last.failovers, 0);
+  EXPECT_TRUE(std::isfinite(o.last.q_nb[0]));
 }
 
 // A finite but absurd rate overflows the propagation: the filter catches its non-finite state,
