@@ -2,8 +2,9 @@
 // text is parsed and every section validated, the plugin tables against the options of plugins
 // loaded from a folder of stand-ins (stub_plugin.cpp: the real plugins' option tables, nested
 // tables and arrays of tables included). Then the same text is validated directly against a
-// table with every option type (fuzz_options.hpp). Any crash, sanitizer report, or a config
-// accepted with issues, is a bug.
+// table with every option type (fuzz_options.hpp). An accepted config's imu_i2c / imu_can tables
+// go on to those plugins' option translators. Any crash, sanitizer report, or a config accepted
+// with issues, is a bug.
 #include <cstddef>
 #include <cstdint>
 #include <cstdio>
@@ -18,6 +19,8 @@
 #include "insd/config/issue.hpp"
 #include "insd/config/service_config.hpp"
 #include "insd/config/validate.hpp"
+#include "insd/imu_io/can_config.hpp"
+#include "insd/imu_io/i2c_config.hpp"
 #include "insd/loader/plugin_loader.hpp"
 
 namespace {
@@ -51,6 +54,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   const insd::config::LoadResult r = insd::config::parse_service_config(text, "fuzz.toml", *g_loader);
   if (r.config.has_value() != r.issues.empty()) std::abort();
   check_issues(r.issues);
+  if (r.config) {
+    // What the sensor plugins' configure() does next with their validated tables (the
+    // translators live in libs/imu_io, so they are fuzzed here with the tables they really get).
+    for (const auto& src : r.config->sources) {
+      if (src.plugin == "imu_i2c") {
+        insd::imu_io::I2cSourceConfig c;
+        (void)insd::imu_io::parse_i2c_source_config(src.options, c);
+      } else if (src.plugin == "imu_can") {
+        insd::imu_io::CanSourceConfig c;
+        (void)insd::imu_io::parse_can_source_config(src.options, c);
+      }
+    }
+  }
 
   toml::table root;
   try {
