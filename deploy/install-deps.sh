@@ -7,7 +7,7 @@ want=${1:-test}
 run_pkgs=(build-essential cmake pkg-config libeigen3-dev libtomlplusplus-dev libspdlog-dev
           libfmt-dev cyclonedds-dev libgtest-dev libgmock-dev libbenchmark-dev libsystemd-dev)
 test_pkgs=(clang libclang-rt-dev libboost-dev cyclonedds-tools gnuplot-nox can-utils
-           qemu-system-x86 busybox-static i2c-tools cpio openssl)
+           qemu-system-x86 busybox-static i2c-tools cpio openssl python3)
 
 pkgs=("${run_pkgs[@]}")
 [ "$want" = test ] && pkgs+=("${test_pkgs[@]}")
