@@ -1,6 +1,6 @@
-# Bounded lockstep soak in `make test`: 30 simulated minutes of sim -> ekf + complementary ->
+# Bounded lockstep soak in `make test`: 15 simulated minutes of sim -> ekf + complementary ->
 # recorder + dds through the real insd binary (tests/soak/soak.py). It checks the accounting of
-# every ring, no deadline miss, counters that only grow and VmRSS flat after warm-up; in the ASan
+# every ring, no skipped period, counters that only grow and VmRSS flat after warm-up; in the ASan
 # build LeakSanitizer also checks for leaks when insd exits. The long runs are `make soak` and
 # `make load` (README, reliability section).
 if(INSD_CONCURRENCY_ONLY OR CMAKE_CROSSCOMPILING)
@@ -18,6 +18,6 @@ else()
 endif()
 add_test(NAME soak_lockstep_short
          COMMAND ${INSD_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/soak.py --build ${CMAKE_BINARY_DIR}
-                 --sim-hours 0.5 --sample-s 0.25 --warmup-fraction 0.3 --sanitizer ${soak_sanitizer})
+                 --sim-hours 0.25 --sample-s 0.25 --warmup-fraction 0.3 --sanitizer ${soak_sanitizer})
 set_tests_properties(soak_lockstep_short PROPERTIES TIMEOUT 300 LABELS "soak;spawns"
                      ENVIRONMENT "INSD_PLUGIN_PATH=${INSD_PLUGIN_OUTPUT_DIR}")

@@ -243,7 +243,7 @@ def run(args: argparse.Namespace) -> dict:
                               "priority": f.priority, "failovers": f.failovers}
         result["accounting"] = soaklib.accounting(f, cfg.sink_ring)
         checks["rings balance"] = result["accounting"]["ok"]
-        checks["estimator at SCHED_FIFO, pinned"] = bool(f.realtime & 0x01) and bool(f.realtime & 0x04)
+        checks["estimator FIFO, pinned"] = bool(f.realtime & 0x01) and bool(f.realtime & 0x04)
     else:
         checks["diagnostics recorded"] = False
     diag = last_insd_diagnostics(tmp / "echo.log")

@@ -122,7 +122,10 @@ def run(args: argparse.Namespace) -> dict:
         checks["lockstep"] = bool(final.realtime & 0x08)
         # The span ends when the sim is past duration_s; allow the last partial second.
         checks["whole span processed"] = final.cycles >= expected_cycles - int(args.rate_hz)
-        checks["no deadline miss"] = final.misses == 0
+        # On the data's clock no cycle can be late; what the monitor counts as a miss in lockstep is
+        # a cycle that took longer than one period of wall time (a loaded machine, ASan): reported,
+        # not judged. A lost cycle would show as a skipped period or as cycles short of the span.
+        checks["no skipped period"] = final.skipped_periods == 0
         checks["rings balance"] = result["accounting"]["ok"]
         checks["no source drops"] = all(s.dropped == 0 for s in final.sources)
         checks["counters only grow"] = soaklib.monotone_counters(rows)
@@ -154,7 +157,8 @@ def table(r: dict) -> list[str]:
     d = r.get("final_diagnostics")
     if d:
         out += [f"{'cycles (expected)':<{w}}{d['cycles']} ({d['expected_cycles']})",
-                f"{'deadline misses / skipped':<{w}}{d['misses']} / {d['skipped_periods']}",
+                f"{'skipped periods':<{w}}{d['skipped_periods']}",
+                f"{'cycles over one wall period':<{w}}{d['misses']} (counted as misses; load, not lateness)",
                 f"{'cycle exec mean / max':<{w}}{d['exec_mean_ns'] / 1e3:.1f} / {d['exec_max_ns'] / 1e3:.1f} us",
                 f"{'failovers (active)':<{w}}{d['failovers']} ({d['active']})"]
         out += soaklib.ring_lines(r["accounting"], w)

@@ -243,7 +243,9 @@ def memory_verdict(samples: list[tuple[float, int, int]], warmup_s: float, bound
     after = [s for s in samples if s[0] >= warmup_s] or samples[-1:]
     if not after:
         return {"flat": False, "reason": "no memory samples"}
-    start, end = after[0], after[-1]
+    # The end is the highest reading of the last tenth: conservative, and blind to the drop at exit.
+    tail = after[-max(1, len(after) // 10):]
+    start, end = after[0], max(tail, key=lambda s: s[1])
     mid = after[len(after) // 2]
     bound = max(bound_kb, int(bound_fraction * start[1]))
     growth = end[1] - start[1]
