@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
+#include <unistd.h>
 
 #include <cstdlib>
 #include <fstream>
@@ -84,6 +85,8 @@ TEST(Cli, CheckConfigNamesFileLineAndKeyOfAMistake) {
 TEST(Cli, AConfigOthersCouldWriteIsRefusedWithTheFix) {
   const std::string path = write_temp("group_writable.toml", "[[source]]\nplugin = \"sim\"\n");
   chmod(path.c_str(), 0664);
+  // A group that is not the owner's private one (nogroup); a user's own private group is allowed.
+  if (chown(path.c_str(), static_cast<uid_t>(-1), 65534) != 0) GTEST_SKIP() << "cannot chgrp to nogroup here";
   const auto r = run_process({insd_binary(), "--check-config", path});
   EXPECT_EQ(r.exit_code, 3) << r.output;
   EXPECT_NE(r.output.find(path), std::string::npos) << r.output;

@@ -1,5 +1,6 @@
 #include "insd/loader/file_safety.hpp"
 
+#include <grp.h>
 #include <pwd.h>
 #include <sys/stat.h>
 #include <unistd.h>
@@ -37,6 +38,25 @@ std::string check_common(const std::string& path, const struct stat& st) {
   return {};
 }
 
+// A group-writable file is only a risk when the group holds other users. Debian gives every
+// user a private group of the same name (umask 002 then makes files group-writable), and root's
+// group is root: a file whose group is its owner's own private group is as safe as 0644.
+bool group_is_owners_private_group(const struct stat& st) {
+  passwd pw{};
+  passwd* owner = nullptr;
+  char pw_buffer[1024];
+  if (getpwuid_r(st.st_uid, &pw, pw_buffer, sizeof pw_buffer, &owner) != 0 || owner == nullptr) return false;
+  if (owner->pw_gid != st.st_gid) return false;
+  group gr{};
+  group* found = nullptr;
+  char gr_buffer[4096];
+  if (getgrgid_r(st.st_gid, &gr, gr_buffer, sizeof gr_buffer, &found) != 0 || found == nullptr) return false;
+  if (std::string_view(found->gr_name) != owner->pw_name) return false;
+  for (char** member = found->gr_mem; member != nullptr && *member != nullptr; ++member)
+    if (std::string_view(*member) != owner->pw_name) return false;
+  return true;
+}
+
 std::string stat_error(const std::string& path) {
   return "cannot stat " + path + ": " + std::strerror(errno);
 }
@@ -57,7 +77,8 @@ std::string check_file_safety(const std::string& path) {
 std::string check_config_file_safety(const std::string& path) {
   struct stat st {};
   if (stat(path.c_str(), &st) != 0) return {};  // missing: the config reader says so in its words
-  if ((st.st_mode & (S_IWGRP | S_IWOTH)) != 0 && S_ISREG(st.st_mode)) {
+  const bool group_may_write = (st.st_mode & S_IWGRP) != 0 && !group_is_owners_private_group(st);
+  if (((st.st_mode & S_IWOTH) != 0 || group_may_write) && S_ISREG(st.st_mode)) {
     return "refusing the configuration " + path + ": it is writable by " +
            ((st.st_mode & S_IWOTH) != 0 ? "every user" : "its group") +
            ", who could make insd load other plugins or write elsewhere; fix: chmod go-w " + path +
