@@ -78,7 +78,7 @@ struct ServiceRun {
 
 struct RunSetup {
   std::string state_file;
-  double duration_s = 10.0;
+  double duration_s = 4.0;  // enough for the refusal tests; the accuracy ones ask for more
   std::string source_name = "imu";
   std::string primary = "ekf";
   std::string fallback = "complementary";
@@ -164,7 +164,7 @@ class Restart : public ::testing::Test {
     s.duration_s = 60.0;
     const ServiceRun first = run_service(s);
     ASSERT_EQ(first.exit_code, 0);
-    cold_ = new ServiceRun(run_service(RunSetup{(dir_->path() / "cold.bin").string()}));
+    cold_ = new ServiceRun(run_service(RunSetup{(dir_->path() / "cold.bin").string(), 10.0}));
   }
   static void TearDownTestSuite() {
     delete cold_;
@@ -215,7 +215,7 @@ TEST_F(Restart, CleanExitSavesTheLearntBiasOfBothEstimators) {
 TEST_F(Restart, RestartedEstimatorStartsFromTheSavedBiasAndIsMoreAccurate) {
   const Vec3 learnt = saved_bias(learnt_file_, "ekf");
   const std::string path = copy_of_learnt("warm.bin");
-  const ServiceRun warm = run_service(RunSetup{path});
+  const ServiceRun warm = run_service(RunSetup{path, 10.0});
   ASSERT_EQ(warm.exit_code, 0);
   ASSERT_FALSE(warm.nav.empty());
   EXPECT_TRUE(warm.logged(path, "starts from its state"));
