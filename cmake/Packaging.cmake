@@ -17,9 +17,11 @@ set(INSD_INSTALLED_PLUGIN_DIR ${INSD_PACKAGE_PREFIX}/lib/insd/plugins)
 # The service's own config: the documented default (simulated sensors -> console), with the
 # installed plugin folder, so `systemctl start insd` works before any hardware is set up.
 file(READ ${CMAKE_SOURCE_DIR}/config/default.toml insd_default_toml)
-string(REPLACE "[runtime]\n"
+string(CONCAT insd_service_runtime
   "[runtime]\nplugin_path = [\"${INSD_INSTALLED_PLUGIN_DIR}\"]  # installed by the insd package\n"
-  insd_service_toml "${insd_default_toml}")
+  "state_file = \"/var/lib/insd/state.bin\"  # learnt biases survive a restart (StateDirectory=insd)\n"
+  "state_save_period_s = 60\n")
+string(REPLACE "[runtime]\n" "${insd_service_runtime}" insd_service_toml "${insd_default_toml}")
 file(WRITE ${CMAKE_BINARY_DIR}/deploy/insd.toml
   "# /etc/insd/insd.toml: the config insd.service runs. Start from /etc/insd/pi-i2c.toml or\n"
   "# pi-can.toml for real sensors; check with insd --check-config and insd --check-system.\n"
@@ -31,6 +33,8 @@ install(FILES ${CMAKE_BINARY_DIR}/deploy/insd.toml ${insd_example_configs} DESTI
 install(FILES ${CMAKE_SOURCE_DIR}/deploy/insd.service DESTINATION lib/systemd/system)
 install(FILES ${CMAKE_SOURCE_DIR}/deploy/60-insd.rules DESTINATION lib/udev/rules.d)
 install(FILES ${CMAKE_SOURCE_DIR}/deploy/README.md DESTINATION share/doc/insd)
+install(FILES ${CMAKE_SOURCE_DIR}/deploy/dds-security/README.md DESTINATION share/doc/insd RENAME dds-security.md)
+install(PROGRAMS ${CMAKE_SOURCE_DIR}/deploy/dds-security/make-test-pki.sh DESTINATION share/doc/insd/examples)
 install(FILES ${CMAKE_SOURCE_DIR}/README.md DESTINATION share/doc/insd RENAME insd.md)
 
 # Debian control files: conffiles (dpkg keeps local edits of /etc/insd on upgrade) and the
