@@ -107,7 +107,13 @@ def run(args: argparse.Namespace) -> dict:
     warm = args.warmup_fraction * wall_s
     result["memory"] = soaklib.memory_verdict(sampler.samples, warm, args.bound_kb, args.bound_fraction)
     result["memory"]["warmup_s"] = round(warm, 1)
-    checks["memory flat"] = bool(result["memory"].get("flat"))
+    if args.sanitizer == "none":
+        checks["memory flat"] = bool(result["memory"].get("flat"))
+    else:
+        # Under ASan, resident memory also holds the allocator's per-thread caches and quarantine,
+        # which fill for a while after start: reported, not judged. The leak checker at exit is
+        # this run's memory check; flatness is judged in the uninstrumented soak (make soak).
+        result["memory"]["judged"] = False
     rows = soaklib.diagnostics_or_error(record_dir, result)
     if rows:
         final = rows[-1]
@@ -153,7 +159,8 @@ def table(r: dict) -> list[str]:
             out.append(f"{'VmRSS / VmHWM ' + k + ' (t = ' + str(m[k]['t_s']) + ' s)':<{w}}"
                        f"{m[k]['vmrss_kb']} / {m[k]['vmhwm_kb']} kB")
         out.append(f"{'VmRSS growth after warm-up':<{w}}{m['growth_kb']} kB (bound {m['bound_kb']} kB), "
-                   f"slope {m['slope_kb_per_h']} kB per wall hour, {m['samples']} samples")
+                   f"slope {m['slope_kb_per_h']} kB per wall hour, {m['samples']} samples"
+                   f"{'' if m.get('judged', True) else ' (not judged under ASan)'}")
     d = r.get("final_diagnostics")
     if d:
         out += [f"{'cycles (expected)':<{w}}{d['cycles']} ({d['expected_cycles']})",
