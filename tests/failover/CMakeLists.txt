@@ -1,5 +1,8 @@
 # Failover with the real estimators: the built ekf and complementary plugins, loaded through the
 # runtime's loader, under the runtime's Supervisor, fed by the synthetic IMU of tests/attitude.
+if(INSD_CONCURRENCY_ONLY)
+  return()  # no concurrency test here; the TSan build configures only those
+endif()
 insd_add_test(test_failover SOURCES failover_test.cpp LIBS insd_runtime insd_config insd_loader)
 target_include_directories(test_failover PRIVATE ${CMAKE_SOURCE_DIR}/tests/attitude)
 add_dependencies(test_failover insd_plugin_ekf insd_plugin_complementary)
