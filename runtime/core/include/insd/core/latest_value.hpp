@@ -28,8 +28,11 @@ class LatestValue {
     std::memcpy(buf, &value, sizeof(T));
     const std::uint64_t s = seq_.load(std::memory_order_relaxed);
     seq_.store(s + 1, std::memory_order_relaxed);
-    std::atomic_thread_fence(std::memory_order_release);
-    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(buf[i], std::memory_order_relaxed);
+    // Each word is a release store: a reader that acquires a new word also sees the odd sequence
+    // stored before it, so its second sequence read detects the overlap. (No fences: GCC's
+    // ThreadSanitizer does not model atomic_thread_fence.) On x86 and AArch64 these are plain or
+    // stlr stores, cheap on the real-time thread.
+    for (std::size_t i = 0; i < kWords; ++i) words_[i].store(buf[i], std::memory_order_release);
     seq_.store(s + 2, std::memory_order_release);
   }
 
@@ -42,9 +45,8 @@ class LatestValue {
         continue;
       }
       std::uint64_t buf[kWords];
-      for (std::size_t i = 0; i < kWords; ++i) buf[i] = words_[i].load(std::memory_order_relaxed);
-      std::atomic_thread_fence(std::memory_order_acquire);
-      if (seq_.load(std::memory_order_relaxed) != s1) continue;
+      for (std::size_t i = 0; i < kWords; ++i) buf[i] = words_[i].load(std::memory_order_acquire);
+      if (seq_.load(std::memory_order_relaxed) != s1) continue;  // ordered after the acquires
       if (s1 == 0) return false;
       std::memcpy(&out, buf, sizeof(T));
       version = s1 / 2;
