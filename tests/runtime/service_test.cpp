@@ -163,8 +163,13 @@ sleep_ms = 35.0
   EXPECT_EQ(r.exit_code, 0);
   ASSERT_FALSE(r.diag.empty());
   const DeadlineStats& d = r.diag.back().deadline;
-  EXPECT_GE(d.misses, 3u);
-  EXPECT_GE(d.skipped_periods, 3 * d.misses - 1);  // every overrun skips about 3 periods
+  // Every 20th executed cycle sleeps 35 ms: a miss that skips 3 or 4 periods. A loaded machine
+  // (sanitizers, CI) adds late cycles of its own that skip fewer, so the bound counts the
+  // injected overruns, not all misses.
+  const std::uint64_t injected = d.cycles / 20;
+  EXPECT_GE(injected, 3u);
+  EXPECT_GE(d.misses, injected);
+  EXPECT_GE(d.skipped_periods + 1, 3 * injected);
   EXPECT_GE(d.exec_max_ns, 30'000'000);
   // No burst: after an overrun the next cycle waits for the grid instead of running at once.
   const std::size_t count = std::min(n.load(), starts.size());
