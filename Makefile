@@ -60,7 +60,12 @@ soak: release
 	@$(CMAKE) --build $(ASAN) -j $(JOBS) --target $(SOAK_ASAN_TARGETS)
 	tests/soak/soak.py --build $(ASAN) --sanitizer address --sim-hours $(SOAK_ASAN_HOURS) --json $(ASAN)/soak.json
 
-accuracy: release
+# Only what a replay needs is built (the service, its replay/estimator/recorder plugins and the
+# scorer), so a fresh clone gets its table in minutes rather than after the whole release tree.
+ACCURACY_TARGETS := insd insd-eval insd_plugin_replay insd_plugin_recorder insd_plugin_ekf insd_plugin_complementary
+accuracy: deps
+	@$(CMAKE) -S . -B $(RELEASE) -DCMAKE_BUILD_TYPE=Release -DINSD_WERROR=$(WERROR) >/dev/null
+	@$(CMAKE) --build $(RELEASE) -j $(JOBS) --target $(ACCURACY_TARGETS)
 	$(RELEASE)/bin/insd-accuracy --build $(RELEASE)
 
 clean:
