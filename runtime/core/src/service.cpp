@@ -285,6 +285,10 @@ Supervisor* Service::supervisor() {
 
 Status Service::start() {
   if (!built_) return Status::error("start() before build()");
+  // Create spdlog's registry and default logger here, before any worker exists. Its lazy
+  // construction is guarded inside libspdlog; created first from several threads at once, the
+  // workers would read it without a happens-before edge that ThreadSanitizer can see.
+  (void)spdlog::default_logger_raw();
   // Signals are taken by the main thread only (sigtimedwait), never by a worker mid-cycle.
   sigset_t set;
   sigemptyset(&set);
