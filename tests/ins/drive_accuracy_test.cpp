@@ -8,12 +8,14 @@
 // `ins_drive_report` prints the full table for both drives.
 #include <cmath>
 #include <memory>
+#include <type_traits>
 
 #include <gtest/gtest.h>
 
 #include "drive_runner.hpp"
 #include "insd/ins/ins_estimator.hpp"
 #include "insd/ins/seed_position.hpp"
+#include "insd/navmath/rotation.hpp"
 
 namespace insd::ins::testing {
 namespace {
@@ -32,6 +34,13 @@ constexpr double kYawDeg = 0.068;         // 0.062
 constexpr double kOutageMeanM = 1.96;     // 1.78
 constexpr double kOutageMaxM = 3.03;      // 2.75
 constexpr double kOutageRunHorizontalM = 0.79;  // 0.722
+// Warm start: the same drive again, seeded with the biases the cold run ended with (what the
+// state file carries into a restart). Like NaveGo's run it then starts from known biases, and its
+// attitude beats NaveGo's 1.01 / 0.28 deg; the vertical stays pitch-limited (no GNSS vertical
+// velocity in NMEA): 0.787 m.
+constexpr double kWarmRollDeg = 0.077;    // 0.070
+constexpr double kWarmPitchDeg = 0.087;   // 0.079
+constexpr double kWarmVerticalM = 0.87;   // 0.787
 
 struct Result {
   eval::Scores scores;
@@ -39,13 +48,26 @@ struct Result {
   double yaw_moving_deg = kNaN;
 };
 
+struct Biases {
+  Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_m_s2 = Eigen::Vector3d::Zero();
+};
+
 template <typename Est>
-Result run_one(const DriveData& data, const std::vector<Outage>& outages) {
+Result run_one(const DriveData& data, const std::vector<Outage>& outages,
+               const Biases* seed = nullptr, Biases* learnt = nullptr) {
   Est est;
   const toml::table none;
   const PluginConfig cfg{none, "test", "", asl::site_info_of(data.info)};
   EXPECT_TRUE(est.configure(cfg).is_ok());
+  if constexpr (std::is_same_v<Est, InsEstimator>) {
+    if (seed != nullptr) est.seed_biases(seed->gyro_rad_s, seed->accel_m_s2);
+  }
   const DriveRun run = run_drive(est, data, outages);
+  if (learnt != nullptr && !run.nav.empty()) {
+    learnt->gyro_rad_s = navmath::to_eigen(run.nav.back().gyro_bias_rad_s);
+    learnt->accel_m_s2 = navmath::to_eigen(run.nav.back().accel_bias_m_s2);
+  }
   Result r;
   const eval::Evaluation ev = score(data, run);
   EXPECT_TRUE(ev.ok) << ev.problem;
@@ -59,19 +81,22 @@ class NavegoDrive : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     const DriveData data = load_drive(data_dir() / "nav" / "navego_synthetic_adis16405");
-    with_gnss_ = std::make_unique<Result>(run_one<InsEstimator>(data, {}));
+    Biases learnt;
+    with_gnss_ = std::make_unique<Result>(run_one<InsEstimator>(data, {}, nullptr, &learnt));
+    warm_ = std::make_unique<Result>(run_one<InsEstimator>(data, {}, &learnt));
     with_outages_ = std::make_unique<Result>(run_one<InsEstimator>(data, kOutages));
     seed_outages_ = std::make_unique<Result>(run_one<SeedPosition>(data, kOutages));
   }
   static void TearDownTestSuite() {
     with_gnss_.reset();
+    warm_.reset();
     with_outages_.reset();
     seed_outages_.reset();
   }
-  static std::unique_ptr<Result> with_gnss_, with_outages_, seed_outages_;
+  static std::unique_ptr<Result> with_gnss_, warm_, with_outages_, seed_outages_;
 };
 
-std::unique_ptr<Result> NavegoDrive::with_gnss_, NavegoDrive::with_outages_,
+std::unique_ptr<Result> NavegoDrive::with_gnss_, NavegoDrive::warm_, NavegoDrive::with_outages_,
     NavegoDrive::seed_outages_;
 
 double mean_of(const std::vector<OutageError>& e) {
@@ -98,6 +123,17 @@ TEST_F(NavegoDrive, AttitudeErrorsStayWithinAchieved) {
   EXPECT_LT(s.pitch_rmse_deg, kPitchDeg);
   EXPECT_LT(s.yaw_rmse_deg, kYawDeg);
   EXPECT_LT(with_gnss_->yaw_moving_deg, 1.0);  // goal: heading < 1 deg once moving
+}
+
+TEST_F(NavegoDrive, AWarmStartFromSavedBiasesBeatsNavegosAttitude) {
+  const eval::Scores& w = warm_->scores;
+  EXPECT_LT(w.roll_rmse_deg, kWarmRollDeg);
+  EXPECT_LT(w.pitch_rmse_deg, kWarmPitchDeg);
+  EXPECT_LT(w.vertical_rmse_m, kWarmVerticalM);
+  // The cold start's attitude error is mostly its first seconds (a 3 deg/s gyro bias and a
+  // 0.5 m/s^2 accelerometer bias to learn while accelerating): the warm start removes most of it.
+  EXPECT_LT(w.pitch_rmse_deg, 0.5 * with_gnss_->scores.pitch_rmse_deg);
+  EXPECT_LT(w.horizontal_rmse_m, kHorizontalM);
 }
 
 TEST_F(NavegoDrive, DeadReckonsThroughThirtySecondOutages) {

@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <string>
+#include <type_traits>
 
 #include "drive_runner.hpp"
 #include "insd/asl/dataset_info.hpp"
@@ -23,14 +24,25 @@ struct Drive {
   std::vector<Outage> outages;
 };
 
+// A warm start: the biases a first run ended with, as the state file would carry them into the
+// next run (insd's [runtime] state_file), seeded before the second run's first sample.
+struct WarmStart {
+  bool seeded = false;
+  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d::Zero();
+};
+
 template <typename Est>
-void report(const char* model, const DriveData& data, const std::vector<Outage>& outages,
-            const toml::table& options) {
+DriveRun report(const char* model, const DriveData& data, const std::vector<Outage>& outages,
+                const toml::table& options, const WarmStart& warm = {}) {
   Est est;
   const insd::PluginConfig cfg{options, "report", "", insd::asl::site_info_of(data.info)};
   if (auto st = est.configure(cfg); !st) {
     std::printf("configure failed: %s\n", st.message().c_str());
-    return;
+    return {};
+  }
+  if constexpr (std::is_same_v<Est, InsEstimator>) {
+    if (warm.seeded) est.seed_biases(warm.gyro_bias_rad_s, warm.accel_bias_m_s2);
   }
   const DriveRun run = run_drive(est, data, outages);
   if (const char* dump = std::getenv("INS_DUMP"); dump != nullptr && outages.empty()) {
@@ -65,7 +77,7 @@ void report(const char* model, const DriveData& data, const std::vector<Outage>&
   const auto& s = ev.scores;
   std::printf("%-5s %-9s horiz %.3f m (max %.2f)  vert %.3f m  vel %.3f m/s  roll %.3f  pitch %.3f"
               "  yaw %.3f deg  yaw(moving>2m/s) %.3f deg  scored %zu %s\n",
-              model, outages.empty() ? "gnss" : "outages", s.horizontal_rmse_m, s.horizontal_max_m,
+              model, warm.seeded ? (outages.empty() ? "warm" : "warm-out") : (outages.empty() ? "gnss" : "outages"), s.horizontal_rmse_m, s.horizontal_max_m,
               s.vertical_rmse_m, s.velocity_rmse_m_s, s.roll_rmse_deg, s.pitch_rmse_deg,
               s.yaw_rmse_deg, heading_rmse_moving_deg(data, run, 2.0), s.position_scored,
               ev.ok ? "" : ev.problem.c_str());
@@ -81,6 +93,7 @@ void report(const char* model, const DriveData& data, const std::vector<Outage>&
     }
     std::printf("  mean %.2f m  max %.2f m\n", sum / static_cast<double>(errs.size()), mx);
   }
+  return run;
 }
 
 }  // namespace
@@ -99,8 +112,14 @@ int main(int argc, char** argv) {
     toml::table reanchor = none;
     reanchor.insert_or_assign("reanchor_on_fix", true);
     if (only.empty() || only == "ins") {
-      report<InsEstimator>("ins", data, {}, none);
+      const DriveRun cold = report<InsEstimator>("ins", data, {}, none);
       report<InsEstimator>("ins", data, d.outages, none);
+      if (!cold.nav.empty()) {
+        const insd::NavState& last = cold.nav.back();
+        const WarmStart warm{true, insd::navmath::to_eigen(last.gyro_bias_rad_s),
+                             insd::navmath::to_eigen(last.accel_bias_m_s2)};
+        report<InsEstimator>("ins", data, {}, none, warm);
+      }
     }
     if (only.empty() || only == "seed") {
       report<SeedPosition>("seed", data, {}, none);

@@ -66,6 +66,7 @@ void InsEstimator::configure(const InsParams& params, const insd::SiteInfo& site
 
 void InsEstimator::reset_state() {
   kf_ = ErrorStateFilter{};
+  biases_seeded_ = false;
   rest_.reset();
   aligned_ = heading_known_ = position_known_ = at_rest_ = false;
   origin_set_ = false;
@@ -117,7 +118,8 @@ void InsEstimator::initialise_covariance() {
   // by the horizontal bias over g: dtheta_N = b_E / g, dtheta_E = -b_N / g (b in NED). Tilt and
   // accelerometer bias therefore start correlated, and whatever is learnt of one corrects the other;
   // align_tilt_sigma_deg is the leveling's error beyond that (noise, GNSS-derived acceleration).
-  const double ba0 = params_.accel_bias_init_m_s2;
+  const double ba0 = biases_seeded_ ? params_.accel_bias_seeded_m_s2 : params_.accel_bias_init_m_s2;
+  const double bg0 = biases_seeded_ ? params_.gyro_bias_seeded_rad_s : params_.gyro_bias_init_rad_s;
   const double g = earth_terms(kf_.x.nav).g_n.z();
   const Matrix3d r_nb = kf_.x.nav.q_nb.toRotationMatrix();
   Matrix3d tilt_per_bias = Matrix3d::Zero();
@@ -130,8 +132,8 @@ void InsEstimator::initialise_covariance() {
   for (int i = 0; i < 3; ++i) {
     p(kVel + i, kVel + i) = sv * sv;
     p(kPos + i, kPos + i) = 100.0;  // replaced by the first fix's own variance
-    p(kGyroBias + i, kGyroBias + i) = params_.gyro_bias_init_rad_s * params_.gyro_bias_init_rad_s;
-    p(kAccelBias + i, kAccelBias + i) = params_.accel_bias_init_m_s2 * params_.accel_bias_init_m_s2;
+    p(kGyroBias + i, kGyroBias + i) = bg0 * bg0;
+    p(kAccelBias + i, kAccelBias + i) = ba0 * ba0;
   }
 }
 

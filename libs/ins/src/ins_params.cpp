@@ -22,6 +22,10 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "1-sigma of the gyro bias before any estimate (uncalibrated MEMS)", .min = 1e-6, .max = 1.0},
     {.key = "accel_bias_init_m_s2", .type = OptionType::kFloat, .default_toml = "0.5",
      .meaning = "1-sigma of the accelerometer bias before any estimate", .min = 1e-5, .max = 5.0},
+    {.key = "gyro_bias_seeded_rad_s", .type = OptionType::kFloat, .default_toml = "0.0035",
+     .meaning = "1-sigma of the gyro bias when it starts from a saved state (turn-on repeatability)", .min = 1e-6, .max = 1.0},
+    {.key = "accel_bias_seeded_m_s2", .type = OptionType::kFloat, .default_toml = "0.05",
+     .meaning = "1-sigma of the accelerometer bias when it starts from a saved state", .min = 1e-5, .max = 5.0},
     {.key = "align_static_s", .type = OptionType::kFloat, .default_toml = "1.0",
      .meaning = "rest needed for a static alignment (s)", .min = 0.05, .max = 600.0},
     {.key = "align_speed_m_s", .type = OptionType::kFloat, .default_toml = "2.0",
@@ -99,6 +103,8 @@ insd::Status load_ins_params(const toml::table& t, InsParams& p) {
   r.read("accel_bias_walk_m_s3_sqrt_hz", p.accel_bias_walk_m_s3_sqrt_hz);
   r.read("gyro_bias_init_rad_s", p.gyro_bias_init_rad_s);
   r.read("accel_bias_init_m_s2", p.accel_bias_init_m_s2);
+  r.read("gyro_bias_seeded_rad_s", p.gyro_bias_seeded_rad_s);
+  r.read("accel_bias_seeded_m_s2", p.accel_bias_seeded_m_s2);
   r.read("align_static_s", p.align_static_s);
   r.read("align_speed_m_s", p.align_speed_m_s);
   r.read("align_tilt_sigma_deg", p.align_tilt_sigma_deg);

@@ -38,10 +38,12 @@ class InsEstimator final : public insd::Estimator {
   void output(insd::NavState& out) const override;
   void reinitialise(const insd::NavState& from) override;
 
-  // Start from biases learnt in an earlier run (state persistence), before the first sample.
+  // Start from biases learnt in an earlier run (state persistence), before the first sample; the
+  // alignment then gives them the seeded (repeatability) sigmas instead of the cold ones.
   void seed_biases(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& accel_m_s2) {
     kf_.x.gyro_bias_rad_s = gyro_rad_s;
     kf_.x.accel_bias_m_s2 = accel_m_s2;
+    biases_seeded_ = true;
   }
 
   // Introspection for tests and tools.
@@ -73,6 +75,7 @@ class InsEstimator final : public insd::Estimator {
   ErrorStateFilter kf_{};
   RestDetector rest_{};
 
+  bool biases_seeded_ = false;
   bool aligned_ = false;
   bool heading_known_ = false;
   bool position_known_ = false;

@@ -25,6 +25,10 @@ struct InsParams {
   double accel_bias_walk_m_s3_sqrt_hz = 1.0e-4;
   double gyro_bias_init_rad_s = 0.05;
   double accel_bias_init_m_s2 = 0.5;
+  // The same when the biases come from a state file an earlier run saved: what is left is the
+  // sensor's turn-on to turn-on repeatability (a few tenths of a deg/s, a few mg for MEMS).
+  double gyro_bias_seeded_rad_s = 0.0035;
+  double accel_bias_seeded_m_s2 = 0.05;
   // Alignment.
   double align_static_s = 1.0;
   double align_speed_m_s = 2.0;
