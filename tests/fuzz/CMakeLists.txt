@@ -96,6 +96,11 @@ foreach(name ${INSD_FUZZ_TARGETS})
                        LABELS fuzz TIMEOUT 120)
 endforeach()
 
+if(CMAKE_CROSSCOMPILING)
+  # The libFuzzer build is a host tool; the target build runs its corpora only (under emulation).
+  message(STATUS "fuzz: cross build; the fuzz targets run their corpora only (fuzz_*_corpus)")
+  return()
+endif()
 find_program(INSD_CLANGXX NAMES clang++ clang++-18 clang++-17 clang++-16 clang++-15 clang++-14)
 find_program(INSD_CLANG NAMES clang clang-18 clang-17 clang-16 clang-15 clang-14)
 if(NOT INSD_CLANGXX OR NOT INSD_CLANG)

@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdint>
+#include <limits>
 #include <span>
 #include <string>
 #include <thread>
@@ -101,7 +102,7 @@ int pick_at_least(double wanted, const double (&options)[N], int fallback) {
 template <std::size_t N>
 int pick_nearest(double wanted, const double (&options)[N]) {
   int best = 0;
-  double best_err = INFINITY;
+  double best_err = std::numeric_limits<double>::infinity();
   for (std::size_t i = 0; i < N; ++i) {
     const double err = std::fabs(std::log(options[i] / wanted));
     if (err < best_err) { best_err = err; best = static_cast<int>(i); }
