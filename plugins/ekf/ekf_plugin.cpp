@@ -64,6 +64,7 @@ class EkfEstimator final : public insd::Estimator {
   insd::Status configure(const insd::PluginConfig& cfg) override {
     cfg_ = insd::ekf_plugin::read_config(cfg);
     mekf_ = insd::attitude::Mekf(cfg_.mekf);
+    leveled_ = false;
     euler_ = insd::attitude::EulerEkf(cfg_.euler);
     mekf_.set_site_field(cfg_.site_field_ned_uT);
     euler_.set_site_field(cfg_.site_field_ned_uT);
@@ -89,11 +90,14 @@ class EkfEstimator final : public insd::Estimator {
     const Eigen::Vector3d gyro = insd::navmath::to_eigen(s.gyro_rad_s);
     const Eigen::Vector3d accel = insd::navmath::to_eigen(s.accel_m_s2);
     const bool accel_ok = (s.flags & insd::kImuAccelValid) != 0 && (s.flags & insd::kImuAccelSaturated) == 0;
+    const bool levelling = attitude_health().initialising;  // this sample only levels the filter
     if (cfg_.model == AttitudeModel::kEuler) {
       accel_ok ? euler_.update_imu(gyro, accel, dt_s) : euler_.update_gyro(gyro, dt_s);
     } else {
       accel_ok ? mekf_.update_imu(gyro, accel, dt_s) : mekf_.update_gyro(gyro, dt_s);
     }
+    const insd::attitude::EkfHealth& h = attitude_health();
+    if (accel_ok && !levelling && !h.initialising && !h.accel_down_weighted && !h.accel_rejected) leveled_ = true;
   }
 
   void on_mag(const insd::MagSample& s) override {
@@ -137,6 +141,10 @@ class EkfEstimator final : public insd::Estimator {
     }
   }
 
+  const insd::attitude::EkfHealth& attitude_health() const {
+    return cfg_.model == AttitudeModel::kEuler ? euler_.state().health : mekf_.state().health;
+  }
+
   void attitude_output(insd::NavState& out) const {
     const bool mag_fresh = last_mag_t_ns_ != 0 && last_imu_t_ns_ - last_mag_t_ns_ < kMagTimeout_ns;
     const insd::attitude::EkfHealth* h = nullptr;
@@ -157,8 +165,14 @@ class EkfEstimator final : public insd::Estimator {
     insd::attitude::set_estimator_name(out, "ekf");
     out.health = health_bits(*h, mag_fresh);
     out.validity = 0;
-    if (!h->initialising) out.validity |= insd::kNavAttitudeValid;
-    if (!h->initialising && h->heading_initialised && mag_fresh) out.validity |= insd::kNavHeadingValid;
+    // Levelled from the first accelerometer sample, the tilt is only as good as that sample was
+    // gravity alone: a vehicle accelerating from its first sample (|f| away from g, so every
+    // update is down-weighted) has a tilt off by the acceleration over g. The attitude is
+    // declared valid once one update has seen gravity alone, or once the INS has aligned.
+    const bool ins_aligned = cfg_.position == PositionModel::kIns && ins_.aligned();
+    if (!h->initialising && (leveled_ || ins_aligned)) out.validity |= insd::kNavAttitudeValid;
+    if ((out.validity & insd::kNavAttitudeValid) && h->heading_initialised && mag_fresh)
+      out.validity |= insd::kNavHeadingValid;
     out.accel_test_ratio = static_cast<float>(h->accel_test_ratio);
     out.mag_test_ratio = static_cast<float>(h->mag_test_ratio);
   }
@@ -173,6 +187,8 @@ class EkfEstimator final : public insd::Estimator {
     } else {
       usable ? mekf_.reset_to(q, bias) : mekf_.reset();
     }
+    // Taken over from an estimator that declared its attitude valid: levelled already.
+    leveled_ = usable && (from.validity & insd::kNavAttitudeValid) != 0;
     if (cfg_.position == PositionModel::kIns) ins_.reinitialise(from);
     if (cfg_.position == PositionModel::kSeed) seed_.reinitialise(from);
   }
@@ -243,6 +259,7 @@ class EkfEstimator final : public insd::Estimator {
   std::int64_t last_mag_t_ns_ = 0;
   insd::EstimatorState saved_{};  // what import_state() started from
   bool imported_ = false;
+  bool leveled_ = false;  // an accelerometer update has seen gravity alone (see attitude_output)
 };
 
 }  // namespace

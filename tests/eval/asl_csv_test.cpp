@@ -38,6 +38,19 @@ TEST(CsvTable, MalformedLineIsAnErrorNamingFileAndLine) {
   }
 }
 
+TEST(CsvTable, ReadsTheRecordersHexFlagColumns) {
+  TempDir d;
+  const auto f = d.write("h.csv", "#timestamp [ns],validity [hex]\n10,0x1f\n20,0x0\n30,\n");
+  constexpr std::array<ColumnRequest, 1> cols{{{"validity"}}};
+  const CsvTable t = read_csv(f, cols);
+  ASSERT_EQ(t.rows(), 3u);
+  EXPECT_DOUBLE_EQ(t.at(0, 0), 31.0);
+  EXPECT_DOUBLE_EQ(t.at(1, 0), 0.0);
+  EXPECT_TRUE(std::isnan(t.at(2, 0)));
+  const auto bad = d.write("hb.csv", "#timestamp [ns],validity [hex]\n10,0x1g\n");
+  EXPECT_THROW((void)read_csv(bad, cols), DataError);
+}
+
 TEST(CsvTable, ShortLineIsAnError) {
   TempDir d;
   const auto f = d.write("short.csv", "#timestamp [ns],a [],b []\n1,2,3\n2,3\n");

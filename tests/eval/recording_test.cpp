@@ -49,6 +49,19 @@ TEST(ReadRecording, OnlyTheQuaternionIsRequiredAndRowsWithoutAttitudeAreLeftOut)
   EXPECT_TRUE(r.imu.empty());
 }
 
+TEST(ReadRecording, WhatTheEstimatorDeclaresInvalidIsNotScored) {
+  test::TempDir d;
+  // Row 1: attitude not valid (levelling while accelerating); row 2: attitude valid, position not;
+  // row 3: both valid.
+  d.write("nav0/data.csv", "#timestamp [ns],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z [],lat [deg],validity [hex]\n"
+                           "1,1,0,0,0,45.5,0x0\n2,1,0,0,0,45.5,0x1\n3,1,0,0,0,45.5,0xf\n");
+  const Recording r = read_recording(d.path());
+  ASSERT_EQ(r.track.size(), 2u);
+  EXPECT_EQ(r.track.samples()[0].t_ns, 2);
+  EXPECT_TRUE(std::isnan(r.track.samples()[0].lla[0]));
+  EXPECT_DOUBLE_EQ(r.track.samples()[1].lla[0], 45.5);
+}
+
 TEST(ReadRecording, MissingQuaternionColumnOrNav0IsAnError) {
   test::TempDir d;
   d.write("a/nav0/data.csv", "#timestamp [ns],lat [deg]\n1,2\n");

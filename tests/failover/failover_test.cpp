@@ -257,3 +257,39 @@ TEST_F(Failover, CovarianceBlowUpWithoutTheAccelerometerSwitchesAndRecovers) {
 }
 
 }  // namespace
+
+// The ekf's attitude validity: levelled from its first accelerometer sample, the tilt is declared
+// valid only once an update has seen gravity alone. At rest that is the second sample; a body
+// accelerating from its first sample (4.5 m/s^2 forward: every update down-weighted) has a tilt
+// 25 deg off and must not call it valid until the acceleration stops.
+class EkfValidity : public ::testing::Test {
+ protected:
+  // Runs `seconds` of samples with forward specific force `accel_x_m_s2` (level body, FRD) and
+  // returns the cycle (100 Hz) at which the attitude became valid, or -1.
+  int first_valid_cycle(double accel_x_m_s2, double seconds, double then_rest_s) {
+    Plugin ekf(loader_, "ekf", "position_model = \"none\"\n");
+    const int n = static_cast<int>((seconds + then_rest_s) * kRate_hz);
+    for (int i = 0; i < n; ++i) {
+      ImuSample s{};
+      s.t_ns = static_cast<std::int64_t>(i) * 10'000'000;
+      s.flags = kImuGyroValid | kImuAccelValid;
+      const bool accelerating = i < static_cast<int>(seconds * kRate_hz);
+      s.accel_m_s2 = {accelerating ? accel_x_m_s2 : 0.0, 0.0, -9.80665};
+      ekf.estimator->on_imu(s);
+      NavState out{};
+      ekf.estimator->output(out);
+      if (out.validity & kNavAttitudeValid) return i;
+    }
+    return -1;
+  }
+  loader::PluginLoader loader_;
+};
+
+TEST_F(EkfValidity, AtRestTheAttitudeIsValidAtOnce) { EXPECT_LE(first_valid_cycle(0.0, 1.0, 0.0), 2); }
+
+TEST_F(EkfValidity, LevelledWhileAcceleratingItIsNotValidUntilGravityIsSeenAlone) {
+  // 2 s accelerating, then at rest: valid only after the acceleration ends.
+  const int first = first_valid_cycle(4.5, 2.0, 1.0);
+  EXPECT_GE(first, 200);
+  EXPECT_LE(first, 300) << "gravity alone was seen after 2 s";
+}

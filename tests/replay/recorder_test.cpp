@@ -64,6 +64,7 @@ NavState nav_from(const ImuSample& s) {
   n.att_var_rad2 = {1e-6, 2e-6, 3e-6};
   std::strncpy(n.estimator, "ekf", sizeof n.estimator);
   n.health = kHealthAtRest;
+  n.validity = kNavAttitudeValid | kNavVelocityValid | kNavPositionValid;  // all of it is scored
   return n;
 }
 

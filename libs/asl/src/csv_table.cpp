@@ -1,6 +1,7 @@
 #include "insd/asl/csv_table.hpp"
 
 #include <charconv>
+#include <cstdint>
 #include <cmath>
 #include <fstream>
 #include <limits>
@@ -44,6 +45,13 @@ bool parse_double(std::string_view s, double& out) {
     return true;
   }
   if (s.front() == '+') s.remove_prefix(1);
+  if (s.size() > 2 && s[0] == '0' && (s[1] == 'x' || s[1] == 'X')) {
+    // The recorder's flag columns (health, validity) are hex integers.
+    std::uint64_t bits = 0;
+    const auto [end, ec] = std::from_chars(s.data() + 2, s.data() + s.size(), bits, 16);
+    out = static_cast<double>(bits);
+    return ec == std::errc{} && end == s.data() + s.size() && bits <= (std::uint64_t{1} << 53);
+  }
   const auto [end, ec] = std::from_chars(s.data(), s.data() + s.size(), out);
   return ec == std::errc{} && end == s.data() + s.size();
 }

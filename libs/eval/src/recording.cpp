@@ -16,7 +16,7 @@ Recording read_recording(const std::filesystem::path& folder) {
                                             asl::kNavV + 2,     asl::kNavLla,       asl::kNavLla + 1,
                                             asl::kNavLla + 2,   asl::kNavVarAtt,    asl::kNavVarAtt + 1,
                                             asl::kNavVarAtt + 2, asl::kNavVarP,     asl::kNavVarP + 1,
-                                            asl::kNavVarP + 2};
+                                            asl::kNavVarP + 2,   asl::kNavValidity};
   std::vector<asl::ColumnRequest> req;
   for (const std::size_t i : kWanted) {
     // Only the quaternion is required: an attitude-only estimator leaves the rest empty.
@@ -35,6 +35,14 @@ Recording read_recording(const std::filesystem::path& folder) {
     s.lla = {t.at(r, 10), t.at(r, 11), t.at(r, 12)};
     s.att_var_rad2 = {t.at(r, 13), t.at(r, 14), t.at(r, 15)};
     s.pos_var_m2 = {t.at(r, 16), t.at(r, 17), t.at(r, 18)};
+    // The estimator's own validity bits, where the recording has them: what it declares invalid
+    // (an attitude before levelling, a position before the first fix) is not scored.
+    const double validity = t.at(r, 19);
+    if (std::isfinite(validity)) {
+      const auto bits = static_cast<std::uint32_t>(validity);
+      if ((bits & kNavAttitudeValid) == 0) continue;
+      if ((bits & kNavPositionValid) == 0) s.p_ned_m = s.lla = s.pos_var_m2 = kNaN3;
+    }
     if (!std::isfinite(s.q_nb[0])) continue;  // no attitude yet: nothing to score
     samples.push_back(s);
   }

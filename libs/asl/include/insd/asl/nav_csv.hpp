@@ -33,6 +33,7 @@ inline constexpr std::array<NavColumn, 38> kNavColumns{{
 // Indices into kNavColumns of the groups the reader needs.
 inline constexpr std::size_t kNavP = 0, kNavQ = 3, kNavV = 7, kNavLla = 10, kNavEuler = 13,
                              kNavGyroBias = 16, kNavAccelBias = 19, kNavVarAtt = 22, kNavVarV = 25,
-                             kNavVarP = 28, kNavUtc = 31, kNavEstimator = 32;
+                             kNavVarP = 28, kNavUtc = 31, kNavEstimator = 32,
+                             kNavValidity = 36;
 
 }  // namespace insd::asl
