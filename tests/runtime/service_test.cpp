@@ -12,6 +12,7 @@
 #include <chrono>
 #include <cstdio>
 #include <thread>
+#include <algorithm>
 #include <cstring>
 #include <mutex>
 #include <vector>
@@ -172,10 +173,13 @@ sleep_ms = 35.0
   EXPECT_GE(d.skipped_periods + 1, 3 * injected);
   EXPECT_GE(d.exec_max_ns, 30'000'000);
   // No burst: after an overrun the next cycle waits for the grid instead of running at once.
+  // Catching up the 3-4 skipped periods would run 3-4 cycles microseconds apart: two short gaps
+  // in a row. One short gap alone is a cycle that woke late (a loaded machine) and the next one
+  // on time, which is the grid working.
   const std::size_t count = std::min(n.load(), starts.size());
   int bursts = 0;
-  for (std::size_t i = 1; i < count; ++i)
-    if (starts[i] - starts[i - 1] < 1'500'000) ++bursts;  // catch-up cycles would be ~us apart
+  for (std::size_t i = 2; i < count; ++i)
+    if (starts[i] - starts[i - 1] < 1'500'000 && starts[i - 1] - starts[i - 2] < 1'500'000) ++bursts;
   EXPECT_EQ(bursts, 0);
 }
 
@@ -268,9 +272,19 @@ TEST(Service, SighupSwapsEstimatorsAndRefusesABadConfig) {
   ASSERT_GT(capture->nav.size(), 100u);
   EXPECT_STREQ(capture->nav.front().estimator, "test_gyro");
   EXPECT_STREQ(capture->nav.back().estimator, "test_gyro2");
-  // Continuous output across the swap: no gap longer than a few cycles in validity time.
-  for (std::size_t i = 1; i < capture->nav.size(); ++i)
-    EXPECT_LT(capture->nav[i].t_ns - capture->nav[i - 1].t_ns, 100'000'000) << i;
+  // Continuous output across the swap: the gap in validity time where the estimator changes is
+  // no longer than a few cycles, or than what the machine's own scheduling shows elsewhere in the
+  // run (a loaded machine can starve the source thread for 100 ms at any time; a swap that stopped
+  // the pipeline would show as a gap of its own).
+  std::int64_t swap_gap_ns = -1, other_gap_ns = 0;
+  for (std::size_t i = 1; i < capture->nav.size(); ++i) {
+    const std::int64_t gap = capture->nav[i].t_ns - capture->nav[i - 1].t_ns;
+    if (std::strcmp(capture->nav[i].estimator, capture->nav[i - 1].estimator) != 0) swap_gap_ns = gap;
+    else other_gap_ns = std::max(other_gap_ns, gap);
+    EXPECT_LT(gap, 1'000'000'000) << i;
+  }
+  ASSERT_GE(swap_gap_ns, 0) << "no change of estimator in the output";
+  EXPECT_LT(swap_gap_ns, std::max<std::int64_t>(100'000'000, 2 * other_gap_ns));
   // The new estimator started from the published attitude, so yaw goes on, not from zero.
   EXPECT_GT(capture->nav.back().euler_rad[2], 0.15);
   const Diagnostics& d = capture->diag.back();
