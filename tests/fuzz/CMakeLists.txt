@@ -15,7 +15,7 @@ if(INSD_CONCURRENCY_ONLY)
   return()
 endif()
 
-set(INSD_FUZZ_TARGETS nmea nmea_log asl_csv dataset config candump can_frames)
+set(INSD_FUZZ_TARGETS nmea nmea_log asl_csv dataset config candump can_frames state_file)
 set(fuzz_libs_nmea insd_nmea)
 set(fuzz_libs_nmea_log insd_asl insd_nmea)
 set(fuzz_libs_asl_csv insd_asl)
@@ -61,6 +61,11 @@ function(fuzz_target exe name)
   if(name STREQUAL "config")
     target_compile_definitions(${exe} PRIVATE INSD_FUZZ_PLUGIN_DIR="${fuzz_plugin_dir}")
     add_dependencies(${exe} ${stub_targets})
+  endif()
+  if(name STREQUAL "state_file")
+    # The state store alone (its library, insd_state, brings the loader and the config with it).
+    target_sources(${exe} PRIVATE ${CMAKE_SOURCE_DIR}/runtime/core/src/state_store.cpp)
+    target_include_directories(${exe} PRIVATE ${CMAKE_SOURCE_DIR}/runtime/core/include)
   endif()
   if(name STREQUAL "candump")
     target_link_libraries(${exe} PRIVATE spdlog::spdlog)
@@ -108,7 +113,7 @@ if(NOT INSD_CLANGXX OR NOT INSD_CLANG)
   return()
 endif()
 
-# Seconds of fuzzing per target in ctest: 7 targets x 12 s, two at a time under ctest -j2, keeps
+# Seconds of fuzzing per target in ctest: 8 targets x 12 s, two at a time under ctest -j2, keeps
 # the whole set near a minute of make test. Raise it for a longer local run, or run the binaries
 # by hand (README.md).
 set(INSD_FUZZ_SECONDS 12 CACHE STRING "seconds each fuzz_<name> ctest run fuzzes")

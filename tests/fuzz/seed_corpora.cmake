@@ -70,6 +70,6 @@ foreach(f ${configs})
 endforeach()
 
 # Every target gets a folder, even with no data, so the drivers always have something to read.
-foreach(t nmea nmea_log asl_csv dataset config candump can_frames)
+foreach(t nmea nmea_log asl_csv dataset config candump can_frames state_file)
   file(MAKE_DIRECTORY ${OUT_DIR}/${t})
 endforeach()

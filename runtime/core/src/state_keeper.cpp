@@ -28,22 +28,6 @@ void copy_name(char (&dst)[kEstimatorNameLen], const char* src) {
   std::memset(dst + n, 0, kEstimatorNameLen - n);
 }
 
-bool finite3(const Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
-
-// A saved state that holds NaN or absurd values is not "learnt": refuse it whatever its CRC says.
-std::string implausible(const EstimatorState& s) {
-  if ((s.valid & kStateGyroBias) && (!finite3(s.gyro_bias_rad_s) || std::abs(s.gyro_bias_rad_s[0]) > 1.0 ||
-                                     std::abs(s.gyro_bias_rad_s[1]) > 1.0 || std::abs(s.gyro_bias_rad_s[2]) > 1.0))
-    return "gyro bias not finite or beyond 1 rad/s";
-  if ((s.valid & kStateAccelBias) && (!finite3(s.accel_bias_m_s2) || std::abs(s.accel_bias_m_s2[0]) > 5.0 ||
-                                      std::abs(s.accel_bias_m_s2[1]) > 5.0 || std::abs(s.accel_bias_m_s2[2]) > 5.0))
-    return "accelerometer bias not finite or beyond 5 m/s^2";
-  if ((s.valid & kStateMagReference) && !(s.mag_ref_norm_uT > 1.0 && s.mag_ref_norm_uT < 1000.0 &&
-                                          std::abs(s.mag_ref_dip_rad) <= M_PI / 2))
-    return "magnetic reference out of range";
-  return {};
-}
-
 }  // namespace
 
 std::string imu_identity(std::string_view plugin, std::string_view name, const toml::table& options) {
@@ -107,7 +91,7 @@ int StateKeeper::restore(Estimator* primary, const std::string& primary_name, Es
       spdlog::warn("state file {}: {}; estimator {} starts cold", p_.path, why, name);
       return;
     }
-    if (std::string bad = implausible(saved->state); !bad.empty()) {
+    if (std::string bad = implausible_state(saved->state); !bad.empty()) {
       spdlog::warn("state file {} refused for estimator {}: {}; it starts cold", p_.path, name, bad);
       return;
     }

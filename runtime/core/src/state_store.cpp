@@ -6,6 +6,7 @@
 
 #include <array>
 #include <cerrno>
+#include <cmath>
 #include <cstddef>
 #include <cstring>
 #include <type_traits>
@@ -48,6 +49,12 @@ std::string get(const char (&src)[N]) {
   return std::string(src, strnlen(src, N));
 }
 
+// put() always leaves a terminator; a field without one was not written by insd.
+template <std::size_t N>
+bool terminated(const char (&src)[N]) {
+  return strnlen(src, N) < N;
+}
+
 std::string errno_text(int e) { return std::strerror(e); }
 
 // Writes all of `bytes` or fails (a short write on a full disk is an error, not a success).
@@ -64,6 +71,8 @@ bool write_all(int fd, std::string_view bytes) {
   }
   return true;
 }
+
+bool finite3(const Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 
 std::string parent_dir(const std::string& path) {
   const auto slash = path.find_last_of('/');
@@ -129,6 +138,10 @@ std::string decode_state_file(std::string_view bytes, StateFile& out) {
   std::memset(zeroed.data() + offsetof(Image, crc), 0, sizeof img.crc);
   if (crc32(zeroed) != img.crc) return "corrupt: checksum mismatch";
   if (img.count > kSavedEstimators) return "corrupt: " + std::to_string(img.count) + " entries";
+  bool names_ok = terminated(img.source);
+  for (std::uint32_t i = 0; i < img.count; ++i)
+    names_ok = names_ok && terminated(img.entries[i].plugin) && terminated(img.entries[i].version);
+  if (!names_ok) return "corrupt: a name without its terminator";
   out = StateFile{};
   out.source = get(img.source);
   out.saved_utc_ns = img.saved_utc_ns;
@@ -217,6 +230,19 @@ const SavedEstimator* find_saved(const StateFile& file, std::string_view plugin,
   why = "no state for estimator " + std::string(plugin) + " " + std::string(version) +
         " (the file has " + (has.empty() ? std::string("none") : has) + ")";
   return nullptr;
+}
+
+std::string implausible_state(const EstimatorState& s) {
+  if ((s.valid & kStateGyroBias) && (!finite3(s.gyro_bias_rad_s) || std::abs(s.gyro_bias_rad_s[0]) > 1.0 ||
+                                     std::abs(s.gyro_bias_rad_s[1]) > 1.0 || std::abs(s.gyro_bias_rad_s[2]) > 1.0))
+    return "gyro bias not finite or beyond 1 rad/s";
+  if ((s.valid & kStateAccelBias) && (!finite3(s.accel_bias_m_s2) || std::abs(s.accel_bias_m_s2[0]) > 5.0 ||
+                                      std::abs(s.accel_bias_m_s2[1]) > 5.0 || std::abs(s.accel_bias_m_s2[2]) > 5.0))
+    return "accelerometer bias not finite or beyond 5 m/s^2";
+  if ((s.valid & kStateMagReference) && !(s.mag_ref_norm_uT > 1.0 && s.mag_ref_norm_uT < 1000.0 &&
+                                          std::abs(s.mag_ref_dip_rad) <= M_PI / 2))
+    return "magnetic reference out of range";
+  return {};
 }
 
 }  // namespace insd::core

@@ -54,6 +54,10 @@ std::string read_state_file(const std::string& path, StateFile& out);
 const SavedEstimator* find_saved(const StateFile& file, std::string_view plugin,
                                  std::string_view version, std::string& why);
 
+// Why a decoded state is not a learnt one (NaN, or biases / field reference beyond what any
+// sensor has), or "": checked before an estimator is given it, whatever the file's CRC says.
+std::string implausible_state(const EstimatorState& s);
+
 // IEEE 802.3 CRC-32 (the zlib/PNG one), for the file's integrity check.
 std::uint32_t crc32(std::string_view bytes);
 
