@@ -64,6 +64,9 @@ set(CPACK_DEBIAN_FILE_NAME DEB-DEFAULT)
 set(CPACK_DEBIAN_PACKAGE_SECTION misc)
 set(CPACK_DEBIAN_PACKAGE_HOMEPAGE "file:///usr/share/doc/insd/README.md")
 set(CPACK_DEBIAN_COMPRESSION_TYPE gzip)  # fast to build in the package test
+# Installed binaries without their debug info (it stays in the build tree): a RelWithDebInfo
+# arm64 package is 4x larger with it, on a board's SD card.
+set(CPACK_STRIP_FILES ON)
 set(CPACK_DEBIAN_PACKAGE_CONTROL_EXTRA
   ${CMAKE_BINARY_DIR}/deploy/debian/conffiles ${CMAKE_BINARY_DIR}/deploy/debian/postinst
   ${CMAKE_BINARY_DIR}/deploy/debian/postrm)

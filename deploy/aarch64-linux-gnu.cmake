@@ -12,6 +12,7 @@ set(CMAKE_LIBRARY_ARCHITECTURE aarch64-linux-gnu)
 
 set(CMAKE_C_COMPILER aarch64-linux-gnu-gcc)
 set(CMAKE_CXX_COMPILER aarch64-linux-gnu-g++)
+set(CMAKE_STRIP aarch64-linux-gnu-strip)  # CPack strips the package's binaries with the target's
 
 # Search only the target's library folders for libraries and packages, only the host for programs
 # (idlc, the Cyclone IDL compiler, runs at build time: it must be the host's /usr/bin/idlc).

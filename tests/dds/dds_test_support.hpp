@@ -173,9 +173,11 @@ struct Child {
   }
 };
 
-// Cross builds: the arm64 program starts behind the emulator ctest names (INSD_TEST_EXEC_WRAPPER).
-inline std::unique_ptr<Child> spawn_process(std::vector<std::string> args, bool capture_stderr = false) {
-  std::istringstream wrapper(env_or("INSD_TEST_EXEC_WRAPPER", ""));
+// Cross builds: a program of this build starts behind the emulator ctest names
+// (INSD_TEST_EXEC_WRAPPER); a host program (a shell script) with host_program = true starts as is.
+inline std::unique_ptr<Child> spawn_process(std::vector<std::string> args, bool capture_stderr = false,
+                                            bool host_program = false) {
+  std::istringstream wrapper(host_program ? std::string{} : env_or("INSD_TEST_EXEC_WRAPPER", ""));
   std::vector<std::string> words;
   for (std::string w; wrapper >> w;) words.push_back(w);
   args.insert(args.begin(), words.begin(), words.end());

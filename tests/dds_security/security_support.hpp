@@ -45,7 +45,8 @@ inline const Pki& pki() {
     std::string tmpl = (std::filesystem::temp_directory_path() / "insd_pki_XXXXXX").string();
     if (mkdtemp(tmpl.data()) == nullptr) return made;
     const std::string script = env_or("INSD_SOURCE_DIR", INSD_TEST_SOURCE_DIR) + "/deploy/dds-security/make-test-pki.sh";
-    auto child = spawn_process({"/bin/sh", script, tmpl, "--namespace", made.ns, "--days", "2"}, true);
+    auto child = spawn_process({"/bin/sh", script, tmpl, "--namespace", made.ns, "--days", "2"}, true,
+                               /*host_program=*/true);
     if (child->wait_for(std::chrono::seconds(120)) && child->succeeded()) {
       made.dir = tmpl;
     } else {
