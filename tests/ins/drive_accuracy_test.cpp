@@ -15,7 +15,6 @@
 #include "drive_runner.hpp"
 #include "insd/ins/ins_estimator.hpp"
 #include "insd/ins/seed_position.hpp"
-#include "insd/navmath/rotation.hpp"
 
 namespace insd::ins::testing {
 namespace {
@@ -48,14 +47,9 @@ struct Result {
   double yaw_moving_deg = kNaN;
 };
 
-struct Biases {
-  Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accel_m_s2 = Eigen::Vector3d::Zero();
-};
-
 template <typename Est>
 Result run_one(const DriveData& data, const std::vector<Outage>& outages,
-               const Biases* seed = nullptr, Biases* learnt = nullptr) {
+               const LearntBiases* seed = nullptr, LearntBiases* learnt = nullptr) {
   Est est;
   const toml::table none;
   const PluginConfig cfg{none, "test", "", asl::site_info_of(data.info)};
@@ -64,10 +58,7 @@ Result run_one(const DriveData& data, const std::vector<Outage>& outages,
     if (seed != nullptr) est.seed_biases(seed->gyro_rad_s, seed->accel_m_s2);
   }
   const DriveRun run = run_drive(est, data, outages);
-  if (learnt != nullptr && !run.nav.empty()) {
-    learnt->gyro_rad_s = navmath::to_eigen(run.nav.back().gyro_bias_rad_s);
-    learnt->accel_m_s2 = navmath::to_eigen(run.nav.back().accel_bias_m_s2);
-  }
+  if (learnt != nullptr) *learnt = final_biases(run);
   Result r;
   const eval::Evaluation ev = score(data, run);
   EXPECT_TRUE(ev.ok) << ev.problem;
@@ -81,7 +72,7 @@ class NavegoDrive : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
     const DriveData data = load_drive(data_dir() / "nav" / "navego_synthetic_adis16405");
-    Biases learnt;
+    LearntBiases learnt;
     with_gnss_ = std::make_unique<Result>(run_one<InsEstimator>(data, {}, nullptr, &learnt));
     warm_ = std::make_unique<Result>(run_one<InsEstimator>(data, {}, &learnt));
     with_outages_ = std::make_unique<Result>(run_one<InsEstimator>(data, kOutages));

@@ -40,6 +40,14 @@ bool in_outage(std::int64_t t_ns, std::int64_t t0_ns, const std::vector<Outage>&
 
 }  // namespace
 
+LearntBiases final_biases(const DriveRun& run) {
+  LearntBiases b;
+  if (run.nav.empty()) return b;
+  b.gyro_rad_s = navmath::to_eigen(run.nav.back().gyro_bias_rad_s);
+  b.accel_m_s2 = navmath::to_eigen(run.nav.back().accel_bias_m_s2);
+  return b;
+}
+
 DriveRun run_drive(Estimator& est, const DriveData& data, const std::vector<Outage>& outages) {
   DriveRun run;
   run.track.reserve(data.imu.size());

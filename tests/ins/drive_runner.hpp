@@ -7,6 +7,8 @@
 #include <utility>
 #include <vector>
 
+#include <Eigen/Core>
+
 #include "insd/asl/asl_streams.hpp"
 #include "insd/asl/dataset_info.hpp"
 #include "insd/asl/nmea_log.hpp"
@@ -37,6 +39,13 @@ struct DriveRun {
 
 // Runs the estimator (already configured) over the drive.
 DriveRun run_drive(Estimator& estimator, const DriveData& data, const std::vector<Outage>& outages);
+
+// The biases a run ended with: what the state file carries into the next run (a warm start).
+struct LearntBiases {
+  Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_m_s2 = Eigen::Vector3d::Zero();
+};
+LearntBiases final_biases(const DriveRun& run);  // zero when the run has no output
 
 struct OutageError {
   double horizontal_m = 0.0;  // at the end of the outage, before the first fix after it

@@ -24,17 +24,9 @@ struct Drive {
   std::vector<Outage> outages;
 };
 
-// A warm start: the biases a first run ended with, as the state file would carry them into the
-// next run (insd's [runtime] state_file), seeded before the second run's first sample.
-struct WarmStart {
-  bool seeded = false;
-  Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d::Zero();
-};
-
 template <typename Est>
 DriveRun report(const char* model, const DriveData& data, const std::vector<Outage>& outages,
-                const toml::table& options, const WarmStart& warm = {}) {
+                const toml::table& options, const LearntBiases* warm = nullptr) {
   Est est;
   const insd::PluginConfig cfg{options, "report", "", insd::asl::site_info_of(data.info)};
   if (auto st = est.configure(cfg); !st) {
@@ -42,7 +34,7 @@ DriveRun report(const char* model, const DriveData& data, const std::vector<Outa
     return {};
   }
   if constexpr (std::is_same_v<Est, InsEstimator>) {
-    if (warm.seeded) est.seed_biases(warm.gyro_bias_rad_s, warm.accel_bias_m_s2);
+    if (warm != nullptr) est.seed_biases(warm->gyro_rad_s, warm->accel_m_s2);
   }
   const DriveRun run = run_drive(est, data, outages);
   if (const char* dump = std::getenv("INS_DUMP"); dump != nullptr && outages.empty()) {
@@ -77,7 +69,7 @@ DriveRun report(const char* model, const DriveData& data, const std::vector<Outa
   const auto& s = ev.scores;
   std::printf("%-5s %-9s horiz %.3f m (max %.2f)  vert %.3f m  vel %.3f m/s  roll %.3f  pitch %.3f"
               "  yaw %.3f deg  yaw(moving>2m/s) %.3f deg  scored %zu %s\n",
-              model, warm.seeded ? (outages.empty() ? "warm" : "warm-out") : (outages.empty() ? "gnss" : "outages"), s.horizontal_rmse_m, s.horizontal_max_m,
+              model, warm != nullptr ? (outages.empty() ? "warm" : "warm-out") : (outages.empty() ? "gnss" : "outages"), s.horizontal_rmse_m, s.horizontal_max_m,
               s.vertical_rmse_m, s.velocity_rmse_m_s, s.roll_rmse_deg, s.pitch_rmse_deg,
               s.yaw_rmse_deg, heading_rmse_moving_deg(data, run, 2.0), s.position_scored,
               ev.ok ? "" : ev.problem.c_str());
@@ -115,10 +107,8 @@ int main(int argc, char** argv) {
       const DriveRun cold = report<InsEstimator>("ins", data, {}, none);
       report<InsEstimator>("ins", data, d.outages, none);
       if (!cold.nav.empty()) {
-        const insd::NavState& last = cold.nav.back();
-        const WarmStart warm{true, insd::navmath::to_eigen(last.gyro_bias_rad_s),
-                             insd::navmath::to_eigen(last.accel_bias_m_s2)};
-        report<InsEstimator>("ins", data, {}, none, warm);
+        const LearntBiases warm = final_biases(cold);  // the state file's biases: a warm start
+        report<InsEstimator>("ins", data, {}, none, &warm);
       }
     }
     if (only.empty() || only == "seed") {
