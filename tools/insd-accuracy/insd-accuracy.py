@@ -170,14 +170,18 @@ def main():
             with open(cfg, "w") as f:
                 f.write(config_text(folder, est, rec, state))
             rc, cpu_s = run_insd(insd, cfg, log)
-            if variant == "warm" and rc == 0:
-                with open(log) as f:
-                    if "starts from its state" not in f.read():
-                        print(f"insd-accuracy: warm run of {name} did not start from the saved state; see {log}")
             label = f"{est} {variant}" if variant else est
             row = {"dataset": f"{group}/{name}", "group": group, "estimator": label, "data_s": round(seconds, 3),
                    "cpu_s": round(cpu_s, 3), "cpu_per_data_s": round(cpu_s / seconds, 5) if seconds > 0 else None}
-            if rc != 0:
+            warm_but_cold = False
+            if variant == "warm" and rc == 0:
+                with open(log) as f:
+                    warm_but_cold = "starts from its state" not in f.read()
+            if warm_but_cold:
+                # A cold run under the warm label would be a wrong row, not a worse one.
+                row["error"] = f"the warm run did not start from the saved state (see {log})"
+                failures += 1
+            elif rc != 0:
                 with open(log) as f:
                     tail = f.read().strip().splitlines()[-3:]
                 row["error"] = f"insd exit {rc}: " + " / ".join(tail)
