@@ -64,8 +64,8 @@ class EkfEstimator final : public insd::Estimator {
   insd::Status configure(const insd::PluginConfig& cfg) override {
     cfg_ = insd::ekf_plugin::read_config(cfg);
     mekf_ = insd::attitude::Mekf(cfg_.mekf);
-    leveled_ = false;
     euler_ = insd::attitude::EulerEkf(cfg_.euler);
+    leveled_ = false;
     mekf_.set_site_field(cfg_.site_field_ned_uT);
     euler_.set_site_field(cfg_.site_field_ned_uT);
     if (cfg_.position == PositionModel::kIns) {

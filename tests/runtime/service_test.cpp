@@ -9,10 +9,10 @@
 #include <unistd.h>
 
 #include <atomic>
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <thread>
-#include <algorithm>
 #include <cstring>
 #include <mutex>
 #include <vector>

@@ -132,8 +132,8 @@ void MbedFrameAssembler::try_emit(Open& s, Output& out) {
   last_t_ns_ = imu.t_ns;
   s.t_ns = imu.t_ns;
   // The frames carry floats; records carry doubles.
-  imu.gyro_rad_s = {double{s.gyro.x}, double{s.gyro.y}, double{s.gyro.z}};
-  imu.accel_m_s2 = {double{s.accel.x}, double{s.accel.y}, double{s.accel.z}};
+  imu.gyro_rad_s = {static_cast<double>(s.gyro.x), static_cast<double>(s.gyro.y), static_cast<double>(s.gyro.z)};
+  imu.accel_m_s2 = {static_cast<double>(s.accel.x), static_cast<double>(s.accel.y), static_cast<double>(s.accel.z)};
   imu.counter = counter32_base_ + s.counter;
   imu.source_id = source_id_;
   imu.flags = kImuGyroValid | kImuAccelValid;
@@ -151,7 +151,7 @@ void MbedFrameAssembler::try_emit(Open& s, Output& out) {
 void MbedFrameAssembler::emit_mag(Open& s, Output& out) {
   MagSample m;
   m.t_ns = s.t_ns;
-  m.mag_uT = {double{s.mag.x}, double{s.mag.y}, double{s.mag.z}};
+  m.mag_uT = {static_cast<double>(s.mag.x), static_cast<double>(s.mag.y), static_cast<double>(s.mag.z)};
   m.counter = counter32_base_ + s.counter;
   m.source_id = source_id_;
   m.flags = kMagValid | (s.time.mag_saturated ? kMagSaturated : 0);

@@ -4,8 +4,8 @@
 // field without the leading '#' and without the bracketed unit. Columns are looked up by name, so
 // extra columns and any order are accepted. Values go through std::from_chars ("nan" is a value,
 // an empty field is NaN: the recorder leaves unknown values empty; "0x.." is a hex integer, the
-// recorder's flag columns). A row that is not numbers, or
-// has fewer fields than the header, is an error naming the file and line; a row whose timestamp is
+// recorder's flag columns). A row that is not numbers, or has fewer fields than the header, is an
+// error naming the file and line; a row whose timestamp is
 // NaN or not after the previous row's is counted in ReadStats and skipped, so one glitch in a
 // recording does not throw the rest away.
 #pragma once
