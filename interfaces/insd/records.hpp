@@ -64,6 +64,7 @@ enum GnssFlags : std::uint8_t {
   kGnssHasVelocity = 1u << 0,   // speed and course are known
   kGnssHasUtcDate = 1u << 1,    // utc_ns includes a date (RMC/ZDA), not only time of day
   kGnssDifferential = 1u << 2,  // DGPS/SBAS/RTK
+  kGnssHasVerticalVelocity = 1u << 3,  // vel_down_m_s is known (u-blox PUBX,00; no standard sentence has it)
 };
 
 struct GnssFix {
@@ -75,6 +76,7 @@ struct GnssFix {
   double alt_msl_m = kNaN;  // height above mean sea level (GGA altitude)
   double speed_m_s = kNaN;  // speed over ground
   double course_deg = kNaN; // course over ground, from true north, clockwise
+  double vel_down_m_s = kNaN;  // vertical velocity, positive down (NED)
   float hdop = std::numeric_limits<float>::quiet_NaN();
   float vdop = std::numeric_limits<float>::quiet_NaN();
   float pdop = std::numeric_limits<float>::quiet_NaN();

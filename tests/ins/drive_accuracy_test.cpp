@@ -40,6 +40,12 @@ constexpr double kOutageRunHorizontalM = 0.79;  // 0.722
 constexpr double kWarmRollDeg = 0.077;    // 0.070
 constexpr double kWarmPitchDeg = 0.087;   // 0.079
 constexpr double kWarmVerticalM = 0.87;   // 0.787
+// What-if: the same cold run with the GNSS vertical velocity NaveGo's filter had (truth + 0.05 m/s
+// noise on every fix, as a u-blox receiver's PUBX,00 would bring it): pitch then meets NaveGo's
+// 0.28 deg from a cold start, and the vertical drops by a third (0.588 m), still above its 0.44 m.
+constexpr double kVdPitchDeg = 0.092;     // 0.083
+constexpr double kVdVerticalM = 0.65;     // 0.588
+constexpr double kVdSigmaMS = 0.05;
 
 struct Result {
   eval::Scores scores;
@@ -49,7 +55,8 @@ struct Result {
 
 template <typename Est>
 Result run_one(const DriveData& data, const std::vector<Outage>& outages,
-               const LearntBiases* seed = nullptr, LearntBiases* learnt = nullptr) {
+               const LearntBiases* seed = nullptr, LearntBiases* learnt = nullptr,
+               double vel_down_sigma_m_s = 0.0) {
   Est est;
   const toml::table none;
   const PluginConfig cfg{none, "test", "", asl::site_info_of(data.info)};
@@ -57,7 +64,7 @@ Result run_one(const DriveData& data, const std::vector<Outage>& outages,
   if constexpr (std::is_same_v<Est, InsEstimator>) {
     if (seed != nullptr) est.seed_biases(seed->gyro_rad_s, seed->accel_m_s2);
   }
-  const DriveRun run = run_drive(est, data, outages);
+  const DriveRun run = run_drive_with_vertical_velocity(est, data, outages, vel_down_sigma_m_s);
   if (learnt != nullptr) *learnt = final_biases(run);
   Result r;
   const eval::Evaluation ev = score(data, run);
@@ -77,18 +84,20 @@ class NavegoDrive : public ::testing::Test {
     warm_ = std::make_unique<Result>(run_one<InsEstimator>(data, {}, &learnt));
     with_outages_ = std::make_unique<Result>(run_one<InsEstimator>(data, kOutages));
     seed_outages_ = std::make_unique<Result>(run_one<SeedPosition>(data, kOutages));
+    with_vd_ = std::make_unique<Result>(run_one<InsEstimator>(data, {}, nullptr, nullptr, kVdSigmaMS));
   }
   static void TearDownTestSuite() {
     with_gnss_.reset();
     warm_.reset();
     with_outages_.reset();
     seed_outages_.reset();
+    with_vd_.reset();
   }
-  static std::unique_ptr<Result> with_gnss_, warm_, with_outages_, seed_outages_;
+  static std::unique_ptr<Result> with_gnss_, warm_, with_outages_, seed_outages_, with_vd_;
 };
 
 std::unique_ptr<Result> NavegoDrive::with_gnss_, NavegoDrive::warm_, NavegoDrive::with_outages_,
-    NavegoDrive::seed_outages_;
+    NavegoDrive::seed_outages_, NavegoDrive::with_vd_;
 
 double mean_of(const std::vector<OutageError>& e) {
   double s = 0.0;
@@ -125,6 +134,15 @@ TEST_F(NavegoDrive, AWarmStartFromSavedBiasesBeatsNavegosAttitude) {
   // 0.5 m/s^2 accelerometer bias to learn while accelerating): the warm start removes most of it.
   EXPECT_LT(w.pitch_rmse_deg, 0.5 * with_gnss_->scores.pitch_rmse_deg);
   EXPECT_LT(w.horizontal_rmse_m, kHorizontalM);
+}
+
+TEST_F(NavegoDrive, AGnssVerticalVelocityFixesPitchFromAColdStartAndTheVertical) {
+  const eval::Scores& v = with_vd_->scores;
+  EXPECT_LT(v.pitch_rmse_deg, kVdPitchDeg);
+  EXPECT_LT(v.pitch_rmse_deg, 0.28);  // NaveGo's, which had this information
+  EXPECT_LT(v.vertical_rmse_m, kVdVerticalM);
+  EXPECT_LT(v.vertical_rmse_m, 0.7 * with_gnss_->scores.vertical_rmse_m);
+  EXPECT_LT(v.horizontal_rmse_m, kHorizontalM);
 }
 
 TEST_F(NavegoDrive, DeadReckonsThroughThirtySecondOutages) {

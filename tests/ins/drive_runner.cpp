@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdlib>
+#include <random>
 
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
@@ -49,6 +50,27 @@ LearntBiases final_biases(const DriveRun& run) {
 }
 
 DriveRun run_drive(Estimator& est, const DriveData& data, const std::vector<Outage>& outages) {
+  return run_drive_with_vertical_velocity(est, data, outages, 0.0);
+}
+
+DriveRun run_drive_with_vertical_velocity(Estimator& est, const DriveData& data,
+                                          const std::vector<Outage>& outages, double sigma_m_s) {
+  std::mt19937 rng(20261217);
+  std::normal_distribution<double> noise(0.0, sigma_m_s > 0.0 ? sigma_m_s : 1.0);
+  // The nav drives' nmea.log stamps each burst 50 ms after its epoch.
+  constexpr std::int64_t kEpochToReceive_ns = 50'000'000;
+  auto deliver = [&](GnssFix f) {
+    if (sigma_m_s > 0.0 && f.fix_type != FixType::kNone) {
+      const std::int64_t epoch = f.t_ns - kEpochToReceive_ns;
+      auto it = std::lower_bound(data.truth.begin(), data.truth.end(), epoch,
+                                 [](const eval::TruthSample& t, std::int64_t v) { return t.t_ns < v; });
+      if (it != data.truth.end() && std::isfinite(it->v_ned_m_s[2])) {
+        f.vel_down_m_s = it->v_ned_m_s[2] + noise(rng);
+        f.flags |= kGnssHasVerticalVelocity;
+      }
+    }
+    est.on_gnss(f);
+  };
   DriveRun run;
   run.track.reserve(data.imu.size());
   run.nav.reserve(data.imu.size());
@@ -64,10 +86,10 @@ DriveRun run_drive(Estimator& est, const DriveData& data, const std::vector<Outa
       // A burst's sentences share their reception time: the epoch is complete after the last.
       for (; ig < data.nmea.size() && data.nmea[ig].t_ns == t; ++ig) {
         if (drop) continue;
-        if (auto f = fixes.feed(data.nmea[ig].sentence, t)) est.on_gnss(*f);
+        if (auto f = fixes.feed(data.nmea[ig].sentence, t)) deliver(*f);
       }
       if (!drop) {
-        if (auto f = fixes.poll(t, true)) est.on_gnss(*f);
+        if (auto f = fixes.poll(t, true)) deliver(*f);
       }
     }
     est.on_imu(s);

@@ -40,6 +40,12 @@ struct DriveRun {
 // Runs the estimator (already configured) over the drive.
 DriveRun run_drive(Estimator& estimator, const DriveData& data, const std::vector<Outage>& outages);
 
+// A what-if, for comparing with filters that were given more than the drive's NMEA carries: every
+// fix also gets a vertical velocity, the truth's at the fix's epoch plus white noise of
+// `sigma_m_s` (fixed seed), as a receiver sending PUBX,00 would give it.
+DriveRun run_drive_with_vertical_velocity(Estimator& estimator, const DriveData& data,
+                                          const std::vector<Outage>& outages, double sigma_m_s);
+
 // The biases a run ended with: what the state file carries into the next run (a warm start).
 struct LearntBiases {
   Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();

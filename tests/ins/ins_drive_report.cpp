@@ -26,7 +26,8 @@ struct Drive {
 
 template <typename Est>
 DriveRun report(const char* model, const DriveData& data, const std::vector<Outage>& outages,
-                const toml::table& options, const LearntBiases* warm = nullptr) {
+                const toml::table& options, const LearntBiases* warm = nullptr,
+                double what_if_vel_down_sigma_m_s = 0.0) {
   Est est;
   const insd::PluginConfig cfg{options, "report", "", insd::asl::site_info_of(data.info)};
   if (auto st = est.configure(cfg); !st) {
@@ -36,7 +37,7 @@ DriveRun report(const char* model, const DriveData& data, const std::vector<Outa
   if constexpr (std::is_same_v<Est, InsEstimator>) {
     if (warm != nullptr) est.seed_biases(warm->gyro_rad_s, warm->accel_m_s2);
   }
-  const DriveRun run = run_drive(est, data, outages);
+  const DriveRun run = run_drive_with_vertical_velocity(est, data, outages, what_if_vel_down_sigma_m_s);
   if (const char* dump = std::getenv("INS_DUMP"); dump != nullptr && outages.empty()) {
     // Errors once a second, for looking at convergence: t roll pitch yaw (deg) horiz vert (m).
     std::FILE* f = std::fopen((std::string(dump) + "_" + model + ".txt").c_str(), "a");
@@ -69,7 +70,10 @@ DriveRun report(const char* model, const DriveData& data, const std::vector<Outa
   const auto& s = ev.scores;
   std::printf("%-5s %-9s horiz %.3f m (max %.2f)  vert %.3f m  vel %.3f m/s  roll %.3f  pitch %.3f"
               "  yaw %.3f deg  yaw(moving>2m/s) %.3f deg  scored %zu %s\n",
-              model, warm != nullptr ? (outages.empty() ? "warm" : "warm-out") : (outages.empty() ? "gnss" : "outages"), s.horizontal_rmse_m, s.horizontal_max_m,
+              model,
+              what_if_vel_down_sigma_m_s > 0.0 ? (warm != nullptr ? "warm+vD" : "gnss+vD")
+              : warm != nullptr ? (outages.empty() ? "warm" : "warm-out") : (outages.empty() ? "gnss" : "outages"),
+              s.horizontal_rmse_m, s.horizontal_max_m,
               s.vertical_rmse_m, s.velocity_rmse_m_s, s.roll_rmse_deg, s.pitch_rmse_deg,
               s.yaw_rmse_deg, heading_rmse_moving_deg(data, run, 2.0), s.position_scored,
               ev.ok ? "" : ev.problem.c_str());
@@ -109,6 +113,10 @@ int main(int argc, char** argv) {
       if (!cold.nav.empty()) {
         const LearntBiases warm = final_biases(cold);  // the state file's biases: a warm start
         report<InsEstimator>("ins", data, {}, none, &warm);
+        // What-if: the vertical velocity NaveGo's own filter was given (its GNSS had Vd at
+        // 0.05 m/s), which GGA + RMC do not carry.
+        report<InsEstimator>("ins", data, {}, none, nullptr, 0.05);
+        report<InsEstimator>("ins", data, {}, none, &warm, 0.05);
       }
     }
     if (only.empty() || only == "seed") {

@@ -43,6 +43,91 @@ TEST(FixAssembler, GroupsSentencesOfOneTimeIntoOneFixStampedAtItsFirstSentence) 
   EXPECT_EQ(a.counters().accepted, 4u);
 }
 
+// u-blox PUBX,00 (the pynmea2 vector's sentence): the one NMEA-framed source of a vertical velocity.
+constexpr const char* kPubx00 =
+    "$PUBX,00,074440.00,4703.74203,N,00736.82976,E,576.991,D3,2.0,2.0,0.091,0.00,-0.032,,0.76,1.05,"
+    "0.65,14,0,0*70";
+
+TEST(PubxPosition, DecodesEveryFieldOfTheUbloxPositionSentence) {
+  Message m;
+  ASSERT_EQ(parse_message(kPubx00, ParseOptions{}, m), Reject::kNone);
+  ASSERT_EQ(m.type, MessageType::kPubxPosition);
+  const auto& p = std::get<PubxPosition>(m.data);
+  ASSERT_TRUE(p.time);
+  EXPECT_EQ(p.time->ns_of_day(), (7LL * 3600 + 44 * 60 + 40) * kNsPerSecond);
+  EXPECT_NEAR(p.lat_deg, 47.0 + 3.74203 / 60.0, 1e-12);
+  EXPECT_NEAR(p.lon_deg, 7.0 + 36.82976 / 60.0, 1e-12);
+  EXPECT_DOUBLE_EQ(p.alt_hae_m, 576.991);
+  EXPECT_TRUE(p.valid());
+  EXPECT_TRUE(p.three_d());
+  EXPECT_TRUE(p.differential());
+  EXPECT_DOUBLE_EQ(p.h_acc_m, 2.0);
+  EXPECT_DOUBLE_EQ(p.v_acc_m, 2.0);
+  EXPECT_DOUBLE_EQ(p.speed_kmh, 0.091);
+  EXPECT_DOUBLE_EQ(p.course_deg, 0.0);
+  EXPECT_DOUBLE_EQ(p.vel_down_m_s, -0.032);
+  EXPECT_TRUE(std::isnan(p.diff_age_s));
+  EXPECT_DOUBLE_EQ(p.hdop, 0.76);
+  EXPECT_DOUBLE_EQ(p.vdop, 1.05);
+  EXPECT_DOUBLE_EQ(p.tdop, 0.65);
+  EXPECT_EQ(p.satellites, 14);
+}
+
+TEST(PubxPosition, MalformedOrUnknownStatusIsRejectedAndOtherPubxMessagesStayUndecoded) {
+  Message m;
+  // Unknown navigation status, a field missing, a non-number vertical velocity.
+  EXPECT_EQ(parse_message(s("PUBX,00,074440.00,4703.74203,N,00736.82976,E,576.991,X3,2.0,2.0,0.091,0.00,"
+                            "-0.032,,0.76,1.05,0.65,14,0,0"), ParseOptions{}, m), Reject::kSyntax);
+  EXPECT_EQ(parse_message(s("PUBX,00,074440.00,4703.74203,N,00736.82976,E,576.991,G3,2.0,2.0,0.091,0.00,"
+                            "-0.032,,0.76,1.05,0.65,14,0"), ParseOptions{}, m), Reject::kSyntax);
+  EXPECT_EQ(parse_message(s("PUBX,00,074440.00,4703.74203,N,00736.82976,E,576.991,G3,2.0,2.0,0.091,0.00,"
+                            "-0.0x2,,0.76,1.05,0.65,14,0,0"), ParseOptions{}, m), Reject::kSyntax);
+  ASSERT_EQ(parse_message(s("PUBX,04,073824.00,131014,113903.99,1814,16,495176,342.504,21"), ParseOptions{}, m),
+            Reject::kNone);
+  EXPECT_EQ(m.type, MessageType::kProprietary);
+}
+
+TEST(FixAssembler, PubxPositionAddsTheVerticalVelocityToTheEpochsFix) {
+  FixAssembler a;
+  // GGA + RMC + PUBX,00 of one epoch: position from GGA, vertical velocity from PUBX.
+  a.feed(s("GPGGA,074440.00,4703.74203,N,00736.82976,E,2,14,0.76,528.9,M,48.1,M,,"), 0);
+  a.feed(s("GPRMC,074440.00,A,4703.74203,N,00736.82976,E,0.049,0.00,131014,,,D"), kMs);
+  a.feed(kPubx00, 2 * kMs);
+  auto f = a.poll(0, true);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->fix_type, FixType::k3D);
+  EXPECT_DOUBLE_EQ(f->alt_msl_m, 528.9);
+  EXPECT_DOUBLE_EQ(f->alt_hae_m, 528.9 + 48.1);  // GGA's, not PUBX's
+  EXPECT_DOUBLE_EQ(f->speed_m_s, 0.049 * 1852.0 / 3600.0);  // RMC's
+  EXPECT_TRUE(f->flags & kGnssHasVerticalVelocity);
+  EXPECT_DOUBLE_EQ(f->vel_down_m_s, -0.032);
+  EXPECT_FLOAT_EQ(f->vdop, 1.05f);  // no GSA: PUBX's VDOP
+
+  // PUBX,00 alone is a complete fix: ellipsoidal altitude, km/h speed, its DOPs and satellites.
+  FixAssembler b;
+  b.feed(kPubx00, 0);
+  f = b.poll(0, true);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->fix_type, FixType::k3D);
+  EXPECT_TRUE(f->flags & kGnssDifferential);
+  EXPECT_DOUBLE_EQ(f->alt_hae_m, 576.991);
+  EXPECT_TRUE(std::isnan(f->alt_msl_m));
+  EXPECT_DOUBLE_EQ(f->speed_m_s, 0.091 / 3.6);
+  EXPECT_TRUE(f->flags & kGnssHasVelocity);
+  EXPECT_DOUBLE_EQ(f->vel_down_m_s, -0.032);
+  EXPECT_FLOAT_EQ(f->hdop, 0.76f);
+  EXPECT_EQ(f->satellites, 14);
+
+  // "NF" (no fix): the receiver is alive, but there is no position and no velocity.
+  FixAssembler c;
+  c.feed(s("PUBX,00,074441.00,,,,,0.000,NF,5300000,3750000,0.000,0.00,0.000,,99.99,99.99,99.99,0,0,0"), 0);
+  f = c.poll(0, true);
+  ASSERT_TRUE(f);
+  EXPECT_EQ(f->fix_type, FixType::kNone);
+  EXPECT_FALSE(f->flags & kGnssHasVerticalVelocity);
+  EXPECT_TRUE(std::isnan(f->vel_down_m_s));
+}
+
 TEST(FixAssembler, ClosesAnEpochAfterTheTimeoutOfSilence) {
   FixAssembler a;
   a.feed(s("GPRMC,120000.00,A,4807.038,N,01131.000,E,0.0,,010324,,,A"), 0);

@@ -78,6 +78,20 @@ TEST(InsdNmeaTool, ReadsTimestampedLogsFromStdinAndSummarisesRejectsByReason) {
   EXPECT_EQ(member(out.front(), "time"), "\"2024-03-01T12:00:00.000Z\"");
 }
 
+TEST(InsdNmeaTool, PrintsGpsdsClimbUpPositiveFromAUbloxVerticalVelocity) {
+  // pynmea2's PUBX,00 vector: vVel -0.032 m/s (down-positive) is a 0.032 m/s climb.
+  const std::string pubx =
+      "$PUBX,00,074440.00,4703.74203,N,00736.82976,E,576.991,D3,2.0,2.0,0.091,0.00,-0.032,,0.76,1.05,"
+      "0.65,14,0,0*70";
+  const auto out = run_shell("echo '" + pubx + "' | " + tool() + " -");
+  ASSERT_EQ(out.size(), 2u);
+  EXPECT_EQ(member(out[0], "mode"), "3");
+  EXPECT_EQ(member(out[0], "altHAE"), "576.991");
+  EXPECT_EQ(member(out[0], "climb"), "0.032");
+  EXPECT_EQ(member(out.back(), "fixes"), "1");
+  EXPECT_EQ(member(out.back(), "unsupported"), "0");
+}
+
 TEST(InsdNmeaTool, FailsClearlyOnAMissingFile) {
   const int rc = std::system((tool() + " /nonexistent/capture.log 2>/dev/null").c_str());
   EXPECT_NE(rc, 0);

@@ -168,6 +168,12 @@ Actual describe(const Message& m, const Sentence& s, bool iso_dates) {
     a["date"] = date_str(z->date(), iso_dates);
     a["hour_offset"] = std::to_string(z->zone_hours);
     a["minute_offset"] = std::to_string(z->zone_minutes);
+  } else if (auto* p = std::get_if<PubxPosition>(&m.data)) {
+    a["manufacturer"] = std::string(m.manufacturer.data(), 3);
+    a["msg"] = std::string(s.field(0));
+    a["time"] = time_str(p->time);
+    a["lat"] = num(p->lat_deg);
+    a["lat_dir"] = p->lat_deg < 0.0 ? "S" : "N";
   } else if (m.type == MessageType::kProprietary) {
     a["manufacturer"] = std::string(m.manufacturer.data(), 3);
     // The first data field, which names the message within a manufacturer's set (PUBX,00).
@@ -177,8 +183,8 @@ Actual describe(const Message& m, const Sentence& s, bool iso_dates) {
 }
 
 // Keys of proprietary sentences that describe their payload: insd recognises proprietary
-// sentences (their framing, checksum and manufacturer) but decodes none of them except MTK's
-// PMTK001 acknowledgement (mtk_test.cpp).
+// sentences (their framing, checksum and manufacturer) but decodes none of them except u-blox's
+// PUBX,00 (above) and MTK's PMTK001 acknowledgement (mtk_test.cpp).
 const std::set<std::string> kProprietaryPayloadKeys = {"data0", "time", "lat", "lat_dir", "date", "clk_bias", "num_sv"};
 
 void check_values(const Vector& v, const Message& m, const Sentence& s, bool iso_dates) {

@@ -58,6 +58,35 @@ TEST(NmeaWriter, GgaAndRmcReadBackThroughTheParser) {
   EXPECT_FLOAT_EQ(g->hdop, 0.9f);
 }
 
+TEST(NmeaWriter, AVerticalVelocityTravelsInAPubxPositionBesideGgaAndRmc) {
+  GnssFix f = southern_fix();
+  f.vel_down_m_s = -0.75;
+  f.vdop = 1.4f;
+  f.flags |= kGnssHasVerticalVelocity;
+  nmea::FixAssembler a;
+  a.feed(gga_sentence(f), f.t_ns);
+  a.feed(rmc_sentence(f), f.t_ns);
+  a.feed(pubx_position_sentence(f), f.t_ns);
+  EXPECT_EQ(a.counters().malformed(), 0u) << pubx_position_sentence(f);
+  const std::optional<GnssFix> g = a.poll(f.t_ns, true);
+  ASSERT_TRUE(g.has_value());
+  EXPECT_NE(g->flags & kGnssHasVerticalVelocity, 0);
+  EXPECT_DOUBLE_EQ(g->vel_down_m_s, -0.75);
+  EXPECT_NEAR(g->alt_hae_m, f.alt_hae_m, 1e-9);  // GGA's, unchanged by the PUBX
+  EXPECT_FLOAT_EQ(g->vdop, 1.4f);
+
+  // PUBX,00 alone carries the whole fix too.
+  nmea::FixAssembler b;
+  b.feed(pubx_position_sentence(f), f.t_ns);
+  const std::optional<GnssFix> h = b.poll(f.t_ns, true);
+  ASSERT_TRUE(h.has_value());
+  EXPECT_EQ(h->fix_type, FixType::k3D);
+  EXPECT_NEAR(h->lat_deg, f.lat_deg, 1e-9);
+  EXPECT_NEAR(h->alt_hae_m, f.alt_hae_m, 1e-9);
+  EXPECT_NEAR(h->speed_m_s, f.speed_m_s, 1e-12);
+  EXPECT_DOUBLE_EQ(h->vel_down_m_s, -0.75);
+}
+
 TEST(NmeaWriter, NoFixIsWrittenAsInvalidAndReadBackAsNoFix) {
   GnssFix f = southern_fix();
   f.fix_type = FixType::kNone;

@@ -26,7 +26,7 @@ inline std::string value_bytes(const SensorRecord& r) {
     case RecordKind::kGnss: {
       const GnssFix& g = r.gnss;
       put(g.t_ns), put(g.utc_ns), put(g.lat_deg), put(g.lon_deg), put(g.alt_hae_m), put(g.alt_msl_m),
-          put(g.speed_m_s), put(g.course_deg), put(g.hdop), put(g.vdop), put(g.pdop), put(g.fix_type),
+          put(g.speed_m_s), put(g.course_deg), put(g.vel_down_m_s), put(g.hdop), put(g.vdop), put(g.pdop), put(g.fix_type),
           put(g.gga_quality), put(g.satellites), put(g.flags), put(g.source_id);
       break;
     }

@@ -53,6 +53,8 @@ std::string tpv_json(const insd::GnssFix& f) {
   field(out, "altMSL", f.alt_msl_m, 3);
   field(out, "speed", f.speed_m_s, 3);
   field(out, "track", f.course_deg, 4);
+  // gpsd's climb is up-positive; insd carries NED down-positive (PUBX,00's vVel).
+  if (f.flags & kGnssHasVerticalVelocity) field(out, "climb", -f.vel_down_m_s, 3);
   out += "}";
   return out;
 }

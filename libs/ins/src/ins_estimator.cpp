@@ -373,7 +373,10 @@ bool InsEstimator::try_in_motion_alignment(const insd::GnssFix& fix, const Vecto
   // Velocity now: the fix's velocity moved on by the acceleration over the reception delay.
   const double lag = std::clamp(
       static_cast<double>(t_imu_ns_ - fix.t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
-  kf_.x.nav.v_ned_m_s = Vector3d(v_ne.x(), v_ne.y(), 0.0) + a_n * lag;
+  const double v_down = (fix.flags & kGnssHasVerticalVelocity) != 0 && std::isfinite(fix.vel_down_m_s)
+                            ? fix.vel_down_m_s
+                            : 0.0;
+  kf_.x.nav.v_ned_m_s = Vector3d(v_ne.x(), v_ne.y(), v_down) + a_n * lag;
   align(navmath::quat_from_euler(rp.roll_rad, rp.pitch_rad, yaw), true);
   return true;
 }
@@ -458,12 +461,23 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
   pos_ratio_ = static_cast<float>(rp.test_ratio);
 
   bool vel_ok = true;
-  if (has_vel) {
+  const bool has_vel_down = has_vel && (fix.flags & kGnssHasVerticalVelocity) != 0 &&
+                            std::isfinite(fix.vel_down_m_s);
+  const double s2 = params_.gnss_vel_noise_m_s * params_.gnss_vel_noise_m_s;
+  UpdateResult rv;
+  if (has_vel_down) {
+    // A receiver's vertical velocity is worse than its horizontal by about VDOP / HDOP.
+    const Observation<3> ov = observe_antenna_velocity_ned(kf_.x, gyro_, params_.lever_arm_m);
+    const Vector3d vinnov = Vector3d(v_ne.x(), v_ne.y(), fix.vel_down_m_s) - (ov.predicted - accel_n_ * lag);
+    const double k = params_.gnss_vdop_per_hdop;
+    const Vector3d var(s2, s2, s2 * k * k);
+    rv = kf_.update<3>(vinnov, ov.h, var.asDiagonal().toDenseMatrix(), params_.gnss_gate_scale);
+  } else if (has_vel) {
     const Observation<2> ov = observe_antenna_velocity_ne(kf_.x, gyro_, params_.lever_arm_m);
     const Vector2d vinnov = v_ne - (ov.predicted - accel_n_.head<2>() * lag);
-    const double s2 = params_.gnss_vel_noise_m_s * params_.gnss_vel_noise_m_s;
-    const UpdateResult rv =
-        kf_.update<2>(vinnov, ov.h, Matrix2d::Identity() * s2, params_.gnss_gate_scale);
+    rv = kf_.update<2>(vinnov, ov.h, Matrix2d::Identity() * s2, params_.gnss_gate_scale);
+  }
+  if (has_vel) {
     vel_ratio_ = static_cast<float>(rv.test_ratio);
     vel_ok = rv.accepted;
   }

@@ -26,19 +26,25 @@ Observation<3> observe_antenna_position(const FullState& x, const NavSolution& r
   return o;
 }
 
-Observation<2> observe_antenna_velocity_ne(const FullState& x, const Vector3d& gyro_meas_rad_s,
-                                           const Vector3d& lever_b_m) {
-  Observation<2> o;
+Observation<3> observe_antenna_velocity_ned(const FullState& x, const Vector3d& gyro_meas_rad_s,
+                                            const Vector3d& lever_b_m) {
+  Observation<3> o;
   const Matrix3d r_nb = x.nav.q_nb.toRotationMatrix();
   const Vector3d w_b = gyro_meas_rad_s - x.gyro_bias_rad_s;
   const Vector3d lever_vel_n = r_nb * w_b.cross(lever_b_m);
-  const Vector3d v_ant = x.nav.v_ned_m_s + lever_vel_n;
-  o.predicted = v_ant.head<2>();
-  Eigen::Matrix<double, 3, kStates> h = Eigen::Matrix<double, 3, kStates>::Zero();
-  h.block<3, 3>(0, kAtt) = -skew(lever_vel_n);
-  h.block<3, 3>(0, kVel) = Matrix3d::Identity();
-  h.block<3, 3>(0, kGyroBias) = r_nb * skew(lever_b_m);  // d(w x l) = -dbg x l = l x dbg
-  o.h = h.topRows<2>();
+  o.predicted = x.nav.v_ned_m_s + lever_vel_n;
+  o.h.block<3, 3>(0, kAtt) = -skew(lever_vel_n);
+  o.h.block<3, 3>(0, kVel) = Matrix3d::Identity();
+  o.h.block<3, 3>(0, kGyroBias) = r_nb * skew(lever_b_m);  // d(w x l) = -dbg x l = l x dbg
+  return o;
+}
+
+Observation<2> observe_antenna_velocity_ne(const FullState& x, const Vector3d& gyro_meas_rad_s,
+                                           const Vector3d& lever_b_m) {
+  const Observation<3> ned = observe_antenna_velocity_ned(x, gyro_meas_rad_s, lever_b_m);
+  Observation<2> o;
+  o.predicted = ned.predicted.head<2>();
+  o.h = ned.h.topRows<2>();
   return o;
 }
 

@@ -91,6 +91,7 @@ void FixAssembler::apply(const Message& m) {
     case MessageType::kGll: e.gll = std::get<Gll>(m.data); break;
     case MessageType::kZda: e.zda = std::get<Zda>(m.data); break;
     case MessageType::kGns: e.gns = std::get<Gns>(m.data); break;
+    case MessageType::kPubxPosition: e.pubx = std::get<PubxPosition>(m.data); break;
     case MessageType::kGsa: {
       const Gsa& g = std::get<Gsa>(m.data);
       if (!e.has_gsa) {
@@ -114,7 +115,7 @@ std::optional<insd::GnssFix> FixAssembler::close() {
   Epoch e = epoch_;
   epoch_.open = false;
   last_closed_tod_ns_ = e.tod_ns;
-  if (!e.gga && !e.rmc && !e.gll && !e.gns) return std::nullopt;
+  if (!e.gga && !e.rmc && !e.gll && !e.gns && !e.pubx) return std::nullopt;
   return compose(e);
 }
 
@@ -171,6 +172,12 @@ insd::GnssFix FixAssembler::compose(const Epoch& e) {
       lat = g.lat_deg, lon = g.lon_deg, alt = g.alt_msl_m, sep = g.geoid_sep_m;
       differential = g.differential();
     }
+  } else if (e.pubx && e.pubx->valid()) {
+    // u-blox's own: the altitude is already above the ellipsoid.
+    const PubxPosition& p = *e.pubx;
+    type = p.three_d() && !std::isnan(p.alt_hae_m) ? FixType::k3D : FixType::k2D;
+    lat = p.lat_deg, lon = p.lon_deg;
+    differential = p.differential();
   } else if (rmc_ok || gll_ok) {
     type = e.gsa_fix_mode == 3 ? FixType::k3D : FixType::k2D;
     if (e.has_gsa && e.gsa_fix_mode == 1) type = FixType::kNone;
@@ -187,6 +194,8 @@ insd::GnssFix FixAssembler::compose(const Epoch& e) {
     f.lon_deg = lon;
     f.alt_msl_m = alt;
     f.alt_hae_m = alt + sep;  // NaN if either is unknown
+    const bool pubx_ok = e.pubx && e.pubx->valid();
+    if (pubx_ok && std::isnan(f.alt_hae_m) && type == FixType::k3D) f.alt_hae_m = e.pubx->alt_hae_m;
     if (differential) f.flags |= kGnssDifferential;
     if (e.rmc && e.rmc->valid()) {
       f.speed_m_s = e.rmc->speed_kn * kKnotToMetrePerSecond;
@@ -196,15 +205,29 @@ insd::GnssFix FixAssembler::compose(const Epoch& e) {
       if (std::isnan(f.speed_m_s)) f.speed_m_s = e.vtg->speed_m_s();
       if (std::isnan(f.course_deg)) f.course_deg = e.vtg->course_true_deg;
     }
+    if (pubx_ok) {
+      if (std::isnan(f.speed_m_s)) f.speed_m_s = e.pubx->speed_kmh / 3.6;
+      if (std::isnan(f.course_deg)) f.course_deg = e.pubx->course_deg;
+      if (!std::isnan(e.pubx->vel_down_m_s)) {
+        f.vel_down_m_s = e.pubx->vel_down_m_s;
+        f.flags |= kGnssHasVerticalVelocity;
+      }
+    }
     if (!std::isnan(f.speed_m_s) && !std::isnan(f.course_deg)) f.flags |= kGnssHasVelocity;
   }
 
   double hdop = e.gga ? e.gga->hdop : (e.gns ? e.gns->hdop : kAbsent);
   if (std::isnan(hdop)) hdop = e.hdop;
+  double vdop = e.vdop;
+  if (e.pubx) {
+    if (std::isnan(hdop)) hdop = e.pubx->hdop;
+    if (std::isnan(vdop)) vdop = e.pubx->vdop;
+  }
   f.hdop = static_cast<float>(hdop);
   f.pdop = static_cast<float>(e.pdop);
-  f.vdop = static_cast<float>(e.vdop);
+  f.vdop = static_cast<float>(vdop);
   int sats = e.gga ? e.gga->satellites : (e.gns ? e.gns->satellites : -1);
+  if (sats < 0 && e.pubx) sats = e.pubx->satellites;
   if (sats < 0) sats = e.gsa_used;
   f.satellites = static_cast<std::uint8_t>(sats > 255 ? 255 : sats);
   return f;

@@ -164,6 +164,34 @@ bool decode_gns(const Sentence& s, Gns& g) {
   return !g.has_nav_status || parse_char(s.field(12), kNavStatus, g.nav_status);
 }
 
+constexpr std::string_view kPubxNavStatus[] = {"NF", "DR", "G2", "G3", "D2", "D3", "RK", "TT"};
+
+bool decode_pubx_position(const Sentence& s, PubxPosition& p) {
+  // "00" plus 19 fields; the spec's last two (reserved, DR used) are read for shape only.
+  if (s.n_fields < 20 || s.field(0) != "00") return false;
+  const std::string_view status = s.field(7);
+  bool known_status = false;
+  for (auto k : kPubxNavStatus) known_status = known_status || k == status;
+  if (!known_status) return false;
+  p.nav_status = {status[0], status[1]};
+  std::optional<std::int64_t> reserved, dr;
+  return parse_time(s.field(1), p.time) &&
+         parse_coordinate(s.field(2), s.field(3), true, p.lat_deg) &&
+         parse_coordinate(s.field(4), s.field(5), false, p.lon_deg) &&
+         parse_decimal(s.field(6), p.alt_hae_m) &&
+         parse_decimal(s.field(8), p.h_acc_m) && non_negative(p.h_acc_m) &&
+         parse_decimal(s.field(9), p.v_acc_m) && non_negative(p.v_acc_m) &&
+         parse_decimal(s.field(10), p.speed_kmh) && non_negative(p.speed_kmh) &&
+         parse_decimal(s.field(11), p.course_deg) &&
+         parse_decimal(s.field(12), p.vel_down_m_s) &&
+         parse_decimal(s.field(13), p.diff_age_s) && non_negative(p.diff_age_s) &&
+         parse_decimal(s.field(14), p.hdop) && non_negative(p.hdop) &&
+         parse_decimal(s.field(15), p.vdop) && non_negative(p.vdop) &&
+         parse_decimal(s.field(16), p.tdop) && non_negative(p.tdop) &&
+         parse_count(s.field(17), p.satellites, -1, 0, 999) && parse_integer(s.field(18), reserved) &&
+         parse_integer(s.field(19), dr);
+}
+
 template <class T>
 bool decode_into(const Sentence& s, bool (*decode)(const Sentence&, T&), Message& m) {
   T value;
@@ -213,20 +241,40 @@ bool Gns::differential() const {
   return false;
 }
 
+bool PubxPosition::valid() const {
+  const std::string_view st(nav_status.data(), 2);
+  return (st == "G2" || st == "G3" || st == "D2" || st == "D3" || st == "RK") &&
+         !std::isnan(lat_deg) && !std::isnan(lon_deg);
+}
+
+bool PubxPosition::three_d() const {
+  const std::string_view st(nav_status.data(), 2);
+  return st == "G3" || st == "D3" || st == "RK";
+}
+
+bool PubxPosition::differential() const { return nav_status[0] == 'D' && nav_status[1] != 'R'; }
+
 std::optional<TimeOfDay> Message::time() const {
   if (auto* g = std::get_if<Gga>(&data)) return g->time;
   if (auto* r = std::get_if<Rmc>(&data)) return r->time;
   if (auto* l = std::get_if<Gll>(&data)) return l->time;
   if (auto* z = std::get_if<Zda>(&data)) return z->time;
   if (auto* n = std::get_if<Gns>(&data)) return n->time;
+  if (auto* p = std::get_if<PubxPosition>(&data)) return p->time;
   return std::nullopt;
 }
 
 Reject decode_sentence(const Sentence& s, Message& out) {
   Message m;
   if (s.kind == AddressKind::kProprietary) {
-    m.type = MessageType::kProprietary;
     for (std::size_t i = 0; i < 3; ++i) m.manufacturer[i] = s.type[i];
+    if (s.address == "PUBX" && s.field(0) == "00") {
+      if (s.fields_truncated || !decode_into<PubxPosition>(s, decode_pubx_position, m)) return Reject::kSyntax;
+      m.type = MessageType::kPubxPosition;
+      out = m;
+      return Reject::kNone;
+    }
+    m.type = MessageType::kProprietary;
     out = m;
     return Reject::kNone;
   }

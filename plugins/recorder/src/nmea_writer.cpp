@@ -65,6 +65,17 @@ bool has_position(const GnssFix& f) {
   return f.fix_type != FixType::kNone && std::isfinite(f.lat_deg) && std::isfinite(f.lon_deg);
 }
 
+// "ddmm.mmmmmmm,N,dddmm.mmmmmmm,E", or the four fields empty without a position.
+void append_position(std::string& b, const GnssFix& f, bool pos) {
+  if (pos) {
+    append_angle(b, f.lat_deg, true);
+    b += ',';
+    append_angle(b, f.lon_deg, false);
+  } else {
+    b += ",,,";
+  }
+}
+
 }  // namespace
 
 std::string with_checksum(std::string_view body) {
@@ -83,13 +94,7 @@ std::string gga_sentence(const GnssFix& f) {
   append_time(b, fix_time_ns(f));
   b += ',';
   const bool pos = has_position(f);
-  if (pos) {
-    append_angle(b, f.lat_deg, true);
-    b += ',';
-    append_angle(b, f.lon_deg, false);
-  } else {
-    b += ",,,";
-  }
+  append_position(b, f, pos);
   b += ',';
   int quality = f.gga_quality;
   if (!pos) quality = 0;
@@ -121,13 +126,7 @@ std::string rmc_sentence(const GnssFix& f) {
   append_time(b, fix_time_ns(f));
   const bool pos = has_position(f);
   b += pos ? ",A," : ",V,";
-  if (pos) {
-    append_angle(b, f.lat_deg, true);
-    b += ',';
-    append_angle(b, f.lon_deg, false);
-  } else {
-    b += ",,,";
-  }
+  append_position(b, f, pos);
   b += ',';
   if (std::isfinite(f.speed_m_s)) append_double(b, f.speed_m_s / nmea::kKnotToMetrePerSecond);
   b += ',';
@@ -136,6 +135,36 @@ std::string rmc_sentence(const GnssFix& f) {
   if ((f.flags & kGnssHasUtcDate) != 0 && f.utc_ns != 0) append_date(b, f.utc_ns);
   b += ",,,";
   b += !pos ? 'N' : ((f.flags & kGnssDifferential) != 0 ? 'D' : 'A');
+  return with_checksum(b);
+}
+
+std::string pubx_position_sentence(const GnssFix& f) {
+  std::string b = "PUBX,00,";
+  append_time(b, fix_time_ns(f));
+  const bool pos = has_position(f);
+  b += ',';
+  append_position(b, f, pos);
+  b += ',';
+  const bool three_d = pos && f.fix_type == FixType::k3D && std::isfinite(f.alt_hae_m);
+  if (three_d) append_double(b, f.alt_hae_m);
+  b += ',';
+  const bool diff = (f.flags & kGnssDifferential) != 0;
+  b += !pos ? "NF" : three_d ? (diff ? "D3" : "G3") : (diff ? "D2" : "G2");
+  b += ",,,";  // hAcc, vAcc: not carried by GnssFix
+  if (std::isfinite(f.speed_m_s)) append_double(b, f.speed_m_s * 3.6);
+  b += ',';
+  if (std::isfinite(f.course_deg)) append_double(b, f.course_deg);
+  b += ',';
+  if ((f.flags & kGnssHasVerticalVelocity) != 0 && std::isfinite(f.vel_down_m_s)) {
+    append_double(b, f.vel_down_m_s);
+  }
+  b += ",,";
+  append_float(b, f.hdop, true);
+  b += ',';
+  append_float(b, f.vdop, true);
+  b += ",,";
+  append_int(b, f.satellites);
+  b += ",0,0";
   return with_checksum(b);
 }
 

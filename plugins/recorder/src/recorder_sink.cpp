@@ -260,6 +260,12 @@ void RecorderSink::write_gnss(const GnssFix& f) {
   r += ',';
   r += rmc_sentence(f);
   r += '\n';
+  if ((f.flags & kGnssHasVerticalVelocity) != 0) {
+    append_int(r, f.t_ns);
+    r += ',';
+    r += pubx_position_sentence(f);
+    r += '\n';
+  }
   gnss_.commit();
 }
 

@@ -22,7 +22,7 @@ RejectReason vector_check(const Vec3& v, double limit) {
 }
 
 RejectReason check_gnss(const GnssFix& f, const RecordLimits& lim) {
-  const double fields[] = {f.lat_deg, f.lon_deg, f.alt_hae_m, f.alt_msl_m, f.speed_m_s, f.course_deg,
+  const double fields[] = {f.lat_deg, f.lon_deg, f.alt_hae_m, f.alt_msl_m, f.speed_m_s, f.course_deg, f.vel_down_m_s,
                            static_cast<double>(f.hdop), static_cast<double>(f.vdop), static_cast<double>(f.pdop)};
   for (double v : fields)
     if (!known_or_nan(v)) return RejectReason::kNonFinite;
@@ -33,6 +33,7 @@ RejectReason check_gnss(const GnssFix& f, const RecordLimits& lim) {
   if (std::abs(f.alt_hae_m) > lim.altitude_m || std::abs(f.alt_msl_m) > lim.altitude_m) return RejectReason::kOutOfRange;
   if (f.speed_m_s < 0.0 || f.speed_m_s > lim.speed_m_s) return RejectReason::kOutOfRange;
   if (std::abs(f.course_deg) > 360.0) return RejectReason::kOutOfRange;
+  if (std::abs(f.vel_down_m_s) > lim.speed_m_s) return RejectReason::kOutOfRange;
   if (f.hdop < 0.0f || f.vdop < 0.0f || f.pdop < 0.0f) return RejectReason::kOutOfRange;
   return RejectReason::kNone;
 }

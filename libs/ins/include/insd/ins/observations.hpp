@@ -24,6 +24,10 @@ Observation<3> observe_antenna_position(const FullState& x, const NavSolution& r
 Observation<2> observe_antenna_velocity_ne(const FullState& x,
                                            const Eigen::Vector3d& gyro_meas_rad_s,
                                            const Eigen::Vector3d& lever_b_m);
+// The same with the down component, for receivers that report a vertical velocity (PUBX,00).
+Observation<3> observe_antenna_velocity_ned(const FullState& x,
+                                            const Eigen::Vector3d& gyro_meas_rad_s,
+                                            const Eigen::Vector3d& lever_b_m);
 
 // Velocity in NED (zero-velocity update).
 Observation<3> observe_velocity_ned(const FullState& x);

@@ -1,22 +1,25 @@
 // Assembles one GnssFix per receiver epoch from complete NMEA sentences.
 //
 // A receiver reports each navigation epoch as a burst of sentences (GGA, RMC, GSA, VTG, ... in an
-// order of its own). Sentences that carry a time (GGA, RMC, GLL, ZDA, GNS) belong to the epoch of
+// order of its own). Sentences that carry a time (GGA, RMC, GLL, ZDA, GNS, PUBX,00) belong to the epoch of
 // that time; those without (GSA, VTG) belong to the epoch open when they arrive (GSV is accepted
 // but never opens an epoch: it carries nothing a fix uses). An epoch closes when a sentence with
 // another time arrives, or when none of its sentences has arrived for `epoch_timeout_ns`
 // (poll()). Its fix is stamped with the monotonic time of its first sentence; it is produced only
-// if the epoch had a position sentence (GGA, RMC, GLL or GNS), even one that says "no fix": then
+// if the epoch had a position sentence (GGA, RMC, GLL, GNS or PUBX,00), even one that says "no fix": then
 // fix_type is kNone and the position is NaN, so a consumer knows the receiver is alive.
 //
 // How a fix is composed:
 //   - fix type: GGA decides when present (quality 0 -> none; otherwise 3D with an altitude, else
-//     2D), then GNS, then GSA's mode, then a valid RMC/GLL (2D). GSA does not downgrade a GGA with
+//     2D), then GNS, then u-blox PUBX,00 (its navigation status), then GSA's mode, then a valid
+//     RMC/GLL (2D). GSA does not downgrade a GGA with
 //     an altitude: MediaTek receivers report GSA "2D" while giving a held altitude, and gpsd reports
 //     those epochs as 3D too.
 //   - alt_msl_m is GGA/GNS altitude, alt_hae_m = alt_msl_m + geoid separation (NaN when the
-//     receiver gives no separation: insd carries no geoid model).
-//   - speed (m/s) and course (deg true) from a valid RMC, else a valid VTG.
+//     receiver gives no separation: insd carries no geoid model); a PUBX,00 altitude (ellipsoidal)
+//     fills alt_hae_m when that is unknown.
+//   - speed (m/s) and course (deg true) from a valid RMC, else a valid VTG, else PUBX,00.
+//   - vertical velocity (kGnssHasVerticalVelocity) only from PUBX,00: no standard sentence has one.
 //   - UTC: date from RMC or ZDA with the GPS week-rollover correction (Options); epochs without a
 //     date (GGA/GLL only) take the last date seen and roll over at midnight; with no date ever seen
 //     utc_ns is the time of day only and kGnssHasUtcDate is clear.
@@ -77,6 +80,7 @@ class FixAssembler {
     std::optional<Gll> gll;
     std::optional<Zda> zda;
     std::optional<Gns> gns;
+    std::optional<PubxPosition> pubx;
     bool has_gsa = false;
     int gsa_fix_mode = 0;  // best over the epoch's GSAs (one per constellation on GN receivers)
     int gsa_used = 0;      // satellites used, summed over them

@@ -3,8 +3,10 @@
 // Supported: GGA, RMC, VTG, GSA, GSV, GLL, ZDA, GNS from the talkers GP (GPS), GN (combined GNSS),
 // GL (GLONASS), GA (Galileo), GB and BD (BeiDou). NMEA 4.10 additions are read by position and
 // never confused with older fields: RMC's navigational status (field 13), GSA's system id
-// (field 18), GSV's signal id (the field left over after the 4-field satellite blocks). Proprietary
-// ($P...) and query sentences are recognised and accepted but not decoded here.
+// (field 18), GSV's signal id (the field left over after the 4-field satellite blocks). One
+// proprietary sentence is decoded: u-blox's PUBX,00, the only common NMEA-framed output with a
+// vertical velocity. Other proprietary ($P...) and query sentences are recognised and accepted but
+// not decoded here.
 //
 // Absent values follow records.hpp: NaN for numbers, std::nullopt for times and dates, -1 for
 // counts, '\0' for status letters. A sentence whose any field is malformed is rejected as a whole.
@@ -28,6 +30,7 @@ inline constexpr double kKnotToMetrePerSecond = 1852.0 / 3600.0;
 
 enum class MessageType : std::uint8_t {
   kGga, kRmc, kVtg, kGsa, kGsv, kGll, kZda, kGns,
+  kPubxPosition,  // u-blox $PUBX,00
   kProprietary,  // accepted, not decoded (Message::manufacturer says whose)
   kQuery,        // accepted, not decoded
 };
@@ -123,12 +126,32 @@ struct Gns {
   bool differential() const;
 };
 
+// u-blox $PUBX,00 (POSITION): position, accuracy estimates and the NED velocity in one sentence,
+// per the u-blox 6/7/8 protocol specifications.
+struct PubxPosition {
+  std::optional<TimeOfDay> time;
+  double lat_deg = kAbsent, lon_deg = kAbsent;
+  double alt_hae_m = kAbsent;        // altitude above the user datum ellipsoid (WGS-84 by default)
+  std::array<char, 2> nav_status{};  // NF DR G2 G3 D2 D3 RK TT
+  double h_acc_m = kAbsent, v_acc_m = kAbsent;  // the receiver's 1-sigma accuracy estimates
+  double speed_kmh = kAbsent;
+  double course_deg = kAbsent;
+  double vel_down_m_s = kAbsent;     // vertical velocity, positive down
+  double diff_age_s = kAbsent;
+  double hdop = kAbsent, vdop = kAbsent, tdop = kAbsent;
+  int satellites = -1;
+  // A GNSS position: stand-alone or differential 2D/3D, or GNSS combined with dead reckoning.
+  bool valid() const;
+  bool three_d() const;       // G3, D3, RK
+  bool differential() const;  // D2, D3
+};
+
 struct Message {
   MessageType type = MessageType::kProprietary;
   std::array<char, 2> talker{};      // "GP", "GN", ... (empty for proprietary)
   std::array<char, 3> manufacturer{};  // proprietary: "MTK", "UBX", ...
-  std::variant<std::monostate, Gga, Rmc, Vtg, Gsa, Gsv, Gll, Zda, Gns> data;
-  // The time the sentence carries (GGA, RMC, GLL, ZDA, GNS), if any.
+  std::variant<std::monostate, Gga, Rmc, Vtg, Gsa, Gsv, Gll, Zda, Gns, PubxPosition> data;
+  // The time the sentence carries (GGA, RMC, GLL, ZDA, GNS, PUBX,00), if any.
   std::optional<TimeOfDay> time() const;
 };
 

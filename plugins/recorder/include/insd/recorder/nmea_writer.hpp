@@ -1,4 +1,4 @@
-// Regenerates NMEA-0183 GGA + RMC sentences (with checksums) from a GnssFix, so a recorded run's
+// Regenerates NMEA-0183 GGA + RMC (+ PUBX,00) sentences (with checksums) from a GnssFix, so a recorded run's
 // gnss0/nmea.log goes back through the same parser as a receiver's output when it is replayed.
 //
 // Precision: latitude/longitude minutes with 7 decimals (~0.2 mm), altitude, speed and course in
@@ -19,5 +19,8 @@ std::string with_checksum(std::string_view body);
 
 std::string gga_sentence(const GnssFix& fix);
 std::string rmc_sentence(const GnssFix& fix);
+// u-blox PUBX,00, written beside GGA + RMC only for a fix with a vertical velocity
+// (kGnssHasVerticalVelocity), the one thing those two cannot carry. Accuracy fields stay empty.
+std::string pubx_position_sentence(const GnssFix& fix);
 
 }  // namespace insd::recorder
