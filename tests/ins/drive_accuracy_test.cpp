@@ -4,7 +4,7 @@
 // real NMEA parser and insd_eval's metrics; each configuration runs once per test binary.
 //
 // Thresholds are the figures this estimator achieves plus a 10 % margin (the run is
-// deterministic); the horizontal one is also held at NaveGo's own 0.58 m, which it meets.
+// deterministic); the horizontal threshold (0.57 m) is also under NaveGo's own 0.58 m.
 // `ins_drive_report` prints the full table for both drives.
 #include <cmath>
 #include <memory>
@@ -21,30 +21,30 @@ namespace {
 
 const std::vector<Outage> kOutages{{100, 130}, {200, 230}, {300, 330}};
 
-// Achieved (ins_drive_report, this commit) -> threshold. Vertical 0.934 m and pitch 0.341 deg do
+// Achieved (ins_drive_report, this commit) -> threshold. Vertical 0.874 m and pitch 0.348 deg do
 // NOT meet NaveGo's 0.44 m / 0.28 deg: NaveGo's run is given the true initial attitude, the
 // static biases and a GNSS vertical velocity, none of which reaches insd through GGA + RMC.
-constexpr double kHorizontalM = 0.58;     // 0.554 (x 1.1 = 0.609; NaveGo's 0.58 is the lower)
-constexpr double kVelocityMS = 0.084;     // 0.076
-constexpr double kVerticalM = 1.03;       // 0.934
-constexpr double kRollDeg = 0.58;         // 0.528
-constexpr double kPitchDeg = 0.375;       // 0.341
+constexpr double kHorizontalM = 0.57;     // 0.518 (NaveGo's own 0.58)
+constexpr double kVelocityMS = 0.086;     // 0.078
+constexpr double kVerticalM = 0.96;       // 0.874
+constexpr double kRollDeg = 0.585;        // 0.531
+constexpr double kPitchDeg = 0.383;       // 0.348
 constexpr double kYawDeg = 0.068;         // 0.062
 constexpr double kOutageMeanM = 1.96;     // 1.78
-constexpr double kOutageMaxM = 3.03;      // 2.75
-constexpr double kOutageRunHorizontalM = 0.79;  // 0.722
+constexpr double kOutageMaxM = 3.03;      // 2.74
+constexpr double kOutageRunHorizontalM = 0.76;  // 0.694
 // Warm start: the same drive again, seeded with the biases the cold run ended with (what the
 // state file carries into a restart). Like NaveGo's run it then starts from known biases, and its
 // attitude beats NaveGo's 1.01 / 0.28 deg; the vertical stays pitch-limited (no GNSS vertical
-// velocity in NMEA): 0.787 m.
+// velocity in NMEA): 0.704 m.
 constexpr double kWarmRollDeg = 0.077;    // 0.070
 constexpr double kWarmPitchDeg = 0.087;   // 0.079
-constexpr double kWarmVerticalM = 0.87;   // 0.787
+constexpr double kWarmVerticalM = 0.77;   // 0.704
 // What-if: the same cold run with the GNSS vertical velocity NaveGo's filter had (truth + 0.05 m/s
 // noise on every fix, as a u-blox receiver's PUBX,00 would bring it): pitch then meets NaveGo's
-// 0.28 deg from a cold start, and the vertical drops by a third (0.588 m), still above its 0.44 m.
+// 0.28 deg from a cold start, and the vertical drops by almost half (0.478 m), still above its 0.44 m.
 constexpr double kVdPitchDeg = 0.092;     // 0.083
-constexpr double kVdVerticalM = 0.65;     // 0.588
+constexpr double kVdVerticalM = 0.53;     // 0.478
 constexpr double kVdSigmaMS = 0.05;
 
 struct Result {

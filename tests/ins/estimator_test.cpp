@@ -153,6 +153,52 @@ TEST(InsEstimator, AlignsInMotionFromGnssWhenNeverAtRest) {
   EXPECT_LT((navmath::to_eigen(n.v_ned_m_s) - k.v_ned_m_s).norm(), 0.2);
 }
 
+TEST(InsEstimator, InMotionAlignmentStartsFromTheAverageOfTheLastSecondsFixes) {
+  // Rolling at 1 m/s and accelerating: the course is usable (2 m/s) at the 7th fix. Each fix is
+  // off by +/-8 m north and +/-9 m up, alternating, so the last fix alone is 8 / 9 m off while the
+  // second's six fixes, each moved forward by the GNSS velocity, average to the truth.
+  InsEstimator est;
+  est.configure(InsParams{}, SiteInfo{});
+  const Trajectory traj = [](double t) {
+    Kinematics k = drive(0.0, 0.0, 1.0, 1e9)(t + 1.0);
+    k.p_ned_m -= drive(0.0, 0.0, 1.0, 1e9)(1.0).p_ned_m;
+    return k;
+  };
+  const double lag_s = est.params().gnss_latency_s;
+  int k = 0;
+  double t_aligned = -1.0;
+  for (int i = 0; i < 300 && t_aligned < 0.0; ++i) {
+    const double t = i / 100.0;
+    if (i % 20 == 0) {
+      GnssFix fix = fix_at(traj, t - lag_s);
+      const double sign = (k++ % 2 == 0) ? 1.0 : -1.0;
+      fix.lat_deg += navmath::rad_to_deg(sign * 8.0 / wgs84::kA_m);
+      fix.alt_hae_m += sign * 9.0;
+      fix.t_ns = to_ns(t);
+      est.on_gnss(fix);
+      if (est.aligned()) t_aligned = t;
+    }
+    est.on_imu(imu_at(traj, t));
+  }
+  ASSERT_GT(t_aligned, 0.0);
+  // The 7th fix (t = 1.2 s, epoch speed 2.15 m/s) aligns; the last second's six fixes (2nd to 7th)
+  // alternate in sign, so their errors cancel.
+  ASSERT_EQ(k, 7);
+  NavState n;
+  est.output(n);
+  ASSERT_TRUE(n.validity & kNavPositionValid);
+  const GnssFix truth = fix_at(traj, t_aligned);
+  const Vector3d err = wgs84::ned_from_geodetic(
+      {navmath::deg_to_rad(truth.lat_deg), navmath::deg_to_rad(truth.lon_deg), truth.alt_hae_m},
+      {navmath::deg_to_rad(n.lat_deg), navmath::deg_to_rad(n.lon_deg), n.alt_m});
+  EXPECT_LT(std::abs(err.x()), 1.0);
+  EXPECT_LT(std::abs(err.y()), 0.3);
+  EXPECT_LT(std::abs(err.z()), 1.0);
+  // The variance is the average's, a sixth of one fix's (HDOP 0.9 x UERE 5.5 m = 4.95 m).
+  EXPECT_LT(n.pos_var_m2[0], 4.95 * 4.95 / 5.0);
+  EXPECT_GT(n.pos_var_m2[0], 4.95 * 4.95 / 7.0);
+}
+
 TEST(InsEstimator, FirstFixIsTheOriginAndPositionFollowsGnss) {
   InsEstimator est;
   est.configure(InsParams{}, SiteInfo{});

@@ -329,23 +329,76 @@ void InsEstimator::on_mag(const insd::MagSample& m) {
 // ------------------------------------------------------------------------------------------------
 // GNSS
 
+double InsEstimator::fix_sigma_h_m(const insd::GnssFix& fix) const {
+  const double hdop = std::isfinite(fix.hdop) ? static_cast<double>(fix.hdop) : 2.0;
+  return hdop * params_.gnss_uere_m;
+}
+
 void InsEstimator::initialise_position(const insd::GnssFix& fix, const wgs84::Geodetic& ant) {
+  const double sh = fix_sigma_h_m(fix), sv = sh * params_.gnss_vdop_per_hdop;
+  set_position(ant, sh * sh, sv * sv);
+}
+
+void InsEstimator::set_position(const wgs84::Geodetic& ant, double var_h_m2, double var_v_m2) {
   kf_.x.nav.lat_rad = ant.lat_rad;
   kf_.x.nav.lon_rad = ant.lon_rad;
   kf_.x.nav.alt_m = ant.alt_m;
   // The IMU sits at -lever from the antenna.
   displace(kf_.x.nav, -(kf_.x.nav.q_nb * params_.lever_arm_m));
-  const double hdop = std::isfinite(fix.hdop) ? static_cast<double>(fix.hdop) : 2.0;
-  const double sh = hdop * params_.gnss_uere_m, sv = sh * params_.gnss_vdop_per_hdop;
   kf_.p.block<3, kStates>(kPos, 0).setZero();
   kf_.p.block<kStates, 3>(0, kPos).setZero();
-  kf_.p(kPos, kPos) = kf_.p(kPos + 1, kPos + 1) = sh * sh;
-  kf_.p(kPos + 2, kPos + 2) = sv * sv;
+  kf_.p(kPos, kPos) = kf_.p(kPos + 1, kPos + 1) = var_h_m2;
+  kf_.p(kPos + 2, kPos + 2) = var_v_m2;
   position_known_ = true;
   if (!origin_set_) {
     origin_ = {ant.lat_rad, ant.lon_rad, ant.alt_m};
     origin_set_ = true;
   }
+}
+
+InsEstimator::AveragedFix InsEstimator::average_recent_fixes(const insd::GnssFix& fix,
+                                                             const wgs84::Geodetic& ant,
+                                                             bool has_alt,
+                                                             const Vector2d& v_ne) const {
+  // A second of fixes: long enough to average GNSS noise, short enough that the trapezoid's
+  // error under changing acceleration (jerk x dt^3 / 12) stays centimetres.
+  constexpr double kWindow_s = 1.05;
+  // GGA/RMC give no vertical velocity: a ground vehicle's climb over that second is its grade
+  // times its speed, a few tenths of a m/s; counted as noise on the older altitudes.
+  constexpr double kUnknownClimb_m_s = 0.5;
+  const double sh = fix_sigma_h_m(fix), sv = sh * params_.gnss_vdop_per_hdop;
+  NavSolution ref;
+  ref.lat_rad = ant.lat_rad;
+  ref.lon_rad = ant.lon_rad;
+  ref.alt_m = ant.alt_m;
+  double w_h = 1.0 / (sh * sh), w_v = has_alt ? 1.0 / (sv * sv) : 0.0;
+  Vector2d sum_h = Vector2d::Zero();
+  double sum_v = 0.0;
+  for (int i = 0; i < n_marks_; ++i) {
+    const VelocityMark& m = marks_[static_cast<std::size_t>(i)];
+    const double dt = static_cast<double>(fix.t_ns - m.t_ns) * kNsToS;
+    if (!(dt > 0.0 && dt <= kWindow_s)) continue;
+    const Vector3d d = local_offset_ned(ref, m.antenna.lat_rad, m.antenna.lon_rad,
+                                        m.has_alt ? m.antenna.alt_m : ant.alt_m);
+    const Vector2d moved = d.head<2>() + 0.5 * (m.v_ne + v_ne) * dt;
+    const double sv_dt = params_.gnss_vel_noise_m_s * dt;
+    const double w = 1.0 / (m.var_h_m2 + sv_dt * sv_dt);
+    sum_h += w * moved;
+    w_h += w;
+    if (has_alt && m.has_alt) {
+      const double climb = kUnknownClimb_m_s * dt;
+      const double wv = 1.0 / (m.var_v_m2 + climb * climb);
+      sum_v += wv * d.z();
+      w_v += wv;
+    }
+  }
+  NavSolution mean = ref;
+  displace(mean, Vector3d(sum_h.x() / w_h, sum_h.y() / w_h, has_alt ? sum_v / w_v : 0.0));
+  AveragedFix out;
+  out.antenna = {mean.lat_rad, mean.lon_rad, mean.alt_m};
+  out.var_h_m2 = 1.0 / w_h;
+  out.var_v_m2 = has_alt ? 1.0 / w_v : sv * sv;
+  return out;
 }
 
 bool InsEstimator::try_in_motion_alignment(const insd::GnssFix& fix, const Vector2d& v_ne) {
@@ -417,11 +470,14 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
     fix_before_alignment_ = fix;
     have_fix_before_alignment_ = true;
     if (has_vel && try_in_motion_alignment(fix, v_ne)) {
-      initialise_position(fix, ant);
+      const AveragedFix avg = average_recent_fixes(fix, ant, has_alt, v_ne);
+      set_position(avg.antenna, avg.var_h_m2, avg.var_v_m2);
       t_gnss_accept_ns_ = fix.t_ns;
     }
     if (has_vel) {
-      marks_[static_cast<std::size_t>(next_mark_)] = {fix.t_ns, v_ne, f_integral_, f_time_s_};
+      const double sh = fix_sigma_h_m(fix), sv = sh * params_.gnss_vdop_per_hdop;
+      marks_[static_cast<std::size_t>(next_mark_)] = {fix.t_ns, v_ne, f_integral_, f_time_s_, ant,
+                                                      has_alt, sh * sh, sv * sv + alt_extra_var};
       next_mark_ = (next_mark_ + 1) % kVelocityMarks;
       n_marks_ = std::min(n_marks_ + 1, kVelocityMarks);
     }

@@ -63,6 +63,9 @@ class InsEstimator final : public insd::Estimator {
   void apply_rest_updates();
   void apply_nhc();
   void initialise_position(const insd::GnssFix& fix, const navmath::wgs84::Geodetic& antenna);
+  void set_position(const navmath::wgs84::Geodetic& antenna, double var_h_m2, double var_v_m2);
+  // 1-sigma position of a fix, horizontal and vertical, from its HDOP (VDOP assumed).
+  double fix_sigma_h_m(const insd::GnssFix& fix) const;
   bool try_in_motion_alignment(const insd::GnssFix& fix, const Eigen::Vector2d& v_ne);
   void check_numerics();
 
@@ -92,14 +95,27 @@ class InsEstimator final : public insd::Estimator {
   std::uint64_t dropped_ = 0;
 
   // Specific force integrated since the start and recent GNSS velocities with the integral's
-  // value at their time: the in-motion alignment compares the two over about a second.
+  // value at their time: the in-motion alignment compares the two over about a second. The fix's
+  // antenna position rides along, so the first position can average the fixes before alignment.
   struct VelocityMark {
     std::int64_t t_ns = 0;
     Eigen::Vector2d v_ne = Eigen::Vector2d::Zero();
     Eigen::Vector3d f_integral = Eigen::Vector3d::Zero();
     double f_time_s = 0.0;
+    navmath::wgs84::Geodetic antenna{};
+    bool has_alt = false;
+    double var_h_m2 = 0.0, var_v_m2 = 0.0;  // the fix's own position variance
   };
   static constexpr int kVelocityMarks = 32;
+  // The antenna position of `fix` averaged with the marked fixes of the last second, each moved
+  // forward by the GNSS velocity (trapezoid: exact under constant acceleration); the variances
+  // are those of the average.
+  struct AveragedFix {
+    navmath::wgs84::Geodetic antenna{};
+    double var_h_m2 = 0.0, var_v_m2 = 0.0;
+  };
+  AveragedFix average_recent_fixes(const insd::GnssFix& fix, const navmath::wgs84::Geodetic& ant,
+                                   bool has_alt, const Eigen::Vector2d& v_ne) const;
   std::array<VelocityMark, kVelocityMarks> marks_{};
   int n_marks_ = 0;
   int next_mark_ = 0;
