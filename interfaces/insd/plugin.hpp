@@ -31,7 +31,8 @@ namespace insd {
 
 // Bumped whenever records.hpp, options.hpp or this file change in a way that breaks binaries.
 // 2: Estimator::export_state / import_state (state.hpp) added to the vtable.
-inline constexpr std::uint32_t kPluginAbiVersion = 2;
+// 3: GnssFix::vel_down_m_s (records.hpp): every GnssFix field after `course_deg` moved.
+inline constexpr std::uint32_t kPluginAbiVersion = 3;
 
 // The outcome of a lifecycle step: ok, or an error with a message meant for a person.
 class Status {

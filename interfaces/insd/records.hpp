@@ -76,7 +76,7 @@ struct GnssFix {
   double alt_msl_m = kNaN;  // height above mean sea level (GGA altitude)
   double speed_m_s = kNaN;  // speed over ground
   double course_deg = kNaN; // course over ground, from true north, clockwise
-  double vel_down_m_s = kNaN;  // vertical velocity, positive down (NED)
+  double vel_down_m_s = kNaN;  // vertical velocity, positive down (NED); added in ABI 3
   float hdop = std::numeric_limits<float>::quiet_NaN();
   float vdop = std::numeric_limits<float>::quiet_NaN();
   float pdop = std::numeric_limits<float>::quiet_NaN();
