@@ -24,6 +24,13 @@ struct Drive {
   std::vector<Outage> outages;
 };
 
+// The row's label: which start (cold / warm), with outages or not, with the what-if vertical velocity.
+const char* run_label(bool warm, bool outages, bool what_if_vd) {
+  if (what_if_vd) return warm ? "warm+vD" : "gnss+vD";
+  if (warm) return outages ? "warm-out" : "warm";
+  return outages ? "outages" : "gnss";
+}
+
 template <typename Est>
 DriveRun report(const char* model, const DriveData& data, const std::vector<Outage>& outages,
                 const toml::table& options, const LearntBiases* warm = nullptr,
@@ -70,9 +77,7 @@ DriveRun report(const char* model, const DriveData& data, const std::vector<Outa
   const auto& s = ev.scores;
   std::printf("%-5s %-9s horiz %.3f m (max %.2f)  vert %.3f m  vel %.3f m/s  roll %.3f  pitch %.3f"
               "  yaw %.3f deg  yaw(moving>2m/s) %.3f deg  scored %zu %s\n",
-              model,
-              what_if_vel_down_sigma_m_s > 0.0 ? (warm != nullptr ? "warm+vD" : "gnss+vD")
-              : warm != nullptr ? (outages.empty() ? "warm" : "warm-out") : (outages.empty() ? "gnss" : "outages"),
+              model, run_label(warm != nullptr, !outages.empty(), what_if_vel_down_sigma_m_s > 0.0),
               s.horizontal_rmse_m, s.horizontal_max_m,
               s.vertical_rmse_m, s.velocity_rmse_m_s, s.roll_rmse_deg, s.pitch_rmse_deg,
               s.yaw_rmse_deg, heading_rmse_moving_deg(data, run, 2.0), s.position_scored,

@@ -25,6 +25,10 @@ constexpr double kKnownRecentGnss_s = 1.5;
 
 bool finite3(const Vector3d& v) { return v.allFinite(); }
 
+bool has_vertical_velocity(const insd::GnssFix& f) {
+  return (f.flags & kGnssHasVerticalVelocity) != 0 && std::isfinite(f.vel_down_m_s);
+}
+
 std::int64_t period_ns(double rate_hz) { return static_cast<std::int64_t>(1e9 / rate_hz); }
 
 }  // namespace
@@ -329,14 +333,15 @@ void InsEstimator::on_mag(const insd::MagSample& m) {
 // ------------------------------------------------------------------------------------------------
 // GNSS
 
-double InsEstimator::fix_sigma_h_m(const insd::GnssFix& fix) const {
+InsEstimator::FixSigmas InsEstimator::fix_sigmas(const insd::GnssFix& fix) const {
   const double hdop = std::isfinite(fix.hdop) ? static_cast<double>(fix.hdop) : 2.0;
-  return hdop * params_.gnss_uere_m;
+  const double h = hdop * params_.gnss_uere_m;
+  return {h, h * params_.gnss_vdop_per_hdop};
 }
 
 void InsEstimator::initialise_position(const insd::GnssFix& fix, const wgs84::Geodetic& ant) {
-  const double sh = fix_sigma_h_m(fix), sv = sh * params_.gnss_vdop_per_hdop;
-  set_position(ant, sh * sh, sv * sv);
+  const FixSigmas s = fix_sigmas(fix);
+  set_position(ant, s.h_m * s.h_m, s.v_m * s.v_m);
 }
 
 void InsEstimator::set_position(const wgs84::Geodetic& ant, double var_h_m2, double var_v_m2) {
@@ -366,7 +371,8 @@ InsEstimator::AveragedFix InsEstimator::average_recent_fixes(const insd::GnssFix
   // GGA/RMC give no vertical velocity: a ground vehicle's climb over that second is its grade
   // times its speed, a few tenths of a m/s; counted as noise on the older altitudes.
   constexpr double kUnknownClimb_m_s = 0.5;
-  const double sh = fix_sigma_h_m(fix), sv = sh * params_.gnss_vdop_per_hdop;
+  const FixSigmas s = fix_sigmas(fix);
+  const double sh = s.h_m, sv = s.v_m;
   NavSolution ref;
   ref.lat_rad = ant.lat_rad;
   ref.lon_rad = ant.lon_rad;
@@ -426,9 +432,7 @@ bool InsEstimator::try_in_motion_alignment(const insd::GnssFix& fix, const Vecto
   // Velocity now: the fix's velocity moved on by the acceleration over the reception delay.
   const double lag = std::clamp(
       static_cast<double>(t_imu_ns_ - fix.t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
-  const double v_down = (fix.flags & kGnssHasVerticalVelocity) != 0 && std::isfinite(fix.vel_down_m_s)
-                            ? fix.vel_down_m_s
-                            : 0.0;
+  const double v_down = has_vertical_velocity(fix) ? fix.vel_down_m_s : 0.0;
   kf_.x.nav.v_ned_m_s = Vector3d(v_ne.x(), v_ne.y(), v_down) + a_n * lag;
   align(navmath::quat_from_euler(rp.roll_rad, rp.pitch_rad, yaw), true);
   return true;
@@ -475,9 +479,10 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
       t_gnss_accept_ns_ = fix.t_ns;
     }
     if (has_vel) {
-      const double sh = fix_sigma_h_m(fix), sv = sh * params_.gnss_vdop_per_hdop;
+      const FixSigmas s = fix_sigmas(fix);
       marks_[static_cast<std::size_t>(next_mark_)] = {fix.t_ns, v_ne, f_integral_, f_time_s_, ant,
-                                                      has_alt, sh * sh, sv * sv + alt_extra_var};
+                                                      has_alt, s.h_m * s.h_m,
+                                                      s.v_m * s.v_m + alt_extra_var};
       next_mark_ = (next_mark_ + 1) % kVelocityMarks;
       n_marks_ = std::min(n_marks_ + 1, kVelocityMarks);
     }
@@ -517,8 +522,7 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
   pos_ratio_ = static_cast<float>(rp.test_ratio);
 
   bool vel_ok = true;
-  const bool has_vel_down = has_vel && (fix.flags & kGnssHasVerticalVelocity) != 0 &&
-                            std::isfinite(fix.vel_down_m_s);
+  const bool has_vel_down = has_vel && has_vertical_velocity(fix);
   const double s2 = params_.gnss_vel_noise_m_s * params_.gnss_vel_noise_m_s;
   UpdateResult rv;
   if (has_vel_down) {

@@ -154,6 +154,7 @@ insd::GnssFix FixAssembler::compose(const Epoch& e) {
 
   const bool rmc_ok = e.rmc && e.rmc->valid() && has_position(e.rmc->lat_deg, e.rmc->lon_deg);
   const bool gll_ok = e.gll && e.gll->valid() && has_position(e.gll->lat_deg, e.gll->lon_deg);
+  const bool pubx_ok = e.pubx && e.pubx->valid();  // valid() includes a position
   double lat = kAbsent, lon = kAbsent, alt = kAbsent, sep = kAbsent;
   FixType type = FixType::kNone;
   bool differential = false;
@@ -172,7 +173,7 @@ insd::GnssFix FixAssembler::compose(const Epoch& e) {
       lat = g.lat_deg, lon = g.lon_deg, alt = g.alt_msl_m, sep = g.geoid_sep_m;
       differential = g.differential();
     }
-  } else if (e.pubx && e.pubx->valid()) {
+  } else if (pubx_ok) {
     // u-blox's own: the altitude is already above the ellipsoid.
     const PubxPosition& p = *e.pubx;
     type = p.three_d() && !std::isnan(p.alt_hae_m) ? FixType::k3D : FixType::k2D;
@@ -194,7 +195,6 @@ insd::GnssFix FixAssembler::compose(const Epoch& e) {
     f.lon_deg = lon;
     f.alt_msl_m = alt;
     f.alt_hae_m = alt + sep;  // NaN if either is unknown
-    const bool pubx_ok = e.pubx && e.pubx->valid();
     if (pubx_ok && std::isnan(f.alt_hae_m) && type == FixType::k3D) f.alt_hae_m = e.pubx->alt_hae_m;
     if (differential) f.flags |= kGnssDifferential;
     if (e.rmc && e.rmc->valid()) {

@@ -252,7 +252,10 @@ bool PubxPosition::three_d() const {
   return st == "G3" || st == "D3" || st == "RK";
 }
 
-bool PubxPosition::differential() const { return nav_status[0] == 'D' && nav_status[1] != 'R'; }
+bool PubxPosition::differential() const {
+  const std::string_view st(nav_status.data(), 2);
+  return st == "D2" || st == "D3";
+}
 
 std::optional<TimeOfDay> Message::time() const {
   if (auto* g = std::get_if<Gga>(&data)) return g->time;

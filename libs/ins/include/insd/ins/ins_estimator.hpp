@@ -64,8 +64,12 @@ class InsEstimator final : public insd::Estimator {
   void apply_nhc();
   void initialise_position(const insd::GnssFix& fix, const navmath::wgs84::Geodetic& antenna);
   void set_position(const navmath::wgs84::Geodetic& antenna, double var_h_m2, double var_v_m2);
-  // 1-sigma position of a fix, horizontal and vertical, from its HDOP (VDOP assumed).
-  double fix_sigma_h_m(const insd::GnssFix& fix) const;
+  // 1-sigma position of a fix for starting a position: horizontal from its HDOP, vertical that
+  // times gnss_vdop_per_hdop.
+  struct FixSigmas {
+    double h_m = 0.0, v_m = 0.0;
+  };
+  FixSigmas fix_sigmas(const insd::GnssFix& fix) const;
   bool try_in_motion_alignment(const insd::GnssFix& fix, const Eigen::Vector2d& v_ne);
   void check_numerics();
 
