@@ -2,6 +2,8 @@
 // delay is random but never negative.
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cstdlib>
 #include <random>
 
 #include "insd/imu_io/mbed_clock.hpp"
@@ -69,6 +71,42 @@ TEST(MbedClock, StartsAgainWhenTheMbedClockGoesBackwards) {
   const std::int64_t mapped = m.map(1'000, 1'020'300'000);  // the mbed rebooted
   EXPECT_EQ(m.resets(), 1u);
   EXPECT_EQ(mapped, 1'020'300'000) << "a fresh start maps onto the first receive time";
+}
+
+TEST(MbedClock, StartsAgainFromTheNewestBlockWhenTheHostClockSteps) {
+  // 100 Hz, a fixed 200 us delay, and the host clock stepping 1000 s forward at 10 s (a log
+  // spliced from two runs, a clock set by hand): no oscillator drifts like the fit that spans the
+  // step, so the mapper restarts from the block after it and maps onto the new host time.
+  MbedClockMapper m;
+  constexpr std::int64_t kStep_ns = 1'000'000'000'000;
+  std::int64_t worst_late_ns = 0;
+  for (int i = 0; i < 2500; ++i) {
+    const std::int64_t host_sample_ns = 5'000'000'000 + static_cast<std::int64_t>(i) * 10'000'000 + (i >= 1000 ? kStep_ns : 0);
+    const auto mbed_us = static_cast<std::uint32_t>(2'000'000 + i * 10'000);
+    const std::int64_t rx_ns = host_sample_ns + 200'000;
+    const std::int64_t mapped = m.map(mbed_us, rx_ns);
+    ASSERT_LE(mapped, rx_ns);
+    if (i >= 1300) worst_late_ns = std::max(worst_late_ns, std::abs(mapped - host_sample_ns));
+  }
+  EXPECT_GE(m.resets(), 1u);
+  EXPECT_TRUE(m.fitted()) << "a new fit forms after the step";
+  EXPECT_NEAR(m.drift_ppm(), 0.0, 1.0);
+  EXPECT_LE(worst_late_ns, 200'000) << "three seconds after the step the mapping is on the new host time";
+}
+
+TEST(MbedClock, MapsWithinRangeWhateverTheReceiveTimes) {
+  // Receive times months apart and out of order (the fuzzer's find): the mapped time stays an
+  // int64 no later than its receive time.
+  MbedClockMapper m;
+  const std::int64_t rx_ns[] = {7'000'000'000, 10'000'000'000'000'000, 0, 4'000'000'000'000'000'000, 1'000};
+  std::uint32_t mbed_us = 100;
+  for (int round = 0; round < 20; ++round) {
+    for (const std::int64_t rx : rx_ns) {
+      mbed_us += 1'500'000;  // a block per frame
+      EXPECT_LE(m.map(mbed_us, rx), rx);
+      EXPECT_LE(std::abs(m.drift_ppm()), MbedClockMapper::kMaxDrift * 1e6);
+    }
+  }
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #include "insd/imu_io/mbed_clock.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace insd::imu_io {
 
@@ -44,8 +45,13 @@ std::int64_t MbedClockMapper::map(std::uint32_t mbed_time_us, std::int64_t rx_ns
 }
 
 std::int64_t MbedClockMapper::to_host_ns(std::int64_t mbed_ns) const {
+  // In double, then saturated: the mapped time is an int64, whatever pairs the mapper was fed.
   const double offset = intercept_ns_ + drift_ * (static_cast<double>(mbed_ns) - ref_ns_);
-  return mbed_ns + static_cast<std::int64_t>(offset);
+  const double host_ns = static_cast<double>(mbed_ns) + offset;
+  constexpr double kLimit = 9.0e18;  // inside int64 after rounding to double
+  if (!(host_ns > -kLimit)) return static_cast<std::int64_t>(-kLimit);
+  if (!(host_ns < kLimit)) return static_cast<std::int64_t>(kLimit);
+  return static_cast<std::int64_t>(host_ns);
 }
 
 void MbedClockMapper::close_block() {
@@ -73,7 +79,21 @@ void MbedClockMapper::refit() {
     stt += dt * dt;
     std_ += dt * dd;
   }
-  drift_ = stt > 0.0 ? std_ / stt : 0.0;
+  const double drift = stt > 0.0 ? std_ / stt : 0.0;
+  if (!(std::abs(drift) <= kMaxDrift)) {
+    // No oscillator drifts like that: the minima are not of one clock pair. Keep the newest
+    // block alone, so the mapping falls back to its running minimum until a new fit forms.
+    const Block newest = blocks_[static_cast<std::size_t>((next_block_ + kBlocks - 1) % kBlocks)];
+    blocks_[0] = newest;
+    n_blocks_ = 1;
+    next_block_ = 1;
+    ++resets_;
+    intercept_ns_ = static_cast<double>(newest.min_delta_ns);
+    ref_ns_ = static_cast<double>(newest.mbed_ns);
+    drift_ = 0.0;
+    return;
+  }
+  drift_ = drift;
   ref_ns_ = mean_t;
   intercept_ns_ = mean_d;
 }

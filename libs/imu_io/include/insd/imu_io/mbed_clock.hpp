@@ -7,7 +7,9 @@
 // line through the last kBlocks minima (least squares: intercept = offset, slope = drift), and maps
 // a sample time along it. The mapped time is never later than the frame's own receive time.
 // The mbed's 32-bit microsecond counter is unwrapped here; a jump backwards (the mbed rebooted)
-// starts the estimate again.
+// starts the estimate again. So does a fit whose drift no oscillator has (beyond kMaxDrift): the
+// pairs then do not come from one pair of clocks (the host clock stepped, a log was spliced), and
+// the mapper starts again from the latest block rather than extrapolate along a nonsense line.
 #pragma once
 
 #include <array>
@@ -19,6 +21,8 @@ class MbedClockMapper {
  public:
   static constexpr int kBlocks = 16;
   static constexpr std::int64_t kBlock_ns = 1'000'000'000;
+  // 1 %: a crystal is within 100 ppm, a factory-trimmed RC oscillator within 1 % over temperature.
+  static constexpr double kMaxDrift = 0.01;
 
   // Feeds one (mbed time, receive time) pair; returns the mapped host time of the sample.
   std::int64_t map(std::uint32_t mbed_time_us, std::int64_t rx_ns);
@@ -27,7 +31,7 @@ class MbedClockMapper {
 
   double drift_ppm() const { return drift_ * 1e6; }  // host seconds per mbed second, minus 1
   std::int64_t offset_ns() const { return static_cast<std::int64_t>(intercept_ns_); }
-  std::uint64_t resets() const { return resets_; }
+  std::uint64_t resets() const { return resets_; }  // mbed restarts and implausible fits
   bool fitted() const { return n_blocks_ >= 2; }
   void reset();
 
