@@ -136,18 +136,21 @@ primary = "test_gyro"
   EXPECT_GT(r.imu, 100u);
 }
 
-// An estimator that sleeps 35 ms every 20th cycle at 100 Hz: each such cycle is a miss, the
+// An estimator that sleeps 35 ms every 20th output at 100 Hz: each such cycle is a miss, the
 // monitor skips the periods it overran (3 or 4), and the loop never runs cycles back to back
 // to catch up.
 TEST(Service, OverrunsAreCountedAndSkippedNeverBursted) {
   static std::vector<std::int64_t> starts;
   starts.assign(1000, 0);
   static std::atomic<std::size_t> n{0};
+  static std::atomic<std::uint64_t> outputs{0};
   n = 0;
+  outputs = 0;
   core::ServiceHooks hooks;
-  hooks.on_cycle = [](std::uint64_t) {
+  hooks.on_cycle = [](std::uint64_t published) {
     const std::size_t i = n.fetch_add(1);
     if (i < starts.size()) starts[i] = mono_ns();
+    outputs = published;  // the estimator's output() calls so far: it sleeps in every 20th
   };
   const RunResult r = run_service(with_plugins(R"(
 [[source]]
@@ -164,10 +167,11 @@ sleep_ms = 35.0
   EXPECT_EQ(r.exit_code, 0);
   ASSERT_FALSE(r.diag.empty());
   const DeadlineStats& d = r.diag.back().deadline;
-  // Every 20th executed cycle sleeps 35 ms: a miss that skips 3 or 4 periods. A loaded machine
-  // (sanitizers, CI) adds late cycles of its own that skip fewer, so the bound counts the
-  // injected overruns, not all misses.
-  const std::uint64_t injected = d.cycles / 20;
+  // Every 20th output() sleeps 35 ms: a miss that skips 3 or 4 periods. The cycles before the
+  // first IMU sample publish nothing and call no output(), so the injected overruns are counted
+  // from the outputs, not from the cycles. A loaded machine (sanitizers, CI) adds late cycles of
+  // its own that skip fewer, so the bound counts the injected overruns, not all misses.
+  const std::uint64_t injected = outputs.load() / 20;
   EXPECT_GE(injected, 3u);
   EXPECT_GE(d.misses, injected);
   EXPECT_GE(d.skipped_periods + 1, 3 * injected);
