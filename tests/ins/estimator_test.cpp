@@ -2,6 +2,7 @@
 // after the first fix, ZUPT, NHC, dead reckoning, gating, failover, options.
 #include <cmath>
 #include <cstdlib>
+#include <limits>
 #include <string>
 
 #include <gtest/gtest.h>
@@ -17,6 +18,7 @@ namespace {
 namespace wgs84 = navmath::wgs84;
 using Eigen::Vector3d;
 
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 const Vector3d kField(22.0, 3.0, 40.0);  // NED, uT: declination atan2(3, 22) = 7.8 deg
 
 struct Feed {
@@ -153,10 +155,17 @@ TEST(InsEstimator, AlignsInMotionFromGnssWhenNeverAtRest) {
   EXPECT_LT((navmath::to_eigen(n.v_ned_m_s) - k.v_ned_m_s).norm(), 0.2);
 }
 
-TEST(InsEstimator, InMotionAlignmentStartsFromTheAverageOfTheLastSecondsFixes) {
-  // Rolling at 1 m/s and accelerating: the course is usable (2 m/s) at the 7th fix. Each fix is
-  // off by +/-8 m north and +/-9 m up, alternating, so the last fix alone is 8 / 9 m off while the
-  // second's six fixes, each moved forward by the GNSS velocity, average to the truth.
+// Rolling at 1 m/s and accelerating: the course is usable (2 m/s) at the 7th fix. Each fix is
+// off by +/-8 m north and +/-9 m up, alternating, so the last fix alone is 8 / 9 m off while the
+// second's six fixes, each moved forward by the GNSS velocity, average to the truth. With
+// `msl_only` the fixes carry the altitude above mean sea level alone (a receiver without the
+// geoid separation). Returns the first output after alignment and the position error (NED, m).
+struct AlignedStart {
+  NavState nav;
+  Vector3d err_ned_m = Vector3d::Constant(kNaN);
+  int fixes = 0;
+};
+AlignedStart align_in_motion_on_alternating_fixes(bool msl_only) {
   InsEstimator est;
   est.configure(InsParams{}, SiteInfo{});
   const Trajectory traj = [](double t) {
@@ -165,38 +174,84 @@ TEST(InsEstimator, InMotionAlignmentStartsFromTheAverageOfTheLastSecondsFixes) {
     return k;
   };
   const double lag_s = est.params().gnss_latency_s;
-  int k = 0;
+  AlignedStart out;
   double t_aligned = -1.0;
   for (int i = 0; i < 300 && t_aligned < 0.0; ++i) {
     const double t = i / 100.0;
     if (i % 20 == 0) {
       GnssFix fix = fix_at(traj, t - lag_s);
-      const double sign = (k++ % 2 == 0) ? 1.0 : -1.0;
+      const double sign = (out.fixes++ % 2 == 0) ? 1.0 : -1.0;
       fix.lat_deg += navmath::rad_to_deg(sign * 8.0 / wgs84::kA_m);
       fix.alt_hae_m += sign * 9.0;
+      fix.alt_msl_m += sign * 9.0;
+      if (msl_only) fix.alt_hae_m = kNaN;
       fix.t_ns = to_ns(t);
       est.on_gnss(fix);
       if (est.aligned()) t_aligned = t;
     }
     est.on_imu(imu_at(traj, t));
   }
-  ASSERT_GT(t_aligned, 0.0);
+  if (t_aligned < 0.0) return out;
+  est.output(out.nav);
+  const GnssFix truth = fix_at(traj, t_aligned);
+  out.err_ned_m = wgs84::ned_from_geodetic(
+      {navmath::deg_to_rad(truth.lat_deg), navmath::deg_to_rad(truth.lon_deg), truth.alt_hae_m},
+      {navmath::deg_to_rad(out.nav.lat_deg), navmath::deg_to_rad(out.nav.lon_deg), out.nav.alt_m});
+  return out;
+}
+
+TEST(InsEstimator, InMotionAlignmentStartsFromTheAverageOfTheLastSecondsFixes) {
+  const AlignedStart a = align_in_motion_on_alternating_fixes(false);
   // The 7th fix (t = 1.2 s, epoch speed 2.15 m/s) aligns; the last second's six fixes (2nd to 7th)
   // alternate in sign, so their errors cancel.
-  ASSERT_EQ(k, 7);
+  ASSERT_EQ(a.fixes, 7);
+  ASSERT_TRUE(a.nav.validity & kNavPositionValid);
+  EXPECT_LT(std::abs(a.err_ned_m.x()), 1.0);
+  EXPECT_LT(std::abs(a.err_ned_m.y()), 0.3);
+  EXPECT_LT(std::abs(a.err_ned_m.z()), 1.0);
+  // The variance is the average's, a sixth of one fix's (HDOP 0.9 x UERE 5.5 m = 4.95 m; twice
+  // that vertically).
+  EXPECT_LT(a.nav.pos_var_m2[0], 4.95 * 4.95 / 5.0);
+  EXPECT_GT(a.nav.pos_var_m2[0], 4.95 * 4.95 / 7.0);
+  EXPECT_LT(a.nav.pos_var_m2[2], 9.9 * 9.9 / 5.0);
+}
+
+TEST(InsEstimator, AnAltitudeAboveSeaLevelOnlyKeepsItsGeoidUncertaintyThroughTheAverage) {
+  // The same start from fixes without the geoid separation: the mean-sea-level altitudes
+  // average like the others, but their common error (the unknown geoid, 30 m) does not average
+  // away: the variance keeps it whole, or the filter would trust a height off by tens of metres.
+  const AlignedStart a = align_in_motion_on_alternating_fixes(true);
+  ASSERT_EQ(a.fixes, 7);
+  ASSERT_TRUE(a.nav.validity & kNavPositionValid);
+  EXPECT_LT(std::abs(a.err_ned_m.z()), 1.0) << "the six altitudes still average";
+  EXPECT_GT(a.nav.pos_var_m2[2], 30.0 * 30.0);
+  EXPECT_LT(a.nav.pos_var_m2[2], 30.0 * 30.0 + 9.9 * 9.9 / 5.0);
+  EXPECT_LT(a.nav.pos_var_m2[0], 4.95 * 4.95 / 5.0) << "the horizontal is unaffected";
+}
+
+TEST(InsEstimator, AStaticStartTakesTheSeaLevelAltitudeOfAFixWithoutTheEllipsoidalOne) {
+  // At rest with a fix that has only the altitude above mean sea level: the position starts at
+  // that altitude, with the geoid's uncertainty, rather than at no altitude at all.
+  InsEstimator est;
+  est.configure(InsParams{}, SiteInfo{});
+  const Trajectory traj = still(0.0, 0.0, 0.0);
+  GnssFix fix = fix_at(traj, 0.0);
+  fix.alt_msl_m = 512.0;
+  fix.alt_hae_m = kNaN;
+  for (int i = 0; i < 300; ++i) {
+    const double t = i / 100.0;
+    if (i == 50) {
+      fix.t_ns = to_ns(t);
+      est.on_gnss(fix);
+    }
+    est.on_imu(imu_at(traj, t));
+  }
+  ASSERT_TRUE(est.aligned());
   NavState n;
   est.output(n);
   ASSERT_TRUE(n.validity & kNavPositionValid);
-  const GnssFix truth = fix_at(traj, t_aligned);
-  const Vector3d err = wgs84::ned_from_geodetic(
-      {navmath::deg_to_rad(truth.lat_deg), navmath::deg_to_rad(truth.lon_deg), truth.alt_hae_m},
-      {navmath::deg_to_rad(n.lat_deg), navmath::deg_to_rad(n.lon_deg), n.alt_m});
-  EXPECT_LT(std::abs(err.x()), 1.0);
-  EXPECT_LT(std::abs(err.y()), 0.3);
-  EXPECT_LT(std::abs(err.z()), 1.0);
-  // The variance is the average's, a sixth of one fix's (HDOP 0.9 x UERE 5.5 m = 4.95 m).
-  EXPECT_LT(n.pos_var_m2[0], 4.95 * 4.95 / 5.0);
-  EXPECT_GT(n.pos_var_m2[0], 4.95 * 4.95 / 7.0);
+  EXPECT_NEAR(n.alt_m, 512.0, 0.5);
+  EXPECT_GT(n.pos_var_m2[2], 30.0 * 30.0);
 }
 
 TEST(InsEstimator, FirstFixIsTheOriginAndPositionFollowsGnss) {

@@ -226,10 +226,7 @@ void InsEstimator::on_imu(const insd::ImuSample& s) {
       const double rested_since_fix_s =
           static_cast<double>(s.t_ns - fix_before_alignment_.t_ns) * kNsToS;
       if (have_fix_before_alignment_ && rested_since_fix_s <= rest_.rest_duration_s()) {
-        const GnssFix& f = fix_before_alignment_;
-        const bool has_alt = std::isfinite(f.alt_hae_m) && f.fix_type == FixType::k3D;
-        initialise_position(f, {navmath::deg_to_rad(f.lat_deg), navmath::deg_to_rad(f.lon_deg),
-                                has_alt ? f.alt_hae_m : kf_.x.nav.alt_m});
+        initialise_position(fix_before_alignment_);
         t_gnss_accept_ns_ = s.t_ns;
       }
     }
@@ -335,13 +332,33 @@ void InsEstimator::on_mag(const insd::MagSample& m) {
 
 InsEstimator::FixSigmas InsEstimator::fix_sigmas(const insd::GnssFix& fix) const {
   const double hdop = std::isfinite(fix.hdop) ? static_cast<double>(fix.hdop) : 2.0;
-  const double h = hdop * params_.gnss_uere_m;
-  return {h, h * params_.gnss_vdop_per_hdop};
+  const double vdop = std::isfinite(fix.vdop) ? static_cast<double>(fix.vdop)
+                                              : hdop * params_.gnss_vdop_per_hdop;
+  return {hdop * params_.gnss_uere_m, vdop * params_.gnss_uere_m};
 }
 
-void InsEstimator::initialise_position(const insd::GnssFix& fix, const wgs84::Geodetic& ant) {
+InsEstimator::FixAltitude InsEstimator::fix_altitude(const insd::GnssFix& fix) {
+  // Up to ~100 m of geoid separation when only the height above mean sea level is known.
+  constexpr double kUnknownGeoid_m = 30.0;
+  FixAltitude a;
+  if (fix.fix_type != FixType::k3D) return a;
+  if (std::isfinite(fix.alt_hae_m)) {
+    a = {true, fix.alt_hae_m, 0.0};
+  } else if (std::isfinite(fix.alt_msl_m)) {
+    a = {true, fix.alt_msl_m, kUnknownGeoid_m * kUnknownGeoid_m};
+  }
+  return a;
+}
+
+wgs84::Geodetic InsEstimator::antenna_of(const insd::GnssFix& fix, const FixAltitude& alt) const {
+  return {navmath::deg_to_rad(fix.lat_deg), navmath::deg_to_rad(fix.lon_deg),
+          alt.known ? alt.alt_m : kf_.x.nav.alt_m};
+}
+
+void InsEstimator::initialise_position(const insd::GnssFix& fix) {
   const FixSigmas s = fix_sigmas(fix);
-  set_position(ant, s.h_m * s.h_m, s.v_m * s.v_m);
+  const FixAltitude alt = fix_altitude(fix);
+  set_position(antenna_of(fix, alt), s.h_m * s.h_m, s.v_m * s.v_m + alt.geoid_var_m2);
 }
 
 void InsEstimator::set_position(const wgs84::Geodetic& ant, double var_h_m2, double var_v_m2) {
@@ -363,7 +380,7 @@ void InsEstimator::set_position(const wgs84::Geodetic& ant, double var_h_m2, dou
 
 InsEstimator::AveragedFix InsEstimator::average_recent_fixes(const insd::GnssFix& fix,
                                                              const wgs84::Geodetic& ant,
-                                                             bool has_alt,
+                                                             const FixAltitude& alt,
                                                              const Vector2d& v_ne) const {
   // A second of fixes: long enough to average GNSS noise, short enough that the trapezoid's
   // error under changing acceleration (jerk x dt^3 / 12) stays centimetres.
@@ -373,6 +390,7 @@ InsEstimator::AveragedFix InsEstimator::average_recent_fixes(const insd::GnssFix
   constexpr double kUnknownClimb_m_s = 0.5;
   const FixSigmas s = fix_sigmas(fix);
   const double sh = s.h_m, sv = s.v_m;
+  const bool has_alt = alt.known;
   NavSolution ref;
   ref.lat_rad = ant.lat_rad;
   ref.lon_rad = ant.lon_rad;
@@ -403,7 +421,8 @@ InsEstimator::AveragedFix InsEstimator::average_recent_fixes(const insd::GnssFix
   AveragedFix out;
   out.antenna = {mean.lat_rad, mean.lon_rad, mean.alt_m};
   out.var_h_m2 = 1.0 / w_h;
-  out.var_v_m2 = has_alt ? 1.0 / w_v : sv * sv;
+  // The geoid term is common to every fix averaged: it stays whole.
+  out.var_v_m2 = (has_alt ? 1.0 / w_v : sv * sv) + alt.geoid_var_m2;
   return out;
 }
 
@@ -460,29 +479,22 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
     last_gnss_speed_m_s_ = fix.speed_m_s;
     t_gnss_speed_ns_ = fix.t_ns;
   }
-  double alt = fix.alt_hae_m;
-  double alt_extra_var = 0.0;
-  if (!std::isfinite(alt) && std::isfinite(fix.alt_msl_m)) {
-    alt = fix.alt_msl_m;  // geoid separation unknown: up to ~100 m, count it as noise
-    alt_extra_var = 30.0 * 30.0;
-  }
-  const bool has_alt = std::isfinite(alt) && fix.fix_type == FixType::k3D;
-  const wgs84::Geodetic ant{navmath::deg_to_rad(fix.lat_deg), navmath::deg_to_rad(fix.lon_deg),
-                            has_alt ? alt : kf_.x.nav.alt_m};
+  const FixAltitude alt = fix_altitude(fix);
+  const bool has_alt = alt.known;
+  const wgs84::Geodetic ant = antenna_of(fix, alt);
+  const FixSigmas s = fix_sigmas(fix);
 
   if (!aligned_) {
     fix_before_alignment_ = fix;
     have_fix_before_alignment_ = true;
     if (has_vel && try_in_motion_alignment(fix, v_ne)) {
-      const AveragedFix avg = average_recent_fixes(fix, ant, has_alt, v_ne);
+      const AveragedFix avg = average_recent_fixes(fix, ant, alt, v_ne);
       set_position(avg.antenna, avg.var_h_m2, avg.var_v_m2);
       t_gnss_accept_ns_ = fix.t_ns;
     }
     if (has_vel) {
-      const FixSigmas s = fix_sigmas(fix);
       marks_[static_cast<std::size_t>(next_mark_)] = {fix.t_ns, v_ne, f_integral_, f_time_s_, ant,
-                                                      has_alt, s.h_m * s.h_m,
-                                                      s.v_m * s.v_m + alt_extra_var};
+                                                      has_alt, s.h_m * s.h_m, s.v_m * s.v_m};
       next_mark_ = (next_mark_ + 1) % kVelocityMarks;
       n_marks_ = std::min(n_marks_ + 1, kVelocityMarks);
     }
@@ -496,7 +508,7 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
     }
   }
   if (!position_known_) {
-    initialise_position(fix, ant);
+    initialise_position(fix);
     t_gnss_accept_ns_ = fix.t_ns;
     return;
   }
@@ -504,16 +516,13 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
   // The fix describes the antenna at its epoch, `lag` before the newest IMU sample.
   const double lag = std::clamp(
       static_cast<double>(t_imu_ns_ - fix.t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
-  const double hdop = std::isfinite(fix.hdop) ? static_cast<double>(fix.hdop) : 2.0;
-  const double vdop = std::isfinite(fix.vdop) ? static_cast<double>(fix.vdop)
-                                              : hdop * params_.gnss_vdop_per_hdop;
-  const double sh = hdop * params_.gnss_uere_m, sv = vdop * params_.gnss_uere_m;
+  const double sh = s.h_m, sv = s.v_m;
   const Vector3d z = local_offset_ned(kf_.x.nav, ant.lat_rad, ant.lon_rad, ant.alt_m);
   const Observation<3> op = observe_antenna_position(kf_.x, kf_.x.nav, params_.lever_arm_m);
   const Vector3d innov = z - (op.predicted - kf_.x.nav.v_ned_m_s * lag);
   UpdateResult rp;
   if (has_alt) {
-    const Eigen::Vector3d var(sh * sh, sh * sh, sv * sv + alt_extra_var);
+    const Eigen::Vector3d var(sh * sh, sh * sh, sv * sv + alt.geoid_var_m2);
     rp = kf_.update<3>(innov, op.h, var.asDiagonal().toDenseMatrix(), params_.gnss_gate_scale);
   } else {
     rp = kf_.update<2>(innov.head<2>(), op.h.topRows<2>(), Matrix2d::Identity() * (sh * sh),
@@ -547,7 +556,7 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
     t_gnss_accept_ns_ = fix.t_ns;
   } else if (++rejections_in_row_ >= params_.gnss_reset_after_rejections) {
     // The inertial solution has left the GNSS for good: believe the receiver again.
-    initialise_position(fix, ant);
+    initialise_position(fix);
     if (has_vel) kf_.x.nav.v_ned_m_s.head<2>() = v_ne;
     for (int i = 0; i < 3; ++i) kf_.p(kVel + i, kVel + i) += 1.0;
     rejections_in_row_ = 0;

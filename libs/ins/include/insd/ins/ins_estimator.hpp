@@ -62,14 +62,25 @@ class InsEstimator final : public insd::Estimator {
   void set_heading(double yaw_rad);
   void apply_rest_updates();
   void apply_nhc();
-  void initialise_position(const insd::GnssFix& fix, const navmath::wgs84::Geodetic& antenna);
-  void set_position(const navmath::wgs84::Geodetic& antenna, double var_h_m2, double var_v_m2);
-  // 1-sigma position of a fix for starting a position: horizontal from its HDOP, vertical that
-  // times gnss_vdop_per_hdop.
+  // 1-sigma position noise of a fix: horizontal from its HDOP, vertical from its VDOP (HDOP
+  // times gnss_vdop_per_hdop when the receiver gives none), both times gnss_uere_m.
   struct FixSigmas {
     double h_m = 0.0, v_m = 0.0;
   };
   FixSigmas fix_sigmas(const insd::GnssFix& fix) const;
+  // The altitude a fix gives: above the ellipsoid, else above mean sea level with the unknown
+  // geoid separation as a variance of its own. That error is the same for every fix of a site,
+  // so averaging fixes never reduces it: it is added once, after the average.
+  struct FixAltitude {
+    bool known = false;  // a 3-D fix with an altitude
+    double alt_m = 0.0;
+    double geoid_var_m2 = 0.0;
+  };
+  static FixAltitude fix_altitude(const insd::GnssFix& fix);
+  // The antenna's position in a fix; without an altitude, the current estimate's.
+  navmath::wgs84::Geodetic antenna_of(const insd::GnssFix& fix, const FixAltitude& alt) const;
+  void initialise_position(const insd::GnssFix& fix);
+  void set_position(const navmath::wgs84::Geodetic& antenna, double var_h_m2, double var_v_m2);
   bool try_in_motion_alignment(const insd::GnssFix& fix, const Eigen::Vector2d& v_ne);
   void check_numerics();
 
@@ -108,7 +119,7 @@ class InsEstimator final : public insd::Estimator {
     double f_time_s = 0.0;
     navmath::wgs84::Geodetic antenna{};
     bool has_alt = false;
-    double var_h_m2 = 0.0, var_v_m2 = 0.0;  // the fix's own position variance
+    double var_h_m2 = 0.0, var_v_m2 = 0.0;  // the fix's own position noise (no geoid term)
   };
   static constexpr int kVelocityMarks = 32;
   // The antenna position of `fix` averaged with the marked fixes of the last second, each moved
@@ -119,7 +130,7 @@ class InsEstimator final : public insd::Estimator {
     double var_h_m2 = 0.0, var_v_m2 = 0.0;
   };
   AveragedFix average_recent_fixes(const insd::GnssFix& fix, const navmath::wgs84::Geodetic& ant,
-                                   bool has_alt, const Eigen::Vector2d& v_ne) const;
+                                   const FixAltitude& alt, const Eigen::Vector2d& v_ne) const;
   std::array<VelocityMark, kVelocityMarks> marks_{};
   int n_marks_ = 0;
   int next_mark_ = 0;
