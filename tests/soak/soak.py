@@ -41,6 +41,8 @@ def parse_args() -> argparse.Namespace:
     p.add_argument("--sample-s", type=float, default=5.0, help="VmRSS sampling period (wall s)")
     p.add_argument("--warmup-fraction", type=float, default=0.1,
                    help="share of the run's wall time before memory is judged")
+    p.add_argument("--warmup-min-s", type=float, default=2.0,
+                   help="... but never less than this (wall s): start-up on a loaded machine takes its time")
     p.add_argument("--bound-kb", type=int, default=2048, help="allowed VmRSS growth after warm-up (kB) ...")
     p.add_argument("--bound-fraction", type=float, default=0.05, help="... or this share of it, if larger")
     p.add_argument("--expect-failovers", type=int, default=0)
@@ -104,7 +106,10 @@ def run(args: argparse.Namespace) -> dict:
         "leaks_reported": "LeakSanitizer" in log_text,
     }
     checks: dict[str, bool] = {"exit status 0": proc.returncode == 0}
-    warm = args.warmup_fraction * wall_s
+    # Start-up (plugins loading, DDS discovery, the rings filling) takes wall time, not a share of
+    # the run: a short release run at 200x real time is over in seconds, and a loaded machine
+    # stretches the start-up alone past a third of it.
+    warm = max(args.warmup_fraction * wall_s, min(args.warmup_min_s, 0.6 * wall_s))
     result["memory"] = soaklib.memory_verdict(sampler.samples, warm, args.bound_kb, args.bound_fraction)
     result["memory"]["warmup_s"] = round(warm, 1)
     if args.sanitizer == "none":
