@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 namespace insd::imu_io {
 
@@ -45,13 +46,14 @@ std::int64_t MbedClockMapper::map(std::uint32_t mbed_time_us, std::int64_t rx_ns
 }
 
 std::int64_t MbedClockMapper::to_host_ns(std::int64_t mbed_ns) const {
-  // In double, then saturated: the mapped time is an int64, whatever pairs the mapper was fed.
-  const double offset = intercept_ns_ + drift_ * (static_cast<double>(mbed_ns) - ref_ns_);
-  const double host_ns = static_cast<double>(mbed_ns) + offset;
+  // The offset in double, the sum in integers (a log's epoch times are 1.7e18 ns, where a double
+  // steps by 256 ns), both saturated: the mapped time is an int64 whatever pairs were fed.
   constexpr double kLimit = 9.0e18;  // inside int64 after rounding to double
-  if (!(host_ns > -kLimit)) return static_cast<std::int64_t>(-kLimit);
-  if (!(host_ns < kLimit)) return static_cast<std::int64_t>(kLimit);
-  return static_cast<std::int64_t>(host_ns);
+  constexpr std::int64_t kMax = std::numeric_limits<std::int64_t>::max();
+  const double offset = std::clamp(intercept_ns_ + drift_ * (static_cast<double>(mbed_ns) - ref_ns_), -kLimit, kLimit);
+  std::int64_t host_ns = 0;
+  if (__builtin_add_overflow(mbed_ns, static_cast<std::int64_t>(offset), &host_ns)) return offset > 0.0 ? kMax : -kMax;
+  return host_ns;
 }
 
 void MbedClockMapper::close_block() {
