@@ -1,10 +1,13 @@
 // candump -l logs: line parsing (standard, extended, remote, error, CAN FD, garbage) and replay of
 // a recorded log with lost, reordered and error frames through the source loop.
 #include <gtest/gtest.h>
+#include <spdlog/sinks/ringbuffer_sink.h>
+#include <spdlog/spdlog.h>
 
 #include <unistd.h>
 
 #include <cstdio>
+#include <cstdlib>
 #include <fstream>
 #include <string>
 #include <thread>
@@ -142,6 +145,48 @@ TEST_F(CandumpReplay, ReplaysARecordedLogThroughTheDecoder) {
   const auto& sample20 = *std::find_if(ctx.imu.begin(), ctx.imu.end(), [](const ImuSample& s) { return s.counter == 20; });
   EXPECT_NEAR(sample20.gyro_rad_s[2], 0.2, 0.0005) << "reordered frames still assemble";
   for (std::size_t i = 1; i < ctx.records.size(); ++i) EXPECT_GE(ctx.records[i].t_ns(), ctx.records[i - 1].t_ns());
+}
+
+TEST_F(CandumpReplay, ALogSplicedFromTwoRunsStartsTheClockMappingAgainAndSaysSo) {
+  // Four seconds of samples, then the receive times jump 1000 s ahead while the mbed's clock runs
+  // on (two recordings pasted together, or a host clock set by hand): the mapping restarts on
+  // the new receive times instead of extrapolating a 25 % drift, and the statistics line says so.
+  std::ofstream log(path_);
+  const std::int64_t t0_us = 1'700'000'000'000'000;
+  constexpr std::int64_t kStep_us = 1'000'000'000;
+  for (std::uint16_t n = 0; n < 800; ++n) {
+    const std::int64_t t_us = t0_us + n * 10'000 + 300 + (n >= 400 ? kStep_us : 0);
+    for (const auto& f : frames_of(mbed_sample(n, 5'000'000u + n * 10'000u))) log << log_line(t_us, f);
+  }
+  log.close();
+  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(16);
+  auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  imu_io::CandumpSource source(path_, 0.0);
+  ASSERT_TRUE(source.open());
+  imu_io::MbedFrameAssembler assembler;
+  imu_io::CanSourceConfig config;
+  config.replay = true;
+  config.log_file = path_;
+  config.stats_interval_s = 0.0;
+  FakeSourceContext ctx(0, true);
+  const bool ok = static_cast<bool>(imu_io::run_can_acquisition(ctx, source, assembler, config));
+  const auto logged = sink->last_formatted();
+  spdlog::set_default_logger(previous);
+  ASSERT_TRUE(ok);
+  ASSERT_EQ(ctx.imu.size(), 800u);
+  EXPECT_EQ(assembler.clock().resets(), 1u);
+  EXPECT_LT(std::abs(assembler.clock().drift_ppm()), 100.0);
+  // Two seconds after the step every sample maps within a millisecond before its receive time.
+  for (std::size_t i = 600; i < ctx.imu.size(); ++i) {
+    const std::int64_t rx_ns = (t0_us + static_cast<std::int64_t>(i) * 10'000 + 300 + kStep_us) * 1000;
+    EXPECT_LE(ctx.imu[i].t_ns, rx_ns);
+    EXPECT_GT(ctx.imu[i].t_ns, rx_ns - 1'000'000) << i;
+  }
+  for (std::size_t i = 1; i < ctx.records.size(); ++i) EXPECT_GE(ctx.records[i].t_ns(), ctx.records[i - 1].t_ns());
+  bool said = false;
+  for (const auto& l : logged) said = said || l.find("1 clock restart(s)") != std::string::npos;
+  EXPECT_TRUE(said) << "the statistics line counts the restart";
 }
 
 TEST_F(CandumpReplay, RunsTwiceToIdenticalRecordsAtFullSpeed) {
