@@ -98,6 +98,14 @@ class CandumpReplay : public ::testing::Test {
     std::remove(path_.c_str());
     rmdir(dir_.c_str());
   }
+  // The imu_can source's settings for replaying the log at full speed, no periodic statistics.
+  imu_io::CanSourceConfig replay_config() const {
+    imu_io::CanSourceConfig config;
+    config.replay = true;
+    config.log_file = path_;
+    config.stats_interval_s = 0.0;
+    return config;
+  }
   std::string dir_, path_;
 };
 
@@ -126,10 +134,7 @@ TEST_F(CandumpReplay, ReplaysARecordedLogThroughTheDecoder) {
   ASSERT_TRUE(source.open()) << source.error();
   EXPECT_TRUE(source.as_fast_as_possible());
   imu_io::MbedFrameAssembler assembler;
-  imu_io::CanSourceConfig config;
-  config.replay = true;
-  config.log_file = path_;
-  config.stats_interval_s = 0.0;
+  const imu_io::CanSourceConfig config = replay_config();
   FakeSourceContext ctx(0, /*lockstep=*/true);
   ASSERT_TRUE(imu_io::run_can_acquisition(ctx, source, assembler, config));
 
@@ -165,10 +170,7 @@ TEST_F(CandumpReplay, ALogSplicedFromTwoRunsStartsTheClockMappingAgainAndSaysSo)
   imu_io::CandumpSource source(path_, 0.0);
   ASSERT_TRUE(source.open());
   imu_io::MbedFrameAssembler assembler;
-  imu_io::CanSourceConfig config;
-  config.replay = true;
-  config.log_file = path_;
-  config.stats_interval_s = 0.0;
+  const imu_io::CanSourceConfig config = replay_config();
   FakeSourceContext ctx(0, true);
   const bool ok = static_cast<bool>(imu_io::run_can_acquisition(ctx, source, assembler, config));
   const auto logged = sink->last_formatted();
@@ -200,9 +202,7 @@ TEST_F(CandumpReplay, RunsTwiceToIdenticalRecordsAtFullSpeed) {
     imu_io::CandumpSource source(path_, 0.0);
     ASSERT_TRUE(source.open());
     imu_io::MbedFrameAssembler assembler;
-    imu_io::CanSourceConfig config;
-    config.replay = true;
-    config.stats_interval_s = 0.0;
+    const imu_io::CanSourceConfig config = replay_config();
     FakeSourceContext ctx(0, true);
     ASSERT_TRUE(imu_io::run_can_acquisition(ctx, source, assembler, config));
     run = ctx.imu;
