@@ -42,7 +42,7 @@ def parse_args() -> argparse.Namespace:
     p.add_argument("--warmup-fraction", type=float, default=0.1,
                    help="share of the run's wall time before memory is judged")
     p.add_argument("--warmup-min-s", type=float, default=2.0,
-                   help="... but never less than this (wall s): start-up on a loaded machine takes its time")
+                   help="... but at least this (wall s, capped at 60 %% of the run): start-up on a loaded machine takes its time")
     p.add_argument("--bound-kb", type=int, default=2048, help="allowed VmRSS growth after warm-up (kB) ...")
     p.add_argument("--bound-fraction", type=float, default=0.05, help="... or this share of it, if larger")
     p.add_argument("--expect-failovers", type=int, default=0)

@@ -84,15 +84,11 @@ void MbedClockMapper::refit() {
   const double drift = stt > 0.0 ? std_ / stt : 0.0;
   if (!(std::abs(drift) <= kMaxDrift)) {
     // No oscillator drifts like that: the minima are not of one clock pair. Keep the newest
-    // block alone, so the mapping falls back to its running minimum until a new fit forms.
-    const Block newest = blocks_[static_cast<std::size_t>((next_block_ + kBlocks - 1) % kBlocks)];
-    blocks_[0] = newest;
+    // block alone; map() then falls back to its running minimum until a new fit forms.
+    blocks_[0] = blocks_[static_cast<std::size_t>((next_block_ + kBlocks - 1) % kBlocks)];
     n_blocks_ = 1;
     next_block_ = 1;
     ++resets_;
-    intercept_ns_ = static_cast<double>(newest.min_delta_ns);
-    ref_ns_ = static_cast<double>(newest.mbed_ns);
-    drift_ = 0.0;
     return;
   }
   drift_ = drift;
