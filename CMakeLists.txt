@@ -14,6 +14,9 @@ option(INSD_WERROR "treat warnings as errors (CI)" OFF)
 set(INSD_SANITIZE "" CACHE STRING "sanitizers: '', 'address' (ASan+UBSan) or 'thread'")
 set(INSD_ONLY "" CACHE STRING "development: configure only these folders (e.g. 'libs/navmath;runtime/core')")
 option(INSD_CONCURRENCY_ONLY "configure only the concurrency tests (the TSan build)" OFF)
+# A production or package build needs none of the test frameworks: -DINSD_BUILD_TESTS=OFF leaves
+# out tests/ (GoogleTest, Google Benchmark, Boost are then not looked for).
+option(INSD_BUILD_TESTS "build the tests and benchmarks" ON)
 
 # Build tree mirrors the install tree: bin/ beside lib/insd/plugins/, so `insd` finds its plugins
 # relative to its own executable in both.
@@ -27,8 +30,10 @@ find_package(Eigen3 3.4 REQUIRED NO_MODULE)
 find_package(tomlplusplus REQUIRED)
 find_package(spdlog REQUIRED)
 find_package(CycloneDDS REQUIRED)
-find_package(GTest REQUIRED)
-find_package(benchmark REQUIRED)
+if(INSD_BUILD_TESTS)
+  find_package(GTest REQUIRED)
+  find_package(benchmark REQUIRED)
+endif()
 
 include(cmake/InsdHelpers.cmake)
 enable_testing()
@@ -39,7 +44,11 @@ target_link_libraries(insd_interfaces INTERFACE tomlplusplus::tomlplusplus)
 
 # Every folder with a CMakeLists.txt takes part: adding a plugin, a library or a tool needs no
 # edit here. Libraries first, then what uses them.
-foreach(area libs runtime plugins tools tests)
+set(areas libs runtime plugins tools)
+if(INSD_BUILD_TESTS)
+  list(APPEND areas tests)
+endif()
+foreach(area ${areas})
   file(GLOB children LIST_DIRECTORIES true ${CMAKE_SOURCE_DIR}/${area}/*)
   list(SORT children)
   if(EXISTS ${CMAKE_SOURCE_DIR}/${area}/CMakeLists.txt)

@@ -5,8 +5,8 @@ set -euo pipefail
 want=${1:-test}
 
 run_pkgs=(build-essential cmake pkg-config libeigen3-dev libtomlplusplus-dev libspdlog-dev
-          libfmt-dev cyclonedds-dev libgtest-dev libgmock-dev libbenchmark-dev libsystemd-dev)
-test_pkgs=(clang libclang-rt-dev libboost-dev cyclonedds-tools gnuplot-nox can-utils
+          libfmt-dev cyclonedds-dev cyclonedds-tools libgtest-dev libgmock-dev libbenchmark-dev libboost-dev libsystemd-dev)
+test_pkgs=(clang libclang-rt-dev gnuplot-nox can-utils
            qemu-system-x86 busybox-static i2c-tools cpio openssl python3)
 
 pkgs=("${run_pkgs[@]}")
