@@ -82,7 +82,7 @@ TEST(I2cConfig, RejectsABadAxisName) {
   EXPECT_FALSE(parse_i2c_source_config(t, c));
 }
 
-// Keys every [[source]] takes, handled by the runtime (DESIGN.md "Configuration").
+// Keys every [[source]] takes, handled by the runtime (docs/design.md, README "Configuration").
 const std::set<std::string> kGenericSourceKeys = {"plugin", "name", "mounting", "calibration", "ring_capacity", "priority", "cpu", "required"};
 
 TEST(I2cConfig, ShippedPiConfigUsesOnlyDeclaredKeysAndParses) {

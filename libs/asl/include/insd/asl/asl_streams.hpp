@@ -1,5 +1,5 @@
 // The ASL/EuRoC streams of a data-set folder as insd records: imu0/, mag0/ and the ground truth
-// state_groundtruth_estimate0/ (see DESIGN.md "Data sets on disk").
+// state_groundtruth_estimate0/ (see docs/design.md "Data sets on disk").
 //
 // Values are returned exactly as the files hold them, in the data set's own frames: the caller
 // converts (dataset_info.hpp says which frames they are). NaN truth is kept, because BROAD marks

@@ -1,5 +1,6 @@
-// Filling a NavState from an attitude estimate: one place for the Euler angles, the name field
-// and the attitude-only validity bits, shared by the estimator plugins.
+// Filling a NavState from an attitude estimate: one place for the Euler angles and the name field,
+// shared by the estimator plugins. Validity and health bits are the caller's: only it knows what
+// its filter has seen.
 #pragma once
 
 #include <string_view>

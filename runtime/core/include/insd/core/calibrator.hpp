@@ -1,5 +1,5 @@
 // Applies a source's calibration table and mounting rotation to its records, before any
-// estimator sees them (DESIGN.md: every estimator gets calibrated data).
+// estimator sees them (docs/design.md: every estimator gets calibrated data).
 //
 // In the chip's own axes first (that is where hard/soft iron and biases were measured), then the
 // mounting rotation into the body frame:
