@@ -44,7 +44,10 @@ Eigen::Quaterniond align_from_accel_mag(const Eigen::Vector3d& accel_m_s2,
 }
 
 double field_heading_rad(const Eigen::Quaterniond& q_nb, const Eigen::Vector3d& mag_uT) {
-  const Eigen::Vector3d m_n = q_nb * mag_uT;
+  return field_heading_ned_rad(q_nb * mag_uT);
+}
+
+double field_heading_ned_rad(const Eigen::Vector3d& m_n) {
   const double horizontal = std::hypot(m_n.x(), m_n.y());
   if (!(horizontal > 1e-6 * (m_n.norm() + 1e-12))) return std::nan("");
   return std::atan2(m_n.y(), m_n.x());

@@ -11,7 +11,19 @@ namespace insd::attitude {
 
 namespace {
 using Mat3 = Eigen::Matrix3d;
+using Mat6 = Eigen::Matrix<double, 6, 6>;
 using Vec6 = Eigen::Matrix<double, 6, 1>;
+
+// The Joseph form P <- (I - K H) P (I - K H)^T + K R K^T of an update with any gain K, from
+// U = P H^T and S = H P H^T + R, expanded: P - K U^T - U K^T + K S K^T = P + V K^T + K V^T with
+// V = K S / 2 - U. The same matrix without forming I - K H (6x6 products) and exactly symmetric.
+template <int M>
+void joseph_update(Mat6& P, const Eigen::Matrix<double, 6, M>& K,
+                   const Eigen::Matrix<double, 6, M>& U, const Eigen::Matrix<double, M, M>& S) {
+  const Eigen::Matrix<double, 6, M> V = 0.5 * (K * S) - U;
+  const Mat6 D = V * K.transpose();
+  P += D + D.transpose();
+}
 }  // namespace
 
 Mekf::Mekf(const MekfParams& params) : p_(params), rest_(params.rest), gate_(params.mag) { reset(); }
@@ -40,6 +52,9 @@ void Mekf::reset_to(const Eigen::Quaterniond& q_nb, const Eigen::Vector3d& gyro_
 
 void Mekf::set_state(const MekfState& s) {
   s_ = s;
+  // Every update keeps P exactly symmetric (its block and Joseph forms add a matrix and its
+  // transpose), and some read only one triangle: a state from outside is made so once, here.
+  s_.P = 0.5 * (s.P + s.P.transpose());
   rest_.restore(s.rest);
   gate_.restore(s.mag_gate);
 }
@@ -64,13 +79,12 @@ void Mekf::update_imu(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& 
   if (s_.health.at_rest) {
     // At rest the low-passed gyro reads the bias: observe it (H = [0 I]).
     const double r = p_.rest_bias_noise_rad_s * p_.rest_bias_noise_rad_s;
+    const Eigen::Matrix<double, 6, 3> U = s_.P.rightCols<3>();
     const Mat3 S = s_.P.bottomRightCorner<3, 3>() + Mat3::Identity() * r;
-    const Eigen::Matrix<double, 6, 3> K = s_.P.rightCols<3>() * S.inverse();
+    const Eigen::Matrix<double, 6, 3> K = U * S.inverse();
     const Eigen::Vector3d nu = rest_.gyro_lp_rad_s() - s_.gyro_bias_rad_s;
     apply_correction(K * nu);
-    Mat6 I_KH = Mat6::Identity();
-    I_KH.rightCols<3>() -= K;
-    s_.P = I_KH * s_.P * I_KH.transpose() + K * r * K.transpose();
+    joseph_update<3>(s_.P, K, U, S);
   }
   guard();
 }
@@ -80,10 +94,16 @@ void Mekf::update_gyro(const Eigen::Vector3d& gyro_rad_s, double dt_s) {
   s_.rate_rad_s = gyro_rad_s - s_.gyro_bias_rad_s;
   s_.q_nb = (s_.q_nb * navmath::quat_exp(s_.rate_rad_s * dt_s)).normalized();
   // Error dynamics (world-frame attitude error): dtheta' = -R_nb db.
-  const Mat3 r_nb = s_.q_nb.toRotationMatrix();
-  Mat6 phi = Mat6::Identity();
-  phi.topRightCorner<3, 3>() = -r_nb * dt_s;
-  s_.P = phi * s_.P * phi.transpose();
+  // P <- Phi P Phi^T with Phi = [I G; 0 I], G = -R_nb dt, by blocks (A = P_aa, B = P_ab,
+  // C = P_bb): A + G B^T + B G^T + G C G^T, B + G C, C (54 products instead of 432). The
+  // attitude block as A + Z + Z^T with Z = G (B + G C / 2)^T stays exactly symmetric.
+  const Mat3 G = s_.q_nb.toRotationMatrix() * -dt_s;
+  const Mat3 GC = G * s_.P.bottomRightCorner<3, 3>();
+  const Mat3 B_new = s_.P.topRightCorner<3, 3>() + GC;
+  const Mat3 Z = G * (B_new - 0.5 * GC).transpose();
+  s_.P.topLeftCorner<3, 3>() += Z + Z.transpose();
+  s_.P.topRightCorner<3, 3>() = B_new;
+  s_.P.bottomLeftCorner<3, 3>() = B_new.transpose();
   s_.P.topLeftCorner<3, 3>().diagonal().array() +=
       p_.gyro_noise_rad_s_rthz * p_.gyro_noise_rad_s_rthz * dt_s;
   s_.P.bottomRightCorner<3, 3>().diagonal().array() +=
@@ -117,32 +137,38 @@ void Mekf::update_accel(const Eigen::Vector3d& accel_m_s2, double dt_s) {
   // Only the direction carries attitude: scaled to |g| the innovation has no radial part, and
   // the departure from g counts as extra (dynamic) noise.
   // f_n(estimated) = exp(-dtheta) f_n(true) ~ a_ref + [a_ref]x dtheta.
-  const Eigen::Vector3d a_ref(0.0, 0.0, -p_.gravity_m_s2);
-  const Eigen::Vector3d nu = a_lp * (p_.gravity_m_s2 / lp_norm) - a_ref;
-  Eigen::Matrix<double, 3, 6> H = Eigen::Matrix<double, 3, 6>::Zero();
-  H.leftCols<3>() = navmath::skew(a_ref);
+  // With a_ref = (0, 0, -g), H = [[a_ref]x 0] has the rows (0 g 0 | 0), (-g 0 0 | 0) and zero:
+  // the down component of the innovation carries no attitude (S is block-diagonal, [S2 0; 0 r]),
+  // it counts in the chi-square test only. The update is the 2-row one (H2, S2) below.
+  const double g = p_.gravity_m_s2;
+  const Eigen::Vector3d nu = a_lp * (g / lp_norm) - Eigen::Vector3d(0.0, 0.0, -g);
   const double sigma = p_.accel_noise_m_s2 + p_.accel_dyn_gain * dyn;
   h.accel_down_weighted = sigma > 1.5 * p_.accel_noise_m_s2;
   const double r = sigma * sigma;
-  const Mat3 S = H * s_.P * H.transpose() + Mat3::Identity() * r;
-  const Mat3 S_inv = S.inverse();
-  const double d2 = nu.dot(S_inv * nu);
+  Eigen::Matrix<double, 6, 2> U;  // P H2^T
+  U.col(0) = g * s_.P.col(1);
+  U.col(1) = -g * s_.P.col(0);
+  Eigen::Matrix2d S;
+  S << g * U(1, 0) + r, g * U(1, 1), g * U(1, 1), -g * U(0, 1) + r;
+  const Eigen::Matrix2d S_inv = S.inverse();
+  const Eigen::Vector2d nu2 = nu.head<2>();
+  const double d2 = nu2.dot(S_inv * nu2) + nu.z() * nu.z() / r;
   h.accel_test_ratio = d2 / p_.accel_gate_chi2;
   if (h.accel_test_ratio > 1.0) {
     h.accel_rejected = true;
     return;
   }
   h.accel_rejected = false;
-  const Eigen::Matrix<double, 6, 3> K = s_.P * H.transpose() * S_inv;
-  apply_correction(K * nu);
-  const Mat6 I_KH = Mat6::Identity() - K * H;
-  s_.P = I_KH * s_.P * I_KH.transpose() + K * r * K.transpose();
+  const Eigen::Matrix<double, 6, 2> K = U * S_inv;
+  apply_correction(K * nu2);
+  joseph_update<2>(s_.P, K, U, S);
 }
 
 void Mekf::update_mag(const Eigen::Vector3d& mag_uT, double dt_s) {
   auto& h = s_.health;
   if (!mag_uT.allFinite() || !(mag_uT.norm() > 1e-6) || !(dt_s > 0.0) || h.initialising) return;
-  const double heading = field_heading_rad(s_.q_nb, mag_uT);
+  const Eigen::Vector3d m_n = s_.q_nb * mag_uT;
+  const double heading = field_heading_ned_rad(m_n);
   if (!std::isfinite(heading)) {
     h.mag_rejected = true;
     return;
@@ -158,7 +184,7 @@ void Mekf::update_mag(const Eigen::Vector3d& mag_uT, double dt_s) {
     s_.mag_gate = gate_.state();
     return;
   }
-  const bool ok = gate_.accept(s_.q_nb * mag_uT, dt_s);
+  const bool ok = gate_.accept(m_n, dt_s);
   s_.mag_gate = gate_.state();
   h.mag_disturbed = !ok;
   if (!ok) {
@@ -175,16 +201,16 @@ void Mekf::update_mag(const Eigen::Vector3d& mag_uT, double dt_s) {
     return;
   }
   h.mag_rejected = false;
-  Vec6 K = s_.P.col(2) / S;
+  const Vec6 U = s_.P.col(2);
+  Vec6 K = U / S;
   // Heading only: no tilt correction, and the bias learns only about the body's vertical.
   K(0) = 0.0;
   K(1) = 0.0;
   const Eigen::Vector3d up_b = s_.q_nb.conjugate() * Eigen::Vector3d::UnitZ();
   K.tail<3>() = up_b * up_b.dot(K.tail<3>());
   apply_correction(K * nu);
-  Mat6 I_KH = Mat6::Identity();
-  I_KH.col(2) -= K;
-  s_.P = I_KH * s_.P * I_KH.transpose() + K * r * K.transpose();
+  // Not the optimal gain any more: the Joseph form keeps P right for the gain applied.
+  joseph_update<1>(s_.P, K, U, Eigen::Matrix<double, 1, 1>(S));
   guard();
 }
 
@@ -198,7 +224,6 @@ void Mekf::apply_correction(const Vec6& dx) {
 
 void Mekf::guard() {
   auto& h = s_.health;
-  s_.P = 0.5 * (s_.P + s_.P.transpose());
   h.covariance_bound = false;
   for (int i = 0; i < 6; ++i) {
     const double max_var = i < 3 ? p_.max_att_var_rad2 : p_.max_bias_var;

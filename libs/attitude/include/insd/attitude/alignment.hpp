@@ -23,6 +23,8 @@ Eigen::Quaterniond align_from_accel_mag(const Eigen::Vector3d& accel_m_s2,
 // minus the declination: the rotation about NED down that would make the field point to magnetic
 // north is  wrap_pi(declination - field_heading). NaN when the horizontal part is tiny.
 double field_heading_rad(const Eigen::Quaterniond& q_nb, const Eigen::Vector3d& mag_uT);
+// The same from the field already rotated into NED (m_n = q_nb * mag_uT).
+double field_heading_ned_rad(const Eigen::Vector3d& field_ned_uT);
 
 // Rotation about NED down applied on the world side: q <- Rz(angle) * q (leaves roll/pitch
 // observations of gravity unchanged).
