@@ -7,7 +7,7 @@
 
 #include "insd/attitude/euler_ekf.hpp"
 #include "insd/attitude/mekf.hpp"
-#include "insd/ins/ins_params.hpp"
+#include "insd/ins/ins_options.hpp"
 #include "insd/ins/seed_position.hpp"
 #include "insd/options.hpp"
 #include "insd/plugin.hpp"

@@ -8,6 +8,7 @@
 #include <gtest/gtest.h>
 
 #include "insd/ins/ins_estimator.hpp"
+#include "insd/ins/ins_options.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "synthetic.hpp"

@@ -59,21 +59,17 @@ void InsEstimator::configure(const InsParams& params, const insd::SiteInfo& site
   } else {
     declination_rad_ = 0.0;
   }
-  RestDetector::Thresholds thr;
-  thr.window_s = params_.rest_window_s;
-  thr.gyro_std_rad_s = params_.rest_gyro_std_rad_s;
-  thr.accel_std_m_s2 = params_.rest_accel_std_m_s2;
-  thr.accel_shift_m_s2 = params_.rest_accel_shift_m_s2;
-  rest_.configure(thr);
+  rest_thresholds_.window_s = params_.rest_window_s;
+  rest_thresholds_.gyro_std_rad_s = params_.rest_gyro_std_rad_s;
+  rest_thresholds_.accel_std_m_s2 = params_.rest_accel_std_m_s2;
+  rest_thresholds_.accel_shift_m_s2 = params_.rest_accel_shift_m_s2;
   reset_state();
 }
 
 void InsEstimator::reset_state() {
-  kf_ = ErrorStateFilter{};
-  biases_seeded_ = false;
-  rest_.reset();
-  aligned_ = heading_known_ = position_known_ = at_rest_ = false;
-  origin_set_ = false;
+  state_ = InsState{};
+  state_.rest.configure(rest_thresholds_);
+  // A fixed origin (the option's, else the site's) is configured: it survives the reset.
   const double olat = std::isfinite(params_.origin_lat_deg) ? params_.origin_lat_deg
                                                             : site_.origin_lat_deg;
   const double olon = std::isfinite(params_.origin_lon_deg) ? params_.origin_lon_deg
@@ -81,40 +77,21 @@ void InsEstimator::reset_state() {
   const double oalt = std::isfinite(params_.origin_alt_m) ? params_.origin_alt_m
                                                           : site_.origin_alt_m;
   if (std::isfinite(olat) && std::isfinite(olon)) {
-    origin_ = {navmath::deg_to_rad(olat), navmath::deg_to_rad(olon),
-               std::isfinite(oalt) ? oalt : 0.0};
-    origin_set_ = true;
+    state_.origin = {navmath::deg_to_rad(olat), navmath::deg_to_rad(olon),
+                     std::isfinite(oalt) ? oalt : 0.0};
+    state_.origin_set = true;
     // Until a fix says otherwise, gravity and Earth rate are evaluated at the origin.
-    kf_.x.nav.lat_rad = origin_.lat_rad;
-    kf_.x.nav.lon_rad = origin_.lon_rad;
-    kf_.x.nav.alt_m = origin_.alt_m;
+    state_.kf.x.nav.lat_rad = state_.origin.lat_rad;
+    state_.kf.x.nav.lon_rad = state_.origin.lon_rad;
+    state_.kf.x.nav.alt_m = state_.origin.alt_m;
   }
-  have_imu_ = false;
-  t_imu_ns_ = 0;
-  gyro_.setZero();
-  accel_.setZero();
-  accel_n_.setZero();
-  f_integral_.setZero();
-  f_time_s_ = 0.0;
-  n_marks_ = next_mark_ = 0;
-  mag_seen_ = mag_disturbed_ = mag_rejected_ = false;
-  mag_mean_b_.setZero();
-  t_mag_update_ns_ = 0;
-  t_gnss_accept_ns_ = 0;
-  last_gnss_speed_m_s_ = kNaN;
-  rejections_in_row_ = 0;
-  gnss_rejected_ = false;
-  t_rest_update_ns_ = t_nhc_ns_ = 0;
-  numerical_fault_ = false;
-  have_fix_before_alignment_ = false;
-  mag_ratio_ = pos_ratio_ = vel_ratio_ = std::numeric_limits<float>::quiet_NaN();
 }
 
 void InsEstimator::initialise_covariance() {
-  StateMat& p = kf_.p;
+  StateMat& p = state_.kf.p;
   p.setZero();
   const double tilt = navmath::deg_to_rad(params_.align_tilt_sigma_deg);
-  const double head = heading_known_ ? navmath::deg_to_rad(params_.align_heading_sigma_deg)
+  const double head = state_.heading_known ? navmath::deg_to_rad(params_.align_heading_sigma_deg)
                                      : navmath::deg_to_rad(params_.align_heading_sigma_deg) * 4.0;
   p(kAtt + 0, kAtt + 0) = p(kAtt + 1, kAtt + 1) = tilt * tilt;
   p(kAtt + 2, kAtt + 2) = head * head;
@@ -122,17 +99,17 @@ void InsEstimator::initialise_covariance() {
   // by the horizontal bias over g: dtheta_N = b_E / g, dtheta_E = -b_N / g (b in NED). Tilt and
   // accelerometer bias therefore start correlated, and whatever is learnt of one corrects the other;
   // align_tilt_sigma_deg is the leveling's error beyond that (noise, GNSS-derived acceleration).
-  const double ba0 = biases_seeded_ ? params_.accel_bias_seeded_m_s2 : params_.accel_bias_init_m_s2;
-  const double bg0 = biases_seeded_ ? params_.gyro_bias_seeded_rad_s : params_.gyro_bias_init_rad_s;
-  const double g = earth_terms(kf_.x.nav).g_n.z();
-  const Matrix3d r_nb = kf_.x.nav.q_nb.toRotationMatrix();
+  const double ba0 = state_.biases_seeded ? params_.accel_bias_seeded_m_s2 : params_.accel_bias_init_m_s2;
+  const double bg0 = state_.biases_seeded ? params_.gyro_bias_seeded_rad_s : params_.gyro_bias_init_rad_s;
+  const double g = earth_terms(state_.kf.x.nav).g_n.z();
+  const Matrix3d r_nb = state_.kf.x.nav.q_nb.toRotationMatrix();
   Matrix3d tilt_per_bias = Matrix3d::Zero();
   tilt_per_bias.row(0) = r_nb.row(1) / g;
   tilt_per_bias.row(1) = -r_nb.row(0) / g;
   p.block<3, 3>(kAtt, kAtt) += (ba0 * ba0) * tilt_per_bias * tilt_per_bias.transpose();
   p.block<3, 3>(kAtt, kAccelBias) = (ba0 * ba0) * tilt_per_bias;
   p.block<3, 3>(kAccelBias, kAtt) = (ba0 * ba0) * tilt_per_bias.transpose();
-  const double sv = at_rest_ ? 0.1 : 2.0 * params_.gnss_vel_noise_m_s + 0.5;
+  const double sv = state_.at_rest ? 0.1 : 2.0 * params_.gnss_vel_noise_m_s + 0.5;
   for (int i = 0; i < 3; ++i) {
     p(kVel + i, kVel + i) = sv * sv;
     p(kPos + i, kPos + i) = 100.0;  // replaced by the first fix's own variance
@@ -142,21 +119,21 @@ void InsEstimator::initialise_covariance() {
 }
 
 void InsEstimator::align(const Eigen::Quaterniond& q_nb, bool heading_known) {
-  kf_.x.nav.q_nb = q_nb.normalized();
-  aligned_ = true;
-  heading_known_ = heading_known;
+  state_.kf.x.nav.q_nb = q_nb.normalized();
+  state_.aligned = true;
+  state_.heading_known = heading_known;
   initialise_covariance();
 }
 
 void InsEstimator::set_heading(double yaw_rad) {
-  const Vector3d rpy = navmath::euler_from_quat(kf_.x.nav.q_nb);
-  kf_.x.nav.q_nb = navmath::quat_from_euler(rpy.x(), rpy.y(), yaw_rad);
+  const Vector3d rpy = navmath::euler_from_quat(state_.kf.x.nav.q_nb);
+  state_.kf.x.nav.q_nb = navmath::quat_from_euler(rpy.x(), rpy.y(), yaw_rad);
   // The heading is new: forget its correlations with everything else.
   const double head = navmath::deg_to_rad(params_.align_heading_sigma_deg);
-  kf_.p.row(kAtt + 2).setZero();
-  kf_.p.col(kAtt + 2).setZero();
-  kf_.p(kAtt + 2, kAtt + 2) = head * head;
-  heading_known_ = true;
+  state_.kf.p.row(kAtt + 2).setZero();
+  state_.kf.p.col(kAtt + 2).setZero();
+  state_.kf.p(kAtt + 2, kAtt + 2) = head * head;
+  state_.heading_known = true;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -170,114 +147,114 @@ void InsEstimator::on_imu(const insd::ImuSample& s) {
     ++dropped_;
     return;
   }
-  if (!have_imu_) {
-    have_imu_ = true;
-    t_imu_ns_ = s.t_ns;
-    gyro_ = gyro;
-    accel_ = accel;
+  if (!state_.have_imu) {
+    state_.have_imu = true;
+    state_.t_imu_ns = s.t_ns;
+    state_.gyro = gyro;
+    state_.accel = accel;
     return;
   }
-  const double dt = static_cast<double>(s.t_ns - t_imu_ns_) * kNsToS;
+  const double dt = static_cast<double>(s.t_ns - state_.t_imu_ns) * kNsToS;
   if (dt <= 0.0) {  // out of order or repeated: the step cannot be integrated
     ++dropped_;
     return;
   }
-  t_imu_ns_ = s.t_ns;
-  gyro_ = gyro;
-  accel_ = accel;
+  state_.t_imu_ns = s.t_ns;
+  state_.gyro = gyro;
+  state_.accel = accel;
   if (dt > kMaxImuGap_s) return;  // resume from here: the gap cannot be integrated
 
-  rest_.update(gyro, accel, dt);
-  if (!aligned_) {
-    f_integral_ += accel * dt;
-    f_time_s_ += dt;
+  state_.rest.update(gyro, accel, dt);
+  if (!state_.aligned) {
+    state_.f_integral += accel * dt;
+    state_.f_time_s += dt;
   }
 
   // Rest needs a quiet IMU and, where known, small estimated and GNSS speeds.
-  bool rest = rest_.at_rest();
+  bool rest = state_.rest.at_rest();
   // The estimated speed must allow rest too, within its own uncertainty (after a long outage the
   // velocity may be off, and the IMU's quiet is then the better witness).
-  const double speed_sd = std::sqrt(std::max(0.0, kf_.p(kVel, kVel) + kf_.p(kVel + 1, kVel + 1)));
-  if (aligned_ && kf_.x.nav.v_ned_m_s.head<2>().norm() > params_.rest_max_speed_m_s + 3.0 * speed_sd) {
+  const double speed_sd = std::sqrt(std::max(0.0, state_.kf.p(kVel, kVel) + state_.kf.p(kVel + 1, kVel + 1)));
+  if (state_.aligned && state_.kf.x.nav.v_ned_m_s.head<2>().norm() > params_.rest_max_speed_m_s + 3.0 * speed_sd) {
     rest = false;
   }
-  if (std::isfinite(last_gnss_speed_m_s_) &&
-      static_cast<double>(s.t_ns - t_gnss_speed_ns_) * kNsToS < kKnownRecentGnss_s &&
-      last_gnss_speed_m_s_ > params_.rest_max_speed_m_s) {
+  if (std::isfinite(state_.last_gnss_speed_m_s) &&
+      static_cast<double>(s.t_ns - state_.t_gnss_speed_ns) * kNsToS < kKnownRecentGnss_s &&
+      state_.last_gnss_speed_m_s > params_.rest_max_speed_m_s) {
     rest = false;
   }
-  at_rest_ = rest;
+  state_.at_rest = rest;
 
-  if (!aligned_) {
-    if (at_rest_ && rest_.rest_duration_s() >= params_.align_static_s) {
+  if (!state_.aligned) {
+    if (state_.at_rest && state_.rest.rest_duration_s() >= params_.align_static_s) {
       // Level with the bias removed where one is already known (seeded from an earlier run).
       const RollPitch rp =
-          level_from_specific_force(rest_.accel_mean_m_s2() - kf_.x.accel_bias_m_s2);
+          level_from_specific_force(state_.rest.accel_mean_m_s2() - state_.kf.x.accel_bias_m_s2);
       bool heading = false;
       double yaw = 0.0;
-      if (mag_seen_ && params_.mag_heading) {
-        yaw = navmath::wrap_pi(tilt_compensated_heading(mag_mean_b_, rp.roll_rad, rp.pitch_rad) +
+      if (state_.mag_seen && params_.mag_heading) {
+        yaw = navmath::wrap_pi(tilt_compensated_heading(state_.mag_mean_b, rp.roll_rad, rp.pitch_rad) +
                                declination_rad_);
         heading = true;
       }
-      kf_.x.nav.v_ned_m_s.setZero();
+      state_.kf.x.nav.v_ned_m_s.setZero();
       align(navmath::quat_from_euler(rp.roll_rad, rp.pitch_rad, yaw), heading);
       // A fix taken during this rest still says where the vehicle is.
       const double rested_since_fix_s =
-          static_cast<double>(s.t_ns - fix_before_alignment_.t_ns) * kNsToS;
-      if (have_fix_before_alignment_ && rested_since_fix_s <= rest_.rest_duration_s()) {
-        initialise_position(fix_before_alignment_);
-        t_gnss_accept_ns_ = s.t_ns;
+          static_cast<double>(s.t_ns - state_.fix_before_alignment.t_ns) * kNsToS;
+      if (state_.have_fix_before_alignment && rested_since_fix_s <= state_.rest.rest_duration_s()) {
+        initialise_position(state_.fix_before_alignment);
+        state_.t_gnss_accept_ns = s.t_ns;
       }
     }
     return;
   }
 
-  const Vector3d v_before = kf_.x.nav.v_ned_m_s;
-  kf_.predict(gyro, accel, dt, q_);
-  accel_n_ = (kf_.x.nav.v_ned_m_s - v_before) / dt;
+  const Vector3d v_before = state_.kf.x.nav.v_ned_m_s;
+  state_.kf.predict(gyro, accel, dt, q_);
+  state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;
 
-  if (at_rest_ && params_.zupt &&
-      s.t_ns - t_rest_update_ns_ >= period_ns(10.0)) {
+  if (state_.at_rest && params_.zupt &&
+      s.t_ns - state_.t_rest_update_ns >= period_ns(10.0)) {
     apply_rest_updates();
-    t_rest_update_ns_ = s.t_ns;
+    state_.t_rest_update_ns = s.t_ns;
   }
-  if (params_.nhc && s.t_ns - t_nhc_ns_ >= period_ns(params_.nhc_rate_hz)) {
+  if (params_.nhc && s.t_ns - state_.t_nhc_ns >= period_ns(params_.nhc_rate_hz)) {
     apply_nhc();
-    t_nhc_ns_ = s.t_ns;
+    state_.t_nhc_ns = s.t_ns;
   }
   check_numerics();
 }
 
 void InsEstimator::apply_rest_updates() {
-  const Observation<3> zv = observe_velocity_ned(kf_.x);
+  const Observation<3> zv = observe_velocity_ned(state_.kf.x);
   const Matrix3d rv = Matrix3d::Identity() * (params_.zupt_noise_m_s * params_.zupt_noise_m_s);
-  kf_.update<3>(-zv.predicted, zv.h, rv, 1e6);
+  state_.kf.update<3>(-zv.predicted, zv.h, rv, 1e6);
   // Zero angular rate: the rest window's mean gyro is the bias plus the Earth's rate.
-  const Observation<3> zr = observe_gyro_at_rest(kf_.x);
+  const Observation<3> zr = observe_gyro_at_rest(state_.kf.x);
   const Matrix3d rr = Matrix3d::Identity() * (params_.zaru_noise_rad_s * params_.zaru_noise_rad_s);
-  kf_.update<3>(rest_.gyro_mean_rad_s() - zr.predicted, zr.h, rr, 1e6);
+  state_.kf.update<3>(state_.rest.gyro_mean_rad_s() - zr.predicted, zr.h, rr, 1e6);
 }
 
 void InsEstimator::apply_nhc() {
-  const Observation<2> o = observe_body_lateral_vertical_velocity(kf_.x);
+  const Observation<2> o = observe_body_lateral_vertical_velocity(state_.kf.x);
   const Vector2d var(params_.nhc_noise_m_s * params_.nhc_noise_m_s,
                      params_.nhc_vertical_noise_m_s * params_.nhc_vertical_noise_m_s);
   const Matrix2d r = var.asDiagonal();
-  kf_.update<2>(-o.predicted, o.h, r, 1e6);
+  state_.kf.update<2>(-o.predicted, o.h, r, 1e6);
 }
 
 void InsEstimator::check_numerics() {
-  if (kf_.x.nav.v_ned_m_s.allFinite() && kf_.p.allFinite() &&
-      std::isfinite(kf_.x.nav.lat_rad) && std::isfinite(kf_.x.nav.alt_m) &&
-      std::abs(kf_.x.nav.q_nb.norm() - 1.0) < 1e-6) {
+  if (state_.kf.x.nav.v_ned_m_s.allFinite() && state_.kf.p.allFinite() &&
+      std::isfinite(state_.kf.x.nav.lat_rad) && std::isfinite(state_.kf.x.nav.alt_m) &&
+      std::abs(state_.kf.x.nav.q_nb.norm() - 1.0) < 1e-6) {
     return;
   }
   // Start again from scratch rather than publish garbage; the flag stays up until realigned.
-  const std::int64_t t = t_imu_ns_;
+  const std::int64_t t = state_.t_imu_ns;
   reset_state();
-  t_imu_ns_ = t;
-  numerical_fault_ = true;
+  state_.t_imu_ns = t;
+  state_.numerical_fault = true;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -290,41 +267,41 @@ void InsEstimator::on_mag(const insd::MagSample& m) {
     return;
   }
   // A short running mean for the static alignment's heading.
-  mag_mean_b_ = mag_seen_ ? (0.9 * mag_mean_b_ + 0.1 * mag_b).eval() : mag_b;
-  mag_seen_ = true;
-  if (!aligned_ || !params_.mag_heading) return;
-  if (m.t_ns - t_mag_update_ns_ < period_ns(params_.mag_rate_hz)) return;
-  t_mag_update_ns_ = m.t_ns;
+  state_.mag_mean_b = state_.mag_seen ? (0.9 * state_.mag_mean_b + 0.1 * mag_b).eval() : mag_b;
+  state_.mag_seen = true;
+  if (!state_.aligned || !params_.mag_heading) return;
+  if (m.t_ns - state_.t_mag_update_ns < period_ns(params_.mag_rate_hz)) return;
+  state_.t_mag_update_ns = m.t_ns;
 
   // Disturbance gate: norm and dip against the site's reference field, where known.
-  mag_disturbed_ = false;
+  state_.mag_disturbed = false;
   if (finite3(field_ref_n_uT_)) {
     const FieldShape ref = field_shape(field_ref_n_uT_);
-    const FieldShape now = field_shape(kf_.x.nav.q_nb * mag_b);
-    mag_disturbed_ =
+    const FieldShape now = field_shape(state_.kf.x.nav.q_nb * mag_b);
+    state_.mag_disturbed =
         std::abs(now.norm - ref.norm) > params_.mag_norm_tolerance * ref.norm ||
         std::abs(now.dip_rad - ref.dip_rad) > navmath::deg_to_rad(params_.mag_dip_tolerance_deg);
   }
-  if (mag_disturbed_) {
-    mag_rejected_ = true;
+  if (state_.mag_disturbed) {
+    state_.mag_rejected = true;
     return;
   }
-  const Vector3d rpy = navmath::euler_from_quat(kf_.x.nav.q_nb);
+  const Vector3d rpy = navmath::euler_from_quat(state_.kf.x.nav.q_nb);
   const double yaw_meas =
       tilt_compensated_heading(mag_b, rpy.x(), rpy.y()) + declination_rad_;  // eq. (9)
-  if (!heading_known_) {
+  if (!state_.heading_known) {
     set_heading(navmath::wrap_pi(yaw_meas));
     return;
   }
-  const Observation<1> o = observe_yaw_minus_mag_heading(kf_.x, mag_b, declination_rad_);
+  const Observation<1> o = observe_yaw_minus_mag_heading(state_.kf.x, mag_b, declination_rad_);
   Eigen::Matrix<double, 1, 1> innov;
   innov(0) = -o.predicted(0);  // measured: zero
   Eigen::Matrix<double, 1, 1> r;
   const double sd = navmath::deg_to_rad(params_.mag_heading_noise_deg);
   r(0) = sd * sd;
-  const UpdateResult res = kf_.update<1>(innov, o.h, r, 1.0);
-  mag_ratio_ = static_cast<float>(res.test_ratio);
-  mag_rejected_ = !res.accepted;
+  const UpdateResult res = state_.kf.update<1>(innov, o.h, r, 1.0);
+  state_.mag_ratio = static_cast<float>(res.test_ratio);
+  state_.mag_rejected = !res.accepted;
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -352,7 +329,7 @@ InsEstimator::FixAltitude InsEstimator::fix_altitude(const insd::GnssFix& fix) {
 
 wgs84::Geodetic InsEstimator::antenna_of(const insd::GnssFix& fix, const FixAltitude& alt) const {
   return {navmath::deg_to_rad(fix.lat_deg), navmath::deg_to_rad(fix.lon_deg),
-          alt.known ? alt.alt_m : kf_.x.nav.alt_m};
+          alt.known ? alt.alt_m : state_.kf.x.nav.alt_m};
 }
 
 void InsEstimator::initialise_position(const insd::GnssFix& fix) {
@@ -362,19 +339,19 @@ void InsEstimator::initialise_position(const insd::GnssFix& fix) {
 }
 
 void InsEstimator::set_position(const wgs84::Geodetic& ant, double var_h_m2, double var_v_m2) {
-  kf_.x.nav.lat_rad = ant.lat_rad;
-  kf_.x.nav.lon_rad = ant.lon_rad;
-  kf_.x.nav.alt_m = ant.alt_m;
+  state_.kf.x.nav.lat_rad = ant.lat_rad;
+  state_.kf.x.nav.lon_rad = ant.lon_rad;
+  state_.kf.x.nav.alt_m = ant.alt_m;
   // The IMU sits at -lever from the antenna.
-  displace(kf_.x.nav, -(kf_.x.nav.q_nb * params_.lever_arm_m));
-  kf_.p.block<3, kStates>(kPos, 0).setZero();
-  kf_.p.block<kStates, 3>(0, kPos).setZero();
-  kf_.p(kPos, kPos) = kf_.p(kPos + 1, kPos + 1) = var_h_m2;
-  kf_.p(kPos + 2, kPos + 2) = var_v_m2;
-  position_known_ = true;
-  if (!origin_set_) {
-    origin_ = {ant.lat_rad, ant.lon_rad, ant.alt_m};
-    origin_set_ = true;
+  displace(state_.kf.x.nav, -(state_.kf.x.nav.q_nb * params_.lever_arm_m));
+  state_.kf.p.block<3, kStates>(kPos, 0).setZero();
+  state_.kf.p.block<kStates, 3>(0, kPos).setZero();
+  state_.kf.p(kPos, kPos) = state_.kf.p(kPos + 1, kPos + 1) = var_h_m2;
+  state_.kf.p(kPos + 2, kPos + 2) = var_v_m2;
+  state_.position_known = true;
+  if (!state_.origin_set) {
+    state_.origin = {ant.lat_rad, ant.lon_rad, ant.alt_m};
+    state_.origin_set = true;
   }
 }
 
@@ -398,8 +375,8 @@ InsEstimator::AveragedFix InsEstimator::average_recent_fixes(const insd::GnssFix
   double w_h = 1.0 / (sh * sh), w_v = has_alt ? 1.0 / (sv * sv) : 0.0;
   Vector2d sum_h = Vector2d::Zero();
   double sum_v = 0.0;
-  for (int i = 0; i < n_marks_; ++i) {
-    const VelocityMark& m = marks_[static_cast<std::size_t>(i)];
+  for (int i = 0; i < state_.n_marks; ++i) {
+    const InsState::VelocityMark& m = state_.marks[static_cast<std::size_t>(i)];
     const double dt = static_cast<double>(fix.t_ns - m.t_ns) * kNsToS;
     if (!(dt > 0.0 && dt <= kWindow_s)) continue;
     const Vector3d d = local_offset_ned(ref, m.antenna.lat_rad, m.antenna.lon_rad,
@@ -432,27 +409,27 @@ bool InsEstimator::try_in_motion_alignment(const insd::GnssFix& fix, const Vecto
   // integrated over the same interval carries gravity plus that acceleration.
   constexpr double kBaseline_s = 1.0, kMinBaseline_s = 0.3;
   if (v_ne.norm() < params_.align_speed_m_s) return false;
-  const VelocityMark* best = nullptr;
+  const InsState::VelocityMark* best = nullptr;
   double best_dt = 0.0;
-  for (int i = 0; i < n_marks_; ++i) {
-    const VelocityMark& m = marks_[static_cast<std::size_t>(i)];
+  for (int i = 0; i < state_.n_marks; ++i) {
+    const InsState::VelocityMark& m = state_.marks[static_cast<std::size_t>(i)];
     const double dt = static_cast<double>(fix.t_ns - m.t_ns) * kNsToS;
     if (dt >= kMinBaseline_s && dt <= kBaseline_s + 0.05 && dt > best_dt) {
       best = &m;
       best_dt = dt;
     }
   }
-  if (best == nullptr || f_time_s_ - best->f_time_s <= 0.0) return false;
+  if (best == nullptr || state_.f_time_s - best->f_time_s <= 0.0) return false;
   const Vector2d dv = v_ne - best->v_ne;
   const Vector3d a_n(dv.x() / best_dt, dv.y() / best_dt, 0.0);
-  const Vector3d f_mean = (f_integral_ - best->f_integral) / (f_time_s_ - best->f_time_s);
+  const Vector3d f_mean = (state_.f_integral - best->f_integral) / (state_.f_time_s - best->f_time_s);
   const double yaw = std::atan2(v_ne.y(), v_ne.x());  // heading = course (no sideslip)
-  const RollPitch rp = level_in_motion(f_mean - kf_.x.accel_bias_m_s2, a_n, yaw);
+  const RollPitch rp = level_in_motion(f_mean - state_.kf.x.accel_bias_m_s2, a_n, yaw);
   // Velocity now: the fix's velocity moved on by the acceleration over the reception delay.
   const double lag = std::clamp(
-      static_cast<double>(t_imu_ns_ - fix.t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
+      static_cast<double>(state_.t_imu_ns - fix.t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
   const double v_down = has_vertical_velocity(fix) ? fix.vel_down_m_s : 0.0;
-  kf_.x.nav.v_ned_m_s = Vector3d(v_ne.x(), v_ne.y(), v_down) + a_n * lag;
+  state_.kf.x.nav.v_ned_m_s = Vector3d(v_ne.x(), v_ne.y(), v_down) + a_n * lag;
   align(navmath::quat_from_euler(rp.roll_rad, rp.pitch_rad, yaw), true);
   return true;
 }
@@ -476,59 +453,59 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
   if (has_vel) {
     const double c = navmath::deg_to_rad(fix.course_deg);
     v_ne = {fix.speed_m_s * std::cos(c), fix.speed_m_s * std::sin(c)};
-    last_gnss_speed_m_s_ = fix.speed_m_s;
-    t_gnss_speed_ns_ = fix.t_ns;
+    state_.last_gnss_speed_m_s = fix.speed_m_s;
+    state_.t_gnss_speed_ns = fix.t_ns;
   }
   const FixAltitude alt = fix_altitude(fix);
   const bool has_alt = alt.known;
   const wgs84::Geodetic ant = antenna_of(fix, alt);
   const FixSigmas s = fix_sigmas(fix);
 
-  if (!aligned_) {
-    fix_before_alignment_ = fix;
-    have_fix_before_alignment_ = true;
+  if (!state_.aligned) {
+    state_.fix_before_alignment = fix;
+    state_.have_fix_before_alignment = true;
     if (has_vel && try_in_motion_alignment(fix, v_ne)) {
       const AveragedFix avg = average_recent_fixes(fix, ant, alt, v_ne);
       set_position(avg.antenna, avg.var_h_m2, avg.var_v_m2);
-      t_gnss_accept_ns_ = fix.t_ns;
+      state_.t_gnss_accept_ns = fix.t_ns;
     }
     if (has_vel) {
-      marks_[static_cast<std::size_t>(next_mark_)] = {fix.t_ns, v_ne, f_integral_, f_time_s_, ant,
+      state_.marks[static_cast<std::size_t>(state_.next_mark)] = {fix.t_ns, v_ne, state_.f_integral, state_.f_time_s, ant,
                                                       has_alt, s.h_m * s.h_m, s.v_m * s.v_m};
-      next_mark_ = (next_mark_ + 1) % kVelocityMarks;
-      n_marks_ = std::min(n_marks_ + 1, kVelocityMarks);
+      state_.next_mark = (state_.next_mark + 1) % InsState::kVelocityMarks;
+      state_.n_marks = std::min(state_.n_marks + 1, InsState::kVelocityMarks);
     }
     return;
   }
 
-  if (!heading_known_) {
+  if (!state_.heading_known) {
     if (has_vel && v_ne.norm() >= params_.align_speed_m_s) {
       set_heading(std::atan2(v_ne.y(), v_ne.x()));
-      kf_.x.nav.v_ned_m_s.head<2>() = v_ne;
+      state_.kf.x.nav.v_ned_m_s.head<2>() = v_ne;
     }
   }
-  if (!position_known_) {
+  if (!state_.position_known) {
     initialise_position(fix);
-    t_gnss_accept_ns_ = fix.t_ns;
+    state_.t_gnss_accept_ns = fix.t_ns;
     return;
   }
 
   // The fix describes the antenna at its epoch, `lag` before the newest IMU sample.
   const double lag = std::clamp(
-      static_cast<double>(t_imu_ns_ - fix.t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
+      static_cast<double>(state_.t_imu_ns - fix.t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
   const double sh = s.h_m, sv = s.v_m;
-  const Vector3d z = local_offset_ned(kf_.x.nav, ant.lat_rad, ant.lon_rad, ant.alt_m);
-  const Observation<3> op = observe_antenna_position(kf_.x, kf_.x.nav, params_.lever_arm_m);
-  const Vector3d innov = z - (op.predicted - kf_.x.nav.v_ned_m_s * lag);
+  const Vector3d z = local_offset_ned(state_.kf.x.nav, ant.lat_rad, ant.lon_rad, ant.alt_m);
+  const Observation<3> op = observe_antenna_position(state_.kf.x, state_.kf.x.nav, params_.lever_arm_m);
+  const Vector3d innov = z - (op.predicted - state_.kf.x.nav.v_ned_m_s * lag);
   UpdateResult rp;
   if (has_alt) {
     const Eigen::Vector3d var(sh * sh, sh * sh, sv * sv + alt.geoid_var_m2);
-    rp = kf_.update<3>(innov, op.h, var.asDiagonal().toDenseMatrix(), params_.gnss_gate_scale);
+    rp = state_.kf.update<3>(innov, op.h, var.asDiagonal().toDenseMatrix(), params_.gnss_gate_scale);
   } else {
-    rp = kf_.update<2>(innov.head<2>(), op.h.topRows<2>(), Matrix2d::Identity() * (sh * sh),
+    rp = state_.kf.update<2>(innov.head<2>(), op.h.topRows<2>(), Matrix2d::Identity() * (sh * sh),
                        params_.gnss_gate_scale);
   }
-  pos_ratio_ = static_cast<float>(rp.test_ratio);
+  state_.pos_ratio = static_cast<float>(rp.test_ratio);
 
   bool vel_ok = true;
   const bool has_vel_down = has_vel && has_vertical_velocity(fix);
@@ -536,31 +513,31 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
   UpdateResult rv;
   if (has_vel_down) {
     // A receiver's vertical velocity is worse than its horizontal by about VDOP / HDOP.
-    const Observation<3> ov = observe_antenna_velocity_ned(kf_.x, gyro_, params_.lever_arm_m);
-    const Vector3d vinnov = Vector3d(v_ne.x(), v_ne.y(), fix.vel_down_m_s) - (ov.predicted - accel_n_ * lag);
+    const Observation<3> ov = observe_antenna_velocity_ned(state_.kf.x, state_.gyro, params_.lever_arm_m);
+    const Vector3d vinnov = Vector3d(v_ne.x(), v_ne.y(), fix.vel_down_m_s) - (ov.predicted - state_.accel_n * lag);
     const double k = params_.gnss_vdop_per_hdop;
     const Vector3d var(s2, s2, s2 * k * k);
-    rv = kf_.update<3>(vinnov, ov.h, var.asDiagonal().toDenseMatrix(), params_.gnss_gate_scale);
+    rv = state_.kf.update<3>(vinnov, ov.h, var.asDiagonal().toDenseMatrix(), params_.gnss_gate_scale);
   } else if (has_vel) {
-    const Observation<2> ov = observe_antenna_velocity_ne(kf_.x, gyro_, params_.lever_arm_m);
-    const Vector2d vinnov = v_ne - (ov.predicted - accel_n_.head<2>() * lag);
-    rv = kf_.update<2>(vinnov, ov.h, Matrix2d::Identity() * s2, params_.gnss_gate_scale);
+    const Observation<2> ov = observe_antenna_velocity_ne(state_.kf.x, state_.gyro, params_.lever_arm_m);
+    const Vector2d vinnov = v_ne - (ov.predicted - state_.accel_n.head<2>() * lag);
+    rv = state_.kf.update<2>(vinnov, ov.h, Matrix2d::Identity() * s2, params_.gnss_gate_scale);
   }
   if (has_vel) {
-    vel_ratio_ = static_cast<float>(rv.test_ratio);
+    state_.vel_ratio = static_cast<float>(rv.test_ratio);
     vel_ok = rv.accepted;
   }
-  gnss_rejected_ = !rp.accepted || !vel_ok;
+  state_.gnss_rejected = !rp.accepted || !vel_ok;
   if (rp.accepted) {
-    rejections_in_row_ = 0;
-    t_gnss_accept_ns_ = fix.t_ns;
-  } else if (++rejections_in_row_ >= params_.gnss_reset_after_rejections) {
+    state_.rejections_in_row = 0;
+    state_.t_gnss_accept_ns = fix.t_ns;
+  } else if (++state_.rejections_in_row >= params_.gnss_reset_after_rejections) {
     // The inertial solution has left the GNSS for good: believe the receiver again.
     initialise_position(fix);
-    if (has_vel) kf_.x.nav.v_ned_m_s.head<2>() = v_ne;
-    for (int i = 0; i < 3; ++i) kf_.p(kVel + i, kVel + i) += 1.0;
-    rejections_in_row_ = 0;
-    t_gnss_accept_ns_ = fix.t_ns;
+    if (has_vel) state_.kf.x.nav.v_ned_m_s.head<2>() = v_ne;
+    for (int i = 0; i < 3; ++i) state_.kf.p(kVel + i, kVel + i) += 1.0;
+    state_.rejections_in_row = 0;
+    state_.t_gnss_accept_ns = fix.t_ns;
   }
   check_numerics();
 }
@@ -569,31 +546,31 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
 // Output and failover
 
 void InsEstimator::output(insd::NavState& out) const {
-  out.t_ns = t_imu_ns_;
-  out.utc_ns = have_utc_ ? t_imu_ns_ + utc_minus_mono_ns_ : 0;
-  const FullState& x = kf_.x;
+  out.t_ns = state_.t_imu_ns;
+  out.utc_ns = have_utc_ ? state_.t_imu_ns + utc_minus_mono_ns_ : 0;
+  const FullState& x = state_.kf.x;
   Eigen::Quaterniond q = x.nav.q_nb;
-  if (!aligned_) {
+  if (!state_.aligned) {
     // Attitude only, from the accelerometer's current leveling.
-    const RollPitch rp = level_from_specific_force(rest_.accel_mean_m_s2());
+    const RollPitch rp = level_from_specific_force(state_.rest.accel_mean_m_s2());
     q = navmath::quat_from_euler(rp.roll_rad, rp.pitch_rad, 0.0);
   }
   out.q_nb = navmath::to_array(q);
   out.euler_rad = navmath::to_array(navmath::euler_from_quat(q));
-  out.rate_rad_s = navmath::to_array(gyro_ - x.gyro_bias_rad_s);
+  out.rate_rad_s = navmath::to_array(state_.gyro - x.gyro_bias_rad_s);
   out.gyro_bias_rad_s = navmath::to_array(x.gyro_bias_rad_s);
   out.accel_bias_m_s2 = navmath::to_array(x.accel_bias_m_s2);
-  const StateVec d = kf_.p.diagonal();
+  const StateVec d = state_.kf.p.diagonal();
   out.att_var_rad2 = {d(kAtt), d(kAtt + 1), d(kAtt + 2)};
   out.gyro_bias_var = {d(kGyroBias), d(kGyroBias + 1), d(kGyroBias + 2)};
   out.accel_bias_var = {d(kAccelBias), d(kAccelBias + 1), d(kAccelBias + 2)};
   out.validity = 0;
   out.health = 0;
-  if (aligned_) {
+  if (state_.aligned) {
     out.validity |= kNavAttitudeValid;
-    if (heading_known_) out.validity |= kNavHeadingValid;
+    if (state_.heading_known) out.validity |= kNavHeadingValid;
   }
-  const bool vel_valid = aligned_ && heading_known_ && (position_known_ || at_rest_);
+  const bool vel_valid = state_.aligned && state_.heading_known && (state_.position_known || state_.at_rest);
   if (vel_valid) {
     out.validity |= kNavVelocityValid;
     out.v_ned_m_s = navmath::to_array(x.nav.v_ned_m_s);
@@ -602,15 +579,15 @@ void InsEstimator::output(insd::NavState& out) const {
     out.v_ned_m_s = kNaN3;
     out.vel_var_m2_s2 = kNaN3;
   }
-  if (aligned_ && position_known_) {
+  if (state_.aligned && state_.position_known) {
     out.validity |= kNavPositionValid;
     out.lat_deg = navmath::rad_to_deg(x.nav.lat_rad);
     out.lon_deg = navmath::rad_to_deg(x.nav.lon_rad);
     out.alt_m = x.nav.alt_m;
     out.p_ned_m = navmath::to_array(
-        wgs84::ned_from_geodetic(origin_, {x.nav.lat_rad, x.nav.lon_rad, x.nav.alt_m}));
+        wgs84::ned_from_geodetic(state_.origin, {x.nav.lat_rad, x.nav.lon_rad, x.nav.alt_m}));
     out.pos_var_m2 = {d(kPos), d(kPos + 1), d(kPos + 2)};
-    if (static_cast<double>(t_imu_ns_ - t_gnss_accept_ns_) * kNsToS > params_.gnss_timeout_s) {
+    if (static_cast<double>(state_.t_imu_ns - state_.t_gnss_accept_ns) * kNsToS > params_.gnss_timeout_s) {
       out.health |= kHealthDeadReckoning;
     }
   } else {
@@ -618,64 +595,64 @@ void InsEstimator::output(insd::NavState& out) const {
     out.p_ned_m = kNaN3;
     out.pos_var_m2 = kNaN3;
   }
-  if (origin_set_) {
-    out.origin_lat_deg = navmath::rad_to_deg(origin_.lat_rad);
-    out.origin_lon_deg = navmath::rad_to_deg(origin_.lon_rad);
-    out.origin_alt_m = origin_.alt_m;
+  if (state_.origin_set) {
+    out.origin_lat_deg = navmath::rad_to_deg(state_.origin.lat_rad);
+    out.origin_lon_deg = navmath::rad_to_deg(state_.origin.lon_rad);
+    out.origin_alt_m = state_.origin.alt_m;
   } else {
     out.origin_lat_deg = out.origin_lon_deg = out.origin_alt_m = kNaN;
   }
   if (have_utc_) out.validity |= kNavUtcFromGnss;
-  if (!aligned_ || !heading_known_) out.health |= kHealthInitialising;
-  if (at_rest_) out.health |= kHealthAtRest;
-  if (gnss_rejected_) out.health |= kHealthGnssRejected;
-  if (mag_rejected_) out.health |= kHealthMagRejected;
-  if (mag_disturbed_) out.health |= kHealthMagDisturbed;
-  if (!mag_seen_) out.health |= kHealthNoMag;
-  if (numerical_fault_) out.health |= kHealthNumericalFault;
-  out.mag_test_ratio = mag_ratio_;
-  out.gnss_pos_test_ratio = pos_ratio_;
-  out.gnss_vel_test_ratio = vel_ratio_;
+  if (!state_.aligned || !state_.heading_known) out.health |= kHealthInitialising;
+  if (state_.at_rest) out.health |= kHealthAtRest;
+  if (state_.gnss_rejected) out.health |= kHealthGnssRejected;
+  if (state_.mag_rejected) out.health |= kHealthMagRejected;
+  if (state_.mag_disturbed) out.health |= kHealthMagDisturbed;
+  if (!state_.mag_seen) out.health |= kHealthNoMag;
+  if (state_.numerical_fault) out.health |= kHealthNumericalFault;
+  out.mag_test_ratio = state_.mag_ratio;
+  out.gnss_pos_test_ratio = state_.pos_ratio;
+  out.gnss_vel_test_ratio = state_.vel_ratio;
   out.accel_test_ratio = std::numeric_limits<float>::quiet_NaN();
   std::memset(out.estimator, 0, sizeof(out.estimator));
   std::memcpy(out.estimator, "ekf/ins", 7);
 }
 
 void InsEstimator::reinitialise(const insd::NavState& from) {
-  const std::int64_t t = t_imu_ns_;
-  const bool had_imu = have_imu_;
-  const Vector3d gyro = gyro_, accel = accel_;
+  const std::int64_t t = state_.t_imu_ns;
+  const bool had_imu = state_.have_imu;
+  const Vector3d gyro = state_.gyro, accel = state_.accel;
   reset_state();
-  have_imu_ = had_imu;
-  t_imu_ns_ = t;
-  gyro_ = gyro;
-  accel_ = accel;
+  state_.have_imu = had_imu;
+  state_.t_imu_ns = t;
+  state_.gyro = gyro;
+  state_.accel = accel;
   if ((from.validity & kNavAttitudeValid) == 0) return;
   Eigen::Quaterniond q = navmath::to_eigen(from.q_nb);
   if (!std::isfinite(q.norm()) || q.norm() < 0.5) return;
   const Vector3d v = navmath::to_eigen(from.v_ned_m_s);
-  kf_.x.nav.v_ned_m_s = (from.validity & kNavVelocityValid) && finite3(v) ? v : Vector3d::Zero();
+  state_.kf.x.nav.v_ned_m_s = (from.validity & kNavVelocityValid) && finite3(v) ? v : Vector3d::Zero();
   const Vector3d bg = navmath::to_eigen(from.gyro_bias_rad_s);
   const Vector3d ba = navmath::to_eigen(from.accel_bias_m_s2);
-  if (finite3(bg)) kf_.x.gyro_bias_rad_s = bg;
-  if (finite3(ba)) kf_.x.accel_bias_m_s2 = ba;
-  if (std::isfinite(from.origin_lat_deg) && std::isfinite(from.origin_lon_deg) && !origin_set_) {
-    origin_ = {navmath::deg_to_rad(from.origin_lat_deg), navmath::deg_to_rad(from.origin_lon_deg),
+  if (finite3(bg)) state_.kf.x.gyro_bias_rad_s = bg;
+  if (finite3(ba)) state_.kf.x.accel_bias_m_s2 = ba;
+  if (std::isfinite(from.origin_lat_deg) && std::isfinite(from.origin_lon_deg) && !state_.origin_set) {
+    state_.origin = {navmath::deg_to_rad(from.origin_lat_deg), navmath::deg_to_rad(from.origin_lon_deg),
                std::isfinite(from.origin_alt_m) ? from.origin_alt_m : 0.0};
-    origin_set_ = true;
+    state_.origin_set = true;
   }
   align(q, (from.validity & kNavHeadingValid) != 0);
   if ((from.validity & kNavPositionValid) && std::isfinite(from.lat_deg) &&
       std::isfinite(from.lon_deg) && std::isfinite(from.alt_m)) {
-    kf_.x.nav.lat_rad = navmath::deg_to_rad(from.lat_deg);
-    kf_.x.nav.lon_rad = navmath::deg_to_rad(from.lon_deg);
-    kf_.x.nav.alt_m = from.alt_m;
-    position_known_ = true;
+    state_.kf.x.nav.lat_rad = navmath::deg_to_rad(from.lat_deg);
+    state_.kf.x.nav.lon_rad = navmath::deg_to_rad(from.lon_deg);
+    state_.kf.x.nav.alt_m = from.alt_m;
+    state_.position_known = true;
     for (int i = 0; i < 3; ++i) {
       const double var = std::isfinite(from.pos_var_m2[i]) ? from.pos_var_m2[i] : 25.0;
-      kf_.p(kPos + i, kPos + i) = std::max(var, 1.0);
+      state_.kf.p(kPos + i, kPos + i) = std::max(var, 1.0);
     }
-    t_gnss_accept_ns_ = t;
+    state_.t_gnss_accept_ns = t;
   }
 }
 

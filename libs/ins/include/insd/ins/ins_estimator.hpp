@@ -19,7 +19,8 @@
 #include <limits>
 
 #include "insd/ins/error_state_filter.hpp"
-#include "insd/ins/ins_params.hpp"
+#include "insd/ins/ins_options.hpp"
+#include "insd/ins/ins_state.hpp"
 #include "insd/ins/rest_detector.hpp"
 #include "insd/navmath/wgs84.hpp"
 #include "insd/plugin.hpp"
@@ -41,17 +42,18 @@ class InsEstimator final : public insd::Estimator {
   // Start from biases learnt in an earlier run (state persistence), before the first sample; the
   // alignment then gives them the seeded (repeatability) sigmas instead of the cold ones.
   void seed_biases(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& accel_m_s2) {
-    kf_.x.gyro_bias_rad_s = gyro_rad_s;
-    kf_.x.accel_bias_m_s2 = accel_m_s2;
-    biases_seeded_ = true;
+    state_.kf.x.gyro_bias_rad_s = gyro_rad_s;
+    state_.kf.x.accel_bias_m_s2 = accel_m_s2;
+    state_.biases_seeded = true;
   }
 
   // Introspection for tests and tools.
-  bool aligned() const { return aligned_; }
-  bool heading_known() const { return heading_known_; }
-  bool position_known() const { return position_known_; }
-  bool at_rest() const { return at_rest_; }
-  const ErrorStateFilter& filter() const { return kf_; }
+  bool aligned() const { return state_.aligned; }
+  bool heading_known() const { return state_.heading_known; }
+  bool position_known() const { return state_.position_known; }
+  bool at_rest() const { return state_.at_rest; }
+  const ErrorStateFilter& filter() const { return state_.kf; }
+  const InsState& state() const { return state_; }
   const InsParams& params() const { return params_; }
   std::uint64_t dropped_samples() const { return dropped_; }
 
@@ -82,46 +84,6 @@ class InsEstimator final : public insd::Estimator {
   void initialise_position(const insd::GnssFix& fix);
   void set_position(const navmath::wgs84::Geodetic& antenna, double var_h_m2, double var_v_m2);
   bool try_in_motion_alignment(const insd::GnssFix& fix, const Eigen::Vector2d& v_ne);
-  void check_numerics();
-
-  InsParams params_{};
-  insd::SiteInfo site_{};
-  ProcessNoise q_{};
-  double declination_rad_ = 0.0;
-  Eigen::Vector3d field_ref_n_uT_ = Eigen::Vector3d::Constant(kNaN);
-
-  ErrorStateFilter kf_{};
-  RestDetector rest_{};
-
-  bool biases_seeded_ = false;
-  bool aligned_ = false;
-  bool heading_known_ = false;
-  bool position_known_ = false;
-  bool at_rest_ = false;
-  bool origin_set_ = false;
-  navmath::wgs84::Geodetic origin_{};
-
-  // IMU timing and the latest readings.
-  bool have_imu_ = false;
-  std::int64_t t_imu_ns_ = 0;
-  Eigen::Vector3d gyro_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accel_ = Eigen::Vector3d::Zero();
-  Eigen::Vector3d accel_n_ = Eigen::Vector3d::Zero();  // estimated acceleration over ground
-  std::uint64_t dropped_ = 0;
-
-  // Specific force integrated since the start and recent GNSS velocities with the integral's
-  // value at their time: the in-motion alignment compares the two over about a second. The fix's
-  // antenna position rides along, so the first position can average the fixes before alignment.
-  struct VelocityMark {
-    std::int64_t t_ns = 0;
-    Eigen::Vector2d v_ne = Eigen::Vector2d::Zero();
-    Eigen::Vector3d f_integral = Eigen::Vector3d::Zero();
-    double f_time_s = 0.0;
-    navmath::wgs84::Geodetic antenna{};
-    bool has_alt = false;
-    double var_h_m2 = 0.0, var_v_m2 = 0.0;  // the fix's own position noise (no geoid term)
-  };
-  static constexpr int kVelocityMarks = 32;
   // The antenna position of `fix` averaged with the marked fixes of the last second, each moved
   // forward by the GNSS velocity (trapezoid: exact under constant acceleration); the variances
   // are those of the average.
@@ -131,37 +93,21 @@ class InsEstimator final : public insd::Estimator {
   };
   AveragedFix average_recent_fixes(const insd::GnssFix& fix, const navmath::wgs84::Geodetic& ant,
                                    const FixAltitude& alt, const Eigen::Vector2d& v_ne) const;
-  std::array<VelocityMark, kVelocityMarks> marks_{};
-  int n_marks_ = 0;
-  int next_mark_ = 0;
-  Eigen::Vector3d f_integral_ = Eigen::Vector3d::Zero();
-  double f_time_s_ = 0.0;
+  void check_numerics();
 
-  // Magnetometer.
-  bool mag_seen_ = false;
-  bool mag_disturbed_ = false;
-  bool mag_rejected_ = false;
-  Eigen::Vector3d mag_mean_b_ = Eigen::Vector3d::Zero();
-  std::int64_t t_mag_update_ns_ = 0;
+  InsParams params_{};
+  insd::SiteInfo site_{};
+  ProcessNoise q_{};
+  double declination_rad_ = 0.0;
+  Eigen::Vector3d field_ref_n_uT_ = Eigen::Vector3d::Constant(kNaN);
+  RestDetector::Thresholds rest_thresholds_{};
 
-  // GNSS.
-  insd::GnssFix fix_before_alignment_{};  // the newest fix seen before alignment (at rest: still valid)
-  bool have_fix_before_alignment_ = false;
-  std::int64_t t_gnss_accept_ns_ = 0;
-  double last_gnss_speed_m_s_ = kNaN;
-  std::int64_t t_gnss_speed_ns_ = 0;
-  int rejections_in_row_ = 0;
-  bool gnss_rejected_ = false;
+  InsState state_{};
+
+  // Not filter state: survive a reset.
+  std::uint64_t dropped_ = 0;
   bool have_utc_ = false;
   std::int64_t utc_minus_mono_ns_ = 0;
-
-  std::int64_t t_rest_update_ns_ = 0;
-  std::int64_t t_nhc_ns_ = 0;
-  bool numerical_fault_ = false;
-
-  float mag_ratio_ = std::numeric_limits<float>::quiet_NaN();
-  float pos_ratio_ = std::numeric_limits<float>::quiet_NaN();
-  float vel_ratio_ = std::numeric_limits<float>::quiet_NaN();
 };
 
 }  // namespace insd::ins

@@ -1,5 +1,5 @@
-// Parameters of the INS/GNSS estimator: a plain struct with the defaults, and the declared
-// option table (key, type, range, default, meaning) the runtime validates configs against.
+// Parameters of the INS/GNSS filter: a plain struct with the defaults (the declared option table
+// the runtime validates configs against is in ins_options.hpp).
 //
 // The defaults are one set for every vehicle insd targets, taken from sensor physics rather than
 // tuned to a data set: noise densities of a consumer/industrial MEMS IMU (ADIS16405 class),
@@ -9,15 +9,15 @@
 // The test InsOptions.DefaultsMatchParams keeps the table and the struct from drifting apart.
 #pragma once
 
-#include <Eigen/Core>
-#include <toml++/toml.h>
+#include <limits>
 
-#include "insd/options.hpp"
-#include "insd/plugin.hpp"
+#include <Eigen/Core>
 
 namespace insd::ins {
 
 struct InsParams {
+  static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
+
   // IMU noise (continuous white-noise densities) and bias behaviour.
   double gyro_noise_rad_s_sqrt_hz = 6.0e-4;
   double accel_noise_m_s2_sqrt_hz = 3.3e-3;
@@ -63,18 +63,11 @@ struct InsParams {
   double mag_norm_tolerance = 0.15;
   double mag_dip_tolerance_deg = 5.0;
   double mag_rate_hz = 10.0;
-  double declination_deg = kNaN;  // NaN: from the site (PluginConfig::site)
+  double declination_deg = kUnset;  // NaN: from the site
   // Fixed navigation origin (NaN: the site's, else the first fix).
-  double origin_lat_deg = kNaN;
-  double origin_lon_deg = kNaN;
-  double origin_alt_m = kNaN;
+  double origin_lat_deg = kUnset;
+  double origin_lon_deg = kUnset;
+  double origin_alt_m = kUnset;
 };
-
-// The declared options of position_model = "ins".
-insd::OptionTable ins_options();
-
-// Reads the options present in `t` over the defaults in `p`; rejects values the declared ranges
-// do not allow (the runtime validates first, code-built configs may not).
-insd::Status load_ins_params(const toml::table& t, InsParams& p);
 
 }  // namespace insd::ins

@@ -1,4 +1,4 @@
-#include "insd/ins/ins_params.hpp"
+#include "insd/ins/ins_options.hpp"
 
 #include "insd/ins/option_reader.hpp"
 

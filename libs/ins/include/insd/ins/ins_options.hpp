@@ -1,0 +1,20 @@
+// The declared options of position_model = "ins" (key, type, range, default, meaning), the table
+// the runtime validates configs against, and their reading into InsParams.
+#pragma once
+
+#include <toml++/toml.h>
+
+#include "insd/ins/ins_params.hpp"
+#include "insd/options.hpp"
+#include "insd/plugin.hpp"
+
+namespace insd::ins {
+
+// The declared options of position_model = "ins".
+insd::OptionTable ins_options();
+
+// Reads the options present in `t` over the defaults in `p`; rejects values the declared ranges
+// do not allow (the runtime validates first, code-built configs may not).
+insd::Status load_ins_params(const toml::table& t, InsParams& p);
+
+}  // namespace insd::ins

@@ -1,0 +1,83 @@
+// Everything the INS/GNSS filter learns while it runs, in one value: a reset is `state = {}`
+// (then the filter re-applies what is configured, such as a fixed origin). What is configured
+// (InsParams, the site) and what is not filter state (the UTC mapping, counters of dropped
+// samples) lives outside it and survives a reset.
+#pragma once
+
+#include <array>
+#include <cstdint>
+#include <limits>
+
+#include <Eigen/Core>
+
+#include "insd/ins/error_state_filter.hpp"
+#include "insd/ins/rest_detector.hpp"
+#include "insd/navmath/wgs84.hpp"
+#include "insd/records.hpp"
+
+namespace insd::ins {
+
+struct InsState {
+  ErrorStateFilter kf{};
+  RestDetector rest{};
+
+  bool biases_seeded = false;  // the biases came from an earlier run (seeded sigmas)
+  bool aligned = false;
+  bool heading_known = false;
+  bool position_known = false;
+  bool at_rest = false;
+  bool origin_set = false;
+  navmath::wgs84::Geodetic origin{};
+
+  // IMU timing and the latest readings.
+  bool have_imu = false;
+  std::int64_t t_imu_ns = 0;
+  Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel = Eigen::Vector3d::Zero();
+  Eigen::Vector3d accel_n = Eigen::Vector3d::Zero();  // estimated acceleration over ground, NED
+
+  // Specific force integrated since the start and recent GNSS velocities with the integral's
+  // value at their time: the in-motion alignment compares the two over about a second. The fix's
+  // antenna position rides along, so the first position can average the fixes before alignment.
+  struct VelocityMark {
+    std::int64_t t_ns = 0;
+    Eigen::Vector2d v_ne = Eigen::Vector2d::Zero();
+    Eigen::Vector3d f_integral = Eigen::Vector3d::Zero();
+    double f_time_s = 0.0;
+    navmath::wgs84::Geodetic antenna{};
+    bool has_alt = false;
+    double var_h_m2 = 0.0, var_v_m2 = 0.0;  // the fix's own position noise (no geoid term)
+  };
+  static constexpr int kVelocityMarks = 32;
+  std::array<VelocityMark, kVelocityMarks> marks{};
+  int n_marks = 0;
+  int next_mark = 0;
+  Eigen::Vector3d f_integral = Eigen::Vector3d::Zero();
+  double f_time_s = 0.0;
+
+  // Magnetometer.
+  bool mag_seen = false;
+  bool mag_disturbed = false;
+  bool mag_rejected = false;
+  Eigen::Vector3d mag_mean_b = Eigen::Vector3d::Zero();
+  std::int64_t t_mag_update_ns = 0;
+
+  // GNSS.
+  insd::GnssFix fix_before_alignment{};  // the newest fix seen before alignment (at rest: still valid)
+  bool have_fix_before_alignment = false;
+  std::int64_t t_gnss_accept_ns = 0;
+  double last_gnss_speed_m_s = std::numeric_limits<double>::quiet_NaN();
+  std::int64_t t_gnss_speed_ns = 0;
+  int rejections_in_row = 0;
+  bool gnss_rejected = false;
+
+  std::int64_t t_rest_update_ns = 0;
+  std::int64_t t_nhc_ns = 0;
+  bool numerical_fault = false;
+
+  float mag_ratio = std::numeric_limits<float>::quiet_NaN();
+  float pos_ratio = std::numeric_limits<float>::quiet_NaN();
+  float vel_ratio = std::numeric_limits<float>::quiet_NaN();
+};
+
+}  // namespace insd::ins
