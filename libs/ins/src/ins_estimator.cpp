@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "insd/ins/alignment.hpp"
+#include "insd/ins/in_motion_alignment.hpp"
 #include "insd/ins/observations.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
@@ -166,8 +167,7 @@ void InsEstimator::on_imu(const insd::ImuSample& s) {
 
   state_.rest.update(gyro, accel, dt);
   if (!state_.aligned) {
-    state_.f_integral += accel * dt;
-    state_.f_time_s += dt;
+    state_.in_motion.integrate(accel, dt);
   }
 
   // Rest needs a quiet IMU and, where known, small estimated and GNSS speeds.
@@ -355,82 +355,18 @@ void InsEstimator::set_position(const wgs84::Geodetic& ant, double var_h_m2, dou
   }
 }
 
-InsEstimator::AveragedFix InsEstimator::average_recent_fixes(const insd::GnssFix& fix,
-                                                             const wgs84::Geodetic& ant,
-                                                             const FixAltitude& alt,
-                                                             const Vector2d& v_ne) const {
-  // A second of fixes: long enough to average GNSS noise, short enough that the trapezoid's
-  // error under changing acceleration (jerk x dt^3 / 12) stays centimetres.
-  constexpr double kWindow_s = 1.05;
-  // GGA/RMC give no vertical velocity: a ground vehicle's climb over that second is its grade
-  // times its speed, a few tenths of a m/s; counted as noise on the older altitudes.
-  constexpr double kUnknownClimb_m_s = 0.5;
-  const FixSigmas s = fix_sigmas(fix);
-  const double sh = s.h_m, sv = s.v_m;
-  const bool has_alt = alt.known;
-  NavSolution ref;
-  ref.lat_rad = ant.lat_rad;
-  ref.lon_rad = ant.lon_rad;
-  ref.alt_m = ant.alt_m;
-  double w_h = 1.0 / (sh * sh), w_v = has_alt ? 1.0 / (sv * sv) : 0.0;
-  Vector2d sum_h = Vector2d::Zero();
-  double sum_v = 0.0;
-  for (int i = 0; i < state_.n_marks; ++i) {
-    const InsState::VelocityMark& m = state_.marks[static_cast<std::size_t>(i)];
-    const double dt = static_cast<double>(fix.t_ns - m.t_ns) * kNsToS;
-    if (!(dt > 0.0 && dt <= kWindow_s)) continue;
-    const Vector3d d = local_offset_ned(ref, m.antenna.lat_rad, m.antenna.lon_rad,
-                                        m.has_alt ? m.antenna.alt_m : ant.alt_m);
-    const Vector2d moved = d.head<2>() + 0.5 * (m.v_ne + v_ne) * dt;
-    const double sv_dt = params_.gnss_vel_noise_m_s * dt;
-    const double w = 1.0 / (m.var_h_m2 + sv_dt * sv_dt);
-    sum_h += w * moved;
-    w_h += w;
-    if (has_alt && m.has_alt) {
-      const double climb = kUnknownClimb_m_s * dt;
-      const double wv = 1.0 / (m.var_v_m2 + climb * climb);
-      sum_v += wv * d.z();
-      w_v += wv;
-    }
-  }
-  NavSolution mean = ref;
-  displace(mean, Vector3d(sum_h.x() / w_h, sum_h.y() / w_h, has_alt ? sum_v / w_v : 0.0));
-  AveragedFix out;
-  out.antenna = {mean.lat_rad, mean.lon_rad, mean.alt_m};
-  out.var_h_m2 = 1.0 / w_h;
-  // The geoid term is common to every fix averaged: it stays whole.
-  out.var_v_m2 = (has_alt ? 1.0 / w_v : sv * sv) + alt.geoid_var_m2;
-  return out;
-}
-
 bool InsEstimator::try_in_motion_alignment(const insd::GnssFix& fix, const Vector2d& v_ne) {
-  // The velocity change since a fix about a second ago gives the mean acceleration (two fixes
-  // 0.2 s apart would turn 0.05 m/s of velocity noise into 2 deg of tilt); the specific force
-  // integrated over the same interval carries gravity plus that acceleration.
-  constexpr double kBaseline_s = 1.0, kMinBaseline_s = 0.3;
-  if (v_ne.norm() < params_.align_speed_m_s) return false;
-  const InsState::VelocityMark* best = nullptr;
-  double best_dt = 0.0;
-  for (int i = 0; i < state_.n_marks; ++i) {
-    const InsState::VelocityMark& m = state_.marks[static_cast<std::size_t>(i)];
-    const double dt = static_cast<double>(fix.t_ns - m.t_ns) * kNsToS;
-    if (dt >= kMinBaseline_s && dt <= kBaseline_s + 0.05 && dt > best_dt) {
-      best = &m;
-      best_dt = dt;
-    }
+  InMotionAlignment::Solution sol;
+  if (!state_.in_motion.solve(fix.t_ns, v_ne, params_.align_speed_m_s,
+                              state_.kf.x.accel_bias_m_s2, sol)) {
+    return false;
   }
-  if (best == nullptr || state_.f_time_s - best->f_time_s <= 0.0) return false;
-  const Vector2d dv = v_ne - best->v_ne;
-  const Vector3d a_n(dv.x() / best_dt, dv.y() / best_dt, 0.0);
-  const Vector3d f_mean = (state_.f_integral - best->f_integral) / (state_.f_time_s - best->f_time_s);
-  const double yaw = std::atan2(v_ne.y(), v_ne.x());  // heading = course (no sideslip)
-  const RollPitch rp = level_in_motion(f_mean - state_.kf.x.accel_bias_m_s2, a_n, yaw);
   // Velocity now: the fix's velocity moved on by the acceleration over the reception delay.
   const double lag = std::clamp(
       static_cast<double>(state_.t_imu_ns - fix.t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
   const double v_down = has_vertical_velocity(fix) ? fix.vel_down_m_s : 0.0;
-  state_.kf.x.nav.v_ned_m_s = Vector3d(v_ne.x(), v_ne.y(), v_down) + a_n * lag;
-  align(navmath::quat_from_euler(rp.roll_rad, rp.pitch_rad, yaw), true);
+  state_.kf.x.nav.v_ned_m_s = Vector3d(v_ne.x(), v_ne.y(), v_down) + sol.accel_ned_m_s2 * lag;
+  align(navmath::quat_from_euler(sol.level.roll_rad, sol.level.pitch_rad, sol.yaw_rad), true);
   return true;
 }
 
@@ -465,15 +401,14 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
     state_.fix_before_alignment = fix;
     state_.have_fix_before_alignment = true;
     if (has_vel && try_in_motion_alignment(fix, v_ne)) {
-      const AveragedFix avg = average_recent_fixes(fix, ant, alt, v_ne);
+      const InMotionAlignment::AveragedFix avg = state_.in_motion.average_recent(
+          {fix.t_ns, ant, has_alt, s.h_m * s.h_m, s.v_m * s.v_m, alt.geoid_var_m2}, v_ne,
+          params_.gnss_vel_noise_m_s);
       set_position(avg.antenna, avg.var_h_m2, avg.var_v_m2);
       state_.t_gnss_accept_ns = fix.t_ns;
     }
     if (has_vel) {
-      state_.marks[static_cast<std::size_t>(state_.next_mark)] = {fix.t_ns, v_ne, state_.f_integral, state_.f_time_s, ant,
-                                                      has_alt, s.h_m * s.h_m, s.v_m * s.v_m};
-      state_.next_mark = (state_.next_mark + 1) % InsState::kVelocityMarks;
-      state_.n_marks = std::min(state_.n_marks + 1, InsState::kVelocityMarks);
+      state_.in_motion.mark(fix.t_ns, v_ne, ant, has_alt, s.h_m * s.h_m, s.v_m * s.v_m);
     }
     return;
   }

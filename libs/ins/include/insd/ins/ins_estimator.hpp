@@ -84,15 +84,6 @@ class InsEstimator final : public insd::Estimator {
   void initialise_position(const insd::GnssFix& fix);
   void set_position(const navmath::wgs84::Geodetic& antenna, double var_h_m2, double var_v_m2);
   bool try_in_motion_alignment(const insd::GnssFix& fix, const Eigen::Vector2d& v_ne);
-  // The antenna position of `fix` averaged with the marked fixes of the last second, each moved
-  // forward by the GNSS velocity (trapezoid: exact under constant acceleration); the variances
-  // are those of the average.
-  struct AveragedFix {
-    navmath::wgs84::Geodetic antenna{};
-    double var_h_m2 = 0.0, var_v_m2 = 0.0;
-  };
-  AveragedFix average_recent_fixes(const insd::GnssFix& fix, const navmath::wgs84::Geodetic& ant,
-                                   const FixAltitude& alt, const Eigen::Vector2d& v_ne) const;
   void check_numerics();
 
   InsParams params_{};

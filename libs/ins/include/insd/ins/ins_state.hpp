@@ -4,13 +4,13 @@
 // samples) lives outside it and survives a reset.
 #pragma once
 
-#include <array>
 #include <cstdint>
 #include <limits>
 
 #include <Eigen/Core>
 
 #include "insd/ins/error_state_filter.hpp"
+#include "insd/ins/in_motion_alignment.hpp"
 #include "insd/ins/rest_detector.hpp"
 #include "insd/navmath/wgs84.hpp"
 #include "insd/records.hpp"
@@ -36,24 +36,8 @@ struct InsState {
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_n = Eigen::Vector3d::Zero();  // estimated acceleration over ground, NED
 
-  // Specific force integrated since the start and recent GNSS velocities with the integral's
-  // value at their time: the in-motion alignment compares the two over about a second. The fix's
-  // antenna position rides along, so the first position can average the fixes before alignment.
-  struct VelocityMark {
-    std::int64_t t_ns = 0;
-    Eigen::Vector2d v_ne = Eigen::Vector2d::Zero();
-    Eigen::Vector3d f_integral = Eigen::Vector3d::Zero();
-    double f_time_s = 0.0;
-    navmath::wgs84::Geodetic antenna{};
-    bool has_alt = false;
-    double var_h_m2 = 0.0, var_v_m2 = 0.0;  // the fix's own position noise (no geoid term)
-  };
-  static constexpr int kVelocityMarks = 32;
-  std::array<VelocityMark, kVelocityMarks> marks{};
-  int n_marks = 0;
-  int next_mark = 0;
-  Eigen::Vector3d f_integral = Eigen::Vector3d::Zero();
-  double f_time_s = 0.0;
+  // Before alignment: the specific force integral and recent fixes for an in-motion alignment.
+  InMotionAlignment in_motion{};
 
   // Magnetometer.
   bool mag_seen = false;
