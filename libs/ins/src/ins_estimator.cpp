@@ -5,6 +5,7 @@
 #include <cstring>
 
 #include "insd/ins/alignment.hpp"
+#include "insd/ins/gnss_updates.hpp"
 #include "insd/ins/in_motion_alignment.hpp"
 #include "insd/ins/observations.hpp"
 #include "insd/navmath/angles.hpp"
@@ -428,53 +429,35 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
   // The fix describes the antenna at its epoch, `lag` before the newest IMU sample.
   const double lag = std::clamp(
       static_cast<double>(state_.t_imu_ns - fix.t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
-  const double sh = s.h_m, sv = s.v_m;
-  const Vector3d z = local_offset_ned(state_.kf.x.nav, ant.lat_rad, ant.lon_rad, ant.alt_m);
-  const Observation<3> op = observe_antenna_position(state_.kf.x, state_.kf.x.nav, params_.lever_arm_m);
-  const Vector3d innov = z - (op.predicted - state_.kf.x.nav.v_ned_m_s * lag);
-  UpdateResult rp;
-  if (has_alt) {
-    const Eigen::Vector3d var(sh * sh, sh * sh, sv * sv + alt.geoid_var_m2);
-    rp = state_.kf.update<3>(innov, op.h, var.asDiagonal().toDenseMatrix(), params_.gnss_gate_scale);
-  } else {
-    rp = state_.kf.update<2>(innov.head<2>(), op.h.topRows<2>(), Matrix2d::Identity() * (sh * sh),
-                       params_.gnss_gate_scale);
-  }
+  const UpdateResult rp = update_gnss_position(
+      state_.kf, params_, {ant, has_alt, s.h_m * s.h_m, s.v_m * s.v_m + alt.geoid_var_m2}, lag);
   state_.pos_ratio = static_cast<float>(rp.test_ratio);
-
   bool vel_ok = true;
-  const bool has_vel_down = has_vel && has_vertical_velocity(fix);
-  const double s2 = params_.gnss_vel_noise_m_s * params_.gnss_vel_noise_m_s;
-  UpdateResult rv;
-  if (has_vel_down) {
-    // A receiver's vertical velocity is worse than its horizontal by about VDOP / HDOP.
-    const Observation<3> ov = observe_antenna_velocity_ned(state_.kf.x, state_.gyro, params_.lever_arm_m);
-    const Vector3d vinnov = Vector3d(v_ne.x(), v_ne.y(), fix.vel_down_m_s) - (ov.predicted - state_.accel_n * lag);
-    const double k = params_.gnss_vdop_per_hdop;
-    const Vector3d var(s2, s2, s2 * k * k);
-    rv = state_.kf.update<3>(vinnov, ov.h, var.asDiagonal().toDenseMatrix(), params_.gnss_gate_scale);
-  } else if (has_vel) {
-    const Observation<2> ov = observe_antenna_velocity_ne(state_.kf.x, state_.gyro, params_.lever_arm_m);
-    const Vector2d vinnov = v_ne - (ov.predicted - state_.accel_n.head<2>() * lag);
-    rv = state_.kf.update<2>(vinnov, ov.h, Matrix2d::Identity() * s2, params_.gnss_gate_scale);
-  }
   if (has_vel) {
+    const UpdateResult rv = update_gnss_velocity(
+        state_.kf, params_, {v_ne, has_vertical_velocity(fix), fix.vel_down_m_s}, state_.gyro,
+        state_.accel_n, lag);
     state_.vel_ratio = static_cast<float>(rv.test_ratio);
     vel_ok = rv.accepted;
   }
-  state_.gnss_rejected = !rp.accepted || !vel_ok;
-  if (rp.accepted) {
-    state_.rejections_in_row = 0;
+  apply_gnss_verdicts(fix, has_vel, v_ne, rp.accepted, vel_ok);
+  check_numerics();
+}
+
+void InsEstimator::apply_gnss_verdicts(const insd::GnssFix& fix, bool has_vel, const Vector2d& v_ne,
+                                       bool position_accepted, bool velocity_accepted) {
+  state_.gnss_rejected = !position_accepted || !velocity_accepted;
+  if (position_accepted) {
+    state_.gnss_rejections.position_accepted();
     state_.t_gnss_accept_ns = fix.t_ns;
-  } else if (++state_.rejections_in_row >= params_.gnss_reset_after_rejections) {
+  } else if (state_.gnss_rejections.position_rejected_calls_for_reset(
+                 params_.gnss_reset_after_rejections)) {
     // The inertial solution has left the GNSS for good: believe the receiver again.
     initialise_position(fix);
     if (has_vel) state_.kf.x.nav.v_ned_m_s.head<2>() = v_ne;
     for (int i = 0; i < 3; ++i) state_.kf.p(kVel + i, kVel + i) += 1.0;
-    state_.rejections_in_row = 0;
     state_.t_gnss_accept_ns = fix.t_ns;
   }
-  check_numerics();
 }
 
 // ------------------------------------------------------------------------------------------------

@@ -84,6 +84,10 @@ class InsEstimator final : public insd::Estimator {
   void initialise_position(const insd::GnssFix& fix);
   void set_position(const navmath::wgs84::Geodetic& antenna, double var_h_m2, double var_v_m2);
   bool try_in_motion_alignment(const insd::GnssFix& fix, const Eigen::Vector2d& v_ne);
+  // The rejection policy: the health flag from both verdicts, a reset to the fix after a run of
+  // rejected positions (gnss_rejection_policy.hpp).
+  void apply_gnss_verdicts(const insd::GnssFix& fix, bool has_vel, const Eigen::Vector2d& v_ne,
+                           bool position_accepted, bool velocity_accepted);
   void check_numerics();
 
   InsParams params_{};

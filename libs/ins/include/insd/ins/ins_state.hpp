@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "insd/ins/error_state_filter.hpp"
+#include "insd/ins/gnss_rejection_policy.hpp"
 #include "insd/ins/in_motion_alignment.hpp"
 #include "insd/ins/rest_detector.hpp"
 #include "insd/navmath/wgs84.hpp"
@@ -52,7 +53,7 @@ struct InsState {
   std::int64_t t_gnss_accept_ns = 0;
   double last_gnss_speed_m_s = std::numeric_limits<double>::quiet_NaN();
   std::int64_t t_gnss_speed_ns = 0;
-  int rejections_in_row = 0;
+  GnssRejectionPolicy gnss_rejections{};
   bool gnss_rejected = false;
 
   std::int64_t t_rest_update_ns = 0;
