@@ -10,6 +10,7 @@ insd_add_library(insd_ins
     src/rest_detector.cpp
     src/option_reader.cpp
     src/ins_options.cpp
+    src/ins_filter.cpp
     src/ins_estimator.cpp
     src/seed_position.cpp
   LIBS insd_navmath Eigen3::Eigen tomlplusplus::tomlplusplus)

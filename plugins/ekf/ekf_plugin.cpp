@@ -1,7 +1,8 @@
 // The "ekf" estimator plugin: adapts the attitude EKF cores (libs/attitude) to the runtime.
 // attitude_model = "quaternion" (default, attitude::Mekf) or "euler" (the seed's method,
-// attitude::EulerEkf), and position_model = "ins" (default, ins::InsEstimator: the 15-state
-// INS/GNSS filter) or "seed" (ins::SeedPosition: the paper's double integration) or "none".
+// attitude::EulerEkf), and position_model = "ins" (default, ins::InsEstimator: the records'
+// adapter of ins::InsFilter, the 15-state INS/GNSS filter) or "seed" (ins::SeedPosition: the
+// paper's double integration) or "none".
 //
 // The attitude filter always runs. With "ins", the published estimate is the INS's as soon as
 // it has a position (GNSS-aided: its attitude, velocity and position are one consistent state);

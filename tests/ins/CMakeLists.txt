@@ -18,6 +18,7 @@ target_link_libraries(insd_ins_synthetic PUBLIC insd_ins)
 
 insd_add_test(test_ins_mechanisation SOURCES mechanisation_test.cpp LIBS insd_ins_synthetic TIMEOUT 120)
 insd_add_test(test_ins_jacobians SOURCES jacobian_test.cpp LIBS insd_ins TIMEOUT 60)
-insd_add_test(test_ins_estimator SOURCES estimator_test.cpp in_motion_alignment_test.cpp gnss_updates_test.cpp LIBS insd_ins_synthetic TIMEOUT 120)
+insd_add_test(test_ins_estimator SOURCES estimator_test.cpp in_motion_alignment_test.cpp gnss_updates_test.cpp
+                ins_filter_test.cpp LIBS insd_ins_synthetic TIMEOUT 120)
 insd_add_test(test_ins_seed SOURCES seed_test.cpp LIBS insd_ins_synthetic TIMEOUT 60)
 insd_add_test(test_ins_drive_accuracy SOURCES drive_accuracy_test.cpp LIBS insd_ins_drive LABELS accuracy TIMEOUT 300)

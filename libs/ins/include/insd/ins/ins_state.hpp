@@ -1,7 +1,7 @@
 // Everything the INS/GNSS filter learns while it runs, in one value: a reset is `state = {}`
 // (then the filter re-applies what is configured, such as a fixed origin). What is configured
 // (InsParams, the site) and what is not filter state (the UTC mapping, counters of dropped
-// samples) lives outside it and survives a reset.
+// samples: the adapter's, ins_estimator.hpp) lives outside it and survives a reset.
 #pragma once
 
 #include <cstdint>
@@ -12,9 +12,9 @@
 #include "insd/ins/error_state_filter.hpp"
 #include "insd/ins/gnss_rejection_policy.hpp"
 #include "insd/ins/in_motion_alignment.hpp"
+#include "insd/ins/ins_inputs.hpp"
 #include "insd/ins/rest_detector.hpp"
 #include "insd/navmath/wgs84.hpp"
-#include "insd/records.hpp"
 
 namespace insd::ins {
 
@@ -48,7 +48,7 @@ struct InsState {
   std::int64_t t_mag_update_ns = 0;
 
   // GNSS.
-  insd::GnssFix fix_before_alignment{};  // the newest fix seen before alignment (at rest: still valid)
+  GnssInput fix_before_alignment{};  // the newest fix seen before alignment (at rest: still valid)
   bool have_fix_before_alignment = false;
   std::int64_t t_gnss_accept_ns = 0;
   double last_gnss_speed_m_s = std::numeric_limits<double>::quiet_NaN();

@@ -1,0 +1,115 @@
+// position_model = "ins": strapdown INS on WGS-84 with a 15-state error-state EKF, aided by GNSS
+// position and horizontal velocity, zero-velocity/zero-rate updates at rest, a non-holonomic
+// constraint and a magnetometer heading. The core: plain values in (InsParams, InsSite,
+// ins_inputs.hpp), InsState out; the runtime's records are adapted in ins_estimator.hpp.
+//
+// Life of an estimate:
+//   1. Alignment. At rest for align_static_s: roll/pitch from the mean specific force, heading
+//      from the magnetometer (else pending until the GNSS course is usable). Moving from the
+//      start: once GNSS speed exceeds align_speed_m_s, heading = course and roll/pitch from the
+//      specific force with the GNSS-derived acceleration removed (in_motion_alignment.hpp).
+//   2. Before the first fix: attitude (and velocity at rest) only; position flagged unknown.
+//   3. With fixes: full navigation; WGS-84 and NED from the origin (the first fix, or the site's /
+//      option's fixed origin).
+//   4. GNSS lost: dead reckoning with growing covariance.
+// Everything after configure() is allocation-free (fixed-size Eigen), for the real-time thread.
+//
+// Where things go: a new aiding source is a measurement model file beside gnss_updates.hpp and
+// an on_<source>() here; a new state entry (an offset, a wind) is a field of InsState.
+#pragma once
+
+#include <cstdint>
+
+#include <Eigen/Core>
+#include <Eigen/Geometry>
+
+#include "insd/ins/error_state_filter.hpp"
+#include "insd/ins/ins_inputs.hpp"
+#include "insd/ins/ins_params.hpp"
+#include "insd/ins/ins_state.hpp"
+#include "insd/ins/rest_detector.hpp"
+#include "insd/navmath/wgs84.hpp"
+
+namespace insd::ins {
+
+class InsFilter {
+ public:
+  void configure(const InsParams& params, const InsSite& site);
+
+  // One IMU sample (FRD body). False when it cannot be used (not finite, out of order).
+  bool on_imu(std::int64_t t_ns, const Eigen::Vector3d& gyro_rad_s,
+              const Eigen::Vector3d& accel_m_s2);
+  // One magnetometer sample (FRD body). False when it cannot be used (not finite, zero).
+  bool on_mag(std::int64_t t_ns, const Eigen::Vector3d& mag_uT);
+  // One GNSS fix. False when it has no usable position (and was ignored).
+  bool on_gnss(const GnssInput& fix);
+  // Start again from another estimator's estimate (failover), keeping the IMU's timing.
+  void reinitialise(const InsHandover& from);
+
+  // Start from biases learnt in an earlier run (state persistence), before the first sample; the
+  // alignment then gives them the seeded (repeatability) sigmas instead of the cold ones.
+  void seed_biases(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& accel_m_s2) {
+    state_.kf.x.gyro_bias_rad_s = gyro_rad_s;
+    state_.kf.x.accel_bias_m_s2 = accel_m_s2;
+    state_.biases_seeded = true;
+  }
+
+  // The attitude to publish: the filter's once aligned, before that the accelerometer's current
+  // leveling (heading zero).
+  Eigen::Quaterniond attitude() const;
+  bool velocity_known() const {
+    return state_.aligned && state_.heading_known && (state_.position_known || state_.at_rest);
+  }
+  // No accepted fix for longer than gnss_timeout_s.
+  bool dead_reckoning() const;
+
+  const InsState& state() const { return state_; }
+  const InsParams& params() const { return params_; }
+
+ private:
+  void reset_state();
+  void align(const Eigen::Quaterniond& q_nb, bool heading_known);
+  void initialise_covariance();
+  void set_heading(double yaw_rad);
+  void apply_rest_updates();
+  void apply_nhc();
+  // 1-sigma position noise of a fix: horizontal from its HDOP, vertical from its VDOP (HDOP
+  // times gnss_vdop_per_hdop when the receiver gives none), both times gnss_uere_m.
+  struct FixSigmas {
+    double h_m = 0.0, v_m = 0.0;
+  };
+  FixSigmas fix_sigmas(const GnssInput& fix) const;
+  // The altitude a fix gives: above the ellipsoid, else above mean sea level with the unknown
+  // geoid separation as a variance of its own. That error is the same for every fix of a site,
+  // so averaging fixes never reduces it: it is added once, after the average.
+  struct FixAltitude {
+    bool known = false;  // a 3-D fix with an altitude
+    double alt_m = 0.0;
+    double geoid_var_m2 = 0.0;
+  };
+  static FixAltitude fix_altitude(const GnssInput& fix);
+  // The antenna's position in a fix; without an altitude, the current estimate's.
+  navmath::wgs84::Geodetic antenna_of(const GnssInput& fix, const FixAltitude& alt) const;
+  void initialise_position(const GnssInput& fix);
+  void set_position(const navmath::wgs84::Geodetic& antenna, double var_h_m2, double var_v_m2);
+  // How long before the newest IMU sample a fix of epoch fix_t_ns describes the antenna: the
+  // IMU's lead plus the receiver's output delay, within [0, 1] s.
+  double fix_lag_s(std::int64_t fix_t_ns) const;
+  bool try_in_motion_alignment(const GnssInput& fix, const Eigen::Vector2d& v_ne);
+  // The rejection policy: the health flag from both verdicts, a reset to the fix after a run of
+  // rejected positions (gnss_rejection_policy.hpp).
+  void apply_gnss_verdicts(const GnssInput& fix, bool has_vel, const Eigen::Vector2d& v_ne,
+                           bool position_accepted, bool velocity_accepted);
+  void check_numerics();
+
+  // Configured: survives a reset.
+  InsParams params_{};
+  InsSite site_{};
+  ProcessNoise q_{};
+  double declination_rad_ = 0.0;
+  RestDetector::Thresholds rest_thresholds_{};
+
+  InsState state_{};
+};
+
+}  // namespace insd::ins

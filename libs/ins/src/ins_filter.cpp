@@ -1,0 +1,494 @@
+#include "insd/ins/ins_filter.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "insd/ins/alignment.hpp"
+#include "insd/ins/gnss_updates.hpp"
+#include "insd/ins/in_motion_alignment.hpp"
+#include "insd/ins/observations.hpp"
+#include "insd/navmath/angles.hpp"
+#include "insd/navmath/rotation.hpp"
+
+namespace insd::ins {
+
+namespace wgs84 = navmath::wgs84;
+using Eigen::Matrix2d;
+using Eigen::Matrix3d;
+using Eigen::Vector2d;
+using Eigen::Vector3d;
+
+namespace {
+
+constexpr double kNsToS = 1e-9;
+constexpr double kMaxImuGap_s = 0.5;      // a longer gap is a restart of the stream, not a step
+constexpr double kKnownRecentGnss_s = 1.5;
+
+bool finite3(const Vector3d& v) { return v.allFinite(); }
+
+bool has_vertical_velocity(const GnssInput& f) {
+  return f.has_vel_down && std::isfinite(f.vel_down_m_s);
+}
+
+std::int64_t period_ns(double rate_hz) { return static_cast<std::int64_t>(1e9 / rate_hz); }
+
+}  // namespace
+
+void InsFilter::configure(const InsParams& params, const InsSite& site) {
+  params_ = params;
+  site_ = site;
+  q_.gyro_rad_s_sqrt_hz = params_.gyro_noise_rad_s_sqrt_hz;
+  q_.accel_m_s2_sqrt_hz = params_.accel_noise_m_s2_sqrt_hz;
+  q_.gyro_bias_rad_s2_sqrt_hz = params_.gyro_bias_walk_rad_s2_sqrt_hz;
+  q_.accel_bias_m_s3_sqrt_hz = params_.accel_bias_walk_m_s3_sqrt_hz;
+  // Declination: the option, else the site's, else the reference field's own, else none.
+  if (std::isfinite(params_.declination_deg)) {
+    declination_rad_ = navmath::deg_to_rad(params_.declination_deg);
+  } else if (std::isfinite(site.declination_rad)) {
+    declination_rad_ = site.declination_rad;
+  } else if (finite3(site.field_ned_uT)) {
+    declination_rad_ = std::atan2(site.field_ned_uT.y(), site.field_ned_uT.x());
+  } else {
+    declination_rad_ = 0.0;
+  }
+  rest_thresholds_.window_s = params_.rest_window_s;
+  rest_thresholds_.gyro_std_rad_s = params_.rest_gyro_std_rad_s;
+  rest_thresholds_.accel_std_m_s2 = params_.rest_accel_std_m_s2;
+  rest_thresholds_.accel_shift_m_s2 = params_.rest_accel_shift_m_s2;
+  reset_state();
+}
+
+void InsFilter::reset_state() {
+  state_ = InsState{};
+  state_.rest.configure(rest_thresholds_);
+  // A fixed origin (the option's, else the site's) is configured: it survives the reset.
+  const double olat = std::isfinite(params_.origin_lat_deg) ? params_.origin_lat_deg
+                                                            : site_.origin_lat_deg;
+  const double olon = std::isfinite(params_.origin_lon_deg) ? params_.origin_lon_deg
+                                                            : site_.origin_lon_deg;
+  const double oalt = std::isfinite(params_.origin_alt_m) ? params_.origin_alt_m
+                                                          : site_.origin_alt_m;
+  if (std::isfinite(olat) && std::isfinite(olon)) {
+    state_.origin = {navmath::deg_to_rad(olat), navmath::deg_to_rad(olon),
+                     std::isfinite(oalt) ? oalt : 0.0};
+    state_.origin_set = true;
+    // Until a fix says otherwise, gravity and Earth rate are evaluated at the origin.
+    state_.kf.x.nav.lat_rad = state_.origin.lat_rad;
+    state_.kf.x.nav.lon_rad = state_.origin.lon_rad;
+    state_.kf.x.nav.alt_m = state_.origin.alt_m;
+  }
+}
+
+void InsFilter::initialise_covariance() {
+  StateMat& p = state_.kf.p;
+  p.setZero();
+  const double tilt = navmath::deg_to_rad(params_.align_tilt_sigma_deg);
+  const double head = state_.heading_known ? navmath::deg_to_rad(params_.align_heading_sigma_deg)
+                                     : navmath::deg_to_rad(params_.align_heading_sigma_deg) * 4.0;
+  p(kAtt + 0, kAtt + 0) = p(kAtt + 1, kAtt + 1) = tilt * tilt;
+  p(kAtt + 2, kAtt + 2) = head * head;
+  // Leveling reads gravity through the accelerometer, bias included, so the tilt it gives is off
+  // by the horizontal bias over g: dtheta_N = b_E / g, dtheta_E = -b_N / g (b in NED). Tilt and
+  // accelerometer bias therefore start correlated, and whatever is learnt of one corrects the other;
+  // align_tilt_sigma_deg is the leveling's error beyond that (noise, GNSS-derived acceleration).
+  const bool seeded = state_.biases_seeded;
+  const double ba0 = seeded ? params_.accel_bias_seeded_m_s2 : params_.accel_bias_init_m_s2;
+  const double bg0 = seeded ? params_.gyro_bias_seeded_rad_s : params_.gyro_bias_init_rad_s;
+  const double g = earth_terms(state_.kf.x.nav).g_n.z();
+  const Matrix3d r_nb = state_.kf.x.nav.q_nb.toRotationMatrix();
+  Matrix3d tilt_per_bias = Matrix3d::Zero();
+  tilt_per_bias.row(0) = r_nb.row(1) / g;
+  tilt_per_bias.row(1) = -r_nb.row(0) / g;
+  p.block<3, 3>(kAtt, kAtt) += (ba0 * ba0) * tilt_per_bias * tilt_per_bias.transpose();
+  p.block<3, 3>(kAtt, kAccelBias) = (ba0 * ba0) * tilt_per_bias;
+  p.block<3, 3>(kAccelBias, kAtt) = (ba0 * ba0) * tilt_per_bias.transpose();
+  const double sv = state_.at_rest ? 0.1 : 2.0 * params_.gnss_vel_noise_m_s + 0.5;
+  for (int i = 0; i < 3; ++i) {
+    p(kVel + i, kVel + i) = sv * sv;
+    p(kPos + i, kPos + i) = 100.0;  // replaced by the first fix's own variance
+    p(kGyroBias + i, kGyroBias + i) = bg0 * bg0;
+    p(kAccelBias + i, kAccelBias + i) = ba0 * ba0;
+  }
+}
+
+void InsFilter::align(const Eigen::Quaterniond& q_nb, bool heading_known) {
+  state_.kf.x.nav.q_nb = q_nb.normalized();
+  state_.aligned = true;
+  state_.heading_known = heading_known;
+  initialise_covariance();
+}
+
+void InsFilter::set_heading(double yaw_rad) {
+  const Vector3d rpy = navmath::euler_from_quat(state_.kf.x.nav.q_nb);
+  state_.kf.x.nav.q_nb = navmath::quat_from_euler(rpy.x(), rpy.y(), yaw_rad);
+  // The heading is new: forget its correlations with everything else.
+  const double head = navmath::deg_to_rad(params_.align_heading_sigma_deg);
+  state_.kf.p.row(kAtt + 2).setZero();
+  state_.kf.p.col(kAtt + 2).setZero();
+  state_.kf.p(kAtt + 2, kAtt + 2) = head * head;
+  state_.heading_known = true;
+}
+
+// ------------------------------------------------------------------------------------------------
+// IMU
+
+bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& accel) {
+  if (!finite3(gyro) || !finite3(accel)) return false;
+  if (!state_.have_imu) {
+    state_.have_imu = true;
+    state_.t_imu_ns = t_ns;
+    state_.gyro = gyro;
+    state_.accel = accel;
+    return true;
+  }
+  const double dt = static_cast<double>(t_ns - state_.t_imu_ns) * kNsToS;
+  if (dt <= 0.0) return false;  // out of order or repeated: the step cannot be integrated
+  state_.t_imu_ns = t_ns;
+  state_.gyro = gyro;
+  state_.accel = accel;
+  if (dt > kMaxImuGap_s) return true;  // resume from here: the gap cannot be integrated
+
+  state_.rest.update(gyro, accel, dt);
+  if (!state_.aligned) {
+    state_.in_motion.integrate(accel, dt);
+  }
+
+  // Rest needs a quiet IMU and, where known, small estimated and GNSS speeds.
+  bool rest = state_.rest.at_rest();
+  // The estimated speed must allow rest too, within its own uncertainty (after a long outage the
+  // velocity may be off, and the IMU's quiet is then the better witness).
+  const StateMat& p = state_.kf.p;
+  const double speed_sd = std::sqrt(std::max(0.0, p(kVel, kVel) + p(kVel + 1, kVel + 1)));
+  if (state_.aligned && state_.kf.x.nav.v_ned_m_s.head<2>().norm() >
+                            params_.rest_max_speed_m_s + 3.0 * speed_sd) {
+    rest = false;
+  }
+  if (std::isfinite(state_.last_gnss_speed_m_s) &&
+      static_cast<double>(t_ns - state_.t_gnss_speed_ns) * kNsToS < kKnownRecentGnss_s &&
+      state_.last_gnss_speed_m_s > params_.rest_max_speed_m_s) {
+    rest = false;
+  }
+  state_.at_rest = rest;
+
+  if (!state_.aligned) {
+    if (state_.at_rest && state_.rest.rest_duration_s() >= params_.align_static_s) {
+      // Level with the bias removed where one is already known (seeded from an earlier run).
+      const RollPitch rp =
+          level_from_specific_force(state_.rest.accel_mean_m_s2() - state_.kf.x.accel_bias_m_s2);
+      bool heading = false;
+      double yaw = 0.0;
+      if (state_.mag_seen && params_.mag_heading) {
+        yaw = navmath::wrap_pi(
+            tilt_compensated_heading(state_.mag_mean_b, rp.roll_rad, rp.pitch_rad) +
+            declination_rad_);
+        heading = true;
+      }
+      state_.kf.x.nav.v_ned_m_s.setZero();
+      align(navmath::quat_from_euler(rp.roll_rad, rp.pitch_rad, yaw), heading);
+      // A fix taken during this rest still says where the vehicle is.
+      const double rested_since_fix_s =
+          static_cast<double>(t_ns - state_.fix_before_alignment.t_ns) * kNsToS;
+      if (state_.have_fix_before_alignment && rested_since_fix_s <= state_.rest.rest_duration_s()) {
+        initialise_position(state_.fix_before_alignment);
+        state_.t_gnss_accept_ns = t_ns;
+      }
+    }
+    return true;
+  }
+
+  const Vector3d v_before = state_.kf.x.nav.v_ned_m_s;
+  state_.kf.predict(gyro, accel, dt, q_);
+  state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;
+
+  if (state_.at_rest && params_.zupt &&
+      t_ns - state_.t_rest_update_ns >= period_ns(10.0)) {
+    apply_rest_updates();
+    state_.t_rest_update_ns = t_ns;
+  }
+  if (params_.nhc && t_ns - state_.t_nhc_ns >= period_ns(params_.nhc_rate_hz)) {
+    apply_nhc();
+    state_.t_nhc_ns = t_ns;
+  }
+  check_numerics();
+  return true;
+}
+
+void InsFilter::apply_rest_updates() {
+  const Observation<3> zv = observe_velocity_ned(state_.kf.x);
+  const Matrix3d rv = Matrix3d::Identity() * (params_.zupt_noise_m_s * params_.zupt_noise_m_s);
+  state_.kf.update<3>(-zv.predicted, zv.h, rv, 1e6);
+  // Zero angular rate: the rest window's mean gyro is the bias plus the Earth's rate.
+  const Observation<3> zr = observe_gyro_at_rest(state_.kf.x);
+  const Matrix3d rr = Matrix3d::Identity() * (params_.zaru_noise_rad_s * params_.zaru_noise_rad_s);
+  state_.kf.update<3>(state_.rest.gyro_mean_rad_s() - zr.predicted, zr.h, rr, 1e6);
+}
+
+void InsFilter::apply_nhc() {
+  const Observation<2> o = observe_body_lateral_vertical_velocity(state_.kf.x);
+  const Vector2d var(params_.nhc_noise_m_s * params_.nhc_noise_m_s,
+                     params_.nhc_vertical_noise_m_s * params_.nhc_vertical_noise_m_s);
+  const Matrix2d r = var.asDiagonal();
+  state_.kf.update<2>(-o.predicted, o.h, r, 1e6);
+}
+
+void InsFilter::check_numerics() {
+  if (state_.kf.x.nav.v_ned_m_s.allFinite() && state_.kf.p.allFinite() &&
+      std::isfinite(state_.kf.x.nav.lat_rad) && std::isfinite(state_.kf.x.nav.alt_m) &&
+      std::abs(state_.kf.x.nav.q_nb.norm() - 1.0) < 1e-6) {
+    return;
+  }
+  // Start again from scratch rather than publish garbage; the flag stays up until realigned.
+  const std::int64_t t = state_.t_imu_ns;
+  reset_state();
+  state_.t_imu_ns = t;
+  state_.numerical_fault = true;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Magnetometer
+
+bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& mag_b) {
+  if (!finite3(mag_b) || mag_b.norm() < 1e-3) return false;
+  // A short running mean for the static alignment's heading.
+  state_.mag_mean_b = state_.mag_seen ? (0.9 * state_.mag_mean_b + 0.1 * mag_b).eval() : mag_b;
+  state_.mag_seen = true;
+  if (!state_.aligned || !params_.mag_heading) return true;
+  if (t_ns - state_.t_mag_update_ns < period_ns(params_.mag_rate_hz)) return true;
+  state_.t_mag_update_ns = t_ns;
+
+  // Disturbance gate: norm and dip against the site's reference field, where known.
+  state_.mag_disturbed = false;
+  if (finite3(site_.field_ned_uT)) {
+    const FieldShape ref = field_shape(site_.field_ned_uT);
+    const FieldShape now = field_shape(state_.kf.x.nav.q_nb * mag_b);
+    state_.mag_disturbed =
+        std::abs(now.norm - ref.norm) > params_.mag_norm_tolerance * ref.norm ||
+        std::abs(now.dip_rad - ref.dip_rad) > navmath::deg_to_rad(params_.mag_dip_tolerance_deg);
+  }
+  if (state_.mag_disturbed) {
+    state_.mag_rejected = true;
+    return true;
+  }
+  const Vector3d rpy = navmath::euler_from_quat(state_.kf.x.nav.q_nb);
+  const double yaw_meas =
+      tilt_compensated_heading(mag_b, rpy.x(), rpy.y()) + declination_rad_;  // eq. (9)
+  if (!state_.heading_known) {
+    set_heading(navmath::wrap_pi(yaw_meas));
+    return true;
+  }
+  const Observation<1> o = observe_yaw_minus_mag_heading(state_.kf.x, mag_b, declination_rad_);
+  Eigen::Matrix<double, 1, 1> innov;
+  innov(0) = -o.predicted(0);  // measured: zero
+  Eigen::Matrix<double, 1, 1> r;
+  const double sd = navmath::deg_to_rad(params_.mag_heading_noise_deg);
+  r(0) = sd * sd;
+  const UpdateResult res = state_.kf.update<1>(innov, o.h, r, 1.0);
+  state_.mag_ratio = static_cast<float>(res.test_ratio);
+  state_.mag_rejected = !res.accepted;
+  return true;
+}
+
+// ------------------------------------------------------------------------------------------------
+// GNSS
+
+InsFilter::FixSigmas InsFilter::fix_sigmas(const GnssInput& fix) const {
+  const double hdop = std::isfinite(fix.hdop) ? fix.hdop : 2.0;
+  const double vdop = std::isfinite(fix.vdop) ? fix.vdop : hdop * params_.gnss_vdop_per_hdop;
+  return {hdop * params_.gnss_uere_m, vdop * params_.gnss_uere_m};
+}
+
+InsFilter::FixAltitude InsFilter::fix_altitude(const GnssInput& fix) {
+  // Up to ~100 m of geoid separation when only the height above mean sea level is known.
+  constexpr double kUnknownGeoid_m = 30.0;
+  FixAltitude a;
+  if (!fix.is_3d) return a;
+  if (std::isfinite(fix.alt_hae_m)) {
+    a = {true, fix.alt_hae_m, 0.0};
+  } else if (std::isfinite(fix.alt_msl_m)) {
+    a = {true, fix.alt_msl_m, kUnknownGeoid_m * kUnknownGeoid_m};
+  }
+  return a;
+}
+
+wgs84::Geodetic InsFilter::antenna_of(const GnssInput& fix, const FixAltitude& alt) const {
+  return {navmath::deg_to_rad(fix.lat_deg), navmath::deg_to_rad(fix.lon_deg),
+          alt.known ? alt.alt_m : state_.kf.x.nav.alt_m};
+}
+
+void InsFilter::initialise_position(const GnssInput& fix) {
+  const FixSigmas s = fix_sigmas(fix);
+  const FixAltitude alt = fix_altitude(fix);
+  set_position(antenna_of(fix, alt), s.h_m * s.h_m, s.v_m * s.v_m + alt.geoid_var_m2);
+}
+
+void InsFilter::set_position(const wgs84::Geodetic& ant, double var_h_m2, double var_v_m2) {
+  state_.kf.x.nav.lat_rad = ant.lat_rad;
+  state_.kf.x.nav.lon_rad = ant.lon_rad;
+  state_.kf.x.nav.alt_m = ant.alt_m;
+  // The IMU sits at -lever from the antenna.
+  displace(state_.kf.x.nav, -(state_.kf.x.nav.q_nb * params_.lever_arm_m));
+  state_.kf.p.block<3, kStates>(kPos, 0).setZero();
+  state_.kf.p.block<kStates, 3>(0, kPos).setZero();
+  state_.kf.p(kPos, kPos) = state_.kf.p(kPos + 1, kPos + 1) = var_h_m2;
+  state_.kf.p(kPos + 2, kPos + 2) = var_v_m2;
+  state_.position_known = true;
+  if (!state_.origin_set) {
+    state_.origin = {ant.lat_rad, ant.lon_rad, ant.alt_m};
+    state_.origin_set = true;
+  }
+}
+
+double InsFilter::fix_lag_s(std::int64_t fix_t_ns) const {
+  return std::clamp(
+      static_cast<double>(state_.t_imu_ns - fix_t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
+}
+
+bool InsFilter::try_in_motion_alignment(const GnssInput& fix, const Vector2d& v_ne) {
+  InMotionAlignment::Solution sol;
+  if (!state_.in_motion.solve(fix.t_ns, v_ne, params_.align_speed_m_s,
+                              state_.kf.x.accel_bias_m_s2, sol)) {
+    return false;
+  }
+  // Velocity now: the fix's velocity moved on by the acceleration over the reception delay.
+  const double lag = fix_lag_s(fix.t_ns);
+  const double v_down = has_vertical_velocity(fix) ? fix.vel_down_m_s : 0.0;
+  state_.kf.x.nav.v_ned_m_s = Vector3d(v_ne.x(), v_ne.y(), v_down) + sol.accel_ned_m_s2 * lag;
+  align(navmath::quat_from_euler(sol.level.roll_rad, sol.level.pitch_rad, sol.yaw_rad), true);
+  return true;
+}
+
+bool InsFilter::on_gnss(const GnssInput& fix) {
+  if (!fix.has_position || !std::isfinite(fix.lat_deg) || !std::isfinite(fix.lon_deg) ||
+      std::abs(fix.lat_deg) > 90.0 || std::abs(fix.lon_deg) > 180.0) {
+    return false;  // no position in it
+  }
+  const bool has_vel =
+      fix.has_velocity && std::isfinite(fix.speed_m_s) && std::isfinite(fix.course_deg);
+  Vector2d v_ne = Vector2d::Zero();
+  if (has_vel) {
+    const double c = navmath::deg_to_rad(fix.course_deg);
+    v_ne = {fix.speed_m_s * std::cos(c), fix.speed_m_s * std::sin(c)};
+    state_.last_gnss_speed_m_s = fix.speed_m_s;
+    state_.t_gnss_speed_ns = fix.t_ns;
+  }
+  const FixAltitude alt = fix_altitude(fix);
+  const bool has_alt = alt.known;
+  const wgs84::Geodetic ant = antenna_of(fix, alt);
+  const FixSigmas s = fix_sigmas(fix);
+
+  if (!state_.aligned) {
+    state_.fix_before_alignment = fix;
+    state_.have_fix_before_alignment = true;
+    if (has_vel && try_in_motion_alignment(fix, v_ne)) {
+      const InMotionAlignment::AveragedFix avg = state_.in_motion.average_recent(
+          {fix.t_ns, ant, has_alt, s.h_m * s.h_m, s.v_m * s.v_m, alt.geoid_var_m2}, v_ne,
+          params_.gnss_vel_noise_m_s);
+      set_position(avg.antenna, avg.var_h_m2, avg.var_v_m2);
+      state_.t_gnss_accept_ns = fix.t_ns;
+    }
+    if (has_vel) {
+      state_.in_motion.mark(fix.t_ns, v_ne, ant, has_alt, s.h_m * s.h_m, s.v_m * s.v_m);
+    }
+    return true;
+  }
+
+  if (!state_.heading_known) {
+    if (has_vel && v_ne.norm() >= params_.align_speed_m_s) {
+      set_heading(std::atan2(v_ne.y(), v_ne.x()));
+      state_.kf.x.nav.v_ned_m_s.head<2>() = v_ne;
+    }
+  }
+  if (!state_.position_known) {
+    initialise_position(fix);
+    state_.t_gnss_accept_ns = fix.t_ns;
+    return true;
+  }
+
+  // The fix describes the antenna at its epoch, `lag` before the newest IMU sample.
+  const double lag = fix_lag_s(fix.t_ns);
+  const UpdateResult rp = update_gnss_position(
+      state_.kf, params_, {ant, has_alt, s.h_m * s.h_m, s.v_m * s.v_m + alt.geoid_var_m2}, lag);
+  state_.pos_ratio = static_cast<float>(rp.test_ratio);
+  bool vel_ok = true;
+  if (has_vel) {
+    const UpdateResult rv = update_gnss_velocity(
+        state_.kf, params_, {v_ne, has_vertical_velocity(fix), fix.vel_down_m_s}, state_.gyro,
+        state_.accel_n, lag);
+    state_.vel_ratio = static_cast<float>(rv.test_ratio);
+    vel_ok = rv.accepted;
+  }
+  apply_gnss_verdicts(fix, has_vel, v_ne, rp.accepted, vel_ok);
+  check_numerics();
+  return true;
+}
+
+void InsFilter::apply_gnss_verdicts(const GnssInput& fix, bool has_vel, const Vector2d& v_ne,
+                                       bool position_accepted, bool velocity_accepted) {
+  state_.gnss_rejected = !position_accepted || !velocity_accepted;
+  if (position_accepted) {
+    state_.gnss_rejections.position_accepted();
+    state_.t_gnss_accept_ns = fix.t_ns;
+  } else if (state_.gnss_rejections.position_rejected_calls_for_reset(
+                 params_.gnss_reset_after_rejections)) {
+    // The inertial solution has left the GNSS for good: believe the receiver again.
+    initialise_position(fix);
+    if (has_vel) state_.kf.x.nav.v_ned_m_s.head<2>() = v_ne;
+    for (int i = 0; i < 3; ++i) state_.kf.p(kVel + i, kVel + i) += 1.0;
+    state_.t_gnss_accept_ns = fix.t_ns;
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Output and failover
+
+Eigen::Quaterniond InsFilter::attitude() const {
+  if (state_.aligned) return state_.kf.x.nav.q_nb;
+  // Attitude only, from the accelerometer's current leveling.
+  const RollPitch rp = level_from_specific_force(state_.rest.accel_mean_m_s2());
+  return navmath::quat_from_euler(rp.roll_rad, rp.pitch_rad, 0.0);
+}
+
+bool InsFilter::dead_reckoning() const {
+  return static_cast<double>(state_.t_imu_ns - state_.t_gnss_accept_ns) * kNsToS >
+         params_.gnss_timeout_s;
+}
+
+void InsFilter::reinitialise(const InsHandover& from) {
+  const std::int64_t t = state_.t_imu_ns;
+  const bool had_imu = state_.have_imu;
+  const Vector3d gyro = state_.gyro, accel = state_.accel;
+  reset_state();
+  state_.have_imu = had_imu;
+  state_.t_imu_ns = t;
+  state_.gyro = gyro;
+  state_.accel = accel;
+  if (!from.attitude_valid) return;
+  const Eigen::Quaterniond& q = from.q_nb;
+  if (!std::isfinite(q.norm()) || q.norm() < 0.5) return;
+  const Vector3d& v = from.v_ned_m_s;
+  state_.kf.x.nav.v_ned_m_s = from.velocity_valid && finite3(v) ? v : Vector3d::Zero();
+  if (finite3(from.gyro_bias_rad_s)) state_.kf.x.gyro_bias_rad_s = from.gyro_bias_rad_s;
+  if (finite3(from.accel_bias_m_s2)) state_.kf.x.accel_bias_m_s2 = from.accel_bias_m_s2;
+  if (std::isfinite(from.origin_lat_deg) && std::isfinite(from.origin_lon_deg) &&
+      !state_.origin_set) {
+    state_.origin = {navmath::deg_to_rad(from.origin_lat_deg),
+                     navmath::deg_to_rad(from.origin_lon_deg),
+                     std::isfinite(from.origin_alt_m) ? from.origin_alt_m : 0.0};
+    state_.origin_set = true;
+  }
+  align(q, from.heading_valid);
+  if (from.position_valid && std::isfinite(from.lat_deg) && std::isfinite(from.lon_deg) &&
+      std::isfinite(from.alt_m)) {
+    state_.kf.x.nav.lat_rad = navmath::deg_to_rad(from.lat_deg);
+    state_.kf.x.nav.lon_rad = navmath::deg_to_rad(from.lon_deg);
+    state_.kf.x.nav.alt_m = from.alt_m;
+    state_.position_known = true;
+    for (int i = 0; i < 3; ++i) {
+      const double var = std::isfinite(from.pos_var_m2(i)) ? from.pos_var_m2(i) : 25.0;
+      state_.kf.p(kPos + i, kPos + i) = std::max(var, 1.0);
+    }
+    state_.t_gnss_accept_ns = t;
+  }
+}
+
+}  // namespace insd::ins
