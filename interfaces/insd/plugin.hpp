@@ -32,7 +32,9 @@ namespace insd {
 // Bumped whenever records.hpp, options.hpp or this file change in a way that breaks binaries.
 // 2: Estimator::export_state / import_state (state.hpp) added to the vtable.
 // 3: GnssFix::vel_down_m_s (records.hpp): every GnssFix field after `course_deg` moved.
-inline constexpr std::uint32_t kPluginAbiVersion = 3;
+// 4: BaroSample and RecordKind::kBaro (records.hpp) in the record unions; Estimator::on_baro in
+//    the vtable (after on_gnss, so every later virtual moved).
+inline constexpr std::uint32_t kPluginAbiVersion = 4;
 
 // The outcome of a lifecycle step: ok, or an error with a message meant for a person.
 class Status {
@@ -118,6 +120,8 @@ class Estimator {
   virtual void on_imu(const ImuSample& sample) = 0;
   virtual void on_mag(const MagSample& sample) = 0;
   virtual void on_gnss(const GnssFix& fix) = 0;
+  // A barometer's reading. Optional: estimators that do not fuse pressure keep the no-op.
+  virtual void on_baro(const BaroSample& sample) { (void)sample; }
   // The current estimate, including health flags and variances.
   virtual void output(NavState& out) const = 0;
   // Forget everything and start again from another estimate (failover recovery).

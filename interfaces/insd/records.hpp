@@ -24,7 +24,8 @@ using Quat = std::array<double, 4>;  // w, x, y, z
 inline constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 inline constexpr Vec3 kNaN3{kNaN, kNaN, kNaN};
 
-enum class RecordKind : std::uint8_t { kImu = 0, kMag, kGnss, kTruth, kNav, kDiagnostics, kCount };
+// kBaro came last (ABI 4) so the numbers, and so the kind_bit masks, of the older kinds stay.
+enum class RecordKind : std::uint8_t { kImu = 0, kMag, kGnss, kTruth, kNav, kDiagnostics, kBaro, kCount };
 
 constexpr std::uint32_t kind_bit(RecordKind k) { return 1u << static_cast<unsigned>(k); }
 inline constexpr std::uint32_t kAllKinds = (1u << static_cast<unsigned>(RecordKind::kCount)) - 1u;
@@ -56,6 +57,19 @@ struct MagSample {
   std::uint32_t counter = 0;
   std::uint16_t source_id = 0;
   std::uint16_t flags = kMagValid;
+};
+
+enum BaroFlags : std::uint16_t { kBaroValid = 1u << 0 };
+
+// A barometer's compensated reading (the chip's own calibration applied, as its datasheet says).
+// Added in ABI 4.
+struct BaroSample {
+  std::int64_t t_ns = 0;            // acquisition time, CLOCK_MONOTONIC
+  double pressure_pa = kNaN;        // static pressure
+  double temperature_degc = kNaN;   // the sensor's die temperature (not the air's)
+  std::uint32_t counter = 0;        // the source's baro sample counter (gaps = lost samples)
+  std::uint16_t source_id = 0;
+  std::uint16_t flags = kBaroValid;
 };
 
 enum class FixType : std::uint8_t { kNone = 0, k2D = 2, k3D = 3 };
@@ -263,17 +277,20 @@ struct SensorRecord {
     MagSample mag;
     GnssFix gnss;
     Truth truth;
+    BaroSample baro;
   };
   SensorRecord() : imu{} {}
   static SensorRecord of(const ImuSample& s) { SensorRecord r; r.kind = RecordKind::kImu; r.imu = s; return r; }
   static SensorRecord of(const MagSample& s) { SensorRecord r; r.kind = RecordKind::kMag; r.mag = s; return r; }
   static SensorRecord of(const GnssFix& s) { SensorRecord r; r.kind = RecordKind::kGnss; r.gnss = s; return r; }
   static SensorRecord of(const Truth& s) { SensorRecord r; r.kind = RecordKind::kTruth; r.truth = s; return r; }
+  static SensorRecord of(const BaroSample& s) { SensorRecord r; r.kind = RecordKind::kBaro; r.baro = s; return r; }
   std::int64_t t_ns() const {
     switch (kind) {
       case RecordKind::kImu: return imu.t_ns;
       case RecordKind::kMag: return mag.t_ns;
       case RecordKind::kGnss: return gnss.t_ns;
+      case RecordKind::kBaro: return baro.t_ns;
       default: return truth.t_ns;
     }
   }
@@ -289,6 +306,7 @@ struct OutputRecord {
     Truth truth;
     NavState nav;
     Diagnostics diag;
+    BaroSample baro;
   };
   OutputRecord() : nav{} {}
 };
@@ -297,6 +315,7 @@ static_assert(std::is_trivially_copyable_v<ImuSample>);
 static_assert(std::is_trivially_copyable_v<MagSample>);
 static_assert(std::is_trivially_copyable_v<GnssFix>);
 static_assert(std::is_trivially_copyable_v<Truth>);
+static_assert(std::is_trivially_copyable_v<BaroSample>);
 static_assert(std::is_trivially_copyable_v<NavState>);
 static_assert(std::is_trivially_copyable_v<Diagnostics>);
 static_assert(std::is_trivially_copyable_v<SensorRecord>);

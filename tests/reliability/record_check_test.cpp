@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <limits>
+#include <utility>
 
 using namespace insd;
 using insd::core::RejectReason;
@@ -59,6 +60,30 @@ TEST(RecordCheck, GnssUnknownFieldsMayBeNanButAFixNeedsItsPosition) {
   SensorRecord r = fix(47.1, 8.5);
   r.gnss.speed_m_s = kInf;
   EXPECT_EQ(core::check_record_values(r), RejectReason::kNonFinite);
+}
+
+TEST(RecordCheck, BarometerReadingsMustBeFiniteAndWithinAnyBarometersRange) {
+  BaroSample b;
+  b.pressure_pa = 100653.27;
+  b.temperature_degc = 25.08;
+  EXPECT_EQ(core::check_record_values(SensorRecord::of(b)), RejectReason::kNone);
+  BaroSample everest = b;  // 8849 m: about 31 kPa, at -40 degC
+  everest.pressure_pa = 31'400.0;
+  everest.temperature_degc = -40.0;
+  EXPECT_EQ(core::check_record_values(SensorRecord::of(everest)), RejectReason::kNone);
+  for (auto [p, t] : {std::pair{kNaN, 20.0}, std::pair{100000.0, kNaN}, std::pair{kInf, 20.0}}) {
+    BaroSample x = b;
+    x.pressure_pa = p;
+    x.temperature_degc = t;
+    EXPECT_EQ(core::check_record_values(SensorRecord::of(x)), RejectReason::kNonFinite) << p << " Pa " << t << " degC";
+  }
+  for (auto [p, t] : {std::pair{0.0, 20.0}, std::pair{-5.0, 20.0}, std::pair{130'000.0, 20.0},
+                      std::pair{100000.0, -80.0}, std::pair{100000.0, 150.0}}) {
+    BaroSample x = b;
+    x.pressure_pa = p;
+    x.temperature_degc = t;
+    EXPECT_EQ(core::check_record_values(SensorRecord::of(x)), RejectReason::kOutOfRange) << p << " Pa " << t << " degC";
+  }
 }
 
 TEST(TimeGate, RejectsATimestampBehindTheStream) {

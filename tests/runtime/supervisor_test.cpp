@@ -20,6 +20,7 @@ class ScriptedEstimator final : public Estimator {
   void on_imu(const ImuSample& s) override { state.t_ns = s.t_ns; }
   void on_mag(const MagSample&) override {}
   void on_gnss(const GnssFix&) override {}
+  void on_baro(const BaroSample& s) override { last_pressure_pa = s.pressure_pa; }
   void output(NavState& out) const override { out = state; }
   void reinitialise(const NavState& from) override {
     ++reinitialised;
@@ -32,6 +33,7 @@ class ScriptedEstimator final : public Estimator {
   bool broken = false;
   bool heal_on_reinit = true;
   int reinitialised = 0;
+  double last_pressure_pa = kNaN;
 
   static NavState healthy_state() {
     NavState s{};
@@ -71,6 +73,15 @@ struct Rig {
 };
 
 }  // namespace
+
+TEST(Supervisor, ForwardsBarometerReadingsToBothEstimators) {
+  Rig r;
+  BaroSample b;
+  b.pressure_pa = 100653.27;
+  r.sup.on_baro(b);
+  EXPECT_EQ(r.primary.last_pressure_pa, 100653.27);
+  EXPECT_EQ(r.fallback.last_pressure_pa, 100653.27);
+}
 
 TEST(Supervisor, PublishesThePrimaryWhileHealthy) {
   Rig rig;

@@ -44,6 +44,7 @@ void shift_time(SensorRecord& r, std::int64_t offset_ns) {
     case RecordKind::kImu: r.imu.t_ns += offset_ns; break;
     case RecordKind::kMag: r.mag.t_ns += offset_ns; break;
     case RecordKind::kGnss: r.gnss.t_ns += offset_ns; break;
+    case RecordKind::kBaro: r.baro.t_ns += offset_ns; break;
     default: r.truth.t_ns += offset_ns; break;
   }
 }

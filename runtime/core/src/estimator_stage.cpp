@@ -84,6 +84,10 @@ void EstimatorStage::feed(const SensorRecord& r) {
     case RecordKind::kTruth:
       scratch_.truth = r.truth;
       break;
+    case RecordKind::kBaro:
+      if (supervisor_) supervisor_->on_baro(r.baro);
+      scratch_.baro = r.baro;
+      break;
     default:
       return;
   }

@@ -46,6 +46,10 @@ void GuardedEstimator::on_gnss(const GnssFix& fix) {
   if (!faulted_) guarded("on_gnss", [&] { inner_.on_gnss(fix); });
 }
 
+void GuardedEstimator::on_baro(const BaroSample& sample) {
+  if (!faulted_) guarded("on_baro", [&] { inner_.on_baro(sample); });
+}
+
 void GuardedEstimator::output(NavState& out) const {
   if (!faulted_) guarded("output", [&] { inner_.output(out); });
   if (!faulted_) return;

@@ -47,6 +47,14 @@ RejectReason check_truth(const Truth& t) {
   return RejectReason::kNone;
 }
 
+RejectReason check_baro(const BaroSample& b, const RecordLimits& lim) {
+  if (!std::isfinite(b.pressure_pa) || !std::isfinite(b.temperature_degc)) return RejectReason::kNonFinite;
+  if (b.pressure_pa < lim.pressure_min_pa || b.pressure_pa > lim.pressure_max_pa) return RejectReason::kOutOfRange;
+  if (b.temperature_degc < lim.temperature_min_degc || b.temperature_degc > lim.temperature_max_degc)
+    return RejectReason::kOutOfRange;
+  return RejectReason::kNone;
+}
+
 }  // namespace
 
 const char* reject_reason_name(RejectReason r) {
@@ -68,6 +76,7 @@ RejectReason check_record_values(const SensorRecord& r, const RecordLimits& limi
     case RecordKind::kMag: return vector_check(r.mag.mag_uT, limits.mag_uT);
     case RecordKind::kGnss: return check_gnss(r.gnss, limits);
     case RecordKind::kTruth: return check_truth(r.truth);
+    case RecordKind::kBaro: return check_baro(r.baro, limits);
     default: return RejectReason::kOutOfRange;  // not a sensor record kind at all
   }
 }

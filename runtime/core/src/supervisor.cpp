@@ -57,6 +57,11 @@ void Supervisor::on_gnss(const GnssFix& f) {
   if (fallback_) fallback_->on_gnss(f);
 }
 
+void Supervisor::on_baro(const BaroSample& s) {
+  primary_->on_baro(s);
+  if (fallback_) fallback_->on_baro(s);
+}
+
 FailoverReason Supervisor::check(const NavState& p, const NavState* f, double dt_s) {
   if (!finite_attitude(p)) return FailoverReason::kNonFinite;
   // A real filter catches a non-finite state itself and restarts from the accelerometer: its

@@ -27,6 +27,7 @@ class GuardedEstimator final : public Estimator {
   void on_imu(const ImuSample& sample) override;
   void on_mag(const MagSample& sample) override;
   void on_gnss(const GnssFix& fix) override;
+  void on_baro(const BaroSample& sample) override;
   void output(NavState& out) const override;
   void reinitialise(const NavState& from) override;
 

@@ -36,6 +36,12 @@ struct RecordLimits {
   double mag_uT = 10'000.0;       // raw, before hard-iron removal
   double altitude_m = 100'000.0;  // |height| for a fix
   double speed_m_s = 2'000.0;
+  // Barometers: beyond the widest part's range (the MS5611 reads 1000..120000 Pa, -40..85 degC),
+  // so a reading outside is a corrupt one, not weather or altitude.
+  double pressure_min_pa = 100.0;
+  double pressure_max_pa = 120'000.0;
+  double temperature_min_degc = -60.0;
+  double temperature_max_degc = 100.0;
 };
 
 // kNone when the record's values may reach an estimator. NaN is allowed only where records.hpp

@@ -48,6 +48,7 @@ class Supervisor {
   void on_imu(const ImuSample& s);
   void on_mag(const MagSample& s);
   void on_gnss(const GnssFix& f);
+  void on_baro(const BaroSample& s);
 
   // After the cycle's records: evaluates health, switches if needed, fills the published estimate.
   void output(NavState& out);
