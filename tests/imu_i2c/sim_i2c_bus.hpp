@@ -35,6 +35,9 @@ class SimDevice {
   virtual std::uint8_t read_reg(std::uint8_t reg) { return regs[reg]; }
   virtual void after_block_read(std::uint8_t /*first*/, std::size_t /*n*/) {}
   virtual void write_reg(std::uint8_t reg, std::uint8_t value) { regs[reg] = value; }
+  // A lone command byte (SMBus send byte), for command-set chips.
+  virtual void command(std::uint8_t cmd) { commands.push_back(cmd); }
+  std::vector<std::uint8_t> commands;
 
   std::uint8_t last_write_to(std::uint8_t reg) const {
     for (auto it = writes.rbegin(); it != writes.rend(); ++it)
@@ -70,6 +73,14 @@ class SimI2cBus final : public imu_io::I2cTransport {
     const std::uint8_t r = d->start(reg).first;
     d->writes.emplace_back(r, value);
     d->write_reg(r, value);
+    return I2cError::kOk;
+  }
+
+  I2cError write_command(std::uint8_t address, std::uint8_t cmd) override {
+    ++transfers;
+    SimDevice* d = find(address);
+    if (I2cError e = fault(d); e != I2cError::kOk) return e;
+    d->command(cmd);
     return I2cError::kOk;
   }
 

@@ -139,4 +139,13 @@ bool axes_to_si(const std::uint8_t* raw, Decode decode, std::int32_t limit, doub
   return saturated;
 }
 
+// A probe by identity register: the read (with read_reg's retries) and the comparison.
+inline Status expect_id(I2cTransport& bus, std::uint8_t address, std::string_view chip, std::uint8_t reg,
+                        std::uint8_t expected) {
+  std::uint8_t id = 0;
+  if (I2cError e = read_reg(bus, address, reg, id); e != I2cError::kOk) return bus_failure(bus, address, chip, "chip id read", e);
+  if (id != expected) return id_mismatch(bus, address, chip, reg, expected, id);
+  return Status::ok();
+}
+
 }  // namespace insd::imu_io::detail

@@ -97,4 +97,20 @@ I2cError LinuxI2cTransport::write_byte(std::uint8_t address, std::uint8_t reg, s
   return I2cError::kOk;
 }
 
+I2cError LinuxI2cTransport::write_command(std::uint8_t address, std::uint8_t command) {
+  if (fd_ < 0) return I2cError::kIo;
+  if (mode_ == I2cMode::kRdwr) {
+    std::uint8_t byte = command;
+    i2c_msg msg{.addr = address, .flags = 0, .len = 1, .buf = &byte};
+    i2c_rdwr_ioctl_data xfer{.msgs = &msg, .nmsgs = 1};
+    if (::ioctl(fd_, I2C_RDWR, &xfer) < 0) return from_errno(errno);
+    return I2cError::kOk;
+  }
+  if (I2cError e = select(address); e != I2cError::kOk) return e;
+  // SMBus send byte: the command travels in the `command` field, no data block.
+  i2c_smbus_ioctl_data args{.read_write = I2C_SMBUS_WRITE, .command = command, .size = I2C_SMBUS_BYTE, .data = nullptr};
+  if (::ioctl(fd_, I2C_SMBUS, &args) < 0) return from_errno(errno);
+  return I2cError::kOk;
+}
+
 }  // namespace insd::imu_io

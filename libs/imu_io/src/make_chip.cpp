@@ -12,4 +12,11 @@ std::unique_ptr<ImuChip> make_chip(std::string_view name) {
   return nullptr;
 }
 
+std::unique_ptr<BaroChip> make_baro_chip(std::string_view name) {
+  if (name == "bmp280") return make_bmp280();
+  if (name == "bmp388") return make_bmp388();
+  if (name == "ms5611") return make_ms5611();
+  return nullptr;
+}
+
 }  // namespace insd::imu_io

@@ -41,6 +41,13 @@ class I2cTransport {
   // register pointer auto-increments; drivers set any auto-increment bit in `reg` themselves.
   virtual I2cError read_block(std::uint8_t address, std::uint8_t reg, std::span<std::uint8_t> out) = 0;
   virtual I2cError write_byte(std::uint8_t address, std::uint8_t reg, std::uint8_t value) = 0;
+  // One command byte and no data (SMBus "send byte"): what command-set chips such as the MS5611
+  // take to reset or start a conversion. A transport that cannot send it answers kBadArgument.
+  virtual I2cError write_command(std::uint8_t address, std::uint8_t command) {
+    (void)address;
+    (void)command;
+    return I2cError::kBadArgument;
+  }
   // For messages: "/dev/i2c-1".
   virtual std::string_view bus_name() const = 0;
 

@@ -29,6 +29,7 @@ class LinuxI2cTransport final : public I2cTransport {
 
   I2cError read_block(std::uint8_t address, std::uint8_t reg, std::span<std::uint8_t> out) override;
   I2cError write_byte(std::uint8_t address, std::uint8_t reg, std::uint8_t value) override;
+  I2cError write_command(std::uint8_t address, std::uint8_t command) override;
   std::string_view bus_name() const override { return device_; }
 
  private:
