@@ -43,6 +43,36 @@ TEST(I2cConfig, TranslatesDevicesRolesAndTiming) {
   EXPECT_EQ(c.timing.stale_after_ticks, 10u);  // 0.05 s at 200 Hz
 }
 
+TEST(I2cConfig, TranslatesTheOptionalBarometer) {
+  const auto t = parse(R"(
+    rate_hz = 200.0
+    devices = [{chip = "mpu9250", address = 0x68}]
+    baro = {chip = "ms5611", address = 0x77, rate_hz = 40.0}
+  )");
+  I2cSourceConfig c;
+  const Status s = parse_i2c_source_config(t, c);
+  ASSERT_TRUE(s) << s.message();
+  ASSERT_TRUE(c.baro.has_value());
+  EXPECT_EQ(c.baro->chip, "ms5611");
+  EXPECT_EQ(c.baro->settings.address, 0x77);
+  EXPECT_DOUBLE_EQ(c.baro->settings.rate_hz, 40.0);
+  I2cSourceConfig none;
+  ASSERT_TRUE(parse_i2c_source_config(parse(R"(devices = [{chip = "mpu9250", address = 0x68}])"), none));
+  EXPECT_FALSE(none.baro.has_value());
+}
+
+TEST(I2cConfig, RejectsABarometerOnAnImuChipsAddressOrOfAnUnknownKind) {
+  I2cSourceConfig c;
+  Status s = parse_i2c_source_config(parse(R"(devices = [{chip = "mpu9250", address = 0x68}]
+    baro = {chip = "bmp280", address = 0x68})"), c);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.message().find("mpu9250"), std::string::npos) << s.message();
+  s = parse_i2c_source_config(parse(R"(devices = [{chip = "mpu9250", address = 0x68}]
+    baro = {chip = "bmp180", address = 0x77})"), c);
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.message().find("bmp280|bmp388|ms5611"), std::string::npos) << s.message();
+}
+
 TEST(I2cConfig, RejectsTwoDevicesForOneRole) {
   const auto t = parse(R"(devices = [{chip = "mpu9250", address = 0x68}, {chip = "adxl345", address = 0x53, role = "accel"}])");
   I2cSourceConfig c;

@@ -5,6 +5,7 @@
 #include "insd/imu_io/i2c_acquisition.hpp"
 #include "insd/imu_io/i2c_sampler.hpp"
 #include "fake_source_context.hpp"
+#include "sim_baro_chips.hpp"
 #include "sim_chips.hpp"
 
 #include <thread>
@@ -171,6 +172,100 @@ TEST(I2cSampler, MpuWithAk8963SuppliesAllThreeRoles) {
   ASSERT_TRUE(out.has_mag);
   EXPECT_NEAR(out.imu.gyro_rad_s[2], 1.0, 0.001);
   EXPECT_NEAR(out.mag.mag_uT[0], 20.0, 0.2);
+}
+
+// The seed board with a BMP280 breakout on the same bus.
+struct BaroBoard : SeedBoard {
+  SimBmp280 baro;
+  BaroBoard() { bus.attach(0x76, baro); }
+  Status open_all() {
+    if (Status s = open(); !s) return s;
+    return sampler.open_baro({.chip = "bmp280", .settings = {.address = 0x76, .rate_hz = 25.0}});
+  }
+};
+
+TEST(I2cSampler, ReadsTheBarometerAtItsOwnRateBesideTheImu) {
+  BaroBoard b;
+  ASSERT_TRUE(b.open_all());
+  EXPECT_TRUE(b.sampler.has_baro());
+  EXPECT_DOUBLE_EQ(b.sampler.baro_applied().rate_hz, 25.0);
+  b.baro.publish(519888, 415148);
+  b.publish_all();
+  const auto first = b.tick_now();
+  ASSERT_TRUE(first.has_imu);
+  ASSERT_TRUE(first.has_baro);
+  EXPECT_NEAR(first.baro.pressure_pa, 100653.27, 0.02);
+  EXPECT_NEAR(first.baro.temperature_degc, 25.08, 1e-9);
+  EXPECT_GE(first.baro.t_ns, first.imu.t_ns);
+  EXPECT_EQ(first.baro.flags, kBaroValid);
+  b.publish_all();
+  const auto second = b.tick_now();
+  EXPECT_TRUE(second.has_imu);
+  EXPECT_FALSE(second.has_baro) << "25 Hz: the next reading is 40 ms away";
+  EXPECT_EQ(b.sampler.stats().baro_samples, 1u);
+}
+
+TEST(I2cSampler, ASilentBarometerGoesStaleWithoutStoppingTheImuAndRecovers) {
+  BaroBoard b;
+  ASSERT_TRUE(b.open_all());
+  b.baro.dead = true;
+  for (int i = 0; i < 3; ++i) {
+    b.publish_all();
+    EXPECT_TRUE(b.tick_now().has_imu);
+  }
+  EXPECT_TRUE(b.sampler.baro_stale());
+  EXPECT_EQ(b.sampler.stats().stale_events, 1u);
+  b.baro.dead = false;
+  const int resets = b.baro.resets;
+  for (int i = 0; i < 6 && b.sampler.baro_stale(); ++i) b.tick_now();
+  EXPECT_FALSE(b.sampler.baro_stale());
+  EXPECT_EQ(b.baro.resets, resets + 1) << "the re-probe configures it again";
+  b.baro.publish(519888, 415148);
+  bool got = false;
+  for (int i = 0; i < 100 && !got; ++i) {
+    std::this_thread::sleep_for(std::chrono::milliseconds(1));
+    got = b.tick_now().has_baro;
+  }
+  EXPECT_TRUE(got);
+}
+
+TEST(I2cSampler, OpenBaroFailsNamingTheChipThatIsNotThere) {
+  BaroBoard b;
+  ASSERT_TRUE(b.open());
+  const Status s = b.sampler.open_baro({.chip = "bmp388", .settings = {.address = 0x76, .rate_hz = 25.0}});
+  ASSERT_FALSE(s);
+  EXPECT_NE(s.message().find("bmp388"), std::string::npos) << s.message();
+  EXPECT_NE(s.message().find("0x76"), std::string::npos) << s.message();
+}
+
+TEST(I2cAcquisition, PushesBarometerRecordsWithTheSourceId) {
+  BaroBoard b;
+  imu_io::I2cSourceConfig config;
+  config.timing = SeedBoard::timing();
+  config.timing.rate_hz = 200.0;
+  config.stats_interval_s = 0.0;
+  ASSERT_TRUE(b.open(SeedBoard::devices(), config.timing));
+  ASSERT_TRUE(b.sampler.open_baro({.chip = "bmp280", .settings = {.address = 0x76, .rate_hz = 50.0}}));
+  b.baro.publish(519888, 415148);
+  b.gyro.before_transfer = [&] { if (!(b.gyro.regs[0x1A] & 1)) b.gyro.publish({0.0, 0.0, 0.5}); };
+  b.accel.before_transfer = [&] { if (!(b.accel.regs[0x30] & 0x80)) b.accel.publish({0.0, 0.0, -9.8}); };
+  FakeSourceContext ctx(40);  // 0.2 s at 200 Hz: about 10 readings at 50 Hz
+  ASSERT_TRUE(imu_io::run_i2c_acquisition(ctx, b.sampler, config));
+  std::vector<BaroSample> baro;
+  for (const SensorRecord& r : ctx.records)
+    if (r.kind == RecordKind::kBaro) baro.push_back(r.baro);
+  ASSERT_GE(baro.size(), 3u);
+  for (std::size_t i = 0; i < baro.size(); ++i) {
+    EXPECT_EQ(baro[i].source_id, ctx.source_id());
+    EXPECT_NEAR(baro[i].pressure_pa, 100653.27, 0.02);
+    if (i > 0) {
+      EXPECT_EQ(baro[i].counter, baro[i - 1].counter + 1);
+      // Reads keep a 20 ms grid, polled on the 5 ms IMU ticks: one tick early at most.
+      EXPECT_GE(baro[i].t_ns - baro[i - 1].t_ns, 20'000'000 - 5'000'000 * 11 / 10);
+    }
+  }
+  const double mean_ns = static_cast<double>(baro.back().t_ns - baro.front().t_ns) / static_cast<double>(baro.size() - 1);
+  EXPECT_GE(mean_ns, 20e6 * 0.95) << "never faster than 50 Hz on average";
 }
 
 TEST(I2cAcquisition, PacesSamplesAtTheConfiguredRateWithIncreasingTimestamps) {

@@ -13,9 +13,9 @@ timespec to_timespec(std::int64_t ns) {
 
 void log_stats(const I2cImuSampler& sampler, const I2cSourceConfig& config) {
   const I2cSourceStats& s = sampler.stats();
-  spdlog::info("imu_i2c {}: {} samples ({} mag), {} missed ({} not ready, {} overruns), drift {:.0f} ppm, "
+  spdlog::info("imu_i2c {}: {} samples ({} mag, {} baro), {} missed ({} not ready, {} overruns), drift {:.0f} ppm, "
                "{} retries, {} failed transfers, {} stale, {} recovered, {} saturated",
-               config.bus, s.imu_samples, s.mag_samples, s.missed, s.not_ready, s.overruns, s.drift_ppm,
+               config.bus, s.imu_samples, s.mag_samples, s.baro_samples, s.missed, s.not_ready, s.overruns, s.drift_ppm,
                s.retries, s.failures, s.stale_events, s.recoveries, s.saturated);
 }
 
@@ -38,6 +38,10 @@ Status run_i2c_acquisition(SourceContext& ctx, I2cImuSampler& sampler, const I2c
     if (out.has_mag) {
       out.mag.source_id = ctx.source_id();
       ctx.push(SensorRecord::of(out.mag));
+    }
+    if (out.has_baro) {
+      out.baro.source_id = ctx.source_id();
+      ctx.push(SensorRecord::of(out.baro));
     }
     next_ns += period_ns;
     const std::int64_t now_ns = monotonic_now_ns();

@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace insd::imu_io {
@@ -73,6 +74,20 @@ Status parse_i2c_source_config(const toml::table& options, I2cSourceConfig& out)
       if (!AxisMap::parse(names, d.axes, error)) return Status::error(at + ": " + error);
     }
     out.devices.push_back(std::move(d));
+  }
+  if (const toml::table* b = options["baro"].as_table()) {
+    BaroSpec baro;
+    baro.chip = (*b)["chip"].value_or(std::string());
+    if (!make_baro_chip(baro.chip))
+      return Status::error(fmt::format("imu_i2c: baro: unknown chip '{}' (known: {})", baro.chip, kBaroChipChoices));
+    const auto address = (*b)["address"].value<std::int64_t>();
+    if (!address || *address < 0x03 || *address > 0x77) return Status::error("imu_i2c: baro: `address` must be a 7-bit address 0x03..0x77");
+    baro.settings.address = static_cast<std::uint8_t>(*address);
+    for (const DeviceSpec& d : out.devices)
+      if (d.settings.address == baro.settings.address)
+        return Status::error(fmt::format("imu_i2c: baro: address 0x{:02x} is already the {}'s", *address, d.chip));
+    baro.settings.rate_hz = std::min((*b)["rate_hz"].value_or(25.0), rate_hz);
+    out.baro = std::move(baro);
   }
   if (!(covered & kRoleGyro)) return Status::error("imu_i2c: no device supplies the gyro");
   if (!(covered & kRoleAccel)) return Status::error("imu_i2c: no device supplies the accelerometer");

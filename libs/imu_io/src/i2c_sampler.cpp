@@ -28,6 +28,7 @@ Status I2cImuSampler::open(I2cTransport& bus, std::vector<DeviceSpec> devices, c
   bus_ = &bus;
   timing_ = timing;
   devices_.clear();
+  baro_.reset();
   stats_ = {};
   for (std::size_t i = 0; i < devices.size(); ++i) {
     Device d;
@@ -47,6 +48,17 @@ Status I2cImuSampler::open(I2cTransport& bus, std::vector<DeviceSpec> devices, c
   return Status::ok();
 }
 
+Status I2cImuSampler::open_baro(const BaroSpec& spec) {
+  auto d = std::make_unique<BaroDevice>();
+  d->spec = spec;
+  d->chip = make_baro_chip(spec.chip);
+  if (!d->chip) return Status::error("unknown barometer '" + spec.chip + "'");
+  if (Status s = d->chip->probe(*bus_, spec.settings.address); !s) return s;
+  if (Status s = d->chip->configure(*bus_, spec.settings); !s) return s;
+  baro_ = std::move(d);
+  return Status::ok();
+}
+
 template <typename F>
 I2cError I2cImuSampler::with_retry(F&& transfer) {
   I2cError e = transfer();
@@ -59,21 +71,23 @@ I2cError I2cImuSampler::with_retry(F&& transfer) {
   return e;
 }
 
-void I2cImuSampler::note_result(Device& d, I2cError e) {
+template <typename D>
+void I2cImuSampler::note_result(D& d, I2cError e) {
   if (e == I2cError::kOk) {
     d.consecutive_failures = 0;
     return;
   }
   if (d.stale || ++d.consecutive_failures < timing_.stale_after_ticks) return;
   d.stale = true;
-  d.ready_latched = false;
+  if constexpr (requires { d.ready_latched; }) d.ready_latched = false;
   d.next_reprobe_tick = stats_.ticks + timing_.reprobe_ticks;
   ++stats_.stale_events;
   spdlog::warn("imu_i2c: {} at {} address 0x{:02x} stopped answering ({}); re-probing every {} samples",
                d.spec.chip, bus_->bus_name(), d.spec.settings.address, to_string(e), timing_.reprobe_ticks);
 }
 
-void I2cImuSampler::try_reprobe(Device& d) {
+template <typename D>
+void I2cImuSampler::try_reprobe(D& d) {
   if (stats_.ticks < d.next_reprobe_tick) return;
   ++stats_.reprobes;
   d.next_reprobe_tick = stats_.ticks + timing_.reprobe_ticks;
@@ -98,6 +112,7 @@ I2cImuSampler::Output I2cImuSampler::tick(std::int64_t deadline_ns) {
   const std::uint32_t counter = counter_++;
   for (Device& d : devices_)
     if (d.stale) try_reprobe(d);
+  if (baro_ && baro_->stale) try_reprobe(*baro_);
 
   Device& gyro = devices_[static_cast<std::size_t>(gyro_device_)];
   Device& accel = devices_[static_cast<std::size_t>(accel_device_)];
@@ -184,7 +199,25 @@ I2cImuSampler::Output I2cImuSampler::tick(std::int64_t deadline_ns) {
       }
     }
   }
+  if (baro_ && !baro_->stale) poll_baro(out);
   return out;
+}
+
+void I2cImuSampler::poll_baro(Output& out) {
+  BaroDevice& b = *baro_;
+  const std::int64_t t_ns = monotonic_now_ns();
+  BaroReading reading{};
+  bool fresh = false;
+  const I2cError e = with_retry([&] { return b.chip->poll(*bus_, t_ns, reading, fresh); });
+  note_result(b, e);
+  if (e != I2cError::kOk || !fresh) return;
+  out.has_baro = true;
+  out.baro.t_ns = t_ns;
+  out.baro.pressure_pa = reading.pressure_pa;
+  out.baro.temperature_degc = reading.temperature_degc;
+  out.baro.counter = baro_counter_++;
+  out.baro.flags = kBaroValid;
+  ++stats_.baro_samples;
 }
 
 }  // namespace insd::imu_io

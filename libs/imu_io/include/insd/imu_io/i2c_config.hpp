@@ -4,6 +4,7 @@
 // same table the runtime validates with.
 #pragma once
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,7 @@ struct I2cSourceConfig {
   I2cMode mode = I2cMode::kSmbus;
   SamplerTiming timing;
   std::vector<DeviceSpec> devices;
+  std::optional<BaroSpec> baro;
   double stats_interval_s = 10.0;
 };
 
@@ -39,11 +41,18 @@ inline constexpr OptionSpec kI2cDeviceOptions[] = {
     {.key = "axes", .type = OptionType::kStringArray, .default_toml = "[\"x\", \"y\", \"z\"]", .meaning = "chip axes to the source's chip frame, e.g. [\"y\", \"x\", \"-z\"]", .length = 3},
 };
 
+inline constexpr OptionSpec kI2cBaroOptions[] = {
+    {.key = "chip", .type = OptionType::kEnum, .default_toml = nullptr, .meaning = "barometer driver", .choices = kBaroChipChoices},
+    {.key = "address", .type = OptionType::kInteger, .default_toml = nullptr, .meaning = "7-bit I2C address (bmp280/bmp388 0x76 or 0x77, ms5611 0x77 or 0x76)", .min = 0x03, .max = 0x77},
+    {.key = "rate_hz", .type = OptionType::kFloat, .default_toml = "25.0", .meaning = "pressure output rate (the nearest the chip offers; at most the source's rate_hz)", .min = 0.5, .max = 200.0},
+};
+
 inline constexpr OptionSpec kI2cSourceOptions[] = {
     {.key = "bus", .type = OptionType::kString, .default_toml = "\"/dev/i2c-1\"", .meaning = "i2c-dev device node"},
     {.key = "transfer", .type = OptionType::kEnum, .default_toml = "\"smbus\"", .meaning = "smbus (I2C_SMBUS block reads; works on i2c-stub) or rdwr (I2C_RDWR, one transaction per burst)", .choices = "smbus|rdwr"},
     {.key = "rate_hz", .type = OptionType::kFloat, .default_toml = "100.0", .meaning = "IMU sample rate (the source's thread wakes at this rate)", .min = 1.0, .max = 1000.0},
     {.key = "devices", .type = OptionType::kTableArray, .default_toml = nullptr, .meaning = "the chips: [{chip, address, role, ...}, ...]", .children = kI2cDeviceOptions, .n_children = std::size(kI2cDeviceOptions)},
+    {.key = "baro", .type = OptionType::kTable, .default_toml = "", .meaning = "an optional barometer on the same bus: {chip, address, rate_hz}; pushes BaroSample records", .children = kI2cBaroOptions, .n_children = std::size(kI2cBaroOptions)},
     {.key = "max_retries", .type = OptionType::kInteger, .default_toml = "3", .meaning = "retries of a NACKed or failed transfer (backoff doubles each time)", .min = 0, .max = 10},
     {.key = "retry_backoff_us", .type = OptionType::kFloat, .default_toml = "100.0", .meaning = "first retry delay, microseconds", .min = 0.0, .max = 10000.0},
     {.key = "stale_after_s", .type = OptionType::kFloat, .default_toml = "0.1", .meaning = "a device failing this long is reported stale", .min = 0.001, .max = 10.0},

@@ -15,6 +15,7 @@
 #include <vector>
 
 #include "insd/imu_io/axis_map.hpp"
+#include "insd/imu_io/baro_chip.hpp"
 #include "insd/imu_io/i2c_transport.hpp"
 #include "insd/imu_io/imu_chip.hpp"
 #include "insd/imu_io/monotonic_clock.hpp"
@@ -29,6 +30,13 @@ struct DeviceSpec {
   AxisMap axes;
 };
 
+// An optional barometer on the same bus. It paces itself (baro_chip.hpp): each tick polls it
+// once after the IMU's burst reads, and it fails, goes stale and is re-probed like the others.
+struct BaroSpec {
+  std::string chip;
+  BaroSettings settings;
+};
+
 struct SamplerTiming {
   double rate_hz = 100.0;
   int max_retries = 3;                   // per transfer, after the first attempt
@@ -41,6 +49,7 @@ struct I2cSourceStats {
   std::uint64_t ticks = 0;
   std::uint64_t imu_samples = 0;
   std::uint64_t mag_samples = 0;
+  std::uint64_t baro_samples = 0;
   std::uint64_t missed = 0;          // ticks without an ImuSample (not ready, failed, stale, overrun)
   std::uint64_t not_ready = 0;       // data-ready never came within the tick
   std::uint64_t overruns = 0;        // whole periods skipped because the thread woke too late
@@ -61,11 +70,15 @@ class I2cImuSampler {
     ImuSample imu{};
     bool has_mag = false;
     MagSample mag{};
+    bool has_baro = false;
+    BaroSample baro{};
   };
 
   // Creates, probes and configures every device. Fails (naming the device) if any does not answer
   // as its datasheet says: a wrong wiring should stop the service at start, not run degraded.
   Status open(I2cTransport& bus, std::vector<DeviceSpec> devices, const SamplerTiming& timing);
+  // After open(): adds the barometer (probed and configured now, with the same fail-at-start rule).
+  Status open_baro(const BaroSpec& spec);
 
   // One sample period; polls data-ready until deadline_ns (CLOCK_MONOTONIC).
   Output tick(std::int64_t deadline_ns);
@@ -76,6 +89,9 @@ class I2cImuSampler {
   bool stale(std::size_t device) const { return devices_.at(device).stale; }
   const ChipSettings& applied(std::size_t device) const { return devices_.at(device).applied; }
   std::size_t device_count() const { return devices_.size(); }
+  bool has_baro() const { return baro_ != nullptr; }
+  bool baro_stale() const { return baro_ && baro_->stale; }
+  BaroSettings baro_applied() const { return baro_ ? baro_->chip->applied() : BaroSettings{}; }
 
  private:
   struct Device {
@@ -90,12 +106,24 @@ class I2cImuSampler {
     std::uint64_t next_reprobe_tick = 0;
   };
 
+  struct BaroDevice {
+    BaroSpec spec;
+    std::unique_ptr<BaroChip> chip;
+    bool stale = false;
+    std::uint32_t consecutive_failures = 0;
+    std::uint64_t next_reprobe_tick = 0;
+  };
+
   template <typename F> I2cError with_retry(F&& transfer);
-  void note_result(Device& d, I2cError e);
-  void try_reprobe(Device& d);
+  // For a Device or the BaroDevice: the same failure counting, stale rule and re-probe.
+  template <typename D> void note_result(D& d, I2cError e);
+  template <typename D> void try_reprobe(D& d);
+  void poll_baro(Output& out);
 
   I2cTransport* bus_ = nullptr;
   std::vector<Device> devices_;
+  std::unique_ptr<BaroDevice> baro_;
+  std::uint32_t baro_counter_ = 0;
   SamplerTiming timing_;
   I2cSourceStats stats_;
   std::uint32_t counter_ = 0;
