@@ -30,6 +30,10 @@ inline std::string value_bytes(const SensorRecord& r) {
           put(g.gga_quality), put(g.satellites), put(g.flags), put(g.source_id);
       break;
     }
+    case RecordKind::kBaro:
+      put(r.baro.t_ns), put(r.baro.pressure_pa), put(r.baro.temperature_degc), put(r.baro.counter),
+          put(r.baro.source_id), put(r.baro.flags);
+      break;
     default:
       put(r.truth.t_ns), put(r.truth.q_nb), put(r.truth.p_ned_m), put(r.truth.v_ned_m_s), put(r.truth.flags),
           put(r.truth.source_id);

@@ -44,6 +44,7 @@ OutputRecord as_output(const SensorRecord& s) {
     case RecordKind::kImu: o.imu = s.imu; break;
     case RecordKind::kMag: o.mag = s.mag; break;
     case RecordKind::kGnss: o.gnss = s.gnss; break;
+    case RecordKind::kBaro: o.baro = s.baro; break;
     default: o.truth = s.truth; break;
   }
   return o;
@@ -184,6 +185,63 @@ TEST(Recorder, NavigationOutputReadsBackExactlyForScoring) {
   }
   EXPECT_EQ(rec.imu.size(), run.nav.size());
   EXPECT_EQ(rec.info.body_frame, BodyFrame::kFrd);  // the default site: FRD
+}
+
+// A small data set with a barometer: IMU rows and baro0/data.csv in the documented form, one
+// row with the (optional) temperature unknown.
+std::filesystem::path baro_data_set(const TempDir& dir) {
+  dir.write("baro_set/imu0/data.csv",
+            "#timestamp [ns],w_RS_S_x [rad s^-1],w_RS_S_y [rad s^-1],w_RS_S_z [rad s^-1],"
+            "a_RS_S_x [m s^-2],a_RS_S_y [m s^-2],a_RS_S_z [m s^-2]\n"
+            "1000000000,0.01,0,0,0,0,-9.81\n1010000000,0.01,0,0,0,0,-9.81\n1020000000,0.01,0,0,0,0,-9.81\n"
+            "1030000000,0.01,0,0,0,0,-9.81\n1040000000,0.01,0,0,0,0,-9.81\n");
+  dir.write("baro_set/baro0/data.csv",
+            "#timestamp [ns],pressure [Pa],temperature [degC]\n"
+            "1005000000,100653.27,25.08\n1025000000,100009.125,\n1045000000,91910.0,-21.3\n");
+  return dir.path() / "baro_set";
+}
+
+TEST(Recorder, ReplayReadsBaro0AndARecordingOfItReplaysBitIdentical) {
+  TempDir dir;
+  const FakeSourceContext first = replay(baro_data_set(dir), 1e6);
+  std::vector<BaroSample> baro;
+  for (const SensorRecord& r : first.records)
+    if (r.kind == RecordKind::kBaro) baro.push_back(r.baro);
+  ASSERT_EQ(baro.size(), 3u);
+  EXPECT_EQ(baro[0].t_ns, 1005000000);
+  EXPECT_EQ(baro[0].pressure_pa, 100653.27);
+  EXPECT_EQ(baro[0].temperature_degc, 25.08);
+  EXPECT_TRUE(std::isnan(baro[1].temperature_degc)) << "an empty field is unknown";
+  EXPECT_EQ(baro[2].counter, 2u);
+  EXPECT_EQ(first.records[1].kind, RecordKind::kBaro) << "merged in time order between the IMU rows";
+
+  RecorderSink sink;
+  const toml::table o{{"path", (dir.path() / "rec").string()}, {"raw", true}};
+  ASSERT_TRUE(sink.configure(PluginConfig{o, "recorder", "", {}}).is_ok());
+  EXPECT_NE(sink.wanted_kinds() & kind_bit(RecordKind::kBaro), 0u);
+  ASSERT_TRUE(sink.start().is_ok());
+  for (const SensorRecord& r : first.records) sink.consume(as_output(r));
+  sink.stop();
+  EXPECT_EQ(sink.errors(), 0u);
+  const std::string csv = read_text(dir.path() / "rec" / "baro0" / "data.csv");
+  EXPECT_EQ(csv, "#timestamp [ns],pressure [Pa],temperature [degC]\n"
+                 "1005000000,100653.27,25.08\n1025000000,100009.125,\n1045000000,91910,-21.3\n");
+
+  const FakeSourceContext again = replay(dir.path() / "rec", 1e6);
+  ASSERT_EQ(again.records.size(), first.records.size());
+  for (std::size_t i = 0; i < first.records.size(); ++i)
+    ASSERT_EQ(test::value_bytes(first.records[i]), test::value_bytes(again.records[i])) << "record " << i;
+}
+
+TEST(Recorder, ReplayLeavesBaro0OutWhenAskedTo) {
+  TempDir dir;
+  replay::ReplaySource src;
+  const toml::table o{{"path", baro_data_set(dir).string()}, {"baro", false}};
+  ASSERT_TRUE(src.configure(PluginConfig{o, "replay", "", {}}).is_ok());
+  FakeSourceContext ctx;
+  ASSERT_TRUE(src.run(ctx).is_ok());
+  EXPECT_EQ(ctx.records.size(), 5u);
+  for (const SensorRecord& r : ctx.records) EXPECT_EQ(r.kind, RecordKind::kImu);
 }
 
 TEST(Recorder, UnwritableFolderIsAStartError) {

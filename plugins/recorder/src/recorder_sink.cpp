@@ -59,7 +59,7 @@ std::uint32_t RecorderSink::wanted_kinds() const {
   std::uint32_t k = kind_bit(RecordKind::kNav) | kind_bit(RecordKind::kDiagnostics);
   if (raw_) {
     k |= kind_bit(RecordKind::kImu) | kind_bit(RecordKind::kMag) | kind_bit(RecordKind::kGnss) |
-         kind_bit(RecordKind::kTruth);
+         kind_bit(RecordKind::kTruth) | kind_bit(RecordKind::kBaro);
   }
   return k;
 }
@@ -94,6 +94,8 @@ Status RecorderSink::start() {
       }
       if (Status s = open(mag_, "mag0/data.csv", "#timestamp [ns],m_x [uT],m_y [uT],m_z [uT]\n"); !s) return s;
       if (Status s = open(gnss_, "gnss0/nmea.log", ""); !s) return s;
+      // The form replay reads back (replay_data.hpp).
+      if (Status s = open(baro_, "baro0/data.csv", "#timestamp [ns],pressure [Pa],temperature [degC]\n"); !s) return s;
       if (Status s = open(truth_, "state_groundtruth_estimate0/data.csv",
                           "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],"
                           "q_RS_z [],v_RS_R_x [m s^-1],v_RS_R_y [m s^-1],v_RS_R_z [m s^-1],moving []\n");
@@ -123,6 +125,7 @@ void RecorderSink::consume(const OutputRecord& r) {
       case RecordKind::kMag: if (raw_) write_mag(r.mag); break;
       case RecordKind::kGnss: if (raw_) write_gnss(r.gnss); break;
       case RecordKind::kTruth: if (raw_) write_truth(r.truth); break;
+      case RecordKind::kBaro: if (raw_) write_baro(r.baro); break;
       default: break;
     }
   } catch (const std::exception&) {
@@ -143,7 +146,7 @@ void RecorderSink::report_failures() {
 
 std::uint64_t RecorderSink::dropped_rows() const {
   std::uint64_t n = 0;
-  for (const BufferedFile* f : {&nav_, &diag_, &imu_, &mag_, &gnss_, &truth_}) n += f->dropped_rows();
+  for (const BufferedFile* f : {&nav_, &diag_, &imu_, &mag_, &gnss_, &truth_, &baro_}) n += f->dropped_rows();
   return n;
 }
 
@@ -248,6 +251,17 @@ void RecorderSink::write_mag(const MagSample& s) {
   put3(r, s.mag_uT, false);
   r += '\n';
   mag_.commit();
+}
+
+void RecorderSink::write_baro(const BaroSample& s) {
+  std::string& r = baro_.row();
+  append_int(r, s.t_ns);
+  r += ',';
+  append_double(r, s.pressure_pa, true);
+  r += ',';
+  append_double(r, s.temperature_degc, true);
+  r += '\n';
+  baro_.commit();
 }
 
 void RecorderSink::write_gnss(const GnssFix& f) {

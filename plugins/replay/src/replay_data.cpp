@@ -1,6 +1,7 @@
 #include "insd/replay/replay_data.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <limits>
@@ -43,6 +44,23 @@ std::vector<GnssFix> assemble_fixes(const std::filesystem::path& folder, std::ui
   // ever overlap.
   std::stable_sort(fixes.begin(), fixes.end(), [](const GnssFix& a, const GnssFix& b) { return a.t_ns < b.t_ns; });
   return fixes;
+}
+
+// <folder>/baro0/data.csv: pressure [Pa], temperature [degC] (optional column).
+std::vector<BaroSample> read_baro(const std::filesystem::path& folder, std::uint16_t source_id,
+                                  asl::ReadStats& stats, asl::ReadLimit limit) {
+  static constexpr std::array<asl::ColumnRequest, 2> kColumns{{{"pressure"}, {"temperature", false}}};
+  const asl::CsvTable t = asl::read_csv(folder / "baro0" / "data.csv", kColumns, limit);
+  std::vector<BaroSample> out(t.rows());
+  for (std::size_t i = 0; i < t.rows(); ++i) {
+    out[i].t_ns = t.t_ns(i);
+    out[i].pressure_pa = t.at(i, 0);
+    out[i].temperature_degc = t.at(i, 1);
+    out[i].counter = static_cast<std::uint32_t>(i);
+    out[i].source_id = source_id;
+  }
+  stats = t.stats();
+  return out;
 }
 
 std::vector<Truth> convert_truth(const asl::TruthTable& table, const asl::DatasetInfo& info,
@@ -111,6 +129,10 @@ ReplayData ReplayData::load(const ReplayOptions& o, const asl::DatasetInfo& info
       if (o.remapped) s.mag_uT = rotate(o.axis_remap, s.mag_uT);
     }
   }
+  if (o.baro && std::filesystem::exists(o.path / "baro0" / "data.csv")) {
+    d.baro_ = read_baro(o.path, source_id, st, until);
+    d.malformed_ += st.skipped_time;
+  }
   if (o.gnss && std::filesystem::exists(asl::nmea_log_file(o.path))) {
     d.gnss_ = assemble_fixes(o.path, source_id, d.malformed_);
     std::erase_if(d.gnss_, [&](const GnssFix& f) {
@@ -126,6 +148,7 @@ ReplayData ReplayData::load(const ReplayOptions& o, const asl::DatasetInfo& info
   crop(d.imu_, from, to);
   crop(d.mag_, from, to);
   crop(d.gnss_, from, to);
+  crop(d.baro_, from, to);
   crop(d.truth_, from, to);
   std::int64_t first = std::numeric_limits<std::int64_t>::max(), last = std::numeric_limits<std::int64_t>::min();
   auto span = [&](const auto& v) {
@@ -136,6 +159,7 @@ ReplayData ReplayData::load(const ReplayOptions& o, const asl::DatasetInfo& info
   span(d.imu_);
   span(d.mag_);
   span(d.gnss_);
+  span(d.baro_);
   span(d.truth_);
   d.first_t_ns_ = d.size() == 0 ? 0 : first;
   d.last_t_ns_ = d.size() == 0 ? 0 : last;
@@ -147,16 +171,19 @@ std::optional<SensorRecord> ReplayData::next() {
   const std::int64_t t_imu = i_imu_ < imu_.size() ? imu_[i_imu_].t_ns : kEnd;
   const std::int64_t t_mag = i_mag_ < mag_.size() ? mag_[i_mag_].t_ns : kEnd;
   const std::int64_t t_gnss = i_gnss_ < gnss_.size() ? gnss_[i_gnss_].t_ns : kEnd;
+  const std::int64_t t_baro = i_baro_ < baro_.size() ? baro_[i_baro_].t_ns : kEnd;
   const std::int64_t t_truth = i_truth_ < truth_.size() ? truth_[i_truth_].t_ns : kEnd;
-  const std::int64_t t = std::min({t_imu, t_mag, t_gnss, t_truth});
+  const std::int64_t t = std::min({t_imu, t_mag, t_gnss, t_baro, t_truth});
   if (t == kEnd) {
     // Exhausted, unless a stream holds a sample at exactly the int64 maximum: none does in practice.
-    if (i_imu_ >= imu_.size() && i_mag_ >= mag_.size() && i_gnss_ >= gnss_.size() && i_truth_ >= truth_.size())
+    if (i_imu_ >= imu_.size() && i_mag_ >= mag_.size() && i_gnss_ >= gnss_.size() && i_baro_ >= baro_.size() &&
+        i_truth_ >= truth_.size())
       return std::nullopt;
   }
   if (t_imu == t) return SensorRecord::of(imu_[i_imu_++]);
   if (t_mag == t) return SensorRecord::of(mag_[i_mag_++]);
   if (t_gnss == t) return SensorRecord::of(gnss_[i_gnss_++]);
+  if (t_baro == t) return SensorRecord::of(baro_[i_baro_++]);
   return SensorRecord::of(truth_[i_truth_++]);
 }
 

@@ -62,6 +62,7 @@ Status parse_replay_options(const toml::table& o, ReplayOptions& out) {
   out.truth = o["truth"].value_or(true);
   out.gnss = o["gnss"].value_or(true);
   out.mag = o["mag"].value_or(true);
+  out.baro = o["baro"].value_or(true);
   return Status::ok();
 }
 

@@ -54,18 +54,19 @@ class RecorderSink final : public Sink {
   void write_diag(const Diagnostics& d);
   void write_imu(const ImuSample& s);
   void write_mag(const MagSample& s);
+  void write_baro(const BaroSample& s);
   void write_gnss(const GnssFix& f);
   void write_truth(const Truth& t);
   void write_dataset_toml();
   void report_failures();
-  std::array<BufferedFile*, 6> files() { return {&nav_, &diag_, &imu_, &mag_, &gnss_, &truth_}; }
+  std::array<BufferedFile*, 7> files() { return {&nav_, &diag_, &imu_, &mag_, &gnss_, &truth_, &baro_}; }
 
   std::filesystem::path path_;
   bool raw_ = true;
   std::string config_copy_;
   SiteInfo site_;
   bool started_ = false;
-  BufferedFile nav_, diag_, imu_, mag_, gnss_, truth_;
+  BufferedFile nav_, diag_, imu_, mag_, gnss_, truth_, baro_;
   std::uint64_t imu_count_ = 0;
   std::int64_t imu_first_ns_ = 0, imu_last_ns_ = 0;
   bool truth_has_position_ = false;

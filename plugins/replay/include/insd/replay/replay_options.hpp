@@ -16,7 +16,7 @@ namespace insd::replay {
 
 inline constexpr OptionSpec kReplayOptions[] = {
     {.key = "path", .type = OptionType::kString, .default_toml = nullptr,
-     .meaning = "data-set folder in the ASL layout (imu0/, mag0/, gnss0/nmea.log, dataset.toml)"},
+     .meaning = "data-set folder in the ASL layout (imu0/, mag0/, baro0/, gnss0/nmea.log, dataset.toml)"},
     {.key = "speed", .type = OptionType::kNumberOrKeyword, .default_toml = "\"max\"",
      .meaning = "factor of real time, or \"max\": as fast as the runtime takes it (lockstep, deterministic)",
      .min = 0.01, .max = 100.0, .choices = "max"},
@@ -41,6 +41,8 @@ inline constexpr OptionSpec kReplayOptions[] = {
      .meaning = "replay gnss0/nmea.log when the data set has one"},
     {.key = "mag", .type = OptionType::kBool, .default_toml = "true",
      .meaning = "replay mag0/ when the data set has one"},
+    {.key = "baro", .type = OptionType::kBool, .default_toml = "true",
+     .meaning = "replay baro0/ (pressure, temperature) when the data set has one"},
 };
 
 struct ReplayOptions {
@@ -55,6 +57,7 @@ struct ReplayOptions {
   bool truth = true;
   bool gnss = true;
   bool mag = true;
+  bool baro = true;
 
   bool max_speed() const { return speed <= 0.0; }
 };
