@@ -13,6 +13,9 @@
 //   0x102 IMU_ACCEL  counter, specific force x/y/z (int16, 0.005 m/s^2: +-163.8 m/s^2 = +-16.7 g)
 // plus, for the samples where the magnetometer has a new reading (flag in IMU_TIME):
 //   0x103 IMU_MAG    counter, magnetic field x/y/z (int16, 0.05 uT: +-1638 uT)
+// and, for the samples where the barometer has a new reading (flag in IMU_TIME; version 2):
+//   0x104 IMU_BARO   counter, pressure (uint32, 0.01 Pa), temperature (int16, 0.01 degC: +-327 degC)
+//                    compensated by the mbed's driver; its time is the IMU sample's
 // and, once a second:
 //   0x110 MBED_STATUS uptime (ms), state, fault bits, frames the mbed could not send, protocol version
 // The time has its own frame because counter + three 16-bit axes already fill 8 bytes. Lower
@@ -25,12 +28,15 @@
 
 namespace insd_mbed {
 
-constexpr uint8_t kProtocolVersion = 1;
+// 2: IMU_BARO and IMU_TIME.BaroInSample. A version-1 mbed never sets the flag, so its stream
+//    decodes as before.
+constexpr uint8_t kProtocolVersion = 2;
 
 constexpr uint32_t kIdImuTime = 0x100;
 constexpr uint32_t kIdImuGyro = 0x101;
 constexpr uint32_t kIdImuAccel = 0x102;
 constexpr uint32_t kIdImuMag = 0x103;
+constexpr uint32_t kIdImuBaro = 0x104;
 constexpr uint32_t kIdMbedStatus = 0x110;
 constexpr uint8_t kFrameDlc = 8;
 
@@ -51,9 +57,11 @@ struct Signal {
 // Indices into kSignals.
 enum SignalIndex : uint8_t {
   kTimeCounter, kTimeUs, kTimeMagInSample, kTimeGyroSaturated, kTimeAccelSaturated, kTimeMagSaturated,
+  kTimeBaroInSample,
   kGyroCounter, kGyroX, kGyroY, kGyroZ,
   kAccelCounter, kAccelX, kAccelY, kAccelZ,
   kMagCounter, kMagX, kMagY, kMagZ,
+  kBaroCounter, kBaroPressure, kBaroTemperature,
   kStatusUptime, kStatusState, kStatusFaults, kStatusTxDropped, kStatusProtocolVersion,
   kSignalCount
 };
@@ -61,6 +69,8 @@ enum SignalIndex : uint8_t {
 constexpr double kGyroScale_rad_s = 0.001;
 constexpr double kAccelScale_m_s2 = 0.005;
 constexpr double kMagScale_uT = 0.05;
+constexpr double kPressureScale_Pa = 0.01;
+constexpr double kTemperatureScale_degC = 0.01;
 
 constexpr Signal kSignals[kSignalCount] = {
     {kIdImuTime, "IMU_TIME", "Counter", 0, 16, false, 1.0, 0.0, ""},
@@ -69,6 +79,7 @@ constexpr Signal kSignals[kSignalCount] = {
     {kIdImuTime, "IMU_TIME", "GyroSaturated", 49, 1, false, 1.0, 0.0, ""},
     {kIdImuTime, "IMU_TIME", "AccelSaturated", 50, 1, false, 1.0, 0.0, ""},
     {kIdImuTime, "IMU_TIME", "MagSaturated", 51, 1, false, 1.0, 0.0, ""},
+    {kIdImuTime, "IMU_TIME", "BaroInSample", 52, 1, false, 1.0, 0.0, ""},
     {kIdImuGyro, "IMU_GYRO", "Counter", 0, 16, false, 1.0, 0.0, ""},
     {kIdImuGyro, "IMU_GYRO", "RateX", 16, 16, true, kGyroScale_rad_s, 0.0, "rad/s"},
     {kIdImuGyro, "IMU_GYRO", "RateY", 32, 16, true, kGyroScale_rad_s, 0.0, "rad/s"},
@@ -81,6 +92,9 @@ constexpr Signal kSignals[kSignalCount] = {
     {kIdImuMag, "IMU_MAG", "MagX", 16, 16, true, kMagScale_uT, 0.0, "uT"},
     {kIdImuMag, "IMU_MAG", "MagY", 32, 16, true, kMagScale_uT, 0.0, "uT"},
     {kIdImuMag, "IMU_MAG", "MagZ", 48, 16, true, kMagScale_uT, 0.0, "uT"},
+    {kIdImuBaro, "IMU_BARO", "Counter", 0, 16, false, 1.0, 0.0, ""},
+    {kIdImuBaro, "IMU_BARO", "Pressure", 16, 32, false, kPressureScale_Pa, 0.0, "Pa"},
+    {kIdImuBaro, "IMU_BARO", "Temperature", 48, 16, true, kTemperatureScale_degC, 0.0, "degC"},
     {kIdMbedStatus, "MBED_STATUS", "UptimeMs", 0, 32, false, 1.0, 0.0, "ms"},
     {kIdMbedStatus, "MBED_STATUS", "State", 32, 8, false, 1.0, 0.0, ""},
     {kIdMbedStatus, "MBED_STATUS", "Faults", 40, 8, false, 1.0, 0.0, ""},
@@ -104,12 +118,20 @@ struct SampleTime {
   bool gyro_saturated = false;
   bool accel_saturated = false;
   bool mag_saturated = false;
+  bool baro_in_sample = false;  // version 2
 };
 
 // Gyro (rad/s), accelerometer (m/s^2) or magnetometer (uT): which one is given by the frame id.
 struct Vector3 {
   uint16_t counter = 0;
   float x = 0.0f, y = 0.0f, z = 0.0f;
+};
+
+// A barometer reading, as the mbed's driver compensated it.
+struct Baro {
+  uint16_t counter = 0;
+  double pressure_pa = 0.0;  // 0.01 Pa steps need more digits than a float has
+  float temperature_degc = 0.0f;
 };
 
 struct MbedStatus {
@@ -177,6 +199,7 @@ inline void encode_sample_time(const SampleTime& t, uint8_t* data) {
   put_raw(w, kSignals[kTimeGyroSaturated], t.gyro_saturated ? 1 : 0);
   put_raw(w, kSignals[kTimeAccelSaturated], t.accel_saturated ? 1 : 0);
   put_raw(w, kSignals[kTimeMagSaturated], t.mag_saturated ? 1 : 0);
+  put_raw(w, kSignals[kTimeBaroInSample], t.baro_in_sample ? 1 : 0);
   store_payload(w, data);
 }
 
@@ -189,6 +212,7 @@ inline bool decode_sample_time(const uint8_t* data, uint8_t dlc, SampleTime& t) 
   t.gyro_saturated = raw_of(w, kSignals[kTimeGyroSaturated]) != 0;
   t.accel_saturated = raw_of(w, kSignals[kTimeAccelSaturated]) != 0;
   t.mag_saturated = raw_of(w, kSignals[kTimeMagSaturated]) != 0;
+  t.baro_in_sample = raw_of(w, kSignals[kTimeBaroInSample]) != 0;
   return true;
 }
 
@@ -228,6 +252,28 @@ inline bool decode_vector(uint32_t frame_id, const uint8_t* data, uint8_t dlc, V
   v.x = static_cast<float>(raw_to_physical(raw_of(w, kSignals[first + 1]), kSignals[first + 1]));
   v.y = static_cast<float>(raw_to_physical(raw_of(w, kSignals[first + 2]), kSignals[first + 2]));
   v.z = static_cast<float>(raw_to_physical(raw_of(w, kSignals[first + 3]), kSignals[first + 3]));
+  return true;
+}
+
+// Returns false when a value was clamped to its signal's range (or was NaN, sent as 0).
+inline bool encode_baro(const Baro& b, uint8_t* data) {
+  uint64_t w = 0;
+  put_raw(w, kSignals[kBaroCounter], b.counter);
+  int64_t pressure = 0, temperature = 0;
+  const bool p_ok = physical_to_raw(b.pressure_pa, kSignals[kBaroPressure], pressure);
+  const bool t_ok = physical_to_raw(static_cast<double>(b.temperature_degc), kSignals[kBaroTemperature], temperature);
+  put_raw(w, kSignals[kBaroPressure], pressure);
+  put_raw(w, kSignals[kBaroTemperature], temperature);
+  store_payload(w, data);
+  return p_ok && t_ok;
+}
+
+inline bool decode_baro(const uint8_t* data, uint8_t dlc, Baro& b) {
+  if (dlc != kFrameDlc) return false;
+  const uint64_t w = load_payload(data);
+  b.counter = static_cast<uint16_t>(raw_of(w, kSignals[kBaroCounter]));
+  b.pressure_pa = raw_to_physical(raw_of(w, kSignals[kBaroPressure]), kSignals[kBaroPressure]);
+  b.temperature_degc = static_cast<float>(raw_to_physical(raw_of(w, kSignals[kBaroTemperature]), kSignals[kBaroTemperature]));
   return true;
 }
 

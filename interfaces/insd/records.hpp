@@ -67,7 +67,7 @@ struct BaroSample {
   std::int64_t t_ns = 0;            // acquisition time, CLOCK_MONOTONIC
   double pressure_pa = kNaN;        // static pressure
   double temperature_degc = kNaN;   // the sensor's die temperature (not the air's)
-  std::uint32_t counter = 0;        // the source's baro sample counter (gaps = lost samples)
+  std::uint32_t counter = 0;        // the source's sample counter (the mbed: of the IMU sample it came with)
   std::uint16_t source_id = 0;
   std::uint16_t flags = kBaroValid;
 };

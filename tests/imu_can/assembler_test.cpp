@@ -189,6 +189,64 @@ TEST(MbedAssembler, MagnetometerFrameLostBeforeTheNextSampleIsCounted) {
   EXPECT_EQ(h.a.stream().mag_lost, 1u);
 }
 
+TEST(MbedAssembler, AnnouncedBarometerFrameMakesABaroSampleAtTheSampleTime) {
+  Harness h;
+  auto s = Harness::sample(5);
+  s.mag_uT = Vec3{21.0, -4.0, 43.5};
+  s.baro = {{100653.27, 25.08}};
+  h.feed(frames_of(s));
+  ASSERT_EQ(h.out.size(), 3u);
+  EXPECT_EQ(h.out[1].kind, RecordKind::kMag);
+  ASSERT_EQ(h.out[2].kind, RecordKind::kBaro);
+  const BaroSample& b = h.out[2].baro;
+  EXPECT_EQ(b.t_ns, h.out[0].imu.t_ns);
+  EXPECT_NEAR(b.pressure_pa, 100653.27, 0.005) << "0.01 Pa steps";
+  EXPECT_NEAR(b.temperature_degc, 25.08, 0.005);
+  EXPECT_EQ(b.counter, 5u) << "the IMU sample's counter, as for the magnetometer";
+  EXPECT_EQ(b.flags, kBaroValid);
+  EXPECT_EQ(h.a.stream().baro_samples, 1u);
+}
+
+TEST(MbedAssembler, ABarometerFrameAfterTheImuFramesStillJoinsItsSample) {
+  Harness h;
+  auto s = Harness::sample(8);
+  s.baro = {{95000.5, -10.0}};
+  auto frames = frames_of(s);
+  std::swap(frames[2], frames[3]);  // BARO before ACCEL: still its sample
+  h.feed(frames);
+  ASSERT_EQ(h.out.size(), 2u);
+  EXPECT_EQ(h.out[0].kind, RecordKind::kImu);
+  EXPECT_EQ(h.out[1].kind, RecordKind::kBaro);
+
+  Harness late;
+  s.counter = 9;
+  frames = frames_of(s);
+  late.feed(std::vector<can_frame>(frames.begin(), frames.begin() + 3));
+  ASSERT_EQ(late.out.size(), 1u) << "the IMU sample leaves at once";
+  late.feed(frames[3]);
+  ASSERT_EQ(late.out.size(), 2u);
+  EXPECT_EQ(late.out[1].kind, RecordKind::kBaro);
+  EXPECT_EQ(late.out[1].baro.t_ns, late.out[0].imu.t_ns);
+  late.feed(frames[3]);
+  EXPECT_EQ(late.a.stream().baro_samples, 1u) << "a repeated frame is not a second reading";
+}
+
+TEST(MbedAssembler, BarometerFrameLostBeforeTheNextSampleIsCountedApartFromTheMagnetometer) {
+  Harness h;
+  auto s = Harness::sample(3);
+  s.mag_uT = Vec3{1.0, 2.0, 3.0};
+  s.baro = {{100000.0, 20.0}};
+  auto frames = frames_of(s);
+  frames.pop_back();  // BARO lost, MAG arrived
+  h.feed(frames);
+  h.feed_sample(4);
+  EXPECT_EQ(h.imu().size(), 2u);
+  EXPECT_EQ(h.a.stream().mag_samples, 1u);
+  EXPECT_EQ(h.a.stream().mag_lost, 0u);
+  EXPECT_EQ(h.a.stream().baro_samples, 0u);
+  EXPECT_EQ(h.a.stream().baro_lost, 1u);
+}
+
 TEST(MbedAssembler, RejectsWrongLengthRemoteAndExtendedFramesOnItsIds) {
   Harness h;
   auto frames = frames_of(Harness::sample(1));

@@ -7,6 +7,7 @@
 
 #include <cstdint>
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "can/insd_mbed_protocol.hpp"
@@ -28,6 +29,7 @@ struct MbedSample {
   Vec3 gyro_rad_s{0.01, -0.02, 0.03};
   Vec3 accel_m_s2{0.1, 0.2, -9.81};
   std::optional<Vec3> mag_uT;
+  std::optional<std::pair<double, double>> baro;  // pressure Pa, temperature degC (IMU_BARO, version 2)
 };
 
 inline MbedSample mbed_sample(std::uint16_t counter, std::uint32_t time_us) {
@@ -37,7 +39,7 @@ inline MbedSample mbed_sample(std::uint16_t counter, std::uint32_t time_us) {
   return s;
 }
 
-// TIME, GYRO, ACCEL (, MAG): the order the firmware sends them.
+// TIME, GYRO, ACCEL (, MAG) (, BARO): the order the firmware sends them.
 inline std::vector<can_frame> frames_of(const MbedSample& s) {
   std::vector<can_frame> out;
   std::uint8_t d[8];
@@ -45,6 +47,7 @@ inline std::vector<can_frame> frames_of(const MbedSample& s) {
   t.counter = s.counter;
   t.time_us = s.time_us;
   t.mag_in_sample = s.mag_uT.has_value();
+  t.baro_in_sample = s.baro.has_value();
   insd_mbed::encode_sample_time(t, d);
   out.push_back(frame_of(insd_mbed::kIdImuTime, d));
   const auto vec = [&](std::uint32_t id, const Vec3& v) {
@@ -59,6 +62,14 @@ inline std::vector<can_frame> frames_of(const MbedSample& s) {
   vec(insd_mbed::kIdImuGyro, s.gyro_rad_s);
   vec(insd_mbed::kIdImuAccel, s.accel_m_s2);
   if (s.mag_uT) vec(insd_mbed::kIdImuMag, *s.mag_uT);
+  if (s.baro) {
+    insd_mbed::Baro b;
+    b.counter = s.counter;
+    b.pressure_pa = s.baro->first;
+    b.temperature_degc = static_cast<float>(s.baro->second);
+    insd_mbed::encode_baro(b, d);
+    out.push_back(frame_of(insd_mbed::kIdImuBaro, d));
+  }
   return out;
 }
 

@@ -123,7 +123,7 @@ double dbc_decode(const DbcSignal& s, const can_frame& f) {
 TEST(MbedProtocol, FramesEncodedByTheHeaderDecodeWithTheDbc) {
   const auto dbc = read_dbc(dbc_path());
   MbedSample s{.counter = 0xBEEF, .time_us = 0xFEDCBA98u, .gyro_rad_s = {1.234, -0.5, 30.0},
-               .accel_m_s2 = {-150.0, 9.81, 0.005}, .mag_uT = Vec3{-1000.0, 48.25, 0.05}};
+               .accel_m_s2 = {-150.0, 9.81, 0.005}, .mag_uT = Vec3{-1000.0, 48.25, 0.05}, .baro = std::nullopt};
   const auto frames = frames_of(s);
   ASSERT_EQ(frames.size(), 4u);
   EXPECT_EQ(dbc_decode(dbc.at("IMU_TIME.Counter"), frames[0]), 0xBEEF);
@@ -139,6 +139,32 @@ TEST(MbedProtocol, FramesEncodedByTheHeaderDecodeWithTheDbc) {
   EXPECT_EQ(dbc_decode(dbc.at("MBED_STATUS.Faults"), st), insd_mbed::kFaultMag);
   EXPECT_EQ(dbc_decode(dbc.at("MBED_STATUS.TxDropped"), st), 7);
   EXPECT_EQ(dbc_decode(dbc.at("MBED_STATUS.ProtocolVersion"), st), insd_mbed::kProtocolVersion);
+}
+
+TEST(MbedProtocol, BarometerFrameDecodesWithTheDbcAndRoundTripsToTheHundredthPascal) {
+  const auto dbc = read_dbc(dbc_path());
+  MbedSample s = mbed_sample(0x1234, 99);
+  s.baro = {{100653.27, -12.34}};
+  const auto frames = frames_of(s);
+  ASSERT_EQ(frames.size(), 4u);
+  EXPECT_EQ(dbc_decode(dbc.at("IMU_TIME.BaroInSample"), frames[0]), 1.0);
+  EXPECT_EQ(dbc_decode(dbc.at("IMU_TIME.MagInSample"), frames[0]), 0.0);
+  EXPECT_EQ(frames[3].can_id, insd_mbed::kIdImuBaro);
+  EXPECT_EQ(dbc_decode(dbc.at("IMU_BARO.Counter"), frames[3]), 0x1234);
+  EXPECT_NEAR(dbc_decode(dbc.at("IMU_BARO.Pressure"), frames[3]), 100653.27, 0.005);
+  EXPECT_NEAR(dbc_decode(dbc.at("IMU_BARO.Temperature"), frames[3]), -12.34, 0.005);
+  for (double p : {0.0, 0.01, 1000.0, 31400.25, 100653.27, 120000.0, 42949672.95}) {
+    insd_mbed::Baro in{.counter = 1, .pressure_pa = p, .temperature_degc = 85.0f}, out;
+    std::uint8_t d[8];
+    ASSERT_TRUE(insd_mbed::encode_baro(in, d)) << p;
+    ASSERT_TRUE(insd_mbed::decode_baro(d, 8, out));
+    EXPECT_NEAR(out.pressure_pa, p, 0.005 + 1e-9 * p) << p;
+    EXPECT_NEAR(out.temperature_degc, 85.0f, 0.006f);
+  }
+  insd_mbed::Baro negative{.counter = 1, .pressure_pa = -5.0, .temperature_degc = 400.0f};
+  std::uint8_t d[8];
+  EXPECT_FALSE(insd_mbed::encode_baro(negative, d)) << "clamped, and said so";
+  EXPECT_FALSE(insd_mbed::decode_baro(d, 7, negative)) << "a short frame";
 }
 
 class VectorRoundTrip : public ::testing::TestWithParam<std::uint32_t> {};

@@ -81,6 +81,7 @@ TEST(CanAcquisition, TurnsSocketTrafficWithErrorFramesIntoSamples) {
   for (std::uint16_t n = 0; n < 20; ++n) {
     MbedSample s = mbed_sample(n, 1'000'000u + n * 5000u);
     if (n % 4 == 0) s.mag_uT = Vec3{20.0, 0.0, 45.0};
+    if (n % 5 == 1) s.baro = {{100653.27 - n, 25.08}};  // samples 1, 6, 11, 16
     auto frames = frames_of(s);
     if (n == 7) frames.erase(frames.begin() + 2);  // a lost accelerometer frame
     for (const auto& f : frames) p.send(f);
@@ -105,6 +106,15 @@ TEST(CanAcquisition, TurnsSocketTrafficWithErrorFramesIntoSamples) {
 
   ASSERT_EQ(ctx.imu.size(), 19u);
   EXPECT_EQ(ctx.mag.size(), 5u);
+  std::vector<BaroSample> baro;
+  for (const SensorRecord& r : ctx.records)
+    if (r.kind == RecordKind::kBaro) baro.push_back(r.baro);
+  ASSERT_EQ(baro.size(), 4u);
+  for (std::size_t i = 0; i < baro.size(); ++i) {
+    EXPECT_EQ(baro[i].counter, 1u + 5u * i);
+    EXPECT_NEAR(baro[i].pressure_pa, 100653.27 - baro[i].counter, 0.005);
+    EXPECT_EQ(baro[i].source_id, ctx.source_id());
+  }
   EXPECT_EQ(assembler.stream().lost_samples, 1u);
   EXPECT_EQ(assembler.bus().bus_off, 1u);
   EXPECT_EQ(assembler.bus().error_passive, 1u);

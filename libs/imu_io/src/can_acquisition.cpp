@@ -18,10 +18,10 @@ const char* to_string(CanBusState s) {
 void log_stats(const MbedFrameAssembler& a, const CanSourceConfig& c) {
   const MbedStreamStats& s = a.stream();
   const CanBusStats& b = a.bus();
-  spdlog::info("imu_can {}: {} frames, {} samples ({} mag), {} lost ({} incomplete), {} out of order, {} duplicates, "
+  spdlog::info("imu_can {}: {} frames, {} samples ({} mag, {} baro), {} lost ({} incomplete), {} out of order, {} duplicates, "
                "{} malformed; bus {} ({} error frames, {} bus-off, {} passive, {} overflow); mbed clock drift {:.1f} ppm, "
                "{} clock restart(s)",
-               c.replay ? c.log_file : c.interface, s.frames, s.imu_samples, s.mag_samples, s.lost_samples,
+               c.replay ? c.log_file : c.interface, s.frames, s.imu_samples, s.mag_samples, s.baro_samples, s.lost_samples,
                s.incomplete, s.out_of_order, s.duplicates, s.malformed, to_string(b.state), b.error_frames,
                b.bus_off, b.error_passive, b.controller_overflow, a.clock().drift_ppm(), a.clock().resets());
 }

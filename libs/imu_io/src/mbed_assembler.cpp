@@ -16,7 +16,8 @@ void MbedFrameAssembler::on_frame(const can_frame& f, std::int64_t rx_ns, Output
     return;
   }
   const std::uint32_t id = f.can_id & CAN_EFF_MASK;
-  const bool ours = id == kIdImuTime || id == kIdImuGyro || id == kIdImuAccel || id == kIdImuMag || id == kIdMbedStatus;
+  const bool ours = id == kIdImuTime || id == kIdImuGyro || id == kIdImuAccel || id == kIdImuMag || id == kIdImuBaro ||
+                    id == kIdMbedStatus;
   if (!ours) {
     ++stream_.unknown_ids;
     return;
@@ -33,6 +34,12 @@ void MbedFrameAssembler::on_frame(const can_frame& f, std::int64_t rx_ns, Output
     SampleTime t;
     decode_sample_time(f.data, f.len, t);
     on_part(kTime, t.counter, f, rx_ns, out);
+    return;
+  }
+  if (id == kIdImuBaro) {
+    Baro b;
+    decode_baro(f.data, f.len, b);
+    on_part(kBaro, b.counter, f, rx_ns, out);
     return;
   }
   Vector3 v;
@@ -56,10 +63,38 @@ MbedFrameAssembler::Open* MbedFrameAssembler::slot_for(std::uint16_t counter) {
   }
   if (free_slot) return free_slot;
   // Full: the oldest open sample will not complete in time.
-  if (!oldest->imu_emitted) ++stream_.incomplete;
-  else ++stream_.mag_lost;
-  *oldest = Open{};
+  abandon(*oldest);
   return oldest;
+}
+
+std::uint8_t MbedFrameAssembler::announced(const Open& s) {
+  return static_cast<std::uint8_t>((s.time.mag_in_sample ? kMag : 0) | (s.time.baro_in_sample ? kBaro : 0));
+}
+
+void MbedFrameAssembler::abandon(Open& s) {
+  if (!s.imu_emitted) {
+    ++stream_.incomplete;
+  } else {
+    const std::uint8_t missing = announced(s) & static_cast<std::uint8_t>(~s.have);
+    if (missing & kMag) ++stream_.mag_lost;
+    if (missing & kBaro) ++stream_.baro_lost;
+  }
+  s = Open{};
+}
+
+void MbedFrameAssembler::store_part(Part part, const can_frame& f, std::int64_t rx_ns, Open& s) {
+  s.have |= part;
+  switch (part) {
+    case kTime:
+      decode_sample_time(f.data, f.len, s.time);
+      s.t_ns = clock_.map(s.time.time_us, rx_ns);
+      break;
+    case kGyro: decode_vector(kIdImuGyro, f.data, f.len, s.gyro); break;
+    case kAccel: decode_vector(kIdImuAccel, f.data, f.len, s.accel); break;
+    case kMag: decode_vector(kIdImuMag, f.data, f.len, s.mag); break;
+    case kBaro: decode_baro(f.data, f.len, s.baro); break;
+    default: break;
+  }
 }
 
 void MbedFrameAssembler::on_part(Part part, std::uint16_t counter, const can_frame& f, std::int64_t rx_ns, Output& out) {
@@ -68,15 +103,15 @@ void MbedFrameAssembler::on_part(Part part, std::uint16_t counter, const can_fra
     if (ahead > kResyncGap || ahead < -kResyncGap) {
       resync();
     } else if (ahead <= 0) {
-      // Only a magnetometer frame for the sample just emitted can still be used.
+      // Only a magnetometer or barometer frame for the sample just emitted can still be used.
       Open* s = nullptr;
       for (Open& o : open_)
         if (o.used && o.counter == counter) s = &o;
-      if (part == kMag && s && s->imu_emitted && !(s->have & kMag)) {
-        decode_vector(kIdImuMag, f.data, f.len, s->mag);
-        s->have |= kMag;
-        emit_mag(*s, out);
-        *s = Open{};
+      if ((part == kMag || part == kBaro) && s && s->imu_emitted && !(s->have & part)) {
+        store_part(part, f, rx_ns, *s);
+        if (part == kMag) emit_mag(*s, out);
+        else emit_baro(*s, out);
+        if ((s->have & announced(*s)) == announced(*s)) *s = Open{};
       } else if (s && (s->have & part)) {
         ++stream_.duplicates;
       } else {
@@ -95,17 +130,7 @@ void MbedFrameAssembler::on_part(Part part, std::uint16_t counter, const can_fra
     s->used = true;
     s->counter = counter;
   }
-  s->have |= part;
-  switch (part) {
-    case kTime:
-      decode_sample_time(f.data, f.len, s->time);
-      s->t_ns = clock_.map(s->time.time_us, rx_ns);
-      break;
-    case kGyro: decode_vector(kIdImuGyro, f.data, f.len, s->gyro); break;
-    case kAccel: decode_vector(kIdImuAccel, f.data, f.len, s->accel); break;
-    case kMag: decode_vector(kIdImuMag, f.data, f.len, s->mag); break;
-    default: break;
-  }
+  store_part(part, f, rx_ns, *s);
   try_emit(*s, out);
 }
 
@@ -114,9 +139,7 @@ void MbedFrameAssembler::try_emit(Open& s, Output& out) {
   // Older open samples can no longer be emitted in order.
   for (Open& o : open_) {
     if (!o.used || &o == &s || static_cast<std::int16_t>(o.counter - s.counter) > 0) continue;
-    if (!o.imu_emitted) ++stream_.incomplete;
-    else ++stream_.mag_lost;
-    o = Open{};
+    abandon(o);
   }
   if (have_last_) {
     const auto gap = static_cast<std::uint16_t>(s.counter - last_emitted_);
@@ -143,9 +166,22 @@ void MbedFrameAssembler::try_emit(Open& s, Output& out) {
   ++stream_.imu_samples;
   s.imu_emitted = true;
 
-  if (s.time.mag_in_sample && !(s.have & kMag)) return;  // keep it open for its magnetometer frame
   if (s.have & kMag) emit_mag(s, out);
+  if (s.have & kBaro) emit_baro(s, out);
+  if ((s.have & announced(s)) != announced(s)) return;  // keep it open for the frames still to come
   s = Open{};
+}
+
+void MbedFrameAssembler::emit_baro(Open& s, Output& out) {
+  BaroSample b;
+  b.t_ns = s.t_ns;
+  b.pressure_pa = s.baro.pressure_pa;
+  b.temperature_degc = static_cast<double>(s.baro.temperature_degc);
+  b.counter = counter32_base_ + s.counter;
+  b.source_id = source_id_;
+  b.flags = kBaroValid;
+  out.records[out.n++] = SensorRecord::of(b);
+  ++stream_.baro_samples;
 }
 
 void MbedFrameAssembler::emit_mag(Open& s, Output& out) {

@@ -1,8 +1,8 @@
-// Assembles the mbed's CAN frames into ImuSample and MagSample records.
+// Assembles the mbed's CAN frames into ImuSample, MagSample and BaroSample records.
 //
 // The IMU_TIME, IMU_GYRO and IMU_ACCEL frames of one sample (same 16-bit counter) make one
-// ImuSample; an IMU_MAG frame with that counter, announced by IMU_TIME, makes a MagSample at the
-// same time. Frames may arrive in any order within a sample; a few samples may be open at once.
+// ImuSample; an IMU_MAG or IMU_BARO frame with that counter, announced by IMU_TIME, makes a
+// MagSample or BaroSample at the same time (its counter is the IMU sample's, as for the mag). Frames may arrive in any order within a sample; a few samples may be open at once.
 // The rules that keep it from merging wrongly:
 //   - a sample is emitted as soon as its three frames are there; every older open sample is then
 //     abandoned (counted incomplete): records leave in counter order, hence in time order;
@@ -49,6 +49,8 @@ struct MbedStreamStats {
   std::uint64_t lost_samples = 0;      // counter values never emitted
   std::uint64_t incomplete = 0;        // of those, samples abandoned with some frames received
   std::uint64_t mag_lost = 0;          // announced magnetometer frames that never came in time
+  std::uint64_t baro_samples = 0;
+  std::uint64_t baro_lost = 0;         // announced barometer frames that never came in time
   std::uint64_t out_of_order = 0;
   std::uint64_t duplicates = 0;
   std::uint64_t resyncs = 0;
@@ -80,7 +82,7 @@ class MbedFrameAssembler {
   void set_source_id(std::uint16_t id) { source_id_ = id; }
 
  private:
-  enum Part : std::uint8_t { kTime = 1, kGyro = 2, kAccel = 4, kMag = 8, kImuParts = kTime | kGyro | kAccel };
+  enum Part : std::uint8_t { kTime = 1, kGyro = 2, kAccel = 4, kMag = 8, kBaro = 16, kImuParts = kTime | kGyro | kAccel };
   struct Open {
     bool used = false;
     bool imu_emitted = false;
@@ -88,6 +90,7 @@ class MbedFrameAssembler {
     std::uint8_t have = 0;
     insd_mbed::SampleTime time{};
     insd_mbed::Vector3 gyro{}, accel{}, mag{};
+    insd_mbed::Baro baro{};
     std::int64_t t_ns = 0;  // mapped sample time, known once IMU_TIME arrived
   };
 
@@ -97,6 +100,12 @@ class MbedFrameAssembler {
   Open* slot_for(std::uint16_t counter);
   void try_emit(Open& s, Output& out);
   void emit_mag(Open& s, Output& out);
+  void emit_baro(Open& s, Output& out);
+  // The parts IMU_TIME said follow the IMU frames (magnetometer, barometer).
+  static std::uint8_t announced(const Open& s);
+  // A sample given up on: counted as incomplete, or by the announced part that never came.
+  void abandon(Open& s);
+  void store_part(Part part, const can_frame& f, std::int64_t rx_ns, Open& s);
   void resync();
 
   Open open_[kOpenSamples]{};
