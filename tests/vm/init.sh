@@ -21,7 +21,7 @@ verdict() {  # case, exit status
 ok=0
 for m in $(cat /modules/load-order); do
   args=""
-  [ "$m" = i2c-stub.ko ] && args="chip_addr=0x68,0x0c"   # the MPU-9250 and its AK8963
+  [ "$m" = i2c-stub.ko ] && args="chip_addr=0x68,0x0c,0x76,0x77,0x75"   # MPU-9250, AK8963, BMP280, BMP388, MS5611
   insmod /modules/$m $args || { echo "insmod $m failed"; ok=1; }
 done
 ip link add dev vcan0 type vcan && ip link set vcan0 up || ok=1

@@ -68,7 +68,7 @@ echo "run_vm: initramfs $(du -h "$work/initramfs.cpio" | cut -f1), booting $(cat
 start=$(date +%s)
 timeout "$boot_timeout" qemu-system-x86_64 -accel tcg -cpu max -m 1024 -smp 1 \
   -kernel "$base/vmlinuz" -initrd "$work/initramfs.cpio" \
-  -append "console=ttyS0 panic=-1 quiet loglevel=3" \
+  -append "console=ttyS0 panic=-1 quiet loglevel=3 no_timer_check" \
   -display none -monitor none -serial "file:$work/console.log" -nic none -no-reboot < /dev/null
 qemu_rc=$?
 cat "$work/console.log"
