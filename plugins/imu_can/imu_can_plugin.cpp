@@ -47,5 +47,5 @@ class ImuCanSource final : public Source {
 }  // namespace insd::imu_io
 
 INSD_REGISTER_PLUGIN(kSource, insd::imu_io::ImuCanSource, "imu_can", "1.0",
-                     "IMU samples from the mbed over CAN (SocketCAN or a candump log)",
+                     "IMU (and barometer) samples from the mbed over CAN (SocketCAN or a candump log)",
                      insd::imu_io::kCanSourceOptions)
