@@ -1,7 +1,9 @@
 // The plugin contract between the insd runtime and its plugins: sources, estimators and sinks.
 //
-// Lifecycle (Orocos-style, each step can fail with a reason):
+// Lifecycle, in this order, each step able to fail with a reason (a Status):
 //   create (factory; no threads, no devices) -> configure(options) -> run/start -> stop -> destroy.
+// There are no other states: no pause, no cleanup-and-reconfigure; a new configuration (SIGHUP)
+// creates new estimator instances rather than re-configuring the running ones.
 //
 // Threads:
 //   - Source::run() runs on the source's own thread, owned by the runtime.
@@ -16,6 +18,7 @@
 #pragma once
 
 #include <cstdint>
+#include <optional>
 #include <string>
 #include <string_view>
 #include <type_traits>
@@ -33,7 +36,8 @@ namespace insd {
 // 2: Estimator::export_state / import_state (state.hpp) added to the vtable.
 // 3: GnssFix::vel_down_m_s (records.hpp): every GnssFix field after `course_deg` moved.
 // 4: BaroSample and RecordKind::kBaro (records.hpp) in the record unions; Estimator::on_baro in
-//    the vtable (after on_gnss, so every later virtual moved).
+//    the vtable (after on_gnss, so every later virtual moved); SiteInfo::vehicle (a field
+//    appended to SiteInfo, which PluginConfig carries by value).
 inline constexpr std::uint32_t kPluginAbiVersion = 4;
 
 // The outcome of a lifecycle step: ok, or an error with a message meant for a person.
@@ -54,6 +58,21 @@ class Status {
 
 enum class BodyFrame : std::uint8_t { kFrd = 0, kFlu, kSensor };
 
+// What carries the sensors; it decides which motion models an estimator may assume. Only a
+// ground vehicle's wheels hold its body sideways and vertical velocity at zero (the non-holonomic
+// constraint), and only there is the GNSS course its heading; a multirotor moves in every body
+// direction and is slowed by rotor drag; generic (the default) assumes nothing.
+enum class VehicleKind : std::uint8_t { kGeneric = 0, kMultirotor, kGround };
+// The names used in configs and dataset.toml ("generic", "multirotor", "ground").
+constexpr std::string_view to_string(VehicleKind v) {
+  return v == VehicleKind::kGround ? "ground" : v == VehicleKind::kMultirotor ? "multirotor" : "generic";
+}
+constexpr std::optional<VehicleKind> vehicle_kind_of(std::string_view name) {
+  for (VehicleKind v : {VehicleKind::kGeneric, VehicleKind::kMultirotor, VehicleKind::kGround})
+    if (name == to_string(v)) return v;
+  return std::nullopt;
+}
+
 // What a source knows about where and how it measures; the runtime hands the first source's
 // site to the estimators (config keys in [estimator] override it).
 struct SiteInfo {
@@ -63,6 +82,7 @@ struct SiteInfo {
   double origin_lon_deg = kNaN;
   double origin_alt_m = kNaN;
   BodyFrame body_frame = BodyFrame::kFrd;
+  VehicleKind vehicle = VehicleKind::kGeneric;  // what the source knows carries it ([estimator] vehicle overrides)
 };
 
 struct PluginConfig {

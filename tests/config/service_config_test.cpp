@@ -77,6 +77,7 @@ chip = "bmi088"
 primary = "test_estimator"
 fallback = "test_fallback"
 declination_deg = 2.5
+vehicle = "multirotor"
 
 [estimator.supervisor]
 disagreement_deg = 20
@@ -136,6 +137,7 @@ ring_capacity = 256
   EXPECT_EQ(c.estimator.primary, "test_estimator");
   EXPECT_EQ(c.estimator.fallback, "test_fallback");
   EXPECT_EQ(c.estimator.declination_deg, 2.5);
+  EXPECT_EQ(c.estimator.vehicle, insd::VehicleKind::kMultirotor);
   EXPECT_EQ(c.estimator.primary_options["gain"].value<double>(), 2.0);
   EXPECT_EQ(c.estimator.primary_options["mode"].value<std::string>(), "fast");
   EXPECT_EQ(c.estimator.fallback_options["gain"].value<double>(), 0.5);  // all defaults
@@ -167,7 +169,17 @@ TEST(ServiceConfig, MissingEstimatorMeansNoEstimatorAndNoSinkIsAllowed) {
   EXPECT_TRUE(r.config->estimator.primary.empty());
   EXPECT_TRUE(r.config->estimator.fallback.empty());
   EXPECT_TRUE(std::isnan(r.config->estimator.declination_deg));
+  EXPECT_FALSE(r.config->estimator.vehicle.has_value());  // then the first source says
   EXPECT_TRUE(r.config->sinks.empty());
+}
+
+TEST(ServiceConfig, AnUnknownVehicleNamesItsLineAndTheChoices) {
+  const std::string text = kMinimal + "\n[estimator]\nprimary = \"test_estimator\"\nvehicle = \"quadcopter\"\n";
+  const Issue i = only_issue(text);
+  EXPECT_EQ(i.line, line_of(text, "vehicle"));
+  EXPECT_EQ(i.key, "vehicle");
+  EXPECT_NE(i.message.find("multirotor"), std::string::npos) << i.message;
+  EXPECT_NE(i.message.find("ground"), std::string::npos) << i.message;
 }
 
 TEST(ServiceConfig, TomlSyntaxErrorIsOneIssueWithItsLineAndColumn) {

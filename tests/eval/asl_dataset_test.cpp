@@ -33,6 +33,27 @@ TEST(DatasetInfo, ReadsNavigationOriginFieldDeclinationAndUtcStart) {
   EXPECT_EQ(i.gnss_utc_start_ns, 1709294400LL * 1000000000LL);  // date -u -d 2024-03-01T12:00:00Z +%s
 }
 
+TEST(DatasetInfo, ACarDriveDeclaresItsVehicleAndTheSiteCarriesIt) {
+  const DatasetInfo car = read_dataset_info(test::data_dir() / "nav" / "navego_synthetic_adis16405");
+  EXPECT_EQ(car.vehicle, VehicleKind::kGround);
+  EXPECT_EQ(site_info_of(car).vehicle, VehicleKind::kGround);
+  // BROAD says nothing: a hand-held sensor is generic.
+  EXPECT_EQ(read_dataset_info(test::data_dir() / "broad" / "06_undisturbed_fast_rotation_A").vehicle,
+            VehicleKind::kGeneric);
+  EXPECT_EQ(parse_dataset_info("vehicle = \"multirotor\"\n", "x.toml").vehicle, VehicleKind::kMultirotor);
+}
+
+TEST(DatasetInfo, AnUnknownVehicleIsAnErrorNamingKeyAndLine) {
+  try {
+    (void)parse_dataset_info("name = \"x\"\nvehicle = \"boat\"\n", "ds/dataset.toml");
+    FAIL();
+  } catch (const DataError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("ds/dataset.toml:2"), std::string::npos) << m;
+    EXPECT_NE(m.find("vehicle"), std::string::npos) << m;
+  }
+}
+
 TEST(DatasetInfo, MissingFileGivesDefaultsButMissingFolderIsAnError) {
   test::TempDir d;
   const DatasetInfo i = read_dataset_info(d.path());

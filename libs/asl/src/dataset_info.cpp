@@ -125,6 +125,10 @@ DatasetInfo parse_dataset_info(std::string_view text, const std::filesystem::pat
   else if (body == "FLU") info.body_frame = BodyFrame::kFlu;
   else if (body == "sensor") info.body_frame = BodyFrame::kSensor;
   else bad_choice(t, "body_frame", "\"FRD\", \"FLU\" or \"sensor\"", source);
+  if (const std::string vehicle = read_string(t, "vehicle", source); !vehicle.empty()) {
+    if (const auto kind = vehicle_kind_of(vehicle)) info.vehicle = *kind;
+    else bad_choice(t, "vehicle", "\"generic\", \"multirotor\" or \"ground\"", source);
+  }
 
   const std::string world = read_string(t, "world_frame", source);
   if (world == "NED" || world.empty()) info.world_frame = WorldFrame::kNed;
@@ -201,6 +205,7 @@ SiteInfo site_info_of(const DatasetInfo& info) {
   site.origin_lon_deg = info.origin_lon_deg;
   site.origin_alt_m = info.origin_alt_m;
   site.body_frame = info.body_frame;
+  site.vehicle = info.vehicle;
   return site;
 }
 

@@ -124,6 +124,10 @@ constexpr OptionSpec kEstimator[] = {
     {.key = "declination_deg", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "magnetic declination, overriding what the source reports", .min = -180.0,
      .max = 180.0},
+    {.key = "vehicle", .type = OptionType::kEnum, .default_toml = "",
+     .meaning = "what carries the sensors (decides the motion models): default what the first source "
+                "declares (a data set's vehicle, the simulator's robot), else generic",
+     .choices = "generic|multirotor|ground"},
     {.key = "supervisor", .type = OptionType::kTable, .default_toml = "{}",
      .meaning = "failover supervisor", .children = kSupervisor,
      .n_children = std::size(kSupervisor)},

@@ -310,6 +310,7 @@ std::optional<EstimatorConfig> parse_estimator(const toml::table& root, const Co
   e.primary = get_string(v, "primary");
   e.fallback = get_string(v, "fallback");
   e.declination_deg = get_double(v, "declination_deg", e.declination_deg);
+  e.vehicle = vehicle_kind_of(get_string(v, "vehicle"));  // validated against the declared choices
   if (const toml::table* sup = v["supervisor"].as_table()) {
     SupervisorConfig& s = e.supervisor;
     s.disagreement_deg = get_double(*sup, "disagreement_deg", s.disagreement_deg);

@@ -174,6 +174,7 @@ Status Service::build() {
 Status Service::make_estimator_set(const config::EstimatorConfig& ec, std::unique_ptr<EstimatorSet>& out) {
   SiteInfo site = site_;
   if (std::isfinite(ec.declination_deg)) site.declination_rad = navmath::deg_to_rad(ec.declination_deg);
+  if (ec.vehicle) site.vehicle = *ec.vehicle;
   auto set = std::make_unique<EstimatorSet>();
   set->primary_name = ec.primary;
   set->fallback_name = ec.fallback;

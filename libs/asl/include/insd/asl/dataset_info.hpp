@@ -2,6 +2,7 @@
 //
 // Keys (all optional except that a malformed value is an error naming the file and key):
 //   name, body_frame = "FRD" | "FLU" | "sensor", world_frame = "NED" | "ENU",
+//   vehicle = "generic" | "multirotor" | "ground" (what carried the sensors; default generic),
 //   truth = "orientation" | "navigation" | "none", imu_rate_hz, magnetic_field_uT = [x, y, z]
 //   (in world_frame), magnetic_declination_deg, magnetic_dip_deg,
 //   gnss_time_utc_start = "YYYY-MM-DDTHH:MM:SS[.fff]Z" (UTC of t = 0),
@@ -26,6 +27,7 @@ struct DatasetInfo {
   bool present = false;  // false: there was no dataset.toml, these are the defaults
   std::string name;
   BodyFrame body_frame = BodyFrame::kFrd;
+  VehicleKind vehicle = VehicleKind::kGeneric;
   WorldFrame world_frame = WorldFrame::kNed;
   TruthKind truth = TruthKind::kNone;
   double imu_rate_hz = kNaN;

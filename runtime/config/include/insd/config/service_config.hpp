@@ -65,6 +65,7 @@ struct EstimatorConfig {
   toml::table primary_options, fallback_options;
   SupervisorConfig supervisor;
   double declination_deg = insd::kNaN;  // overrides the source's SiteInfo when set
+  std::optional<insd::VehicleKind> vehicle;  // overrides what the first source declares when set
 };
 
 struct RuntimeConfig {
