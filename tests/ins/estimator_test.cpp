@@ -63,11 +63,12 @@ Trajectory still(double roll, double pitch, double yaw) {
   };
 }
 
-// Rest for `rest_s`, then along `yaw` with constant acceleration a up to v_max, then cruise.
-Trajectory drive(double yaw, double rest_s, double a, double v_max) {
+// Rest for `rest_s`, then along `course` with constant acceleration a up to v_max, then cruise,
+// heading `heading` throughout (a car: heading = course; a multirotor may fly sideways).
+Trajectory move(double heading, double course, double rest_s, double a, double v_max) {
   return [=](double t) {
     Kinematics k;
-    k.rpy_rad = {0.0, 0.0, yaw};
+    k.rpy_rad = {0.0, 0.0, heading};
     const double tm = std::max(0.0, t - rest_s);
     const double t_acc = v_max / a;
     double s = 0.0, v = 0.0, acc = 0.0;
@@ -79,13 +80,15 @@ Trajectory drive(double yaw, double rest_s, double a, double v_max) {
       s = 0.5 * a * t_acc * t_acc + v_max * (tm - t_acc);
       v = v_max;
     }
-    const Vector3d dir(std::cos(yaw), std::sin(yaw), 0.0);
+    const Vector3d dir(std::cos(course), std::sin(course), 0.0);
     k.p_ned_m = s * dir;
     k.v_ned_m_s = v * dir;
     k.a_ned_m_s2 = acc * dir;
     return k;
   };
 }
+
+Trajectory drive(double yaw, double rest_s, double a, double v_max) { return move(yaw, yaw, rest_s, a, v_max); }
 
 double yaw_of(const NavState& n) { return n.euler_rad[2]; }
 
@@ -329,6 +332,64 @@ double cross_track_after_outage(bool nhc) {
   return std::abs(err.dot(side));
 }
 
+// Flies east at 5 m/s with the nose north (sideways, as a multirotor does), magnetometer and GNSS
+// throughout, configured through the plugin path with the given vehicle; returns the errors at
+// the end: heading (deg) and velocity (m/s).
+struct SidewaysErrors {
+  double heading_deg, velocity_m_s;
+};
+SidewaysErrors fly_sideways(VehicleKind vehicle, const char* options = "") {
+  InsEstimator est;
+  SiteInfo site = site_with_field();
+  site.vehicle = vehicle;
+  const toml::table table = toml::parse(options);
+  EXPECT_TRUE(est.configure(PluginConfig{table, "test", "", site}).is_ok());
+  const double heading = 0.0, course = navmath::deg_to_rad(90.0);
+  const Trajectory traj = move(heading, course, 3.0, 1.0, 5.0);
+  Feed f;
+  f.mag_hz = 50.0;
+  feed(est, traj, 0.0, 40.0, f);
+  NavState n;
+  est.output(n);
+  EXPECT_TRUE(n.validity & kNavPositionValid);
+  const Vector3d dv = navmath::to_eigen(n.v_ned_m_s) - traj(40.0 - 0.01).v_ned_m_s;
+  return {navmath::rad_to_deg(std::abs(navmath::wrap_pi(yaw_of(n) - heading))), dv.norm()};
+}
+
+TEST(InsEstimator, AMultirotorFlyingSidewaysIsNotPulledTowardsItsNose) {
+  for (VehicleKind v : {VehicleKind::kMultirotor, VehicleKind::kGeneric}) {
+    const SidewaysErrors e = fly_sideways(v);
+    EXPECT_LT(e.heading_deg, 1.0) << to_string(v);
+    EXPECT_LT(e.velocity_m_s, 0.1) << to_string(v);
+  }
+  // The ground vehicle's constraint, forced onto the same flight, is what pulls it.
+  const SidewaysErrors forced = fly_sideways(VehicleKind::kMultirotor, "nhc = \"on\"");
+  EXPECT_GT(std::max(forced.heading_deg / 1.0, forced.velocity_m_s / 0.1), 5.0)
+      << forced.heading_deg << " deg, " << forced.velocity_m_s << " m/s";
+}
+
+TEST(InsOptions, TheVehicleDecidesTheGroundModelsAndAnOptionForcesThem) {
+  struct Case {
+    const char* doc;
+    VehicleKind vehicle;
+    bool nhc, course_heading;
+  };
+  for (const Case& c : {Case{"", VehicleKind::kGround, true, true}, Case{"", VehicleKind::kGeneric, false, false},
+                        Case{"", VehicleKind::kMultirotor, false, false},
+                        Case{"nhc = \"on\"", VehicleKind::kMultirotor, true, false},
+                        Case{"nhc = \"off\"\ncourse_heading = \"off\"", VehicleKind::kGround, false, false},
+                        Case{"course_heading = \"on\"", VehicleKind::kGeneric, false, true}}) {
+    InsParams p{};
+    ASSERT_TRUE(load_ins_params(toml::parse(c.doc), c.vehicle, p).is_ok()) << c.doc;
+    EXPECT_EQ(p.nhc, c.nhc) << c.doc << " / " << to_string(c.vehicle);
+    EXPECT_EQ(p.course_heading, c.course_heading) << c.doc << " / " << to_string(c.vehicle);
+  }
+  InsParams p{};
+  const Status st = load_ins_params(toml::parse("nhc = \"yes\""), VehicleKind::kGround, p);
+  EXPECT_FALSE(st.is_ok());
+  EXPECT_NE(st.message().find("auto|on|off"), std::string::npos) << st.message();
+}
+
 TEST(InsEstimator, NonHolonomicConstraintCutsSidewaysDriftInAnOutage) {
   const double with = cross_track_after_outage(true);
   const double without = cross_track_after_outage(false);
@@ -486,9 +547,9 @@ TEST(InsOptions, DefaultsMatchParams) {
   InsParams p{};
   // Scramble the struct first so that loading really has to put each value back.
   p.gyro_noise_rad_s_sqrt_hz = p.accel_noise_m_s2_sqrt_hz = p.gnss_uere_m = p.nhc_rate_hz = -1.0;
-  p.zupt = p.nhc = p.mag_heading = false;
+  p.zupt = p.nhc = p.course_heading = p.mag_heading = false;
   p.gnss_reset_after_rejections = -1;
-  ASSERT_TRUE(load_ins_params(table, p).is_ok());
+  ASSERT_TRUE(load_ins_params(table, VehicleKind::kGround, p).is_ok());
   const InsParams d{};
 #define INSD_EXPECT_SAME(field) EXPECT_EQ(p.field, d.field) << #field
   INSD_EXPECT_SAME(gyro_noise_rad_s_sqrt_hz); INSD_EXPECT_SAME(accel_noise_m_s2_sqrt_hz);
@@ -504,7 +565,7 @@ TEST(InsOptions, DefaultsMatchParams) {
   INSD_EXPECT_SAME(zaru_noise_rad_s); INSD_EXPECT_SAME(rest_window_s);
   INSD_EXPECT_SAME(rest_gyro_std_rad_s); INSD_EXPECT_SAME(rest_accel_std_m_s2);
   INSD_EXPECT_SAME(rest_accel_shift_m_s2); INSD_EXPECT_SAME(rest_max_speed_m_s);
-  INSD_EXPECT_SAME(nhc); INSD_EXPECT_SAME(nhc_noise_m_s); INSD_EXPECT_SAME(nhc_vertical_noise_m_s);
+  INSD_EXPECT_SAME(nhc); INSD_EXPECT_SAME(course_heading); INSD_EXPECT_SAME(nhc_noise_m_s); INSD_EXPECT_SAME(nhc_vertical_noise_m_s);
   INSD_EXPECT_SAME(nhc_rate_hz); INSD_EXPECT_SAME(mag_heading);
   INSD_EXPECT_SAME(mag_heading_noise_deg); INSD_EXPECT_SAME(mag_norm_tolerance);
   INSD_EXPECT_SAME(mag_dip_tolerance_deg); INSD_EXPECT_SAME(mag_rate_hz);
@@ -515,7 +576,7 @@ TEST(InsOptions, DefaultsMatchParams) {
 TEST(InsOptions, RejectsOutOfRangeValue) {
   const toml::table t = toml::parse("gnss_uere_m = -3.0");
   InsParams p{};
-  const Status st = load_ins_params(t, p);
+  const Status st = load_ins_params(t, VehicleKind::kGround, p);
   EXPECT_FALSE(st.is_ok());
   EXPECT_NE(st.message().find("gnss_uere_m"), std::string::npos);
 }
@@ -524,13 +585,13 @@ TEST(InsOptions, RejectsWrongTypesAndOutOfRangeArrayElements) {
   for (const char* doc : {"zupt = 1", "gnss_reset_after_rejections = 2.5",
                           "lever_arm_m = [0.0, 0.0, 80.0]", "lever_arm_m = [0.0, 0.0]"}) {
     InsParams p{};
-    const Status st = load_ins_params(toml::parse(doc), p);
+    const Status st = load_ins_params(toml::parse(doc), VehicleKind::kGround, p);
     EXPECT_FALSE(st.is_ok()) << doc;
     const std::string key(doc, std::string(doc).find(' '));
     EXPECT_NE(st.message().find(key), std::string::npos) << st.message();
   }
   InsParams p{};
-  ASSERT_TRUE(load_ins_params(toml::parse("lever_arm_m = [0.5, -0.2, 1]"), p).is_ok());
+  ASSERT_TRUE(load_ins_params(toml::parse("lever_arm_m = [0.5, -0.2, 1]"), VehicleKind::kGround, p).is_ok());
   EXPECT_EQ(p.lever_arm_m, Vector3d(0.5, -0.2, 1.0));  // integers are valid floats
 }
 

@@ -344,6 +344,8 @@ double InsFilter::fix_lag_s(std::int64_t fix_t_ns) const {
 }
 
 bool InsFilter::try_in_motion_alignment(const GnssInput& fix, const Vector2d& v_ne) {
+  // The in-motion alignment takes its heading from the course: only where course is heading.
+  if (!params_.course_heading) return false;
   InMotionAlignment::Solution sol;
   if (!state_.in_motion.solve(fix.t_ns, v_ne, params_.align_speed_m_s,
                               state_.kf.x.accel_bias_m_s2, sol)) {
@@ -392,7 +394,7 @@ bool InsFilter::on_gnss(const GnssInput& fix) {
     return true;
   }
 
-  if (!state_.heading_known) {
+  if (!state_.heading_known && params_.course_heading) {
     if (has_vel && v_ne.norm() >= params_.align_speed_m_s) {
       set_heading(std::atan2(v_ne.y(), v_ne.x()));
       state_.kf.x.nav.v_ned_m_s.head<2>() = v_ne;

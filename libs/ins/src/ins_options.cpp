@@ -63,8 +63,12 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "a shift of the mean specific force this large since the rest began ends it (m/s^2)", .min = 1e-4, .max = 5.0},
     {.key = "rest_max_speed_m_s", .type = OptionType::kFloat, .default_toml = "0.3",
      .meaning = "rest also needs estimated and GNSS speed below this (m/s)", .min = 0.01, .max = 5.0},
-    {.key = "nhc", .type = OptionType::kBool, .default_toml = "true",
-     .meaning = "non-holonomic constraint: no sideways or vertical body velocity (ground vehicle, FRD)"},
+    {.key = "nhc", .type = OptionType::kEnum, .default_toml = "\"auto\"",
+     .meaning = "non-holonomic constraint: no sideways or vertical body velocity (body FRD); auto = on for "
+                "[estimator] vehicle = \"ground\" only", .choices = "auto|on|off"},
+    {.key = "course_heading", .type = OptionType::kEnum, .default_toml = "\"auto\"",
+     .meaning = "take the GNSS course as the heading (in-motion alignment, a heading not yet known); auto = "
+                "for vehicle = \"ground\" only (a multirotor's course is not its heading)", .choices = "auto|on|off"},
     {.key = "nhc_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.05",
      .meaning = "1-sigma of the sideways part of the non-holonomic pseudo-measurement (m/s)", .min = 1e-4, .max = 10.0},
     {.key = "nhc_vertical_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.05",
@@ -95,8 +99,24 @@ constexpr OptionSpec kInsOptions[] = {
 
 insd::OptionTable ins_options() { return insd::options_of(kInsOptions); }
 
-insd::Status load_ins_params(const toml::table& t, InsParams& p) {
+namespace {
+
+// "auto" | "on" | "off" -> on or off; auto follows what the vehicle allows.
+bool model_on(const std::string& choice, bool vehicle_allows) {
+  return choice == "on" || (choice == "auto" && vehicle_allows);
+}
+
+}  // namespace
+
+insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, InsParams& p) {
   OptionReader r(t, ins_options());
+  // The motion models a vehicle allows: the option forces them, "auto" leaves it to the vehicle.
+  const bool ground = vehicle == insd::VehicleKind::kGround;
+  std::string nhc = "auto", course_heading = "auto";
+  r.read("nhc", nhc);
+  r.read("course_heading", course_heading);
+  p.nhc = model_on(nhc, ground);
+  p.course_heading = model_on(course_heading, ground);
   r.read("gyro_noise_rad_s_sqrt_hz", p.gyro_noise_rad_s_sqrt_hz);
   r.read("accel_noise_m_s2_sqrt_hz", p.accel_noise_m_s2_sqrt_hz);
   r.read("gyro_bias_walk_rad_s2_sqrt_hz", p.gyro_bias_walk_rad_s2_sqrt_hz);
@@ -125,7 +145,6 @@ insd::Status load_ins_params(const toml::table& t, InsParams& p) {
   r.read("rest_accel_std_m_s2", p.rest_accel_std_m_s2);
   r.read("rest_accel_shift_m_s2", p.rest_accel_shift_m_s2);
   r.read("rest_max_speed_m_s", p.rest_max_speed_m_s);
-  r.read("nhc", p.nhc);
   r.read("nhc_noise_m_s", p.nhc_noise_m_s);
   r.read("nhc_vertical_noise_m_s", p.nhc_vertical_noise_m_s);
   r.read("nhc_rate_hz", p.nhc_rate_hz);

@@ -40,6 +40,22 @@ void OptionReader::read(const char* key, int& value) {
   if (in_range(*spec, static_cast<double>(*v))) value = static_cast<int>(*v);
 }
 
+void OptionReader::read(const char* key, std::string& value) {
+  const insd::OptionSpec* spec = declared(key);
+  const toml::node* n = table_.get(key);
+  if (spec == nullptr || n == nullptr) return;
+  const auto v = n->value<std::string>();
+  if (!v) return fail(key, "a string");
+  if (spec->choices != nullptr) {
+    // choices is "a|b|c": the value must be one of them, whole.
+    const std::string choices = spec->choices;
+    const std::string bounded = "|" + choices + "|";
+    if (v->empty() || v->find('|') != std::string::npos || bounded.find("|" + *v + "|") == std::string::npos)
+      return fail(key, "one of " + choices);
+  }
+  value = *v;
+}
+
 void OptionReader::read(const char* key, bool& value) {
   const toml::node* n = table_.get(key);
   if (declared(key) == nullptr || n == nullptr) return;

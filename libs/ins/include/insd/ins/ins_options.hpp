@@ -14,7 +14,8 @@ namespace insd::ins {
 insd::OptionTable ins_options();
 
 // Reads the options present in `t` over the defaults in `p`; rejects values the declared ranges
-// do not allow (the runtime validates first, code-built configs may not).
-insd::Status load_ins_params(const toml::table& t, InsParams& p);
+// do not allow (the runtime validates first, code-built configs may not). The vehicle decides the
+// motion models left at "auto" (nhc, course_heading): only a ground vehicle gets them.
+insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, InsParams& p);
 
 }  // namespace insd::ins

@@ -52,8 +52,10 @@ struct InsParams {
   double rest_accel_std_m_s2 = 0.15;
   double rest_accel_shift_m_s2 = 0.05;
   double rest_max_speed_m_s = 0.3;
-  // Non-holonomic constraint (ground vehicles).
+  // Non-holonomic constraint and course-as-heading: ground vehicles only (the adapter resolves the
+  // options' "auto" from the vehicle kind).
   bool nhc = true;
+  bool course_heading = true;
   double nhc_noise_m_s = 0.05;           // sideways
   double nhc_vertical_noise_m_s = 0.05;  // vertical (road slope changes, suspension)
   double nhc_rate_hz = 10.0;

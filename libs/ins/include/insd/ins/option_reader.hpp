@@ -25,6 +25,7 @@ class OptionReader {
   void read(const char* key, double& value);
   void read(const char* key, int& value);
   void read(const char* key, bool& value);
+  void read(const char* key, std::string& value);  // kString / kEnum (checked against its choices)
   void read(const char* key, Eigen::Vector3d& value);
 
   // The first problem met, or ok.
