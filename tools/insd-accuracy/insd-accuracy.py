@@ -10,21 +10,32 @@ also written as JSON (default: <build>/../accuracy.json, i.e. build/accuracy.jso
 
 The nav drives are run a second time with the ekf as a warm start ("ekf warm"): the first run's
 state file (its learnt gyro and accelerometer biases, saved on exit) is loaded by the second, as
-a restart of the same IMU would load it. That row is the like-for-like comparison with reference
-filters that start from the true biases and attitude (NaveGo's does).
+a restart of the same IMU would load it. The second run is another power-up, not the same one: the
+drives' simulated biases are constant, so replaying the same file would hand the filter the very
+biases it saved (nearly its truth). The warm run replays a copy of the drive whose IMU biases are
+redrawn within the turn-on repeatability the ekf assumes for a saved bias (the
+`gyro_bias_seeded_rad_s` and `accel_bias_seeded_m_s2` defaults of `insd --describe ekf`, 1 sigma per
+axis, a fixed pseudo-random draw per data set), as a second power-up of the same IMU would have them.
 
     insd-accuracy --build build/release [--data DIR] [--estimators ekf,complementary]
-                  [--only SUBSTRING] [--json OUT] [--keep]
+                  [--only SUBSTRING] [--json OUT] [--keep] [--check FIGURES.toml]
+
+--check holds the table to the README's headline figures (tests/accuracy/headline.toml, run by
+`make test`): each listed figure must be within its bound, its bound within 15 % of the figure the
+README prints (a guard that guards), and the measurement still that figure (within 5 %), so the
+README, the bounds and the measurement cannot drift apart.
 """
 
 import argparse
 import json
 import os
+import random
 import re
 import shutil
 import subprocess
 import sys
 import tempfile
+import tomllib
 
 DEFAULT_DATA = "@INSD_SHARED_DATA_DIR@"
 DEFAULT_ESTIMATORS = "ekf,complementary"
@@ -73,6 +84,79 @@ def data_seconds(folder):
     return (last - first) * 1e-9
 
 
+def describe_default(insd, plugin, key):
+    """The declared default of one option, from `insd --describe PLUGIN` (one source of truth)."""
+    out = subprocess.run([insd, "--describe", plugin], capture_output=True, text=True).stdout
+    for line in out.splitlines():
+        cells = line.split()
+        if cells and cells[0] == key:
+            for c in cells[1:]:
+                try:
+                    return float(c)
+                except ValueError:
+                    continue
+    sys.exit(f"insd-accuracy: `insd --describe {plugin}` lists no default for {key}")
+
+
+def second_power_up(folder, out_dir, gyro_sigma_rad_s, accel_sigma_m_s2):
+    """A copy of a drive as a second power-up of the same IMU: every IMU sample gets one constant
+    bias change per axis, drawn within the turn-on repeatability (seeded by the data set's name, so
+    the table is reproducible). The other streams and the truth are the same files (links)."""
+    rng = random.Random(os.path.basename(folder))
+    d_gyro = [rng.gauss(0.0, gyro_sigma_rad_s) for _ in range(3)]
+    d_accel = [rng.gauss(0.0, accel_sigma_m_s2) for _ in range(3)]
+    os.makedirs(os.path.join(out_dir, "imu0"), exist_ok=True)
+    for entry in os.listdir(folder):
+        if entry != "imu0":
+            os.symlink(os.path.join(folder, entry), os.path.join(out_dir, entry))
+    with open(os.path.join(folder, "imu0", "data.csv")) as src, \
+         open(os.path.join(out_dir, "imu0", "data.csv"), "w") as dst:
+        for line in src:
+            if line.startswith("#") or not line.strip():
+                dst.write(line)
+                continue
+            c = line.rstrip("\n").split(",")
+            v = [float(x) for x in c[1:7]]
+            v = [v[i] + d_gyro[i] for i in range(3)] + [v[3 + i] + d_accel[i] for i in range(3)]
+            dst.write(c[0] + "," + ",".join(f"{x:.9g}" for x in v) + "\n")
+    return d_gyro, d_accel
+
+
+# A bound may sit at most this far above the figure the README prints.
+MAX_BOUND_MARGIN = 0.15
+
+
+def check_figures(path, rows, means):
+    """Problems (strings) of the measured table against the headline figures in `path`: each
+    figure's `measured` is what the README prints (rounded there), `bound` what the test allows."""
+    with open(path, "rb") as f:
+        figures = tomllib.load(f).get("figure", [])
+    if not figures:
+        return [f"{path}: no [[figure]] entries"]
+    problems = []
+    for fig in figures:
+        name = f"{fig['dataset']} {fig['estimator']} {fig['metric']}"
+        recorded, bound = float(fig["measured"]), float(fig["bound"])
+        if fig["dataset"] == "broad/mean":
+            row = next((m for m in means if m["estimator"] == fig["estimator"]), None)
+        else:
+            row = next((r for r in rows if r["dataset"] == fig["dataset"] and r["estimator"] == fig["estimator"]), None)
+        if row is None or "error" in row or row.get(fig["metric"]) is None:
+            problems.append(f"{name}: not measured" + (f" ({row['error']})" if row and "error" in row else ""))
+            continue
+        value = row[fig["metric"]]
+        if bound > recorded * (1 + MAX_BOUND_MARGIN) + 1e-9:
+            problems.append(f"{name}: bound {bound} is more than {MAX_BOUND_MARGIN:.0%} above the figure {recorded}")
+        if value > bound:
+            problems.append(f"{name}: measured {value:.4f} exceeds its bound {bound} (README {recorded})")
+        elif abs(value - recorded) > max(0.005, 0.05 * recorded):
+            problems.append(f"{name}: measured {value:.4f}, but the README's figure is {recorded}: "
+                            f"update README.md and {os.path.basename(path)} together")
+        else:
+            print(f"  ok  {name}: {value:.4f} (README {recorded}, bound {bound})")
+    return problems
+
+
 def config_text(dataset, estimator, recording, state_file=""):
     state = f'state_file = "{state_file}"\n' if state_file else ""
     return f"""# generated by insd-accuracy
@@ -119,6 +203,7 @@ def main():
     ap.add_argument("--only", default="", help="only data sets whose name contains this")
     ap.add_argument("--json", default="", help="where to write the table as JSON")
     ap.add_argument("--keep", action="store_true", help="keep the recordings and logs")
+    ap.add_argument("--check", default="", help="headline figures (TOML) the table must hold")
     args = ap.parse_args()
 
     build = os.path.abspath(args.build)
@@ -156,23 +241,39 @@ def main():
     os.environ.update(env)
     published = published_broad(args.data)
     rows, failures = [], 0
+    repeatability = None
     for group, name, folder in datasets:
         seconds = data_seconds(folder)
         runs = [(est, "") for est in estimators]
+        replayed = folder
         if group == "nav" and "ekf" in estimators:
             runs.append(("ekf", "warm"))  # after the cold ekf run, which saved the state file
+            # The state file is bound to its IMU source (the replay's path, as a device's), so
+            # every run of this drive replays one path: the drive itself, then its second power-up.
+            replayed = os.path.join(work, f"{group}_{name}_imu")
+            os.symlink(folder, replayed)
         for est, variant in runs:
             tag = f"{group}_{name}_{est}"
             rec = os.path.join(work, tag + ("_" + variant if variant else ""))
             cfg = rec + ".toml"
             log = rec + ".log"
             state = os.path.join(work, tag + ".state") if group == "nav" and est == "ekf" else ""
+            power_up = None
+            if variant == "warm":
+                if repeatability is None:
+                    repeatability = (describe_default(insd, "ekf", "gyro_bias_seeded_rad_s"),
+                                     describe_default(insd, "ekf", "accel_bias_seeded_m_s2"))
+                os.remove(replayed)  # the link to the drive: the same IMU, powered up again
+                d_gyro, d_accel = second_power_up(folder, replayed, *repeatability)
+                power_up = {"gyro_bias_change_rad_s": d_gyro, "accel_bias_change_m_s2": d_accel}
             with open(cfg, "w") as f:
-                f.write(config_text(folder, est, rec, state))
+                f.write(config_text(replayed, est, rec, state))
             rc, cpu_s = run_insd(insd, cfg, log)
             label = f"{est} {variant}" if variant else est
             row = {"dataset": f"{group}/{name}", "group": group, "estimator": label, "data_s": round(seconds, 3),
                    "cpu_s": round(cpu_s, 3), "cpu_per_data_s": round(cpu_s / seconds, 5) if seconds > 0 else None}
+            if power_up:
+                row["second_power_up"] = power_up
             warm_but_cold = False
             if variant == "warm" and rc == 0:
                 with open(log) as f:
@@ -249,6 +350,9 @@ def main():
                   f"{fmt(p['vqf_inclination'])}")
             print(f"{'  published Madgwick (best single parameter set)':<61} {fmt(p['madgwick_total'])}")
             print(f"{'  published Mahony (best single parameter set)':<61} {fmt(p['mahony_total'])}")
+    if repeatability:
+        print(f"\n'ekf warm': a second power-up from the first run's state file, IMU biases redrawn "
+              f"(1 sigma {repeatability[0]} rad/s gyro, {repeatability[1]} m/s^2 accelerometer per axis)")
     if skipped:
         print(f"\nskipped estimators (plugin not built): {', '.join(skipped)}")
 
@@ -260,6 +364,13 @@ def main():
         print(f"recordings and logs kept in {work}")
     else:
         shutil.rmtree(work, ignore_errors=True)
+    if args.check:
+        print(f"\nheadline figures ({args.check}):")
+        problems = check_figures(args.check, rows, means)
+        for p in problems:
+            print(f"  FAIL {p}")
+        if problems:
+            return 1
     return 1 if failures else 0
 
 

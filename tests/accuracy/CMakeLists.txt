@@ -1,0 +1,14 @@
+# The README's headline accuracy figures, held through the whole service: insd-accuracy replays
+# every data set (replay -> estimator -> recorder -> insd-eval) and checks headline.toml (each
+# figure within its bound, each bound within 15 % of the README's figure, the README's figure what
+# was measured). Host builds only: under qemu-aarch64 the replays take tens of minutes and add
+# nothing the host run does not check (the arm64 unit tests cover the same code).
+if(INSD_CONCURRENCY_ONLY OR CMAKE_CROSSCOMPILING)
+  return()
+endif()
+find_package(Python3 3.11 REQUIRED COMPONENTS Interpreter)  # tomllib
+add_test(NAME accuracy_headline
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_BINARY_DIR}/bin/insd-accuracy --build ${CMAKE_BINARY_DIR}
+                 --check ${CMAKE_CURRENT_SOURCE_DIR}/headline.toml --json ${CMAKE_BINARY_DIR}/accuracy-check.json)
+set_tests_properties(accuracy_headline PROPERTIES TIMEOUT 1500 LABELS accuracy
+                     ENVIRONMENT "INSD_DATA_DIR=${INSD_SHARED_DATA_DIR}")
