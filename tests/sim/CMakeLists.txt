@@ -1,8 +1,13 @@
 insd_add_test(test_sim
   SOURCES sim_run_test.cpp sim_kinematics_test.cpp sim_sensors_test.cpp sim_options_test.cpp
           sim_allocation_test.cpp counting_new.cpp
+          multirotor_truth_test.cpp multirotor_sensors_test.cpp baro_model_test.cpp
   LIBS insd_sim insd_navmath ${CMAKE_DL_LIBS}
   TIMEOUT 300)
+if(TARGET test_sim)
+  # The multirotor tests fly the shipped config (tests/sim/multirotor_fixture.hpp).
+  target_compile_definitions(test_sim PRIVATE INSD_SIM_UAV_CONFIG="${CMAKE_SOURCE_DIR}/config/sim-uav.toml")
+endif()
 if(TARGET test_sim AND TARGET insd_plugin_sim)
   add_dependencies(test_sim insd_plugin_sim)
 endif()

@@ -72,22 +72,31 @@ inline toml::table parse_options(const std::string& text) {
   return out;
 }
 
-// Configures `sim` from option lines as the runtime would.
-inline Status configure(SimSource& sim, const std::string& toml_text) {
-  const toml::table options = parse_options(toml_text);
+// Configures `sim` from an option table as the runtime would.
+inline Status configure_table(SimSource& sim, const toml::table& options) {
   const PluginConfig config{options, "source[0] sim", "", SiteInfo{}};
   return sim.configure(config);
 }
 
-// A sim run in lockstep ("max") mode with the given extra options; returns all records.
-inline std::vector<SensorRecord> run_max(const std::string& extra_toml) {
+// Configures `sim` from option lines as the runtime would.
+inline Status configure(SimSource& sim, const std::string& toml_text) {
+  return configure_table(sim, parse_options(toml_text));
+}
+
+// A sim run in lockstep mode (the table says speed = "max") of the given options; all records.
+inline std::vector<SensorRecord> run_table(const toml::table& options) {
   SimSource sim;
-  const Status st = configure(sim, "speed = \"max\"\n" + extra_toml);
+  const Status st = configure_table(sim, options);
   EXPECT_TRUE(st.is_ok()) << st.message();
   CollectingContext ctx(true);
   const Status r = sim.run(ctx);
   EXPECT_TRUE(r.is_ok()) << r.message();
   return std::move(ctx.records);
+}
+
+// A sim run in lockstep ("max") mode with the given extra options; returns all records.
+inline std::vector<SensorRecord> run_max(const std::string& extra_toml) {
+  return run_table(parse_options("speed = \"max\"\n" + extra_toml));
 }
 
 // Options that switch off every random error except the ones a test turns back on.

@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "insd/options.hpp"
+#include "insd/plugin.hpp"
 
 namespace insd::sim {
 
@@ -33,5 +34,20 @@ class OptionReader {
 
 // A number from a node that holds an integer or a float (NaN otherwise).
 double as_number(const toml::node* n);
+
+// Calls parse(table, where) for each table of the array option `name` (where = "name[i]: ", for
+// messages); stops at the first error.
+template <typename Parse>
+Status for_each_table(const toml::node* node, const std::string& name, Parse&& parse) {
+  const toml::array* tables = node != nullptr ? node->as_array() : nullptr;
+  if (tables == nullptr) return Status::error(name + ": expected an array of segment tables");
+  for (std::size_t i = 0; i < tables->size(); ++i) {
+    const std::string where = name + "[" + std::to_string(i) + "]: ";
+    const toml::table* t = tables->get(i)->as_table();
+    if (t == nullptr) return Status::error(where + "expected a table");
+    if (Status st = parse(*t, where); !st) return st;
+  }
+  return Status::ok();
+}
 
 }  // namespace insd::sim

@@ -9,13 +9,14 @@
 #include <string>
 
 #include "insd/navmath/angles.hpp"
-#include "insd/nmea/fix_assembler.hpp"
-#include "insd/sim/nmea_writer.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "insd/sim/sim_options.hpp"
 #include "insd/sim/truth_model.hpp"
 #include "insd/sim/utc.hpp"
+#include "gnss_emitter.hpp"
 #include "option_reader.hpp"
+#include "run_helpers.hpp"
+#include "sample_clock.hpp"
 
 namespace insd::sim {
 
@@ -24,13 +25,9 @@ namespace {
 constexpr double kStandardGravity_m_s2 = 9.80665;  // the datasheets' "g"
 
 Status parse_course(const toml::node* node, std::vector<Segment>& out) {
-  const toml::array* segments = node != nullptr ? node->as_array() : nullptr;
-  if (segments == nullptr) return Status::error("course: expected an array of segment tables");
   out.clear();
-  for (std::size_t i = 0; i < segments->size(); ++i) {
-    const std::string where = "course[" + std::to_string(i) + "]: ";
-    const toml::table* t = segments->get(i)->as_table();
-    if (t == nullptr) return Status::error(where + "expected a table");
+  return for_each_table(node, "course", [&out](const toml::table& table, const std::string& where) {
+    const toml::table* t = &table;
     Segment s;
     const std::string kind = (*t)["kind"].value_or(std::string{});
     if (kind == "straight") s.kind = SegmentKind::kStraight;
@@ -55,32 +52,9 @@ Status parse_course(const toml::node* node, std::vector<Segment>& out) {
       s.pitch_rad = navmath::deg_to_rad(p);
     }
     out.push_back(s);
-  }
-  return Status::ok();
+    return Status::ok();
+  });
 }
-
-// An independent, reproducible random stream per sensor, so changing one sensor's rate or
-// options leaves the others' noise unchanged.
-std::mt19937_64 stream(std::uint64_t seed, std::uint64_t which) {
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
-                    static_cast<std::uint32_t>(which)};
-  return std::mt19937_64(seq);
-}
-
-// Time of the k-th sample of a stream at rate_hz from t0_ns, without accumulated rounding.
-std::int64_t sample_time_ns(std::int64_t t0_ns, std::uint64_t k, double rate_hz) {
-  return t0_ns + std::llround(static_cast<double>(k) * 1e9 / rate_hz);
-}
-
-void sleep_until(std::int64_t t_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
-}
-
-Vec3 to_arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }
 
 }  // namespace
 
@@ -170,6 +144,11 @@ Status SimSource::configure(const PluginConfig& config) {
   s.gps.satellites = static_cast<std::uint8_t>(std::clamp<std::int64_t>(o.integer("gps_satellites"), 0, 255));
   s.gps.geoid_separation_m = o.number("geoid_separation_m");
 
+  s.multirotor = o.string("vehicle") == "multirotor";
+  if (s.multirotor) {
+    if (Status st = configure_multirotor(o, keep, s.uav, flight_); !st) return st;
+  }
+
   for (double v : {s.origin_lat_deg, s.origin_lon_deg, s.origin_alt_m, s.initial_heading_rad,
                    s.max_accel_m_s2, s.ramp_s, s.gps_first_fix_s, s.gyro.noise_std, s.accel.noise_std,
                    s.mag.noise_std, s.gps.horizontal_sigma_m, s.gps.correlation_time_s,
@@ -201,7 +180,20 @@ std::int64_t SimSource::end_time_ns() const {
   return std::llround(d * 1e9);
 }
 
+bool SimSource::push_fix(SourceContext& ctx, NmeaRoundTrip& nmea, GnssFix& f, std::int64_t t,
+                         std::int64_t t_ns) const {
+  f.t_ns = t_ns;
+  f.utc_ns = settings_.start_utc_ns + t;
+  f.source_id = ctx.source_id();
+  if (settings_.gps_via_nmea && !nmea.pass(f, settings_.gps.geoid_separation_m, t_ns)) {
+    ctx.count_malformed();  // our own sentences refused: a bug, counted, never pushed
+    return true;
+  }
+  return ctx.push(SensorRecord::of(f)) || !ctx.lockstep();
+}
+
 Status SimSource::run(SourceContext& ctx) {
+  if (settings_.multirotor) return run_multirotor(ctx);
   const SimSettings& s = settings_;
   const navmath::wgs84::Geodetic origin{navmath::deg_to_rad(s.origin_lat_deg),
                                         navmath::deg_to_rad(s.origin_lon_deg), s.origin_alt_m};
@@ -212,105 +204,42 @@ Status SimSource::run(SourceContext& ctx) {
   TriadErrorModel gyro(s.gyro, gyro_rng), accel(s.accel, accel_rng), mag(s.mag, mag_rng);
   GpsModel gps(s.gps, origin, gps_rng);
   const Eigen::Matrix3d soft_iron_distortion = s.mag_soft_iron.inverse();
-  nmea::FixAssembler::Options nmea_options;
-  nmea_options.source_id = ctx.source_id();
-  nmea_options.rollover_pivot_utc_ns = 0;  // simulated dates are real dates: never roll them over
-  nmea::FixAssembler assembler(nmea_options);
-  char sentence[kNmeaMaxLen];
+  NmeaRoundTrip nmea(ctx.source_id());
 
   const std::uint16_t id = ctx.source_id();
-  const std::int64_t end_ns = end_time_ns();
-  const std::int64_t gps_t0_ns = std::llround(s.gps_first_fix_s * 1e9);
-  constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
-  // Real time: start one IMU period from now, so the first record is not already late.
-  const std::int64_t base_ns =
-      s.max_speed ? kLockstepBase_ns : ctx.now_ns() + std::llround(1e9 / s.imu_rate_hz);
-
-  std::uint64_t k_imu = 0, k_mag = 0, k_gps = 0;
-  std::int64_t next_imu = 0, next_mag = s.mag_enabled ? 0 : kNever,
-               next_gps = s.gps_enabled ? gps_t0_ns : kNever;
-  std::int64_t last_gps = gps_t0_ns;
   const double imu_dt_s = 1.0 / s.imu_rate_hz, mag_dt_s = 1.0 / s.mag_rate_hz;
+  SampleClock clock(s, end_time_ns(), ctx);
 
   // Lockstep: push() returns false only when the service stops, so the run ends there.
   // Real time: false means the ring was full and the runtime counted the drop; carry on.
   auto push = [&](const SensorRecord& r) { return ctx.push(r) || !ctx.lockstep(); };
 
-  while (!ctx.stop_requested()) {
-    const std::int64_t t = std::min({next_imu, next_mag, next_gps});
-    if (t >= end_ns) break;
-    if (!s.max_speed) {
-      const double release = static_cast<double>(t) / s.speed;
-      sleep_until(base_ns + std::llround(release));
-      if (ctx.stop_requested()) break;
-    }
-    const std::int64_t t_ns = base_ns + t;
+  std::int64_t t = 0;
+  while (clock.next(ctx, t)) {
+    const std::int64_t t_ns = clock.stamp_ns(t);
     truth.advance_to(static_cast<double>(t) * 1e-9);
     const TruthSample ts = truth.sample();
 
-    if (t == next_imu) {
-      Truth tr;
-      tr.t_ns = t_ns;
-      tr.q_nb = navmath::to_array(ts.q_nb);
-      tr.p_ned_m = to_arr(ts.p_ned_m);
-      tr.v_ned_m_s = to_arr(ts.v_ned_m_s);
-      tr.flags = kTruthHasAttitude | kTruthHasPosition | kTruthHasVelocity |
-                 (ts.moving ? kTruthMoving : 0);
-      tr.source_id = id;
-      if (!push(SensorRecord::of(tr))) return Status::ok();
-
-      ImuSample imu;
-      imu.t_ns = t_ns;
-      bool gyro_sat = false, accel_sat = false;
-      imu.gyro_rad_s = to_arr(gyro.apply(ts.gyro_rad_s, imu_dt_s, gyro_rng, gyro_sat));
-      imu.accel_m_s2 = to_arr(accel.apply(ts.accel_m_s2, imu_dt_s, accel_rng, accel_sat));
-      imu.counter = static_cast<std::uint32_t>(k_imu);
-      imu.source_id = id;
-      imu.flags = static_cast<std::uint16_t>(kImuGyroValid | kImuAccelValid |
-                                             (gyro_sat ? kImuGyroSaturated : 0) |
-                                             (accel_sat ? kImuAccelSaturated : 0));
-      if (!push(SensorRecord::of(imu))) return Status::ok();
-      next_imu = sample_time_ns(0, ++k_imu, s.imu_rate_hz);
-    }
-    if (t == next_mag) {
-      MagSample m;
-      m.t_ns = t_ns;
-      bool sat = false;
-      const Eigen::Vector3d raw = soft_iron_distortion * ts.mag_uT + s.mag_hard_iron_uT;
-      m.mag_uT = to_arr(mag.apply(raw, mag_dt_s, mag_rng, sat));
-      m.counter = static_cast<std::uint32_t>(k_mag);
-      m.source_id = id;
-      m.flags = static_cast<std::uint16_t>(kMagValid | (sat ? kMagSaturated : 0));
-      if (!push(SensorRecord::of(m))) return Status::ok();
-      next_mag = sample_time_ns(0, ++k_mag, s.mag_rate_hz);
-    }
-    if (t == next_gps) {
-      GnssFix f = gps.fix(ts.p_ned_m, ts.v_ned_m_s, static_cast<double>(t - last_gps) * 1e-9, gps_rng);
-      f.t_ns = t_ns;
-      f.utc_ns = s.start_utc_ns + t;
-      f.source_id = id;
-      bool have_fix = true;
-      if (s.gps_via_nmea) {
-        // Through the real parser: what reaches the estimator is what a receiver's text gives.
-        const NmeaEpoch epoch{f.utc_ns, f.lat_deg, f.lon_deg, f.alt_msl_m,
-                              s.gps.geoid_separation_m, f.speed_m_s, f.course_deg, f.hdop,
-                              f.satellites};
-        std::optional<GnssFix> decoded;
-        for (auto* format : {&format_gga, &format_rmc}) {
-          const std::size_t n = format(epoch, sentence);
-          if (auto out = assembler.feed(std::string_view(sentence, n), t_ns)) decoded = out;
-        }
-        if (auto out = assembler.poll(t_ns, true)) decoded = out;  // the epoch is complete
-        if (decoded) {
-          f = *decoded;
-        } else {
-          ctx.count_malformed();  // our own sentences refused: a bug, counted, never pushed
-        }
-        have_fix = decoded.has_value();
+    if (clock.imu_due(t)) {
+      if (!push(SensorRecord::of(truth_record(t_ns, ts.q_nb, ts.p_ned_m, ts.v_ned_m_s, ts.moving, id)))) {
+        return Status::ok();
       }
-      if (have_fix && !push(SensorRecord::of(f))) return Status::ok();
-      last_gps = t;
-      next_gps = sample_time_ns(gps_t0_ns, ++k_gps, s.gps_rate_hz);
+      const ImuSample imu = imu_record(t_ns, clock.imu_index(), id, ts.gyro_rad_s, ts.accel_m_s2, imu_dt_s,
+                                       gyro, gyro_rng, accel, accel_rng);
+      if (!push(SensorRecord::of(imu))) return Status::ok();
+      clock.imu_done();
+    }
+    if (clock.mag_due(t)) {
+      const Eigen::Vector3d raw = soft_iron_distortion * ts.mag_uT + s.mag_hard_iron_uT;
+      if (!push(SensorRecord::of(mag_record(t_ns, clock.mag_index(), id, raw, mag_dt_s, mag, mag_rng)))) {
+        return Status::ok();
+      }
+      clock.mag_done();
+    }
+    if (clock.gps_due(t)) {
+      GnssFix f = gps.fix(ts.p_ned_m, ts.v_ned_m_s, clock.since_last_fix_s(t), gps_rng);
+      if (!push_fix(ctx, nmea, f, t, t_ns)) return Status::ok();
+      clock.gps_done(t, true);
     }
   }
   return Status::ok();

@@ -4,6 +4,7 @@
 
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
+#include "rk4_heading_position.hpp"
 
 namespace insd::sim {
 
@@ -32,25 +33,9 @@ void TruthModel::derivative(double t_s, double yaw_rad, double& d_yaw,
   d_p = m.speed_m_s * travel_direction(m.pitch_rad, yaw_rad);
 }
 
-void TruthModel::rk4_step(double h) {
-  double k1y, k2y, k3y, k4y;
-  Eigen::Vector3d k1p, k2p, k3p, k4p;
-  derivative(t_s_, yaw_rad_, k1y, k1p);
-  derivative(t_s_ + 0.5 * h, yaw_rad_ + 0.5 * h * k1y, k2y, k2p);
-  derivative(t_s_ + 0.5 * h, yaw_rad_ + 0.5 * h * k2y, k3y, k3p);
-  derivative(t_s_ + h, yaw_rad_ + h * k3y, k4y, k4p);
-  yaw_rad_ += h / 6.0 * (k1y + 2.0 * k2y + 2.0 * k3y + k4y);
-  p_ned_m_ += h / 6.0 * (k1p + 2.0 * k2p + 2.0 * k3p + k4p);
-  t_s_ += h;
-}
-
 void TruthModel::advance_to(double t_s) {
-  const double span = t_s - t_s_;
-  if (!(span > 0.0)) return;
-  const int steps = static_cast<int>(std::ceil(span / kMaxStep_s - 1e-9));
-  const double h = span / steps;
-  for (int i = 0; i < steps; ++i) rk4_step(h);
-  t_s_ = t_s;  // no drift from summing h
+  rk4_advance(t_s_, t_s, kMaxStep_s, yaw_rad_, p_ned_m_,
+              [this](double t, double yaw, double& d_yaw, Eigen::Vector3d& d_p) { derivative(t, yaw, d_yaw, d_p); });
 }
 
 TruthSample TruthModel::sample() const {

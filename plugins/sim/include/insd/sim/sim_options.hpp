@@ -11,6 +11,7 @@
 #include <iterator>
 
 #include "insd/options.hpp"
+#include "insd/sim/multirotor_options.hpp"
 
 namespace insd::sim {
 
@@ -187,6 +188,67 @@ inline constexpr OptionSpec kSimOptions[] = {
     {.key = "geoid_separation_m", .type = OptionType::kFloat, .default_toml = "27.0",
      .meaning = "ellipsoid height minus MSL height (m) for the GGA altitude; ~EGM96 at Quito",
      .min = -120.0, .max = 120.0},
+    // --- vehicle choice; the keys below apply to the multirotor only (the robot ignores them)
+    {.key = "vehicle", .type = OptionType::kEnum, .default_toml = "\"robot\"",
+     .meaning = "the simulated vehicle: \"robot\" (the seed's six-wheeled robot driving `course`) "
+                "or \"multirotor\" (a quadcopter flying `flight`, plugins/sim/README.md)",
+     .choices = "robot|multirotor"},
+    {.key = "flight", .type = OptionType::kTableArray, .default_toml = kDefaultFlightToml,
+     .meaning = "multirotor: the flight plan, segments {kind = takeoff|hover|yaw|leg|land, "
+                "duration_s, height_m, yaw_deg, forward_m_s, right_m_s, climb_m, yaw_rate_deg_s}; "
+                "not looped: after it the vehicle sits on the ground",
+     .children = kFlightSegmentOptions, .n_children = std::size(kFlightSegmentOptions)},
+    {.key = "drag_coefficient_1_s", .type = OptionType::kFloat, .default_toml = "0.3",
+     .meaning = "multirotor: rotor drag k, body-horizontal specific force -k (v_b - R^T w) "
+                "(1/s); small multirotors 0.1-0.5",
+     .min = 0.0, .max = 5.0},
+    {.key = "wind_ned_m_s", .type = OptionType::kFloatArray, .default_toml = "[0.0, 0.0, 0.0]",
+     .meaning = "multirotor: mean wind (m/s, NED, the direction it blows TO)", .min = -30.0,
+     .max = 30.0, .length = 3},
+    {.key = "gust_sigma_m_s", .type = OptionType::kFloatArray, .default_toml = "[0.0, 0.0, 0.0]",
+     .meaning = "multirotor: gust 1-sigma per NED axis (m/s), a second-order Gauss-Markov process",
+     .min = 0.0, .max = 20.0, .length = 3},
+    {.key = "gust_time_s", .type = OptionType::kFloat, .default_toml = "3.0",
+     .meaning = "multirotor: correlation time of each of the gust's two lags (s)", .min = 0.05,
+     .max = 3600.0},
+    {.key = "wind_ground_layer_m", .type = OptionType::kFloat, .default_toml = "3.0",
+     .meaning = "multirotor: the wind ramps in over this height above the take-off point (m): no "
+                "wind on the ground, so lift-off is smooth; 0 = full wind down to the ground",
+     .min = 0.0, .max = 100.0},
+    {.key = "rotor_hz_hover", .type = OptionType::kFloat, .default_toml = "140.0",
+     .meaning = "multirotor: rotor rotation frequency in hover (Hz), ~sqrt(thrust) elsewhere; "
+                "8400 rpm, a 5-inch quad",
+     .min = 1.0, .max = 1000.0},
+    {.key = "vibration_accel_rms_m_s2", .type = OptionType::kFloatArray,
+     .default_toml = "[0.0, 0.0, 0.0]",
+     .meaning = "multirotor: rms of the rotor-frequency accelerometer vibration per body axis at "
+                "hover (m/s^2), times the thrust ratio; soft-mounted small quads 1-3",
+     .min = 0.0, .max = 100.0, .length = 3},
+    {.key = "vibration_gyro_rms_deg_s", .type = OptionType::kFloatArray,
+     .default_toml = "[0.0, 0.0, 0.0]",
+     .meaning = "multirotor: rms of the rotor-frequency gyro vibration per body axis at hover "
+                "(deg/s), times the thrust ratio; small quads 1-3 (0.02-0.05 rad/s)",
+     .min = 0.0, .max = 100.0, .length = 3},
+    {.key = "vibration_accel_noise_m_s2", .type = OptionType::kFloat, .default_toml = "0.0",
+     .meaning = "multirotor: broadband accelerometer vibration, per-sample 1-sigma at hover (m/s^2)",
+     .min = 0.0, .max = 100.0},
+    {.key = "vibration_gyro_noise_deg_s", .type = OptionType::kFloat, .default_toml = "0.0",
+     .meaning = "multirotor: broadband gyro vibration, per-sample 1-sigma at hover (deg/s)",
+     .min = 0.0, .max = 100.0},
+    {.key = "motor_field_uT", .type = OptionType::kFloatArray, .default_toml = "[0.0, 0.0, 0.0]",
+     .meaning = "multirotor: the motor currents' field at the magnetometer at hover (uT, body "
+                "FRD), times the thrust ratio; a few uT on a small quad",
+     .min = -100.0, .max = 100.0, .length = 3},
+    {.key = "gps_white_noise_m", .type = OptionType::kFloat, .default_toml = "0.0",
+     .meaning = "multirotor: white horizontal position noise per fix and axis (m), on top of the "
+                "Gauss-Markov part (gps_pos_noise_m, gps_pos_corr_time_s)",
+     .min = 0.0, .max = 100.0},
+    {.key = "gps_alt_white_noise_m", .type = OptionType::kFloat, .default_toml = "0.0",
+     .meaning = "multirotor: white vertical position noise per fix (m)", .min = 0.0, .max = 100.0},
+    {.key = "gps_outages", .type = OptionType::kPairArray, .default_toml = "[]",
+     .meaning = "multirotor: GNSS outages, [[start_s, end_s], ...] in simulated time: no fix is "
+                "sent inside a window (the receiver's error process runs on)",
+     .min = 0.0, .max = 1e7},
 };
 
 }  // namespace insd::sim

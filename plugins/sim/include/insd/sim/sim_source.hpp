@@ -19,7 +19,9 @@
 
 #include "insd/plugin.hpp"
 #include "insd/sim/course.hpp"
+#include "insd/sim/flight_plan.hpp"
 #include "insd/sim/gps_model.hpp"
+#include "insd/sim/multirotor_settings.hpp"
 #include "insd/sim/sensor_errors.hpp"
 
 namespace insd::sim {
@@ -43,7 +45,12 @@ struct SimSettings {
   Eigen::Vector3d mag_hard_iron_uT = Eigen::Vector3d::Zero();
   Eigen::Matrix3d mag_soft_iron = Eigen::Matrix3d::Identity();  // calibration matrix S
   GpsParams gps{};
+  bool multirotor = false;  // vehicle = "multirotor": fly `flight` instead of driving `course`
+  MultirotorSettings uav{};
 };
+
+class OptionReader;
+class NmeaRoundTrip;
 
 class SimSource final : public Source {
  public:
@@ -61,8 +68,17 @@ class SimSource final : public Source {
   static constexpr double kDefaultMaxDuration_s = 300.0;
 
  private:
+  // multirotor_source.cpp: the multirotor's options and run loop.
+  static Status configure_multirotor(const OptionReader& o, double keep, MultirotorSettings& uav,
+                                     FlightPlan& plan);
+  Status run_multirotor(SourceContext& ctx);
+  // Stamps a fix at simulated time t, passes it through NMEA when configured, pushes it; false
+  // when the run must end (lockstep stopping).
+  bool push_fix(SourceContext& ctx, NmeaRoundTrip& nmea, GnssFix& f, std::int64_t t, std::int64_t t_ns) const;
+
   SimSettings settings_{};
   Course course_{};
+  FlightPlan flight_{};
 };
 
 }  // namespace insd::sim

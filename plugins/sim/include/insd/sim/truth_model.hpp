@@ -47,7 +47,6 @@ class TruthModel {
   static constexpr double kMaxStep_s = 0.01;
 
  private:
-  void rk4_step(double h_s);
   // d/dt of (yaw, p_ned) at time t for the given yaw.
   void derivative(double t_s, double yaw_rad, double& d_yaw, Eigen::Vector3d& d_p) const;
 

@@ -1,0 +1,29 @@
+// The multirotor's part of the sim source's settings (read by configure_multirotor()).
+#pragma once
+
+#include <utility>
+#include <vector>
+
+#include "insd/sim/flight_plan.hpp"
+#include "insd/sim/rotor_effects.hpp"
+#include "insd/sim/wind_model.hpp"
+
+namespace insd::sim {
+
+struct MultirotorSettings {
+  std::vector<FlightSegment> segments;
+  double drag_1_s = 0.3;
+  WindParams wind{};
+  RotorEffectParams rotor{};
+  double gps_white_m = 0.0, gps_alt_white_m = 0.0;
+  std::vector<std::pair<double, double>> gps_outages_s;  // [start, end) in simulated time
+
+  bool in_outage(double t_s) const {
+    for (const auto& [start, end] : gps_outages_s) {
+      if (t_s >= start && t_s < end) return true;
+    }
+    return false;
+  }
+};
+
+}  // namespace insd::sim
