@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "counting_new.hpp"
+#include "multirotor_fixture.hpp"
 #include "sim_fixture.hpp"
 
 namespace insd::sim {
@@ -19,9 +20,10 @@ class CountingContext final : public testing::CollectingContext {
   std::size_t pushed = 0;
 };
 
-std::size_t allocations_of_run(const std::string& options, std::size_t& pushed) {
+std::size_t allocations_of_run(const std::string& options, std::size_t& pushed, bool multirotor = false) {
   SimSource sim;
-  EXPECT_TRUE(testing::configure(sim, "speed = \"max\"\n" + options).is_ok());
+  EXPECT_TRUE((multirotor ? testing::configure_uav(sim, options)
+                          : testing::configure(sim, "speed = \"max\"\n" + options)).is_ok());
   CountingContext ctx;
   const std::size_t before = testing::allocation_count();
   EXPECT_TRUE(sim.run(ctx).is_ok());
@@ -39,6 +41,17 @@ TEST(SimSource, RunAllocatesNothingPerSample) {
     EXPECT_EQ(long_run, short_run);
     EXPECT_GT(short_run, 0u);  // the counter is live: setting up a run does allocate (seed_seq)
   }
+}
+
+TEST(SimSource, MultirotorRunAllocatesNothingPerSample) {
+  // config/sim-uav.toml: GNSS through NMEA, gusts, vibration, motor field; plus an outage.
+  std::size_t short_pushed = 0, long_pushed = 0;
+  const std::string outage = "gps_outages = [[0.5, 0.7], [10.0, 12.0]]\n";
+  const std::size_t short_run = allocations_of_run(outage + "duration_s = 1.0\n", short_pushed, true);
+  const std::size_t long_run = allocations_of_run(outage + "duration_s = 30.0\n", long_pushed, true);
+  EXPECT_GT(long_pushed, 20 * short_pushed);
+  EXPECT_EQ(long_run, short_run);
+  EXPECT_GT(short_run, 0u);
 }
 
 }  // namespace
