@@ -3,6 +3,6 @@
 #include "insd/sim/sim_source.hpp"
 
 INSD_REGISTER_PLUGIN(kSource, insd::sim::SimSource, "sim", "1.0",
-                     "simulated six-wheeled ground robot (the seed's platform) with IMU, "
-                     "magnetometer, GPS and truth",
+                     "simulated six-wheeled ground robot (the seed's platform) or multirotor, "
+                     "with IMU, magnetometer, GPS and truth",
                      insd::sim::kSimOptions)

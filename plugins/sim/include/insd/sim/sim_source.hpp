@@ -1,6 +1,8 @@
 // The "sim" source: a simulated six-wheeled ground robot (the seed paper's test platform) driving
 // a looped course, with its IMU (ITG-3200 + ADXL345, 100 Hz), magnetometer (LSM303DLM) and GPS
 // (LS20031, 5 Hz), plus a Truth record for every IMU sample so sinks can score estimators live.
+// With vehicle = "multirotor" it flies a quadcopter's flight plan instead (multirotor_truth.hpp,
+// multirotor_source.cpp), with its rotors' vibration and field and a wandering GNSS error.
 //
 // run() pushes records in timestamp order; at one instant Truth comes first, then IMU, mag, GNSS
 // (so a sink holds the truth of a sample before any estimate that includes it).
