@@ -35,8 +35,14 @@ Paired clean_run(const std::string& overrides) {
   return p;
 }
 
-Eigen::Vector3d gravity_at(const Truth& t) {
-  return {0.0, 0.0, navmath::wgs84::normal_gravity_m_s2(kLat, kOriginAlt - t.p_ned_m[2])};
+const navmath::wgs84::Geodetic kOrigin{kLat, navmath::deg_to_rad(8.5077), kOriginAlt};
+
+Eigen::Vector3d gravity_at(const Truth& t) { return gravity_ned_m_s2(kOrigin, to_eigen(t.p_ned_m)); }
+
+// What the accelerometer measures, in NED, for acceleration a (relative to the Earth) at t:
+// the inertial acceleration a + 2 w_ie x v minus gravity.
+Eigen::Vector3d specific_force_ned(const Truth& t, const Eigen::Vector3d& a) {
+  return a + 2.0 * navmath::wgs84::earth_rate_ned(kLat).cross(to_eigen(t.v_ned_m_s)) - gravity_at(t);
 }
 
 // A steady-state flight in a constant wind (no gusts): 20 m up, 30 s forwards at 6 m/s, 20 s
@@ -88,11 +94,10 @@ TEST(MultirotorTruth, AccelerometerReadsSpecificForceOverTheWholeFlight) {
   for (std::size_t k = 1; k + 1 < run.truth.size(); ++k) {
     const Eigen::Vector3d dv_dt =
         (to_eigen(run.truth[k + 1].v_ned_m_s) - to_eigen(run.truth[k - 1].v_ned_m_s)) / (2.0 * kImuDt);
-    const Eigen::Vector3d a =
-        to_eigen(run.truth[k].q_nb) * to_eigen(run.imu[k].accel_m_s2) + gravity_at(run.truth[k]);
-    worst = std::max(worst, (a - dv_dt).norm());
+    const Eigen::Vector3d f_ned = to_eigen(run.truth[k].q_nb) * to_eigen(run.imu[k].accel_m_s2);
+    worst = std::max(worst, (f_ned - specific_force_ned(run.truth[k], dv_dt)).norm());
   }
-  EXPECT_LT(worst, 1e-3);  // central-difference error; gravity alone would be 9.8
+  EXPECT_LT(worst, 2e-4);  // central-difference error 5e-5; without Coriolis it would be 7e-4, gravity 9.8
 }
 
 TEST(MultirotorTruth, AccelerometerSeesTheRotorDragNotTheTilt) {
@@ -122,17 +127,19 @@ TEST(MultirotorTruth, SteadyLevelFlightTiltsIntoTheAirflowByAtanOfDragOverGravit
   const std::size_t k = static_cast<std::size_t>(30.0 / kImuDt);  // mid-way along the forward leg
   const Truth& t = run.truth[k];
   const Eigen::Vector3d rpy = navmath::euler_from_quat(to_eigen(t.q_nb));
-  const double g = gravity_at(t).z();
+  const double g = gravity_at(t).norm();
   EXPECT_NEAR(to_eigen(t.v_ned_m_s).norm(), 6.0, 1e-9);
-  EXPECT_NEAR(rpy.y(), -std::atan(0.3 * 6.0 / g), 1e-9);  // nose down, ~10.4 deg
-  EXPECT_NEAR(rpy.x(), 0.0, 1e-9);
+  // Nose down ~10.4 deg; the Earth's Coriolis (7e-4 m/s^2 at 6 m/s) and the local vertical's lean
+  // (1.6e-4 rad per km from the origin) account for the last 1e-4 rad.
+  EXPECT_NEAR(rpy.y(), -std::atan(0.3 * 6.0 / g), 1e-4);
+  EXPECT_NEAR(rpy.x(), 0.0, 1e-4);
   EXPECT_NEAR(rpy.z(), navmath::deg_to_rad(30.0), 1e-9);
   // Unaccelerated: the accelerometer reads g in all, the drag -k v along body x (backwards) and
   // the thrust g cos(pitch) along body -z; the tilt lets the thrust's lean balance the drag.
   const Eigen::Vector3d f = to_eigen(run.imu[k].accel_m_s2);
-  EXPECT_NEAR(f.norm(), g, 1e-9);
-  EXPECT_NEAR(f.x(), -0.3 * 6.0 * std::cos(rpy.y()), 1e-9);
-  EXPECT_NEAR(f.z(), -g * std::cos(rpy.y()), 1e-9);
+  EXPECT_NEAR(f.norm(), g, 1e-3);
+  EXPECT_NEAR(f.x(), -0.3 * 6.0 * std::cos(rpy.y()), 1e-3);
+  EXPECT_NEAR(f.z(), -g * std::cos(rpy.y()), 1e-3);
 }
 
 TEST(MultirotorTruth, TiltFollowsTheThrustWhenAccelerating) {
@@ -146,7 +153,7 @@ TEST(MultirotorTruth, TiltFollowsTheThrustWhenAccelerating) {
         (to_eigen(run.truth[k + 1].v_ned_m_s) - to_eigen(run.truth[k - 1].v_ned_m_s)) / (2.0 * kImuDt);
     // Thrust + drag = m (a - g): the thrust (along body up) is m (a - g + k P v_b) rotated to NED,
     // and the drag's body-z part is zero, so body up is along a - g + k v (NED, up = -z).
-    const Eigen::Vector3d thrust_dir = (a - gravity_at(t) + 0.3 * to_eigen(t.v_ned_m_s)).normalized();
+    const Eigen::Vector3d thrust_dir = (specific_force_ned(t, a) + 0.3 * to_eigen(t.v_ned_m_s)).normalized();
     const Eigen::Vector3d body_up = -(to_eigen(t.q_nb) * Eigen::Vector3d::UnitZ());
     worst = std::max(worst, std::acos(std::min(1.0, thrust_dir.dot(body_up))));
     max_pitch_deg = std::max(max_pitch_deg, -navmath::rad_to_deg(navmath::euler_from_quat(to_eigen(t.q_nb)).y()));
@@ -205,11 +212,27 @@ TEST(MultirotorTruth, TakeoffYawSpinAndLandingDoWhatThePlanSays) {
   EXPECT_LT((to_eigen(at(80.0).p_ned_m) - p_before_spin).norm(), 1e-9);  // in place
   EXPECT_NEAR(at(95.0).p_ned_m[2], 0.0, 1e-6);             // landed
   EXPECT_LT(to_eigen(at(100.0).v_ned_m_s).norm(), 1e-12);
-  // On the ground, motors off: level, and the accelerometer reads gravity alone.
+  // On the ground, motors off: level to the local vertical (which leans 3e-5 rad from the tangent
+  // frame's down 190 m from the origin), and the accelerometer reads gravity alone.
   const Eigen::Vector3d rpy = navmath::euler_from_quat(to_eigen(at(100.0).q_nb));
-  EXPECT_NEAR(rpy.x(), 0.0, 1e-12);
-  EXPECT_NEAR(rpy.y(), 0.0, 1e-12);
-  EXPECT_NEAR(run.imu[static_cast<std::size_t>(100.0 / kImuDt)].accel_m_s2[2], -gravity_at(at(100.0)).z(), 1e-9);
+  const double lean_rad = std::hypot(at(100.0).p_ned_m[0], at(100.0).p_ned_m[1]) / 6.37e6;
+  EXPECT_GT(lean_rad, 1e-5);
+  EXPECT_NEAR(std::hypot(rpy.x(), rpy.y()), lean_rad, 0.01 * lean_rad);
+  EXPECT_NEAR(to_eigen(run.imu[static_cast<std::size_t>(100.0 / kImuDt)].accel_m_s2).norm(),
+              gravity_at(at(100.0)).norm(), 1e-9);
+}
+
+TEST(MultirotorTruth, GravityLeansWithTheLocalVerticalAwayFromTheOrigin) {
+  const Eigen::Vector3d g0 = gravity_ned_m_s2(kOrigin, Eigen::Vector3d::Zero());
+  const Eigen::Vector3d g_east = gravity_ned_m_s2(kOrigin, Eigen::Vector3d(0.0, 1000.0, 0.0));
+  const Eigen::Vector3d g_up = gravity_ned_m_s2(kOrigin, Eigen::Vector3d(0.0, 0.0, -100.0));
+  EXPECT_NEAR(g0.x(), 0.0, 1e-12);
+  EXPECT_NEAR(g0.y(), 0.0, 1e-12);
+  EXPECT_NEAR(g0.z(), navmath::wgs84::normal_gravity_m_s2(kLat, kOriginAlt), 1e-12);
+  // 1 km east the vertical leans 1 km / R back towards the origin (gravity points west in the
+  // origin's frame) and the tangent plane is 8 cm above the ellipsoid.
+  EXPECT_NEAR(g_east.y() / g_east.norm(), -1000.0 / 6.39e6, 2e-6);
+  EXPECT_NEAR(g_up.norm(), navmath::wgs84::normal_gravity_m_s2(kLat, kOriginAlt + 100.0), 1e-9);
 }
 
 TEST(MultirotorTruth, MotionIsSmoothWithoutJumps) {

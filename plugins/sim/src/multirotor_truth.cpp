@@ -29,6 +29,8 @@ MultirotorTruth::MultirotorTruth(const FlightPlan* plan, const navmath::wgs84::G
       origin_(origin),
       earth_rate_ned_(navmath::wgs84::earth_rate_ned(origin.lat_rad)),
       field_ned_uT_(field_ned_uT),
+      meridian_radius_m_(navmath::wgs84::meridian_radius_m(origin.lat_rad) + origin.alt_m),
+      transverse_radius_m_(navmath::wgs84::transverse_radius_m(origin.lat_rad) + origin.alt_m),
       drag_1_s_(drag_1_s),
       yaw_rad_(heading0_rad) {}
 
@@ -44,8 +46,11 @@ void MultirotorTruth::advance_to(double t_s) {
               [this](double t, double yaw, double& d_yaw, Eigen::Vector3d& d_p) { derivative(t, yaw, d_yaw, d_p); });
 }
 
-double MultirotorTruth::gravity_m_s2(double height_m) const {
-  return navmath::wgs84::normal_gravity_m_s2(origin_.lat_rad, origin_.alt_m + height_m);
+Eigen::Vector3d gravity_ned_m_s2(const navmath::wgs84::Geodetic& origin, const Eigen::Vector3d& p_ned_m) {
+  const navmath::wgs84::Geodetic here = navmath::wgs84::geodetic_from_ned(origin, p_ned_m);
+  const Eigen::Vector3d down_ecef = navmath::wgs84::ned_from_ecef(here.lat_rad, here.lon_rad).row(2).transpose();
+  return navmath::wgs84::normal_gravity_m_s2(here.lat_rad, here.alt_m) *
+         (navmath::wgs84::ned_from_ecef(origin.lat_rad, origin.lon_rad) * down_ecef);
 }
 
 MultirotorSample MultirotorTruth::sample(const WindModel& wind) const {
@@ -67,15 +72,25 @@ MultirotorSample MultirotorTruth::sample(const WindModel& wind) const {
   const double climb_m_s = -out.v_ned_m_s.z();
   out.wind_ned_m_s = wind.wind_ned_m_s(out.height_m);
   const Eigen::Vector3d wind_rate = wind.wind_rate_ned_m_s2(out.height_m, climb_m_s);
-  out.g_ned_m_s2 = {0.0, 0.0, gravity_m_s2(out.height_m)};
-  // dg/dt along the climb (3e-6 s^-2 per m/s: kept so the rates are the attitude's exact derivative).
-  const double dg_dh = gravity_m_s2(out.height_m + 0.5) - gravity_m_s2(out.height_m - 0.5);
-  const Eigen::Vector3d g_rate{0.0, 0.0, dg_dh * climb_m_s};
+  out.g_ned_m_s2 = gravity_ned_m_s2(origin_, p_ned_m_);
+  const double gamma = out.g_ned_m_s2.norm();
+  // dg/dt along the path: the magnitude falls with height (3e-6 s^-2 per m/s), the local vertical
+  // turns by v / R (kept so the rates are the attitude's exact derivative, to first order).
+  const double dg_dh = navmath::wgs84::normal_gravity_m_s2(origin_.lat_rad, origin_.alt_m + out.height_m + 0.5) -
+                       navmath::wgs84::normal_gravity_m_s2(origin_.lat_rad, origin_.alt_m + out.height_m - 0.5);
+  const Eigen::Vector3d g_rate =
+      dg_dh * climb_m_s * out.g_ned_m_s2 / gamma +
+      gamma * Eigen::Vector3d(-out.v_ned_m_s.x() / meridian_radius_m_, -out.v_ned_m_s.y() / transverse_radius_m_, 0.0);
+  // The tangent frame turns with the Earth: inertial acceleration = a + 2 w_ie x v (the
+  // centrifugal part is in normal gravity).
+  const Eigen::Vector3d coriolis = 2.0 * earth_rate_ned_.cross(out.v_ned_m_s);
+  const Eigen::Vector3d coriolis_rate = 2.0 * earth_rate_ned_.cross(out.a_ned_m_s2);
 
   // Attitude from the thrust direction (see the header).
   const double k = drag_1_s_;
-  const Eigen::Vector3d n = out.a_ned_m_s2 - out.g_ned_m_s2 + k * (out.v_ned_m_s - out.wind_ned_m_s);
-  const Eigen::Vector3d n_dot = j_ned - g_rate + k * (out.a_ned_m_s2 - wind_rate);
+  const Eigen::Vector3d n =
+      out.a_ned_m_s2 + coriolis - out.g_ned_m_s2 + k * (out.v_ned_m_s - out.wind_ned_m_s);
+  const Eigen::Vector3d n_dot = j_ned + coriolis_rate - g_rate + k * (out.a_ned_m_s2 - wind_rate);
   const double n_norm = n.norm();
   const Eigen::Vector3d z_b = -n / n_norm;
   const Eigen::Vector3d y_psi{-std::sin(yaw), std::cos(yaw), 0.0};
@@ -97,10 +112,10 @@ MultirotorSample MultirotorTruth::sample(const WindModel& wind) const {
 
   const Eigen::Matrix3d r_bn = out.r_nb.transpose();
   out.gyro_rad_s = out.w_nb_b_rad_s + r_bn * earth_rate_ned_;
-  out.accel_m_s2 = r_bn * (out.a_ned_m_s2 - out.g_ned_m_s2);
+  out.accel_m_s2 = r_bn * (out.a_ned_m_s2 + coriolis - out.g_ned_m_s2);
   out.mag_uT = r_bn * field_ned_uT_;
-  out.thrust_m_s2 = r.motors_on ? -z_b.dot(out.a_ned_m_s2 - out.g_ned_m_s2) : 0.0;
-  out.thrust_ratio = out.thrust_m_s2 / out.g_ned_m_s2.z();
+  out.thrust_m_s2 = r.motors_on ? -z_b.dot(out.a_ned_m_s2 + coriolis - out.g_ned_m_s2) : 0.0;
+  out.thrust_ratio = out.thrust_m_s2 / gamma;
   out.moving = out.v_ned_m_s.norm() > 1e-6 || std::abs(psi_d) > 1e-9 || w_x * w_x + w_y * w_y > 1e-18;
   return out;
 }

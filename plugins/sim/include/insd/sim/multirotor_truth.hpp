@@ -9,17 +9,19 @@
 //
 // Forces (per unit mass): thrust -T/m along body z, gravity g_n, rotor drag on the body-horizontal
 // air-relative velocity D_b = -k P R^T (v_n - w_n) with P = diag(1, 1, 0) (blade flapping and
-// induced drag, linear in airspeed: PX4 EKF2's EKF2_BCOEF/MCOEF model):
-//   a_n = g_n + R (-T/m e3 + D_b)
-// The attitude FOLLOWS: R^T (a_n - g_n + k (v_n - w_n)) has no body x/y component (P removes only
-// the z one), so the body z axis is along n = a_n - g_n + k (v_n - w_n):
+// induced drag, linear in airspeed: PX4 EKF2's EKF2_BCOEF/MCOEF model). The tangent frame turns
+// with the Earth, so the inertial acceleration is a_i = a_n + 2 w_ie x v_n (the centrifugal part
+// is inside normal gravity; 1.5e-3 m/s^2 at 10 m/s, kept: an INS mechanisation includes it):
+//   a_i = g_n + R (-T/m e3 + D_b)
+// The attitude FOLLOWS: R^T (a_i - g_n + k (v_n - w_n)) has no body x/y component (P removes only
+// the z one), so the body z axis is along n = a_i - g_n + k (v_n - w_n):
 //   z_b = -n / |n|, x_b = normalise(y_psi x z_b) with y_psi = (-sin psi, cos psi, 0) (so the ZYX
-//   yaw of R is exactly psi), y_b = z_b x x_b;  T/m = -z_b . (a_n - g_n).
+//   yaw of R is exactly psi), y_b = z_b x x_b;  T/m = -z_b . (a_i - g_n).
 // Ideal sensors, derived from that dynamics (nothing added afterwards):
-//   accel = R^T (a_n - g_n) = -T/m e3 + D_b       (the accelerometer sees the drag, not the tilt:
+//   accel = R^T (a_i - g_n) = -T/m e3 + D_b       (the accelerometer sees the drag, not the tilt:
 //           its body-horizontal part is -k (v_b - R^T w_n)), g_n = WGS-84 normal gravity at the
-//           current height (Coriolis left out, as for the robot)
-//   gyro  = w_nb_b + R^T w_ie_n, with w_nb_b from z_b' (n' = j_n - g_n' + k (a_n - w_n')):
+//           point's latitude and height along its local vertical (gravity_ned_m_s2())
+//   gyro  = w_nb_b + R^T w_ie_n, with w_nb_b from z_b' (n' = j_n + 2 w_ie x a_n - g_n' + k (a_n - w_n')):
 //           w_x = -y_b . z_b', w_y = x_b . z_b', and w_z from the ZYX kinematics with psi':
 //           theta' = (w_y - psi' cos(theta) sin(phi)) / cos(phi), w_z = -theta' sin(phi) +
 //           psi' cos(theta) cos(phi)
@@ -72,17 +74,22 @@ class MultirotorTruth {
 
  private:
   void derivative(double t_s, double yaw_rad, double& d_yaw, Eigen::Vector3d& d_p) const;
-  double gravity_m_s2(double height_m) const;
 
   const FlightPlan* plan_ = nullptr;
   navmath::wgs84::Geodetic origin_{};
   Eigen::Vector3d earth_rate_ned_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d field_ned_uT_ = Eigen::Vector3d::Zero();
+  double meridian_radius_m_ = 0.0, transverse_radius_m_ = 0.0;
   double drag_1_s_ = 0.0;
   double t_s_ = 0.0;
   double yaw_rad_ = 0.0;
   Eigen::Vector3d p_ned_m_ = Eigen::Vector3d::Zero();
 };
+
+// Gravity (WGS-84 normal gravity: gravitation + centrifugal) at p_ned_m, in the origin's NED
+// frame: its magnitude at the point's latitude and height, along the point's local vertical (which
+// leans by |p_horizontal| / R from the tangent frame's down: 1.6e-4 rad per km).
+Eigen::Vector3d gravity_ned_m_s2(const navmath::wgs84::Geodetic& origin, const Eigen::Vector3d& p_ned_m);
 
 // Rz(psi): heading frame -> NED.
 Eigen::Matrix3d heading_rotation(double yaw_rad);
