@@ -167,7 +167,8 @@ SiteInfo SimSource::site_info() const {
   site.origin_lon_deg = settings_.origin_lon_deg;
   site.origin_alt_m = settings_.origin_alt_m;
   site.body_frame = BodyFrame::kFrd;
-  site.vehicle = VehicleKind::kGround;  // the simulated robot drives on wheels
+  // The robot drives on wheels; the multirotor flies in every body direction.
+  site.vehicle = settings_.multirotor ? VehicleKind::kMultirotor : VehicleKind::kGround;
   return site;
 }
 
