@@ -21,5 +21,16 @@
         <Peer address="127.0.0.1" />
       </Peers>
     </Discovery>
+    <!-- Sized for a 512 MB board under mlockall, where whatever Cyclone reserves is resident and
+         locked whole: one receive thread instead of one per socket, and a receive buffer pool of
+         256 KiB instead of 1 MiB per thread. insd publishes small samples (the largest,
+         insd_diagnostics, is a few kB) and receives only discovery and acknowledgements. -->
+    <Sizing>
+      <ReceiveBufferSize>256KiB</ReceiveBufferSize>
+      <ReceiveBufferChunkSize>64KiB</ReceiveBufferChunkSize>
+    </Sizing>
+    <Internal>
+      <MultipleReceiveThreads>false</MultipleReceiveThreads>
+    </Internal>
   </Domain>
 </CycloneDDS>

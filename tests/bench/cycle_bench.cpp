@@ -49,9 +49,9 @@ void BM_EstimatorCycle(benchmark::State& state) {
     stage.drain(t);
     stage.publish(t, deadline);
     state.PauseTiming();
-    while (sink_a.ring.try_pop(out)) {
+    while (sink_a.try_pop(out)) {
     }
-    while (sink_b.ring.try_pop(out)) {
+    while (sink_b.try_pop(out)) {
     }
     state.ResumeTiming();
   }

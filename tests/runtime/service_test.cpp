@@ -34,7 +34,10 @@ class CaptureSink final : public Sink {
  public:
   Status configure(const PluginConfig&) override { return Status::ok(); }
   std::uint32_t wanted_kinds() const override { return kAllKinds; }
-  Status start() override { return Status::ok(); }
+  Status start() override {
+    start_stack_bytes = core::current_thread_stack_bytes();
+    return Status::ok();
+  }
   void consume(const OutputRecord& r) override {
     if (r.kind == RecordKind::kNav) nav.push_back(r.nav);
     else if (r.kind == RecordKind::kDiagnostics) diag.push_back(r.diag);
@@ -43,6 +46,7 @@ class CaptureSink final : public Sink {
   std::vector<NavState> nav;
   std::vector<Diagnostics> diag;
   std::size_t imu = 0;
+  std::size_t start_stack_bytes = 0;  // of the sink's thread
 };
 
 std::string with_plugins(const std::string& body) {
@@ -53,6 +57,7 @@ struct RunResult {
   std::vector<NavState> nav;
   std::vector<Diagnostics> diag;
   std::size_t imu = 0;
+  std::size_t sink_stack_bytes = 0;
   int exit_code = -1;
   bool lockstep = false;
 };
@@ -78,6 +83,7 @@ RunResult run_service(const std::string& toml, double duration_s = 0.0, core::Se
   out.nav = capture->nav;
   out.diag = capture->diag;
   out.imu = capture->imu;
+  out.sink_stack_bytes = capture->start_stack_bytes;
   return out;
 }
 
@@ -118,6 +124,21 @@ TEST(Service, TwoLockstepRunsAreBitIdentical) {
     ASSERT_EQ(std::memcmp(&a.nav[i], &b.nav[i], sizeof(NavState)), 0) << "cycle " << i;
   // And the estimate is the integral of the gyro: 15 s at 0.1 rad/s.
   EXPECT_NEAR(a.nav.back().euler_rad[2], 0.1 * (2999.0 / 200.0), 1e-9);
+}
+
+// Under mlockall every stack is resident whole: the runtime's threads get bounded ones
+// (thread.hpp), not glibc's 8 MB default. glibc may hand a thread the cached stack of a finished
+// one up to 4 times its request (earlier runs in this binary): what it gets lies between its own
+// request and the largest the runtime ever makes.
+TEST(Service, EstimatorAndSinkThreadsRunOnBoundedStacks) {
+  std::atomic<std::size_t> estimator_stack{0};
+  core::ServiceHooks hooks;
+  hooks.on_cycle = [&](std::uint64_t) { estimator_stack.store(core::current_thread_stack_bytes()); };
+  const RunResult r = run_service(with_plugins(kLockstepConfig), 0.0, std::move(hooks));
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_EQ(estimator_stack.load(), core::kEstimatorStackBytes);  // the largest request: exact
+  EXPECT_GE(r.sink_stack_bytes, core::kWorkerStackBytes);
+  EXPECT_LE(r.sink_stack_bytes, core::kEstimatorStackBytes);
 }
 
 TEST(Service, DurationStopsARealTimeRunCleanly) {

@@ -37,7 +37,7 @@ StreamStats final_counts(const SinkChannel& sink) {
   // An abandoned sink's thread may still be taking records: count only what it had taken when
   // it was given up, the rest of what was pushed is the abandoned part.
   st.consumed = abandoned > 0 ? sink.ring.pushed() - abandoned : sink.ring.popped();
-  st.dropped = sink.ring.dropped() + abandoned;
+  st.dropped = sink.dropped() + abandoned;
   if (sink.finished.load(std::memory_order_acquire)) st.flags |= kStreamFinished;
   if (sink.failed.load(std::memory_order_acquire)) st.flags |= kStreamFailed;
   if (abandoned > 0) st.flags |= kStreamStale;

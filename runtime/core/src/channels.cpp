@@ -46,4 +46,26 @@ bool SourceChannel::push(const SensorRecord& record) {
   return ok;
 }
 
+bool SinkChannel::try_push(const OutputRecord& r) {
+  if (r.kind == RecordKind::kDiagnostics) {
+    if (!has_space(RecordKind::kDiagnostics)) {
+      diag_refused_.fetch_add(1, std::memory_order_relaxed);
+      return false;
+    }
+    // The payload first: the slot below publishes it (one producer: with room in both rings,
+    // both pushes succeed).
+    diag_ring.try_push(r.diag);
+  }
+  return ring.try_push_with([&r](SinkSlot& slot) { pack(r, slot); });
+}
+
+bool SinkChannel::try_pop(OutputRecord& out) {
+  const SinkSlot* slot = ring.front();
+  if (slot == nullptr) return false;
+  unpack(*slot, out);
+  if (slot->kind == RecordKind::kDiagnostics) diag_ring.try_pop(out.diag);  // pushed before its slot
+  ring.pop();
+  return true;
+}
+
 }  // namespace insd::core

@@ -99,17 +99,17 @@ void EstimatorStage::forward(const OutputRecord& r) {
   for (SinkChannel* sink : sinks_) {
     if ((sink->wanted & bit) == 0) continue;
     sink->offered.fetch_add(1, std::memory_order_relaxed);
-    if (params_.lockstep && !sink->stalled) wait_for_room(*sink);
-    if (sink->ring.try_push(r)) sink->stalled = false;  // it took records again: wait for it again
+    if (params_.lockstep && !sink->stalled) wait_for_room(*sink, r.kind);
+    if (sink->try_push(r)) sink->stalled = false;  // it took records again: wait for it again
   }
 }
 
 // Deterministic runs lose nothing: wait for the sink, bounded by the stop flag and by its
 // patience with a sink that takes nothing at all.
-void EstimatorStage::wait_for_room(SinkChannel& sink) {
+void EstimatorStage::wait_for_room(SinkChannel& sink, RecordKind kind) {
   std::int64_t since_ns = 0;
   std::uint64_t popped = sink.ring.popped();
-  while (!sink.ring.has_space() && !stop_.load(std::memory_order_relaxed) &&
+  while (!sink.has_space(kind) && !stop_.load(std::memory_order_relaxed) &&
          !sink.finished.load(std::memory_order_relaxed)) {
     const std::int64_t now = monotonic_ns();
     if (since_ns == 0 || sink.ring.popped() != popped) {
@@ -212,7 +212,7 @@ void EstimatorStage::compose_sink(std::size_t i, bool final) {
   const SinkChannel& s = *sinks_[i];
   StreamStats& st = diag_.sinks[i];
   copy_name(st.name, s.name.c_str());
-  st.dropped = s.ring.dropped() + s.abandoned.load(std::memory_order_relaxed);
+  st.dropped = s.dropped() + s.abandoned.load(std::memory_order_relaxed);
   const std::uint64_t pushed = s.ring.pushed();
   st.consumed = s.ring.popped();
   st.records_in = s.offered.load(std::memory_order_relaxed);
@@ -229,7 +229,7 @@ void EstimatorStage::compose_sink(std::size_t i, bool final) {
   sink_dropped_seen_[i] = st.dropped;
   // A sink's ring still holds records when the final Diagnostics is composed (it is on its way
   // to them): the balance there is offered = pushed + dropped.
-  if (final && st.records_in != pushed + s.ring.dropped()) st.flags |= kStreamUnbalanced;
+  if (final && st.records_in != pushed + s.dropped()) st.flags |= kStreamUnbalanced;
 }
 
 void EstimatorStage::name_estimators(const char* primary, const char* fallback) {

@@ -1,5 +1,6 @@
 #include "insd/core/realtime.hpp"
 
+#include <malloc.h>
 #include <pthread.h>
 #include <sched.h>
 #include <sys/mman.h>
@@ -48,6 +49,7 @@ RealtimeOutcome make_current_thread_realtime(int priority, int cpu) {
 }
 
 bool lock_all_memory(std::string& warning) {
+  mallopt(M_ARENA_MAX, 1);
   if (mlockall(MCL_CURRENT | MCL_FUTURE) == 0) return true;
   const int err = errno;
   rlimit lim{};

@@ -303,12 +303,15 @@ Status Service::start() {
     memory_locked_ = lock_all_memory(warning);
     if (!memory_locked_) spdlog::warn("{}", warning);
   }
+  // Threads of libraries (Cyclone DDS's, started by a sink) get a bounded stack too.
+  use_bounded_default_stacks(kLibraryStackBytes);
   for (auto& w : sinks_) sink_threads_.push_back(start_sink_worker(w));
-  estimator_ = std::thread([this] { estimator_thread(); });
+  estimator_ = start_thread(kEstimatorStackBytes, [this] { estimator_thread(); });
   // Report what the estimator thread really obtained before the sources start producing.
   while (!rt_report_ready_.load(std::memory_order_acquire)) sleep_ns(100'000);
   if (!rt_warning_.empty()) spdlog::warn("estimator thread: {}", rt_warning_);
-  for (std::size_t i = 0; i < sources_.size(); ++i) sources_[i].thread = std::thread([this, i] { source_thread(i); });
+  for (std::size_t i = 0; i < sources_.size(); ++i)
+    sources_[i].thread = start_thread(kWorkerStackBytes, [this, i] { source_thread(i); });
   spdlog::info("insd running: {} source(s), {} sink(s), estimator {}{}, {} mode at {} Hz", sources_.size(),
                sinks_.size(), config_.estimator.primary.empty() ? "none" : config_.estimator.primary,
                config_.estimator.fallback.empty() ? "" : " (fallback " + config_.estimator.fallback + ")",

@@ -57,7 +57,7 @@ void run_sink_worker(SinkWorker& w) {
   std::int64_t idle_since = 0;
   bool flushed = true;
   for (;;) {
-    if (ch.ring.try_pop(rec)) {
+    if (ch.try_pop(rec)) {
       if (ok) {
         ch.busy_since_ns.store(monotonic_ns(), std::memory_order_relaxed);
         guard("consume", [&] { w.sink->consume(rec); });
@@ -85,15 +85,15 @@ void run_sink_worker(SinkWorker& w) {
 
 }  // namespace
 
-std::thread start_sink_worker(std::shared_ptr<SinkWorker> worker) {
-  return std::thread([w = std::move(worker)] {
+Thread start_sink_worker(std::shared_ptr<SinkWorker> worker) {
+  return start_thread(kWorkerStackBytes, [w = std::move(worker)] {
     run_sink_worker(*w);
     w->exited.store(true, std::memory_order_release);
   });
 }
 
 std::size_t stop_sink_workers(std::vector<std::shared_ptr<SinkWorker>>& workers,
-                              std::vector<std::thread>& threads, std::int64_t timeout_ns) {
+                              std::vector<Thread>& threads, std::int64_t timeout_ns) {
   for (auto& w : workers) w->upstream_done.store(true, std::memory_order_release);
   const std::int64_t give_up = monotonic_ns() + timeout_ns;
   std::size_t abandoned = 0;

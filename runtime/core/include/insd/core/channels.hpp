@@ -17,6 +17,7 @@
 
 #include "insd/core/calibrator.hpp"
 #include "insd/core/record_check.hpp"
+#include "insd/core/sink_slot.hpp"
 #include "insd/core/spsc_ring.hpp"
 #include "insd/plugin.hpp"
 
@@ -67,10 +68,30 @@ class SourceChannel final : public SourceContext {
   const std::atomic<bool>& stop_;
 };
 
+// A sink's boundary: `ring` holds every record in order as a SinkSlot (sink_slot.hpp: sized by
+// NavState, not by the 2.1 KB Diagnostics), and a Diagnostics' payload waits in `diag_ring`
+// while its slot in `ring` keeps its place. ring's counters count every record, Diagnostics
+// included; a Diagnostics refused for want of room in either is counted in dropped() too.
 struct SinkChannel {
+  // Diagnostics come once a diagnostics period (1 s by default): 16 of them is a backlog of more
+  // seconds than `ring` holds of the other records at the default rates.
+  static constexpr std::size_t kDiagCapacity = 16;
+
   SinkChannel(std::string sink_name, std::size_t capacity, std::uint32_t kinds)
-      : ring(capacity), name(std::move(sink_name)), wanted(kinds) {}
-  SpscRing<OutputRecord> ring;
+      : ring(capacity), diag_ring(kDiagCapacity), name(std::move(sink_name)), wanted(kinds) {}
+
+  // Estimator side. True when a record of this kind would be taken now.
+  bool has_space(RecordKind kind) {
+    return ring.has_space() && (kind != RecordKind::kDiagnostics || diag_ring.has_space());
+  }
+  // Copies the record's own bytes in; false (counted in dropped()) when there is no room.
+  bool try_push(const OutputRecord& r);
+  // Sink side: the oldest record into `out` (only its kind and payload are written).
+  bool try_pop(OutputRecord& out);
+  std::uint64_t dropped() const { return ring.dropped() + diag_refused_.load(std::memory_order_relaxed); }
+
+  SpscRing<SinkSlot> ring;
+  SpscRing<Diagnostics> diag_ring;
   std::string name;
   std::uint32_t wanted;
   std::atomic<bool> failed{false};
@@ -82,6 +103,9 @@ struct SinkChannel {
   // Records still in the ring when shutdown gave up on a blocked sink: lost, counted as dropped.
   std::atomic<std::uint64_t> abandoned{0};
   bool stalled = false;  // estimator thread only: lockstep stopped waiting for this sink
+
+ private:
+  std::atomic<std::uint64_t> diag_refused_{0};  // Diagnostics refused (no room in one of the rings)
 };
 
 }  // namespace insd::core

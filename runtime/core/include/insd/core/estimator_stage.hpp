@@ -85,7 +85,7 @@ class EstimatorStage {
   void compose_diagnostics(std::int64_t now_ns, const DeadlineStats& deadline, bool final);
   void compose_source(std::size_t i, std::int64_t now_ns, double interval_s, bool final);
   void compose_sink(std::size_t i, bool final);
-  void wait_for_room(SinkChannel& sink);
+  void wait_for_room(SinkChannel& sink, RecordKind kind);
 
   std::span<SourceChannel* const> sources_;
   std::span<SinkChannel* const> sinks_;

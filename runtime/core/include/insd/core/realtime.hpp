@@ -8,6 +8,8 @@
 #include <cstddef>
 #include <string>
 
+#include "insd/core/thread.hpp"
+
 namespace insd::core {
 
 struct RealtimeOutcome {
@@ -22,11 +24,13 @@ struct RealtimeOutcome {
 RealtimeOutcome make_current_thread_realtime(int priority, int cpu);
 
 // mlockall(MCL_CURRENT | MCL_FUTURE): no page fault of ours is ever served from disk.
-// Returns false with a warning naming the missing permission.
+// Returns false with a warning naming the missing permission. Limits glibc to one malloc arena
+// first: each further arena reserves 64 MB of address space, which MCL_FUTURE counts whole
+// against RLIMIT_MEMLOCK (the real-time thread does not allocate, so it contends for nothing).
 bool lock_all_memory(std::string& warning);
 
 // Touches `bytes` of stack so its pages are resident before the real-time loop starts.
-void prefault_stack(std::size_t bytes = 256 * 1024);
+void prefault_stack(std::size_t bytes = kEstimatorPrefaultBytes);
 
 // Names the calling thread (visible in top -H, ps -L, gdb).
 void name_current_thread(const char* name);

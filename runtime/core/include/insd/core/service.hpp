@@ -14,7 +14,6 @@
 #include <functional>
 #include <memory>
 #include <string>
-#include <thread>
 #include <vector>
 
 #include "insd/config/service_config.hpp"
@@ -25,6 +24,7 @@
 #include "insd/core/guarded_estimator.hpp"
 #include "insd/core/sink_worker.hpp"
 #include "insd/core/supervisor.hpp"
+#include "insd/core/thread.hpp"
 #include "insd/loader/plugin_loader.hpp"
 
 namespace insd::core {
@@ -103,11 +103,11 @@ class Service {
     bool required = true;
     int priority = 0;
     int cpu = -1;
-    std::thread thread;
+    Thread thread;
   };
   std::vector<SourceSlot> sources_;
   std::vector<std::shared_ptr<SinkWorker>> sinks_;
-  std::vector<std::thread> sink_threads_;
+  std::vector<Thread> sink_threads_;
   std::vector<SourceChannel*> source_channels_;
   std::vector<SinkChannel*> sink_channels_;
   // The estimators and their supervisor, swapped as a whole on reload. Ownership: the main
@@ -141,7 +141,7 @@ class Service {
   std::atomic<bool> estimator_stop_{false};
   std::atomic<bool> estimator_done_{false};
   std::atomic<bool> fatal_{false};
-  std::thread estimator_;
+  Thread estimator_;
 
   // Estimator thread -> main thread: a copy of each Diagnostics, for logging and health.
   SpscRing<Diagnostics> diag_out_{8};

@@ -15,10 +15,10 @@
 #include <atomic>
 #include <cstdint>
 #include <memory>
-#include <thread>
 #include <vector>
 
 #include "insd/core/channels.hpp"
+#include "insd/core/thread.hpp"
 #include "insd/loader/plugin_loader.hpp"
 
 namespace insd::core {
@@ -35,14 +35,15 @@ struct SinkWorker {
   std::atomic<bool> exited{false};         // the thread is past its last use of the sink
 };
 
-// Starts the worker's thread; the thread holds its own reference to the worker.
-std::thread start_sink_worker(std::shared_ptr<SinkWorker> worker);
+// Starts the worker's thread (kWorkerStackBytes of stack); the thread holds its own reference to
+// the worker.
+Thread start_sink_worker(std::shared_ptr<SinkWorker> worker);
 
 // Tells every worker that nothing more is coming and waits up to `timeout_ns` for their threads
 // to finish draining. Threads that finished are joined; the rest are detached with an error
 // naming the sink, and what was left in their rings is counted as dropped (abandoned). Returns
 // how many were abandoned.
 std::size_t stop_sink_workers(std::vector<std::shared_ptr<SinkWorker>>& workers,
-                              std::vector<std::thread>& threads, std::int64_t timeout_ns);
+                              std::vector<Thread>& threads, std::int64_t timeout_ns);
 
 }  // namespace insd::core

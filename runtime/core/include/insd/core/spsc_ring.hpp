@@ -42,6 +42,14 @@ class SpscRing {
 
   // Producer side. Returns false (and counts a drop) when full.
   bool try_push(const T& value) {
+    return try_push_with([&value](T& slot) { slot = value; });
+  }
+
+  // Producer side, for a record that fills only part of a slot: `fill(T& slot)` writes it in
+  // place (a slot is reused, so whatever fill leaves alone holds an older record). Returns false
+  // (and counts a drop) when full, without calling fill.
+  template <class Fill>
+  bool try_push_with(Fill&& fill) {
     const std::uint64_t head = producer_.head.load(std::memory_order_relaxed);
     if (head - producer_.tail_cache >= capacity_) {
       producer_.tail_cache = consumer_.tail.load(std::memory_order_acquire);
@@ -50,7 +58,7 @@ class SpscRing {
         return false;
       }
     }
-    slots_[head & mask_] = value;
+    fill(slots_[head & mask_]);
     producer_.head.store(head + 1, std::memory_order_release);
     return true;
   }
