@@ -52,6 +52,9 @@ def parse_args() -> argparse.Namespace:
     p.add_argument("--bound-fraction", type=float, default=0.05, help="... or this share of it, if larger")
     p.add_argument("--json", help="write the figures here")
     p.add_argument("--keep", action="store_true", help="keep the temporary folder")
+    p.add_argument("--write-config", metavar="FILE",
+                   help="only write the run's insd config to FILE (recording into FILE's folder) and exit: "
+                        "tests/bench/footprint_bench.cpp measures insd on the same pipeline")
     return p.parse_args()
 
 
@@ -146,16 +149,20 @@ def parse_cyclictest_hist(path: pathlib.Path) -> dict:
 # ------------------------------------------------------------------------------------------------
 
 
+def pipeline_config(args: argparse.Namespace, record_dir: pathlib.Path) -> soaklib.PipelineConfig:
+    return soaklib.PipelineConfig(
+        lockstep=False, duration_s=0.0, imu_rate_hz=args.imu_rate_hz, mag_rate_hz=args.mag_rate_hz,
+        gps_rate_hz=args.gps_rate_hz, rate_hz=args.rate_hz, record_dir=record_dir, raw=True,
+        domain=soaklib.domain_for_run(), estimator_cpu=args.estimator_cpu, priority=args.priority)
+
+
 def run(args: argparse.Namespace) -> dict:
     build = soaklib.find_build(args.build)
     ensure_tools()
     tmp = pathlib.Path(tempfile.mkdtemp(prefix="insd-load-"))
     record_dir = tmp / "record"
-    domain = soaklib.domain_for_run()
-    cfg = soaklib.PipelineConfig(
-        lockstep=False, duration_s=0.0, imu_rate_hz=args.imu_rate_hz, mag_rate_hz=args.mag_rate_hz,
-        gps_rate_hz=args.gps_rate_hz, rate_hz=args.rate_hz, record_dir=record_dir, raw=True, domain=domain,
-        estimator_cpu=args.estimator_cpu, priority=args.priority)
+    cfg = pipeline_config(args, record_dir)
+    domain = cfg.domain
     config_path = tmp / "load.toml"
     config_path.write_text(soaklib.config_toml(cfg), encoding="utf-8")
     period_us = int(round(1e6 / args.rate_hz))
@@ -306,5 +313,9 @@ def table(r: dict) -> list[str]:
 
 if __name__ == "__main__":
     ARGS = parse_args()
+    if ARGS.write_config:
+        CONFIG = pathlib.Path(ARGS.write_config)
+        CONFIG.write_text(soaklib.config_toml(pipeline_config(ARGS, CONFIG.parent / "record")), encoding="utf-8")
+        sys.exit(0)
     RESULT = run(ARGS)
     sys.exit(soaklib.finish(RESULT, table(RESULT), ARGS.json))
