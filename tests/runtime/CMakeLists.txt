@@ -17,9 +17,9 @@ runtime_test_plugin(test_gyro_estimator plugins/test_gyro_estimator.cpp insd_tes
 runtime_test_plugin(test_gyro2_estimator plugins/test_gyro_estimator.cpp insd_test_gyro2)
 target_compile_definitions(test_gyro2_estimator PRIVATE TEST_ESTIMATOR_NAME="test_gyro2")
 
-# A sink's ring and its Diagnostics beside it; the runtime's bounded thread stacks.
+# A sink's ring and its Diagnostics beside it (two threads, so also under TSan); the runtime's
+# bounded thread stacks (not under TSan, which enlarges every stack by its own TLS).
 insd_add_test(test_sink_channel SOURCES sink_channel_test.cpp LIBS insd_runtime CONCURRENCY)
-insd_add_test(test_thread SOURCES thread_test.cpp LIBS insd_runtime CONCURRENCY)
 
 insd_add_test(test_service SOURCES service_test.cpp LIBS insd_runtime CONCURRENCY TIMEOUT 300)
 target_compile_definitions(test_service PRIVATE TEST_PLUGIN_DIR="${test_plugin_dir}")
@@ -28,6 +28,8 @@ add_dependencies(test_service test_imu_source test_gyro_estimator test_gyro2_est
 if(INSD_CONCURRENCY_ONLY)
   return()
 endif()
+
+insd_add_test(test_thread SOURCES thread_test.cpp LIBS insd_runtime)
 
 insd_add_test(test_deadline_monitor SOURCES deadline_monitor_test.cpp LIBS insd_runtime)
 insd_add_test(test_supervisor SOURCES supervisor_test.cpp LIBS insd_runtime)

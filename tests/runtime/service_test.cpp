@@ -136,9 +136,10 @@ TEST(Service, EstimatorAndSinkThreadsRunOnBoundedStacks) {
   hooks.on_cycle = [&](std::uint64_t) { estimator_stack.store(core::current_thread_stack_bytes()); };
   const RunResult r = run_service(with_plugins(kLockstepConfig), 0.0, std::move(hooks));
   EXPECT_EQ(r.exit_code, 0);
-  EXPECT_EQ(estimator_stack.load(), core::kEstimatorStackBytes);  // the largest request: exact
-  EXPECT_GE(r.sink_stack_bytes, core::kWorkerStackBytes);
-  EXPECT_LE(r.sink_stack_bytes, core::kEstimatorStackBytes);
+  const std::size_t estimator_granted = core::granted_stack_bytes(core::kEstimatorStackBytes);
+  EXPECT_EQ(estimator_stack.load(), estimator_granted);  // the largest request: exact
+  EXPECT_GE(r.sink_stack_bytes, core::granted_stack_bytes(core::kWorkerStackBytes));
+  EXPECT_LE(r.sink_stack_bytes, estimator_granted);
 }
 
 TEST(Service, DurationStopsARealTimeRunCleanly) {

@@ -10,12 +10,6 @@
 namespace insd::core {
 namespace {
 
-std::size_t page_rounded(std::size_t bytes) {
-  const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
-  bytes = std::max<std::size_t>(bytes, PTHREAD_STACK_MIN);
-  return (bytes + page - 1) / page * page;
-}
-
 void* thread_entry(void* arg) {
   const std::unique_ptr<std::function<void()>> body(static_cast<std::function<void()>*>(arg));
   (*body)();
@@ -23,6 +17,15 @@ void* thread_entry(void* arg) {
 }
 
 }  // namespace
+
+std::size_t granted_stack_bytes(std::size_t stack_bytes) {
+  const auto page = static_cast<std::size_t>(sysconf(_SC_PAGESIZE));
+  std::size_t bytes = std::max<std::size_t>(stack_bytes, PTHREAD_STACK_MIN);
+#if defined(__SANITIZE_THREAD__)
+  bytes += kSanitizerTlsBytes;
+#endif
+  return (bytes + page - 1) / page * page;
+}
 
 Thread& Thread::operator=(Thread&& other) noexcept {
   if (this != &other) {
@@ -53,7 +56,7 @@ void Thread::detach() {
 Thread start_thread(std::size_t stack_bytes, std::function<void()> body) {
   pthread_attr_t attr;
   pthread_attr_init(&attr);
-  int rc = pthread_attr_setstacksize(&attr, page_rounded(stack_bytes));
+  int rc = pthread_attr_setstacksize(&attr, granted_stack_bytes(stack_bytes));
   auto owned = std::make_unique<std::function<void()>>(std::move(body));
   Thread t;
   if (rc == 0) rc = pthread_create(&t.id_, &attr, thread_entry, owned.get());
@@ -69,7 +72,12 @@ std::size_t use_bounded_default_stacks(std::size_t stack_bytes) {
   std::size_t current = 0;
   if (pthread_getattr_default_np(&attr) != 0) return 0;
   pthread_attr_getstacksize(&attr, &current);
-  const std::size_t wanted = page_rounded(stack_bytes);
+#if defined(__SANITIZE_THREAD__)
+  // glibc refuses (EINVAL) a thread whose stack cannot hold ThreadSanitizer's static TLS, and
+  // TSan enlarges only stacks whose size was given: its builds keep glibc's default.
+  stack_bytes = current;
+#endif
+  const std::size_t wanted = std::min(current, granted_stack_bytes(stack_bytes));
   if (wanted < current && pthread_attr_setstacksize(&attr, wanted) == 0 && pthread_setattr_default_np(&attr) == 0)
     current = wanted;
   pthread_attr_destroy(&attr);

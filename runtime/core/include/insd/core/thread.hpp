@@ -45,8 +45,16 @@ class Thread {
   bool joinable_ = false;
 };
 
-// Runs `body` on a new thread with a stack of `stack_bytes` (rounded up to whole pages, at least
-// PTHREAD_STACK_MIN). Throws std::system_error when the thread cannot be created.
+// ThreadSanitizer carves its static TLS (about 800 kB) out of every thread's stack: its builds
+// give each thread this much more, or the estimator's prefaulted 256 kB would overflow.
+inline constexpr std::size_t kSanitizerTlsBytes = 1024 * 1024;
+
+// What a thread asked to have `stack_bytes` gets: whole pages, at least PTHREAD_STACK_MIN, plus
+// kSanitizerTlsBytes under ThreadSanitizer.
+std::size_t granted_stack_bytes(std::size_t stack_bytes);
+
+// Runs `body` on a new thread with a stack of granted_stack_bytes(stack_bytes). Throws
+// std::system_error when the thread cannot be created.
 Thread start_thread(std::size_t stack_bytes, std::function<void()> body);
 
 // Sets the stack size of threads created later without one of their own (pthread_create with
