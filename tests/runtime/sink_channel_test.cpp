@@ -43,6 +43,7 @@ OutputRecord record(RecordKind kind, std::uint32_t n) {
       r.diag.sinks[7].records_in = n;  // the far end of the record arrives too
       std::strcpy(r.diag.primary, "ekf");
       break;
+    case RecordKind::kBaro: r.baro = BaroSample{}; r.baro.t_ns = t; r.baro.counter = n; r.baro.pressure_pa = 90000.0 + n; break;
     case RecordKind::kCount: break;
   }
   return r;
@@ -58,13 +59,15 @@ bool same(const OutputRecord& a, const OutputRecord& b) {
     case RecordKind::kTruth: return std::memcmp(&a.truth, &b.truth, sizeof(Truth)) == 0;
     case RecordKind::kNav: return std::memcmp(&a.nav, &b.nav, sizeof(NavState)) == 0;
     case RecordKind::kDiagnostics: return std::memcmp(&a.diag, &b.diag, sizeof(Diagnostics)) == 0;
+    case RecordKind::kBaro: return std::memcmp(&a.baro, &b.baro, sizeof(BaroSample)) == 0;
     case RecordKind::kCount: break;
   }
   return false;
 }
 
 constexpr RecordKind kEveryKind[] = {RecordKind::kImu, RecordKind::kMag, RecordKind::kGnss,
-                                     RecordKind::kTruth, RecordKind::kNav, RecordKind::kDiagnostics};
+                                     RecordKind::kTruth, RecordKind::kNav, RecordKind::kDiagnostics,
+                                     RecordKind::kBaro};
 
 }  // namespace
 

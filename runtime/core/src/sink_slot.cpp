@@ -13,6 +13,7 @@ void copy_payload(RecordKind kind, To& to, const From& from) {
     case RecordKind::kGnss: to.gnss = from.gnss; break;
     case RecordKind::kTruth: to.truth = from.truth; break;
     case RecordKind::kNav: to.nav = from.nav; break;
+    case RecordKind::kBaro: to.baro = from.baro; break;
     case RecordKind::kDiagnostics:  // in SinkChannel::diag_ring
     case RecordKind::kCount: break;
   }
@@ -27,6 +28,7 @@ std::size_t payload_bytes(RecordKind kind) {
     case RecordKind::kGnss: return sizeof(RecordKind) + sizeof(GnssFix);
     case RecordKind::kTruth: return sizeof(RecordKind) + sizeof(Truth);
     case RecordKind::kNav: return sizeof(RecordKind) + sizeof(NavState);
+    case RecordKind::kBaro: return sizeof(RecordKind) + sizeof(BaroSample);
     case RecordKind::kDiagnostics: return sizeof(RecordKind) + sizeof(Diagnostics);
     case RecordKind::kCount: break;
   }

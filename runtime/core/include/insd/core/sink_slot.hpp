@@ -24,6 +24,7 @@ struct SinkSlot {
     GnssFix gnss;
     Truth truth;
     NavState nav;
+    BaroSample baro;
   };
   SinkSlot() : nav{} {}
 };
@@ -31,7 +32,7 @@ struct SinkSlot {
 static_assert(std::is_trivially_copyable_v<SinkSlot>);
 // A new record kind must be given a place here (pack/unpack/payload_bytes), or a path beside
 // the slot like Diagnostics: this fails to compile until then.
-static_assert(static_cast<int>(RecordKind::kCount) == 6, "a record kind was added: carry it in SinkSlot");
+static_assert(static_cast<int>(RecordKind::kCount) == 7, "a record kind was added: carry it in SinkSlot");
 static_assert(sizeof(SinkSlot) <= sizeof(NavState) + alignof(NavState), "a slot is sized by NavState");
 
 // The bytes of a record of `kind` that cross a ring: its payload (Diagnostics: its own ring's
