@@ -60,17 +60,42 @@ function(insd_add_plugin name)
   set_property(GLOBAL APPEND PROPERTY INSD_PLUGINS insd_plugin_${name})
 endfunction()
 
+# A GoogleTest skip exits 0, which ctest would count as a pass. Every test binary's main
+# (tests/support/gtest_main.cpp) prints each skipped case by name, and this line when every case
+# that ran was skipped, so ctest shows such a binary as skipped; under CI a skip the allow-list
+# does not name fails its case (tests/support/skip_policy.hpp).
+set(INSD_EVERY_SKIPPED_LINE "insd-test: every case of this binary skipped")
+set(INSD_SKIP_ALLOWLIST ${CMAKE_SOURCE_DIR}/tests/support/skip_allowlist.txt)
+
+# insd_gtest_main_library(target allowlist): the static library holding that main, reading
+# `allowlist` (made once per name, by the first test that needs it).
+function(insd_gtest_main_library target allowlist)
+  if(TARGET ${target})
+    return()
+  endif()
+  set(dir ${CMAKE_SOURCE_DIR}/tests/support)
+  add_library(${target} STATIC ${dir}/gtest_main.cpp ${dir}/skip_policy.cpp)
+  insd_target_defaults(${target})
+  target_include_directories(${target} PUBLIC ${dir})
+  target_compile_definitions(${target} PRIVATE INSD_SKIP_ALLOWLIST="${allowlist}"
+                             INSD_EVERY_SKIPPED_LINE="${INSD_EVERY_SKIPPED_LINE}")
+  target_link_libraries(${target} PUBLIC GTest::gtest)
+endfunction()
+
 # insd_add_test(name SOURCES ... [LIBS ...] [LABELS ...] [CONCURRENCY] [TIMEOUT s]):
-# a GoogleTest binary run by ctest. CONCURRENCY tests are also built and run under TSan.
+# a GoogleTest binary run by ctest, one ctest test per binary (per-case registration would start
+# each binary once per case: about 13x the process starts, each slow under qemu, and re-loading
+# the data sets of suite fixtures). CONCURRENCY tests are also built and run under TSan.
 # Tests see INSD_PLUGIN_PATH (the built plugins), INSD_SOURCE_DIR and INSD_DATA_DIR.
 function(insd_add_test name)
   cmake_parse_arguments(A "CONCURRENCY" "TIMEOUT" "SOURCES;LIBS;LABELS" ${ARGN})
   if(INSD_CONCURRENCY_ONLY AND NOT A_CONCURRENCY)
     return()
   endif()
+  insd_gtest_main_library(insd_gtest_main ${INSD_SKIP_ALLOWLIST})
   add_executable(${name} ${A_SOURCES})
   insd_target_defaults(${name})
-  target_link_libraries(${name} PRIVATE ${A_LIBS} GTest::gtest GTest::gtest_main Threads::Threads)
+  target_link_libraries(${name} PRIVATE ${A_LIBS} GTest::gtest insd_gtest_main Threads::Threads)
   if(NOT A_TIMEOUT)
     set(A_TIMEOUT 600)
   endif()
@@ -89,7 +114,8 @@ function(insd_add_test name)
     list(JOIN CMAKE_CROSSCOMPILING_EMULATOR " " wrapper)
     list(APPEND environment "INSD_TEST_EXEC_WRAPPER=${wrapper}" "INSD_TEST_TIME_SCALE=${INSD_TEST_TIME_SCALE}")
   endif()
-  set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${labels}" ENVIRONMENT "${environment}")
+  set_tests_properties(${name} PROPERTIES TIMEOUT ${A_TIMEOUT} LABELS "${labels}" ENVIRONMENT "${environment}"
+                       SKIP_REGULAR_EXPRESSION "${INSD_EVERY_SKIPPED_LINE}")
 endfunction()
 
 # insd_add_tool(name SOURCES ... [LIBS ...]): a command-line tool in bin/.
@@ -104,7 +130,8 @@ function(insd_add_tool name)
   install(TARGETS ${name} RUNTIME DESTINATION bin)
 endfunction()
 
-# insd_add_bench(name SOURCES ... [LIBS ...]): a Google Benchmark binary (target `bench` runs all).
+# insd_add_bench(name SOURCES ... [LIBS ...]): a Google Benchmark binary (target `benches` builds
+# all, and lists them in benches.txt for `make bench`).
 function(insd_add_bench name)
   cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
   if(INSD_CONCURRENCY_ONLY)

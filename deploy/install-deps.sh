@@ -6,7 +6,10 @@ want=${1:-test}
 
 run_pkgs=(build-essential cmake pkg-config libeigen3-dev libtomlplusplus-dev libspdlog-dev
           libfmt-dev cyclonedds-dev cyclonedds-tools libgtest-dev libgmock-dev libbenchmark-dev libboost-dev libsystemd-dev)
-test_pkgs=(clang libclang-rt-dev gnuplot-nox can-utils
+# Every test case runs (under CI a skip fails it, tests/support/skip_allowlist.txt): clang and
+# libclang-rt-dev for the libFuzzer targets (configure fails under CI without them), openssl and
+# Cyclone's security plugins (libddsc0debian ships them) for the DDS Security suite's test PKI.
+test_pkgs=(clang libclang-rt-dev gnuplot-nox can-utils libddsc0debian
            qemu-system-x86 busybox-static i2c-tools cpio openssl python3)
 
 pkgs=("${run_pkgs[@]}")

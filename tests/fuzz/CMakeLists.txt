@@ -109,6 +109,13 @@ endif()
 find_program(INSD_CLANGXX NAMES clang++ clang++-18 clang++-17 clang++-16 clang++-15 clang++-14)
 find_program(INSD_CLANG NAMES clang clang-18 clang-17 clang-16 clang-15 clang-14)
 if(NOT INSD_CLANGXX OR NOT INSD_CLANG)
+  # Under CI (CI set, as the Makefile reads it) a missing clang would silently drop the fuzzing
+  # from the suite, so it stops the configure instead.
+  if(NOT "$ENV{CI}" STREQUAL "")
+    message(FATAL_ERROR "fuzz: clang and clang++ not found, and CI=$ENV{CI}: the libFuzzer targets "
+            "(fuzz_<name>) would not be registered. Install them: deploy/install-deps.sh test "
+            "(clang libclang-rt-dev)")
+  endif()
   message(STATUS "fuzz: clang not found; the fuzz targets run their corpora only (fuzz_*_corpus)")
   return()
 endif()
