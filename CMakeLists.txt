@@ -72,5 +72,22 @@ if(concurrency_tests)
   add_dependencies(concurrency_tests ${concurrency_tests})
 endif()
 
+# `--target plugins`: every plugin (what a test that runs insd on real configs needs beside insd).
+get_property(plugins GLOBAL PROPERTY INSD_PLUGINS)
+add_custom_target(plugins)
+if(plugins)
+  add_dependencies(plugins ${plugins})
+endif()
+
+# `--target benches`: every benchmark binary; benches.txt lists them for `make bench` to run.
+get_property(benches GLOBAL PROPERTY INSD_BENCHES)
+add_custom_target(benches)
+set(bench_files "")
+foreach(b ${benches})
+  add_dependencies(benches ${b})
+  string(APPEND bench_files "$<TARGET_FILE:${b}>\n")
+endforeach()
+file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/benches.txt CONTENT "${bench_files}")
+
 # Install rules and CPack (.deb), owned by the deployment work.
 include(cmake/Packaging.cmake OPTIONAL)

@@ -42,8 +42,11 @@ test-tsan:
 	@$(CMAKE) --build $(TSAN) -j $(JOBS) --target concurrency_tests
 	cd $(TSAN) && ctest --output-on-failure -j $(JOBS) -L concurrency
 
-bench: release
-	@for b in $(RELEASE)/bin/bench_*; do echo "== $$b"; $$b; done
+# Builds only the benchmarks (target benches) and runs each one CMake registered (benches.txt).
+bench: deps
+	@$(CMAKE) -S . -B $(RELEASE) -DCMAKE_BUILD_TYPE=Release -DINSD_WERROR=$(WERROR) >/dev/null
+	@$(CMAKE) --build $(RELEASE) -j $(JOBS) --target benches
+	@for b in $$(cat $(RELEASE)/benches.txt); do echo "== $$b"; $$b || exit 1; done
 
 # Load and soak (issue #11, tests/soak/): `make load` runs the real-time pipeline 600 s under
 # stress-ng beside cyclictest (DURATION=s to shorten); `make soak` runs 24 simulated hours in
