@@ -21,8 +21,9 @@ const char* usage() {
 Plugin search path: $INSD_PLUGIN_PATH (colon-separated), then [runtime] plugin_path, then
 <insd's folder>/../lib/insd/plugins.
 Exit codes: 0 ok, 1 a required plugin failed while running, 2 bad command line,
-3 invalid or unsafe config, 4 a plugin could not be loaded, configured or started,
-5 (--check-system) this machine cannot run the configured set-up.
+3 invalid or unsafe config, or a plugin not on the search path (in the config or --describe),
+4 a plugin there but refused (unsafe file, dlopen error, ABI mismatch), or that could not be
+configured or started, 5 (--check-system) this machine cannot run the configured set-up.
 Signals: SIGINT/SIGTERM stop cleanly; SIGHUP re-reads the config and swaps the estimators.
 )";
 }

@@ -1,4 +1,5 @@
 // insd: the real-time strapdown inertial navigation service.
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <exception>
@@ -35,6 +36,17 @@ int list_plugins(loader::PluginLoader& loader) {
   return cli::kExitOk;
 }
 
+// Exit 3 is for what a look-up or validation finds (a plugin missing from the search path among
+// it), 4 for a plugin file that is there but cannot be used (unsafe, dlopen error, ABI mismatch).
+// The loader's message alone does not say which: discover() lists every file on the search path
+// with the reason it cannot be used, the same message load() gave.
+bool refused_by_loader(loader::PluginLoader& loader, const std::string& message) {
+  for (const auto& found : loader.discover()) {
+    if (!found.error.empty() && found.error == message) return true;
+  }
+  return false;
+}
+
 int describe(loader::PluginLoader& loader, const std::string& name) {
   if (name == "runtime") {
     std::fputs(config::describe_options("[runtime]", config::runtime_options()).c_str(), stdout);
@@ -48,7 +60,7 @@ int describe(loader::PluginLoader& loader, const std::string& name) {
   const PluginDescriptor* d = loader.load(name, std::nullopt, error);
   if (d == nullptr) {
     std::fprintf(stderr, "insd: %s\n", error.c_str());
-    return cli::kExitStartFailed;
+    return refused_by_loader(loader, error) ? cli::kExitStartFailed : cli::kExitBadConfig;
   }
   std::fputs(config::describe(*d).c_str(), stdout);
   return cli::kExitOk;
@@ -73,7 +85,9 @@ int run(const cli::Options& opt) {
     std::fputs(config::format_issues(loaded.issues).c_str(), stderr);
     std::fprintf(stderr, "insd: %s is not valid (%zu problem%s); nothing was started\n", opt.config_path.c_str(),
                  loaded.issues.size(), loaded.issues.size() == 1 ? "" : "s");
-    return cli::kExitBadConfig;
+    const bool refused = std::any_of(loaded.issues.begin(), loaded.issues.end(),
+                                     [&](const config::Issue& i) { return refused_by_loader(loader, i.message); });
+    return refused ? cli::kExitStartFailed : cli::kExitBadConfig;
   }
   if (opt.action == cli::Action::kCheckSystem) {
     const sys::SystemCheck check = sys::check_system(*loaded.config);
