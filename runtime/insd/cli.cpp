@@ -23,7 +23,7 @@ Plugin search path: $INSD_PLUGIN_PATH (colon-separated), then [runtime] plugin_p
 Exit codes: 0 ok, 1 a required plugin failed while running, 2 bad command line,
 3 invalid or unsafe config, or a plugin not on the search path (in the config or --describe),
 4 a plugin there but refused (unsafe file, dlopen error, ABI mismatch), or that could not be
-configured or started, 5 (--check-system) this machine cannot run the configured set-up.
+configured, 5 (--check-system) this machine cannot run the configured set-up.
 Signals: SIGINT/SIGTERM stop cleanly; SIGHUP re-reads the config and swaps the estimators.
 )";
 }

@@ -1,8 +1,8 @@
 // Every exit code the README and `insd --help` document, through the binary (issue 16):
 //   0 ok; 1 a required plugin failed while running; 2 bad command line; 3 invalid config, or a
 //   plugin not on the search path (named in a config or by --describe); 4 a plugin that is there
-//   but refused (ABI mismatch, unsafe file, dlopen error), or that could not be configured or
-//   started; 5 --check-system: this machine cannot run the configured set-up.
+//   but refused (ABI mismatch, unsafe file, dlopen error), or that could not be configured;
+//   5 --check-system: this machine cannot run the configured set-up.
 // The misbehaving plugins are the test plugins of tests/loader (abi_mismatch) and
 // tests/reliability (fault_source, steady_est); the configure failure is the real recorder's.
 #include <gtest/gtest.h>
@@ -10,6 +10,7 @@
 #include <sys/stat.h>
 
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <optional>
 
@@ -134,6 +135,27 @@ TEST(ExitCodes, FourForAPluginThatIsThereButRefusedToLoad) {
   const auto r = run_process({insd_binary(), "--check-config", both});
   EXPECT_EQ(r.exit_code, 4) << r.output;
   EXPECT_TRUE(has(r, "primry")) << r.output;
+}
+
+TEST(ExitCodes, FourForAPluginFileThatIsUnsafeOrNotALibrary) {
+  const std::string dir = temp_path("plugins");
+  std::filesystem::create_directories(dir);
+  // A world-writable copy of a good plugin: refused before dlopen.
+  const std::string copy = dir + "/libinsd_fault_source.so";
+  std::filesystem::copy_file(RELIABILITY_PLUGIN_DIR "/libinsd_fault_source.so", copy,
+                             std::filesystem::copy_options::overwrite_existing);
+  chmod(copy.c_str(), 0666);
+  const auto unsafe = run_process({insd_binary(), "--check-config", write_config("unsafe.toml", dir, kSteady)});
+  EXPECT_EQ(unsafe.exit_code, 4) << unsafe.output;
+  EXPECT_TRUE(has(unsafe, "world-writable")) << unsafe.output;
+  // A file with a plugin's name that is no shared library: dlopen refuses it.
+  const std::string garbage = dir + "/libinsd_not_elf.so";
+  std::ofstream(garbage) << "not a shared library\n";
+  chmod(garbage.c_str(), 0644);
+  const auto dl = run_process({insd_binary(), "--check-config",
+                               write_config("not_elf.toml", dir, "[[source]]\nplugin = \"not_elf\"\n")});
+  EXPECT_EQ(dl.exit_code, 4) << dl.output;
+  EXPECT_TRUE(has(dl, "plugin 'not_elf': cannot load")) << dl.output;
 }
 
 TEST(ExitCodes, FourForAPluginThatCannotBeConfigured) {
