@@ -7,5 +7,6 @@ set(INSD_NMEA_SOURCES
   ${CMAKE_CURRENT_SOURCE_DIR}/src/messages.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/fix_assembler.cpp
   ${CMAKE_CURRENT_SOURCE_DIR}/src/mtk.cpp
+  ${CMAKE_CURRENT_SOURCE_DIR}/src/line_framer.cpp
   CACHE INTERNAL "sources of insd_nmea (the fuzzer in tests/nmea compiles them again with clang)")
 insd_add_library(insd_nmea SOURCES ${INSD_NMEA_SOURCES})

@@ -180,6 +180,9 @@ class GpsNmeaSource final : public Source {
       }
     }
     if (auto f = assembler.poll(ctx.now_ns(), true)) push(*f);
+    spdlog::info("{}: {}: {}; {} accepted, {} malformed, {} unsupported", name_, device_,
+                 nmea::describe(framer.counters()), assembler.counters().accepted, assembler.counters().malformed(),
+                 assembler.counters()[nmea::Reject::kUnsupported]);
     return Status::ok();
   }
 

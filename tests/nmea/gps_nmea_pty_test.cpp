@@ -226,6 +226,39 @@ TEST(GpsNmeaPlugin, CountsGarbageAndBadChecksumsAsMalformed) {
   EXPECT_EQ(run.ctx.malformed_.load(), 2u);  // one garbage run, one checksum mismatch
 }
 
+TEST(GpsNmeaPlugin, SkipsASpaceBeforeAnRmcsDollarAndCountsItInItsStatistics) {
+  // The same framing rule as insd-nmea and the nmea.log replay (tool_test, tests/replay): the
+  // epoch keeps its RMC's speed and course, and the statistics line says what was skipped.
+  const std::string capture = testing::data_dir() + "/nmea/gpsd/mtk-3329.log";
+  const auto gpsd = testing::gpsd_rmc_tpvs(capture);
+  ASSERT_EQ(gpsd.size(), 5u);
+  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
+  auto previous = spdlog::default_logger();
+  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  std::vector<GnssFix> fixes;
+  {
+    Pty pty;
+    Running run(toml::table{{"device", pty.name}, {"baud", 57600}});
+    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    std::string bytes;
+    for (const auto& l : testing::with_space_before_rmc(capture, 1)) bytes += l + "\r\n";
+    ASSERT_EQ(::write(pty.master, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
+    ASSERT_TRUE(wait_for(run.ctx, 4, 2.0));
+    fixes = run.ctx.fixes();
+  }  // stopped: the statistics line is logged
+  const auto logged = sink->last_formatted();
+  spdlog::set_default_logger(previous);
+  ASSERT_GE(fixes.size(), 4u);
+  for (std::size_t i = 0; i < 4; ++i) {
+    EXPECT_TRUE(fixes[i].flags & kGnssHasVelocity) << "fix " << i;
+    EXPECT_NEAR(fixes[i].speed_m_s, std::stod(testing::json_member(gpsd[i], "speed")), 1e-3) << "fix " << i;
+    EXPECT_NEAR(fixes[i].course_deg, std::stod(testing::json_member(gpsd[i], "track")), 1e-4) << "fix " << i;
+  }
+  bool said = false;
+  for (const auto& l : logged) said |= l.find("1 byte(s) skipped before a start character (1 run(s))") != std::string::npos;
+  EXPECT_TRUE(said) << "no statistics line with the skipped byte";
+}
+
 TEST(GpsNmeaPlugin, ReopensAPortThatDisappearedAndCarriesOn) {
   const auto dir = std::filesystem::temp_directory_path() / ("insd_gps_nmea_" + std::to_string(getpid()));
   std::filesystem::create_directories(dir);

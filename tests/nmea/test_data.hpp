@@ -2,7 +2,11 @@
 // (sentence<TAB>expect_ok<TAB>key=value;key=value..., C escapes in the sentence).
 #pragma once
 
+#include <unistd.h>
+
+#include <cstdio>
 #include <cstdlib>
+#include <filesystem>
 #include <fstream>
 #include <map>
 #include <sstream>
@@ -50,6 +54,63 @@ inline std::string unescape(std::string_view s) {
   }
   return out;
 }
+
+// gpsd's complete fix of each epoch in a capture's .chk: the TPV it printed right after the
+// epoch's RMC.
+inline std::vector<std::string> gpsd_rmc_tpvs(const std::string& capture) {
+  std::vector<std::string> out;
+  const auto chk = read_lines(capture + ".chk");
+  for (std::size_t i = 0; i + 1 < chk.size(); ++i) {
+    if (chk[i].rfind("$GPRMC", 0) == 0 && chk[i + 1].find("\"class\":\"TPV\"") != std::string::npos) {
+      out.push_back(chk[i + 1]);
+    }
+  }
+  return out;
+}
+
+// The raw text of a JSON member ("lat":51.484371667 -> "51.484371667"), "<absent>" without it.
+inline std::string json_member(const std::string& j, const std::string& key) {
+  const auto p = j.find("\"" + key + "\":");
+  if (p == std::string::npos) return "<absent>";
+  const auto start = p + key.size() + 3;
+  return j.substr(start, j.find_first_of(",}", start) - start);
+}
+
+// A capture's sentences (comments and blank lines left out, CR kept off) with one space put before
+// the '$' of its n-th RMC (0-based), the way a receiver seen in the field sends it. No capture in
+// ../shared/data has that byte, so the tests make one from a real capture whose .chk says what
+// gpsd decodes from the sentence.
+inline std::vector<std::string> with_space_before_rmc(const std::string& capture, int n) {
+  std::vector<std::string> out;
+  int rmc = 0;
+  for (std::string l : read_lines(capture)) {
+    if (!l.empty() && l.back() == '\r') l.pop_back();
+    if (l.empty() || l[0] == '#') continue;
+    if (l.rfind("$GPRMC", 0) == 0 && rmc++ == n) l.insert(0, " ");
+    out.push_back(l);
+  }
+  return out;
+}
+
+// Lines written to a file of their own under the temp folder, removed with the object.
+class TempFile {
+ public:
+  explicit TempFile(const std::vector<std::string>& lines) {
+    static int n = 0;
+    path_ = (std::filesystem::temp_directory_path() /
+             ("insd_nmea_" + std::to_string(::getpid()) + "_" + std::to_string(n++) + ".log"))
+                .string();
+    std::ofstream out(path_);
+    for (const auto& l : lines) out << l << "\r\n";
+  }
+  ~TempFile() { std::remove(path_.c_str()); }
+  TempFile(const TempFile&) = delete;
+  TempFile& operator=(const TempFile&) = delete;
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
 
 struct Vector {
   std::string text;

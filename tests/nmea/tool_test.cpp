@@ -34,26 +34,10 @@ std::vector<std::string> run_shell(const std::string& command) {
   return lines;
 }
 
-// The raw text of a JSON member ("lat":51.484371667 -> "51.484371667").
-std::string member(const std::string& j, const std::string& key) {
-  const auto p = j.find("\"" + key + "\":");
-  if (p == std::string::npos) return "<absent>";
-  const auto start = p + key.size() + 3;
-  return j.substr(start, j.find_first_of(",}", start) - start);
-}
+std::string member(const std::string& j, const std::string& key) { return testing::json_member(j, key); }
 
-TEST(InsdNmeaTool, PrintsGpsdTpvFieldsWithGpsdValuesForAReceiverCapture) {
-  const std::string base = testing::data_dir() + "/nmea/gpsd/mtk-3329.log";
-  const auto out = run_shell(tool() + " " + base);
-  // gpsd's complete fix of each epoch is the TPV it printed after the epoch's RMC.
-  std::vector<std::string> gpsd;
-  const auto chk = testing::read_lines(base + ".chk");
-  for (std::size_t i = 0; i + 1 < chk.size(); ++i) {
-    if (chk[i].rfind("$GPRMC", 0) == 0 && chk[i + 1].find("\"class\":\"TPV\"") != std::string::npos) {
-      gpsd.push_back(chk[i + 1]);
-    }
-  }
-  ASSERT_EQ(gpsd.size(), 5u);
+// insd-nmea's TPV lines, one per epoch, against gpsd's complete fix of each epoch.
+void expect_gpsd_fixes(const std::vector<std::string>& out, const std::vector<std::string>& gpsd) {
   ASSERT_EQ(out.size(), gpsd.size() + 1);
   for (std::size_t i = 0; i < gpsd.size(); ++i) {
     EXPECT_EQ(member(out[i], "class"), "\"TPV\"");
@@ -61,11 +45,38 @@ TEST(InsdNmeaTool, PrintsGpsdTpvFieldsWithGpsdValuesForAReceiverCapture) {
       EXPECT_EQ(member(out[i], k), member(gpsd[i], k)) << "fix " << i << " field " << k;
     }
   }
+}
+
+TEST(InsdNmeaTool, PrintsGpsdTpvFieldsWithGpsdValuesForAReceiverCapture) {
+  const std::string base = testing::data_dir() + "/nmea/gpsd/mtk-3329.log";
+  const auto out = run_shell(tool() + " " + base);
+  const auto gpsd = testing::gpsd_rmc_tpvs(base);
+  ASSERT_EQ(gpsd.size(), 5u);
+  expect_gpsd_fixes(out, gpsd);
   // The summary: the two PMTK replies are valid but unused.
   EXPECT_EQ(member(out.back(), "class"), "\"SUMMARY\"");
   EXPECT_EQ(member(out.back(), "fixes"), "5");
   EXPECT_EQ(member(out.back(), "unsupported"), "2");
   EXPECT_EQ(member(out.back(), "checksum_mismatch"), "0");
+  EXPECT_EQ(member(out.back(), "skipped_bytes"), "0");
+}
+
+TEST(InsdNmeaTool, SkipsAndCountsASpaceBeforeAnRmcsDollarAsGpsdDoes) {
+  // The field receiver's capture: " $GPRMC,..." for the second epoch. gpsd decodes it; so must
+  // insd-nmea, with that epoch's speed and course, and say it skipped one byte.
+  const std::string base = testing::data_dir() + "/nmea/gpsd/mtk-3329.log";
+  testing::TempFile capture(testing::with_space_before_rmc(base, 1));
+  ASSERT_EQ(testing::read_lines(capture.path())[8].substr(0, 8), " $GPRMC,");
+  const auto out = run_shell(tool() + " " + capture.path());
+  const auto gpsd = testing::gpsd_rmc_tpvs(base);
+  expect_gpsd_fixes(out, gpsd);
+  EXPECT_EQ(member(out[1], "speed"), "0.118");
+  EXPECT_EQ(member(out[1], "track"), "30.6800");
+  EXPECT_EQ(member(out.back(), "fixes"), "5");
+  EXPECT_EQ(member(out.back(), "skipped_bytes"), "1");
+  EXPECT_EQ(member(out.back(), "skipped_runs"), "1");
+  EXPECT_EQ(member(out.back(), "syntax"), "0");
+  EXPECT_EQ(member(out.back(), "garbage"), "0");
 }
 
 TEST(InsdNmeaTool, ReadsTimestampedLogsFromStdinAndSummarisesRejectsByReason) {

@@ -3,7 +3,9 @@
 //
 // Input lines are either plain sentences or `timestamp_ns,sentence` (the nav data sets'
 // gnss0/nmea.log). With timestamps, epochs also close on the assembler's timeout; plain lines
-// carry no timing, so their epochs close only when a new time arrives (and at the end).
+// carry no timing, so their epochs close only when a new time arrives (and at the end). Each
+// sentence is framed as the serial port frames it (nmea::LineFramer): bytes before its '$' are
+// skipped and counted ("framing" in the summary), as gpsd skips them.
 //
 //   insd-nmea /work/shared/data/nmea/gpsd/mtk-3329.log
 //   insd-nmea --no-checksum - < capture.txt
@@ -14,6 +16,7 @@
 #include <string>
 
 #include "insd/nmea/fix_assembler.hpp"
+#include "insd/nmea/line_framer.hpp"
 #include "tpv_json.hpp"
 
 namespace {
@@ -67,6 +70,7 @@ int main(int argc, char** argv) {
   std::istream& in = std::strcmp(path, "-") == 0 ? std::cin : file;
 
   insd::nmea::FixAssembler assembler(options);
+  insd::nmea::LineFramer framer(options.max_len);
   std::uint64_t fixes = 0;
   auto emit = [&](const std::optional<insd::GnssFix>& f) {
     if (!f) return;
@@ -84,7 +88,9 @@ int main(int argc, char** argv) {
       emit(assembler.poll(t));
       last_t = t;
     }
-    emit(assembler.feed(sentence, t));
+    framer.push_line(sentence, t, [&](std::string_view framed, std::int64_t t_first) {
+      emit(assembler.feed(framed, t_first));
+    });
   }
   emit(assembler.poll(last_t, true));
 
@@ -97,6 +103,9 @@ int main(int argc, char** argv) {
               << "\":" << c.rejected[r];
     first = false;
   }
-  std::cout << "}}\n";
+  const auto& f = framer.counters();
+  std::cout << "},\"framing\":{\"skipped_bytes\":" << f.garbage_bytes << ",\"skipped_runs\":" << f.garbage_runs
+            << ",\"too_long\":" << f.too_long << ",\"interrupted\":" << f.interrupted
+            << ",\"bad_bytes\":" << f.bad_bytes << "}}\n";
   return 0;
 }

@@ -8,6 +8,8 @@
 #include <limits>
 #include <new>
 
+#include <spdlog/spdlog.h>
+
 #include "insd/asl/data_error.hpp"
 #include "insd/replay/replay_data.hpp"
 
@@ -91,6 +93,11 @@ Status ReplaySource::run(SourceContext& ctx) {
 Status ReplaySource::run_checked(SourceContext& ctx) {
   ReplayData data = ReplayData::load(options_, info_, ctx.source_id());
   if (data.malformed() > 0) ctx.count_malformed(data.malformed());
+  // The statistics a serial receiver's source logs, for the replayed receiver.
+  const nmea::FramerCounters& framing = data.nmea_framing();
+  if (framing.lines > 0 || framing.garbage_bytes > 0) {
+    spdlog::info("{}: gnss0/nmea.log: {}", instance_, nmea::describe(framing));
+  }
   const bool real_time = !options_.max_speed();
   const std::int64_t start_mono = monotonic_ns();
   const std::int64_t offset_ns = real_time ? start_mono - data.first_t_ns() : 0;

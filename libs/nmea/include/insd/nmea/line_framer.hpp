@@ -17,10 +17,17 @@
 // $PUBX,03 ~380) that insd does not use, and they are dropped and counted as too long.
 //
 // push() never allocates: the buffer is sized once in the constructor.
+//
+// One rule for every path: the serial port (gps_nmea), a replayed gnss0/nmea.log (plugins/replay)
+// and a capture read by insd-nmea all go through this framer, the text ones a line at a time
+// (push_line). So " $GPRMC,..." (a receiver that sends a space, a capture with junk before the
+// start character) is decoded everywhere, as gpsd decodes it, and the skipped bytes are counted
+// (`garbage_bytes`) instead of costing the epoch its speed and course.
 #pragma once
 
 #include <cstddef>
 #include <cstdint>
+#include <string>
 #include <string_view>
 #include <vector>
 
@@ -36,6 +43,10 @@ struct FramerCounters {
   // Events worth reporting as malformed input.
   std::uint64_t malformed() const { return garbage_runs + too_long + interrupted + bad_bytes; }
 };
+
+// "12 sentences, 1 byte skipped before a start character (1 run), 0 too long, 0 interrupted,
+// 0 with a bad byte": the framing part of a source's statistics line.
+std::string describe(const FramerCounters& c);
 
 class LineFramer {
  public:
@@ -94,6 +105,15 @@ class LineFramer {
           break;
       }
     }
+  }
+
+  // One line of text that holds a sentence (a capture's line, a nmea.log line after its timestamp):
+  // framed by the same rule as the serial stream, and ended by the line's end even when it carries
+  // no CR/LF, so nothing of it is left pending for the next line.
+  template <class F>
+  void push_line(std::string_view line, std::int64_t t_ns, F&& on_line) {
+    push(line, t_ns, on_line);
+    push(std::string_view("\n", 1), t_ns, on_line);
   }
 
   // Forget a partial sentence (after the port was reopened: its rest will never come).

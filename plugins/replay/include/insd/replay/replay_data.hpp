@@ -2,8 +2,8 @@
 // timestamp order (ties: IMU, magnetometer, GNSS, barometer, truth), cut to [start_s, stop_s].
 //
 // - IMU and magnetometer vectors are rotated by the axis_remap (v' = R v).
-// - GNSS: gnss0/nmea.log goes through insd_nmea's FixAssembler exactly as a serial receiver's
-//   bytes would; each fix keeps the reception time of its epoch's first sentence. The whole log is
+// - GNSS: gnss0/nmea.log goes through insd_nmea's LineFramer and FixAssembler exactly as a serial
+//   receiver's bytes would (bytes before a sentence's '$' skipped and counted); each fix keeps the reception time of its epoch's first sentence. The whole log is
 //   assembled up front so the fixes can be merged in time order (the assembler hands an epoch out
 //   only when the next one starts, after later IMU samples). Fixes in a gnss_outages window are
 //   dropped.
@@ -21,6 +21,7 @@
 #include <vector>
 
 #include "insd/asl/dataset_info.hpp"
+#include "insd/nmea/line_framer.hpp"
 #include "insd/records.hpp"
 #include "insd/replay/replay_options.hpp"
 
@@ -37,6 +38,8 @@ class ReplayData {
   std::int64_t last_t_ns() const { return last_t_ns_; }
   std::uint64_t malformed() const { return malformed_; }  // NaN/non-monotonic rows, bad sentences
   std::size_t size() const { return imu_.size() + mag_.size() + gnss_.size() + baro_.size() + truth_.size(); }
+  // How gnss0/nmea.log framed: sentences, bytes skipped before a start character, drops.
+  const nmea::FramerCounters& nmea_framing() const { return nmea_framing_; }
   std::size_t imu_count() const { return imu_.size(); }
   std::size_t mag_count() const { return mag_.size(); }
   std::size_t gnss_count() const { return gnss_.size(); }
@@ -52,6 +55,7 @@ class ReplayData {
   std::size_t i_imu_ = 0, i_mag_ = 0, i_gnss_ = 0, i_baro_ = 0, i_truth_ = 0;
   std::int64_t first_t_ns_ = 0, last_t_ns_ = 0;
   std::uint64_t malformed_ = 0;
+  nmea::FramerCounters nmea_framing_{};
 };
 
 }  // namespace insd::replay
