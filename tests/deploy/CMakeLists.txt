@@ -16,3 +16,10 @@ insd_add_test(test_deb_package SOURCES deb_package_test.cpp LABELS package TIMEO
 if(TARGET insd)
   add_dependencies(test_deb_package insd)
 endif()
+# The watchdog through the insd binary, with tests/reliability's misbehaving source.
+insd_add_test(test_watchdog SOURCES watchdog_test.cpp TIMEOUT 120)
+if(TARGET test_watchdog)
+  target_compile_definitions(test_watchdog PRIVATE RELIABILITY_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/reliability/plugins")
+  target_include_directories(test_watchdog PRIVATE ${CMAKE_SOURCE_DIR}/tests/e2e)
+  add_dependencies(test_watchdog insd reliability_fault_source reliability_steady_estimator)
+endif()

@@ -457,6 +457,10 @@ void Service::lockstep_loop(EstimatorStage& stage) {
 bool Service::pipeline_healthy() const {
   const std::int64_t last = last_cycle_ns_.load(std::memory_order_relaxed);
   if (last == 0 || monotonic_ns() - last > 500'000'000) return false;  // the cycle has stalled
+  // A required source gone silent: the estimator coasts on nothing measured (systemd restarts us).
+  for (std::size_t i = 0; i < sources_.size() && i < last_diag_.n_sources; ++i) {
+    if (sources_[i].required && (last_diag_.sources[i].flags & kStreamStale)) return false;
+  }
   // Most of the last report interval's cycles on time.
   const std::uint64_t cycles = last_diag_.deadline.cycles - prev_diag_.deadline.cycles;
   const std::uint64_t misses = last_diag_.deadline.misses - prev_diag_.deadline.misses;
