@@ -11,3 +11,8 @@ insd_add_test(test_calibration_sim SOURCES sim_calibration_test.cpp
 if(TARGET insd_plugin_sim)
   add_dependencies(test_calibration_sim insd_plugin_sim)
 endif()
+# insd-calibrate as a program: exit codes, stdout/--output, --plot (gnuplot-nox, deploy/install-deps.sh).
+insd_add_test(test_calibration_cli SOURCES cli_test.cpp LIBS insd_config TIMEOUT 300)
+if(TARGET test_calibration_cli)
+  add_dependencies(test_calibration_cli insd-calibrate insd_plugin_sim)
+endif()

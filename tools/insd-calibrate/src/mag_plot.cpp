@@ -1,5 +1,7 @@
 #include "insd/calibrate/mag_plot.hpp"
 
+#include <sys/wait.h>
+
 #include <cmath>
 #include <cstdio>
 #include <numbers>
@@ -112,7 +114,9 @@ bool plot_mag(const Points& raw_uT, const MagReport& r, const std::string& title
   }
   s << "unset multiplot\n";
 
-  FILE* gp = popen("gnuplot 2>&1", "w");
+  // gnuplot's stdout is ours, which holds only the TOML: with an output file it cannot open, it
+  // would write the PNG there. Its messages (stderr) go with our report.
+  FILE* gp = popen("gnuplot >/dev/null", "w");
   if (!gp) {
     error = "cannot run gnuplot (install gnuplot-nox)";
     return false;
@@ -121,7 +125,8 @@ bool plot_mag(const Points& raw_uT, const MagReport& r, const std::string& title
   const bool written = std::fwrite(script.data(), 1, script.size(), gp) == script.size();
   const int status = pclose(gp);
   if (!written || status != 0) {
-    error = "gnuplot failed (exit status " + std::to_string(status) + ") writing " + png_path;
+    error = "gnuplot failed (exit status " + std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : status) +
+            ") writing " + png_path;
     return false;
   }
   return true;
