@@ -1,8 +1,9 @@
 # Bounded lockstep soak in `make test`: 15 simulated minutes of sim -> ekf + complementary ->
 # recorder + dds through the real insd binary (tests/soak/soak.py). It checks the accounting of
-# every ring, no skipped period, counters that only grow and VmRSS flat after warm-up; in the ASan
-# build LeakSanitizer also checks for leaks when insd exits. The long runs are `make soak` and
-# `make load` (README, reliability section).
+# every ring, no skipped period, counters that only grow and VmRSS flat after warm-up (in the ASan
+# build over the run's second half, once ASan's quarantine, capped at 8 MB, and its caches have
+# filled); in the ASan build LeakSanitizer also checks for leaks when insd exits. The long runs
+# are `make soak` and `make load` (README, reliability section).
 if(INSD_CONCURRENCY_ONLY OR CMAKE_CROSSCOMPILING)
   return()  # the TSan build runs only the concurrency tests; an emulated insd would take minutes
 endif()

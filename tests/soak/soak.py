@@ -6,7 +6,8 @@ Passes when: insd exits 0 (under AddressSanitizer that includes LeakSanitizer's 
 the whole span was processed (estimator cycles = simulated seconds x rate), no deadline miss (the
 cycle follows the data's clock), every ring balances (records in = consumed + dropped), every
 cumulative counter only grows, failovers are the expected number, and VmRSS after warm-up stays
-within the stated bound. Prints one table and writes the figures as JSON (--json).
+within the stated bound (under AddressSanitizer: over the run's second half, once the allocator's
+quarantine and caches have filled). Prints one table and writes the figures as JSON (--json).
 
 The recorder writes diagnostics0/ for real (the figures come from it) and formats every nav0/ row,
 but nav0/data.csv is a symlink to /dev/null: 24 h at 100 Hz would be ~3 GB of CSV for nothing.
@@ -110,15 +111,15 @@ def run(args: argparse.Namespace) -> dict:
     # the run: a short release run at 200x real time is over in seconds, and a loaded machine
     # stretches the start-up alone past a third of it.
     warm = max(args.warmup_fraction * wall_s, min(args.warmup_min_s, 0.6 * wall_s))
+    if args.sanitizer == "address":
+        # Under ASan resident memory also holds the allocator's quarantine (capped at 8 MB by
+        # quarantine_size_mb above) and its per-thread caches, which fill during the first part of
+        # the run and are then recycled: judged over the second half, where a leak or a buffer
+        # that keeps growing still shows and the allocator's own filling no longer does.
+        warm = max(warm, 0.5 * wall_s)
     result["memory"] = soaklib.memory_verdict(sampler.samples, warm, args.bound_kb, args.bound_fraction)
     result["memory"]["warmup_s"] = round(warm, 1)
-    if args.sanitizer == "none":
-        checks["memory flat"] = bool(result["memory"].get("flat"))
-    else:
-        # Under ASan, resident memory also holds the allocator's per-thread caches and quarantine,
-        # which fill for a while after start: reported, not judged. The leak checker at exit is
-        # this run's memory check; flatness is judged in the uninstrumented soak (make soak).
-        result["memory"]["judged"] = False
+    checks["memory flat"] = bool(result["memory"].get("flat"))
     rows = soaklib.diagnostics_or_error(record_dir, result)
     if rows:
         final = rows[-1]
@@ -163,9 +164,9 @@ def table(r: dict) -> list[str]:
         for k in ("start", "mid", "end"):
             out.append(f"{'VmRSS / VmHWM ' + k + ' (t = ' + str(m[k]['t_s']) + ' s)':<{w}}"
                        f"{m[k]['vmrss_kb']} / {m[k]['vmhwm_kb']} kB")
-        out.append(f"{'VmRSS growth after warm-up':<{w}}{m['growth_kb']} kB (bound {m['bound_kb']} kB), "
-                   f"slope {m['slope_kb_per_h']} kB per wall hour, {m['samples']} samples"
-                   f"{'' if m.get('judged', True) else ' (not judged under ASan)'}")
+        out.append(f"{'VmRSS growth after ' + str(m['warmup_s']) + ' s':<{w}}{m['growth_kb']} kB (bound "
+                   f"{m['bound_kb']} kB), slope {m['slope_kb_per_h']} kB per wall hour, {m['samples']} samples"
+                   f"{' (second half: ASan)' if r['sanitizer'] == 'address' else ''}")
     d = r.get("final_diagnostics")
     if d:
         out += [f"{'cycles (expected)':<{w}}{d['cycles']} ({d['expected_cycles']})",
