@@ -12,7 +12,7 @@ inline constexpr int kExitOk = 0;
 inline constexpr int kExitRuntimeError = 1;  // a required plugin failed while running
 inline constexpr int kExitUsage = 2;         // bad command line
 inline constexpr int kExitBadConfig = 3;     // the config file is invalid (nothing was started)
-inline constexpr int kExitStartFailed = 4;   // a plugin could not be loaded, configured or started
+inline constexpr int kExitStartFailed = 4;   // a plugin there but refused, or that could not be configured
 inline constexpr int kExitSystemUnfit = 5;   // --check-system: this machine cannot run the set-up
 
 enum class Action { kRun, kCheckConfig, kCheckSystem, kListPlugins, kDescribe, kVersion, kHelp };
