@@ -24,6 +24,7 @@ struct SensorModel {
   double mag_noise_uT = 0.0;
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d::Zero();
+  Eigen::Vector3d gyro_scale_error = Eigen::Vector3d::Zero();  // per axis: 0.02 reads 2 % high
   Eigen::Vector3d field_ned_uT{20.0, 0.0, 45.0};  // horizontal to magnetic north, dip ~66 deg
   double gravity_m_s2 = 9.81;
   std::uint32_t seed = 7;
@@ -55,9 +56,11 @@ class SyntheticImu {
     t_ns_ += static_cast<std::int64_t>(1e9 * dt);
     const Eigen::Matrix3d r_bn = q_nb_.toRotationMatrix().transpose();
     const Eigen::Vector3d f_b = r_bn * Eigen::Vector3d(0.0, 0.0, -m_.gravity_m_s2);
-    const Eigen::Vector3d gyro = omega_b_rad_s + m_.gyro_bias_rad_s + noise(m_.gyro_noise_rad_s);
+    const Eigen::Vector3d gyro = omega_b_rad_s + m_.gyro_scale_error.cwiseProduct(omega_b_rad_s) +
+                                 m_.gyro_bias_rad_s + noise(m_.gyro_noise_rad_s);
     const Eigen::Vector3d accel = f_b + m_.accel_bias_m_s2 + noise(m_.accel_noise_m_s2);
-    const Eigen::Vector3d field = r_bn * m_.field_ned_uT + noise(m_.mag_noise_uT);
+    const Eigen::Vector3d field = r_bn * (m_.field_ned_uT + disturbance_ned_uT) + disturbance_body_uT +
+                                  noise(m_.mag_noise_uT);
     imu = ImuSample{};
     imu.t_ns = t_ns_;
     imu.gyro_rad_s = navmath::to_array(gyro);
@@ -69,6 +72,12 @@ class SyntheticImu {
 
   const Eigen::Quaterniond& q_nb() const { return q_nb_; }
   double dt_s() const { return 1.0 / m_.rate_hz; }
+
+  // Magnetic disturbances added to the Earth's field: a magnet fixed in the room (constant in NED,
+  // so it turns with the attitude in the body) and one fixed to the sensor (constant in the body,
+  // a hard-iron error the calibration missed). Zero: none.
+  Eigen::Vector3d disturbance_ned_uT = Eigen::Vector3d::Zero();
+  Eigen::Vector3d disturbance_body_uT = Eigen::Vector3d::Zero();
 
  private:
   Eigen::Vector3d noise(double sigma) {
