@@ -26,8 +26,8 @@ constexpr OptionSpec kOptions[] = {
      .meaning = "tilt gain fades to zero as | |f| - g | grows to this", .min = 0.01, .max = 50.0},
     {.key = "rate_fade_deg_s", .type = OptionType::kFloat, .default_toml = "573.0",
      .meaning = "tilt gain fades to zero as the turn rate grows to this", .min = 1.0, .max = 5000.0},
-    {.key = "bias_tau_motion_s", .type = OptionType::kFloat, .default_toml = "500.0",
-     .meaning = "integral action of the corrections on the gyro bias", .min = 1.0, .max = 1e6},
+    {.key = "bias_tau_motion_s", .type = OptionType::kFloat, .default_toml = "24.0",
+     .meaning = "integral action of the corrections on the gyro bias (4 x tau_accel_s: critically damped)", .min = 1.0, .max = 1e6},
     {.key = "bias_tau_rest_s", .type = OptionType::kFloat, .default_toml = "1.0",
      .meaning = "gyro bias time constant while at rest", .min = 0.01, .max = 1e4},
     {.key = "bias_max_deg_s", .type = OptionType::kFloat, .default_toml = "5.0",
@@ -36,8 +36,10 @@ constexpr OptionSpec kOptions[] = {
      .meaning = "relative departure of |B| from the reference that rejects the magnetometer", .min = 0.001, .max = 10.0},
     {.key = "mag_dip_tol_deg", .type = OptionType::kFloat, .default_toml = "3.0",
      .meaning = "departure of the dip angle from the reference that rejects the magnetometer", .min = 0.1, .max = 90.0},
-    {.key = "mag_reject_max_s", .type = OptionType::kFloat, .default_toml = "30.0",
-     .meaning = "after this long disturbed, the new field is accepted as the reference", .min = 0.1, .max = 1e6},
+    {.key = "mag_heading_tol_deg", .type = OptionType::kFloat, .default_toml = "10.0",
+     .meaning = "departure of the field's heading from the gyro's (plus its possible drift) that rejects the magnetometer", .min = 0.1, .max = 180.0},
+    {.key = "mag_reject_max_s", .type = OptionType::kFloat, .default_toml = "60.0",
+     .meaning = "after this long rejected, the field is re-acquired (at a reduced gain) as the new reference", .min = 0.1, .max = 1e6},
     {.key = "declination_deg", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "magnetic declination (default: the source's site, else 0)", .min = -180.0, .max = 180.0},
     {.key = "rest_gyro_deg_s", .type = OptionType::kFloat, .default_toml = "2.0",
@@ -66,8 +68,9 @@ class ComplementaryEstimator final : public insd::Estimator {
     p.bias_tau_motion_s = o["bias_tau_motion_s"].value_or(p.bias_tau_motion_s);
     p.bias_tau_rest_s = o["bias_tau_rest_s"].value_or(p.bias_tau_rest_s);
     p.bias_max_rad_s = deg_to_rad(o["bias_max_deg_s"].value_or(5.0));
-    p.mag_norm_tol = o["mag_norm_tol"].value_or(p.mag_norm_tol);
-    p.mag_dip_tol_rad = deg_to_rad(o["mag_dip_tol_deg"].value_or(3.0));
+    p.mag.norm_tol = o["mag_norm_tol"].value_or(p.mag.norm_tol);
+    p.mag.dip_tol_rad = deg_to_rad(o["mag_dip_tol_deg"].value_or(3.0));
+    p.mag_heading_tol_rad = deg_to_rad(o["mag_heading_tol_deg"].value_or(10.0));
     p.mag_reject_max_s = o["mag_reject_max_s"].value_or(p.mag_reject_max_s);
     p.rest.gyro_max_rad_s = deg_to_rad(o["rest_gyro_deg_s"].value_or(2.0));
     p.rest.accel_dev_max_m_s2 = o["rest_accel_m_s2"].value_or(p.rest.accel_dev_max_m_s2);
@@ -149,9 +152,9 @@ class ComplementaryEstimator final : public insd::Estimator {
     out.t_ns = last_imu_t_ns_;
     out.gyro_bias_rad_s = insd::navmath::to_array(st.gyro_bias_rad_s);
     out.valid = insd::kStateGyroBias;
-    if (st.mag_ref_valid) {
-      out.mag_ref_norm_uT = st.mag_ref_norm_uT;
-      out.mag_ref_dip_rad = st.mag_ref_dip_rad;
+    if (st.mag_gate.valid) {
+      out.mag_ref_norm_uT = st.mag_gate.ref_norm_uT;
+      out.mag_ref_dip_rad = st.mag_gate.ref_dip_rad;
       out.valid |= insd::kStateMagReference;
     }
     return true;
@@ -162,9 +165,9 @@ class ComplementaryEstimator final : public insd::Estimator {
     auto st = filter_.state();
     st.gyro_bias_rad_s = insd::navmath::to_eigen(saved.gyro_bias_rad_s);
     if (saved.valid & insd::kStateMagReference) {
-      st.mag_ref_norm_uT = saved.mag_ref_norm_uT;
-      st.mag_ref_dip_rad = saved.mag_ref_dip_rad;
-      st.mag_ref_valid = true;
+      st.mag_gate.ref_norm_uT = saved.mag_ref_norm_uT;
+      st.mag_gate.ref_dip_rad = saved.mag_ref_dip_rad;
+      st.mag_gate.valid = true;
     }
     filter_.set_state(st);
     imported_ = true;

@@ -44,13 +44,13 @@ BroadScore run(const char* trial) {
 TEST(ComplementaryBroad, SlowRotationWithinMeasuredAccuracy) {
   const BroadScore s = run("02_undisturbed_slow_rotation_B");
   ASSERT_GT(s.scored, 1000u);
-  EXPECT_LT(s.total_deg, 1.89);  // measured 1.72
+  EXPECT_LT(s.total_deg, 1.62);  // measured 1.41 (1.72 before issue 16)
 }
 
 TEST(ComplementaryBroad, StationaryMagnetWithinMeasuredAccuracy) {
   const BroadScore s = run("30_disturbed_stationary_magnet_C");
   ASSERT_GT(s.scored, 1000u);
-  EXPECT_LT(s.total_deg, 6.30);  // measured 5.73
+  EXPECT_LT(s.total_deg, 4.67);  // measured 4.06 (5.73 before issue 16)
 }
 
 TEST(ComplementaryBroad, DISABLED_AllEightTrials) {

@@ -110,9 +110,14 @@ Eigen::Vector3d fast_turns(double t) {
 TEST(ComplementaryPhysics, FastRotationsWithShortPauses) {
   const Score s = run_scenario(62.0, 2.0, fast_turns);
   print("fast rotations, pauses", s);
+  EXPECT_LT(s.heading_deg, 13.4);      // measured 11.61 (before: 24.95)
+  EXPECT_LT(s.inclination_deg, 5.85);  // measured 5.08 (before: 14.54)
 }
 
 TEST(ComplementaryPhysics, StationaryMagnetNearTheSensor) {
+  // Before: heading 37.50 / 35.69 / 35.76, inclination 8.92 deg.
+  const double measured_heading_deg[] = {18.15, 13.85, 13.85};
+  int i = 0;
   for (const double uT : {10.0, 30.0, 50.0}) {
     // Mostly horizontal and across north: the worst case for heading.
     const Eigen::Vector3d d = uT * Eigen::Vector3d(-0.3, 0.9, 0.3).normalized();
@@ -122,6 +127,8 @@ TEST(ComplementaryPhysics, StationaryMagnetNearTheSensor) {
     char name[64];
     std::snprintf(name, sizeof name, "stationary magnet %2.0f uT", uT);
     print(name, s);
+    EXPECT_LT(s.heading_deg, 1.15 * measured_heading_deg[i++]) << uT << " uT";
+    EXPECT_LT(s.inclination_deg, 3.85) << uT << " uT";  // measured 3.32
   }
 }
 
@@ -130,6 +137,10 @@ TEST(ComplementaryPhysics, MagnetFixedToTheSensor) {
     sim.disturbance_body_uT = t >= 30.0 ? Eigen::Vector3d(8.0, -6.0, 5.0) : Eigen::Vector3d::Zero();
   });
   print("magnet on the sensor", s);
+  // Heading: what an uncorrected hard iron of 11 uT leaves on a 20 uT horizontal field, rejected
+  // most of the time (measured 38.70, before: 41.41: the old filter is not better, nor much worse).
+  EXPECT_LT(s.heading_deg, 44.5);
+  EXPECT_LT(s.inclination_deg, 3.85);  // measured 3.33 (before: 8.93)
 }
 
 TEST(ComplementaryPhysics, LearnsBiasInLongMotionWithoutRest) {
@@ -139,6 +150,41 @@ TEST(ComplementaryPhysics, LearnsBiasInLongMotionWithoutRest) {
       rad_to_deg((f.state().gyro_bias_rad_s - consumer_mems().gyro_bias_rad_s).norm());
   print("long motion, no rest", s);
   std::printf("  bias error after 600 s %.3f deg/s\n", bias_err_deg_s);
+  EXPECT_LT(s.heading_deg, 5.55);      // measured 4.81 (before: 18.19)
+  EXPECT_LT(s.inclination_deg, 2.6);   // measured 2.24 (before: 7.86)
+  EXPECT_LT(bias_err_deg_s, 0.47);     // measured 0.404 of a 2.7 deg/s bias (before: 2.24)
+}
+
+// A field that stays disturbed (moved to another room) is rejected for mag_reject_max_s, then
+// re-acquired without a jump in heading: the heading walks to the new field at the re-acquisition
+// gain, never faster than tau_mag_s allows.
+TEST(ComplementaryPhysics, RejectsForBoundedTimeThenReacquiresSmoothly) {
+  SensorModel m;  // noise-free, no bias: only the gate acts
+  m.rate_hz = 100.0;
+  SyntheticImu sim(m, insd::navmath::quat_from_euler(0.0, 0.0, 0.3));
+  ComplementaryFilter f;
+  insd::ImuSample imu;
+  insd::MagSample mag;
+  // The new field: 30 % stronger and its horizontal part 40 deg to the east of the old one.
+  const Eigen::Vector3d new_field(26.0 * std::cos(0.7), 26.0 * std::sin(0.7), 58.5);
+  double heading_at_50_s = 0.0, max_step_rad = 0.0, previous = 0.0;
+  for (int k = 0; k < 30000; ++k) {
+    const double t = k * sim.dt_s();
+    sim.disturbance_ned_uT = t >= 5.0 ? Eigen::Vector3d(new_field - m.field_ned_uT) : Eigen::Vector3d::Zero();
+    sim.step(Eigen::Vector3d::Zero(), imu, mag);
+    f.update_imu(to_eigen(imu.gyro_rad_s), to_eigen(imu.accel_m_s2), sim.dt_s());
+    f.update_mag(to_eigen(mag.mag_uT), sim.dt_s());
+    const double yaw = insd::navmath::euler_from_quat(f.q_nb()).z();
+    if (k > 0) max_step_rad = std::max(max_step_rad, std::abs(insd::navmath::wrap_pi(yaw - previous)));
+    previous = yaw;
+    if (k == 5000) heading_at_50_s = yaw;
+  }
+  // Rejected for the first 60 s of the disturbance: heading held where the gyro keeps it.
+  EXPECT_NEAR(heading_at_50_s, 0.3, deg_to_rad(0.1));
+  // Then the new field wins: 0.3 - 0.7 = -0.4 rad (the sensor now reads 40 deg less).
+  EXPECT_NEAR(previous, -0.4, deg_to_rad(1.0));
+  // No jump: a step of at most dt / (2 tau_mag) of the 40 deg error (0.0125 deg at 100 Hz).
+  EXPECT_LT(rad_to_deg(max_step_rad), 0.0145);
 }
 
 }  // namespace

@@ -119,8 +119,9 @@ TEST(ComplementaryFilter, HeadingCorrectionCannotTilt) {
   SyntheticImu sim(SensorModel{}, q_true);
   ComplementaryParams p;
   p.tau_accel_s = 1e9;  // freeze the tilt correction: only the magnetometer acts
-  p.mag_norm_tol = 10.0;
-  p.mag_dip_tol_rad = 10.0;
+  p.mag.norm_tol = 10.0;
+  p.mag.dip_tol_rad = 10.0;
+  p.mag_heading_tol_rad = M_PI;  // and the heading-consistency test
   ComplementaryAdapter f(p, 100.0);
   run_still(f, sim, 1.0);
   const Eigen::Vector3d before = insd::navmath::euler_from_quat(f.q_nb());
