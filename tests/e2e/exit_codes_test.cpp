@@ -75,6 +75,19 @@ TEST(ExitCodes, ZeroWhenARunEndsAsAskedAndForTheInformationalCommands) {
   EXPECT_TRUE(has(describe, "fault_at")) << describe.output;
 }
 
+TEST(ExitCodes, ZeroForEveryShippedConfig) {
+  // What the README tells a user to run must validate: a renamed or retyped option (nhc became
+  // auto|on|off) has to be carried into config/ too.
+  int checked = 0;
+  for (const auto& entry : std::filesystem::directory_iterator(insd::test::source_dir() + "/config")) {
+    if (entry.path().extension() != ".toml") continue;
+    const auto r = run_process({insd_binary(), "--check-config", entry.path().string()});
+    EXPECT_EQ(r.exit_code, 0) << entry.path() << "\n" << r.output;
+    ++checked;
+  }
+  EXPECT_GE(checked, 5);  // default, sim-uav, pi-i2c, pi-can, secure-dds
+}
+
 TEST(ExitCodes, OneWhenARequiredSourceFailsWhileRunning) {
   // The source throws from run() (tests/reliability/cli_faults_test.cpp has one returning an error).
   const std::string cfg = write_config("run_fails.toml", RELIABILITY_PLUGIN_DIR,

@@ -76,8 +76,8 @@ TEST(UavFlightDataset, RecordsReplaysBitForBitAndScores) {
   const std::string replay_config =
       "[runtime]\nrate_hz = 100\nlock_memory = false\nmode = \"lockstep\"\n"
       "[[source]]\nplugin = \"replay\"\npath = \"" + data.string() + "\"\nspeed = \"max\"\n"
-      "[estimator]\nprimary = \"ekf\"\n[estimator.ekf]\ngravity_m_s2 = 9.8068\nimu_rate_hz = 200.0\n"
-      "[estimator.ekf.ins]\nnhc = false\n"
+      "[estimator]\nprimary = \"ekf\"\nvehicle = \"multirotor\"\n"
+      "[estimator.ekf]\ngravity_m_s2 = 9.8068\nimu_rate_hz = 200.0\n"
       "[[sink]]\nplugin = \"recorder\"\npath = \"" + replayed.string() + "\"\nraw = true\n";
   const test::ProcessResult rep = test::run_process(
       {bin + "/insd", "--config", tmp.write("replay.toml", replay_config).string(), "--allow-unsafe-config"});
