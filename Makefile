@@ -68,8 +68,10 @@ soak: release
 ACCURACY_TARGETS := insd insd-eval insd_plugin_replay insd_plugin_recorder insd_plugin_ekf insd_plugin_complementary
 accuracy: deps
 	@$(CMAKE) -S . -B $(RELEASE) -DCMAKE_BUILD_TYPE=Release -DINSD_WERROR=$(WERROR) >/dev/null
-	@$(CMAKE) --build $(RELEASE) -j $(JOBS) --target $(ACCURACY_TARGETS)
+	@$(CMAKE) --build $(RELEASE) -j $(JOBS) --target $(ACCURACY_TARGETS) uav_flights
 	$(RELEASE)/bin/insd-accuracy --build $(RELEASE)
+	@echo "== simulated multirotor flights (plugins/sim, target uav_flights): not in ../shared/data"
+	$(RELEASE)/bin/insd-accuracy --build $(RELEASE) --data $(RELEASE)/uav-data --json build/accuracy-uav.json
 
 clean:
 	rm -rf build

@@ -232,7 +232,7 @@ def main():
             print(f"insd-accuracy: no {root}")
             continue
         for name in sorted(os.listdir(root)):
-            folder = os.path.join(root, name)
+            folder = os.path.abspath(os.path.join(root, name))  # linked to from the work folder
             if os.path.exists(os.path.join(folder, "dataset.toml")) and args.only in f"{group}/{name}":
                 datasets.append((group, name, folder))
 
