@@ -38,7 +38,9 @@ namespace insd {
 // 4: BaroSample and RecordKind::kBaro (records.hpp) in the record unions; Estimator::on_baro in
 //    the vtable (after on_gnss, so every later virtual moved); SiteInfo::vehicle (a field
 //    appended to SiteInfo, which PluginConfig carries by value).
-inline constexpr std::uint32_t kPluginAbiVersion = 4;
+// 5: NavState gains alt_msl_m, height_above_takeoff_m (+ variance), wind_ned_m_s and reset_counter
+//    (records.hpp): every later NavState field moved.
+inline constexpr std::uint32_t kPluginAbiVersion = 5;
 
 // The outcome of a lifecycle step: ok, or an error with a message meant for a person.
 class Status {

@@ -157,6 +157,13 @@ struct NavState {
   Vec3 p_ned_m = kNaN3;           // from the origin
   double lat_deg = kNaN, lon_deg = kNaN, alt_m = kNaN;  // WGS-84, ellipsoidal height
   double origin_lat_deg = kNaN, origin_lon_deg = kNaN, origin_alt_m = kNaN;
+  // Added in ABI 5 (the UAV navigation and autopilot issues). Each NaN until its estimator knows it.
+  double alt_msl_m = kNaN;  // height above mean sea level: alt_m minus the receiver's geoid separation
+  // Height above the take-off point, positive up, in the barometer/INS's own relative frame (it does
+  // not jump with a GNSS altitude; not the GNSS-tied altitude minus its take-off value).
+  double height_above_takeoff_m = kNaN;
+  double height_above_takeoff_var_m2 = kNaN;
+  Vec3 wind_ned_m_s = kNaN3;  // estimated wind (air mass velocity over ground), NED; D is 0
   Vec3 gyro_bias_rad_s{};
   Vec3 accel_bias_m_s2{};
   // Variances (1-sigma squared) of the estimate. Attitude: error angles about NED N, E, D axes.
@@ -175,6 +182,10 @@ struct NavState {
   std::uint8_t active = 0;                     // 0 = primary estimator, 1 = fallback
   std::uint8_t failover_reason = 0;            // FailoverReason of the last switch
   std::uint16_t failovers = 0;                 // switches since start
+  // Discontinuities of the published estimate since start (ABI 5): a failover or switch back, a
+  // reinitialisation, a position reset. A consumer (PX4's EKF2: VehicleOdometry.reset_counter)
+  // treats a change as "do not difference across this sample". Wraps at 256 as PX4's does.
+  std::uint8_t reset_counter = 0;
   char estimator[kEstimatorNameLen] = {};      // plugin name of the estimator that produced it
 };
 
