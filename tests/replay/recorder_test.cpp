@@ -132,7 +132,46 @@ TEST(Recorder, UnknownValuesAreLeftEmpty) {
   const std::string nav = read_text(dir.path() / "nav0" / "data.csv");
   const std::string row = nav.substr(nav.find('\n') + 1);
   EXPECT_EQ(row.substr(0, 14), "7,,,,1,0,0,0,,") << row;
+  // The ABI 5 columns at the end: MSL height, height above take-off, its variance, wind N/E
+  // unknown (empty), no reset yet.
+  EXPECT_EQ(row.substr(row.size() - 8), ",,,,,,0\n") << row;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "imu0"));
+}
+
+TEST(Recorder, Abi5FieldsAreTheLastColumnsWithTheirUnitsAndReadBackByName) {
+  TempDir dir;
+  RecorderSink sink;
+  const toml::table o{{"path", dir.path().string()}, {"raw", false}};
+  ASSERT_TRUE(sink.configure(PluginConfig{o, "recorder", "", {}}).is_ok());
+  ASSERT_TRUE(sink.start().is_ok());
+  OutputRecord r;
+  r.kind = RecordKind::kNav;
+  r.nav.t_ns = 5;
+  r.nav.alt_msl_m = 512.25;
+  r.nav.height_above_takeoff_m = 12.5;
+  r.nav.height_above_takeoff_var_m2 = 0.04;
+  r.nav.wind_ned_m_s = {3.5, -1.25, 0.0};
+  r.nav.reset_counter = 7;
+  r.nav.failover_reason = 2;
+  r.nav.validity = kNavAttitudeValid;  // so insd-eval's reader keeps the row
+  sink.consume(r);
+  sink.stop();
+  const std::string nav = read_text(dir.path() / "nav0" / "data.csv");
+  const std::string header = nav.substr(0, nav.find('\n') + 1);
+  // The older columns keep their places (failover_reason was last), the new ones follow.
+  const std::string tail =
+      ",failover_reason [],alt_msl [m],height_above_takeoff [m],var_height_above_takeoff [m^2],wind_n [m s^-1],"
+      "wind_e [m s^-1],reset_counter []\n";
+  ASSERT_GE(header.size(), tail.size());
+  EXPECT_EQ(header.substr(header.size() - tail.size()), tail) << header;
+  const std::string row = nav.substr(header.size());
+  const std::string values = ",0x1,2,512.25,12.5,0.04,3.5,-1.25,7\n";  // validity, failover_reason, then ABI 5
+  ASSERT_GE(row.size(), values.size());
+  EXPECT_EQ(row.substr(row.size() - values.size()), values) << row;
+  // insd-eval's reader finds the height by its name.
+  const eval::Recording rec = eval::read_recording(dir.path());
+  ASSERT_EQ(rec.track.size(), 1u);
+  EXPECT_DOUBLE_EQ(rec.track.samples()[0].height_above_takeoff_m, 12.5);
 }
 
 TEST(Recorder, ReplayingARecordingGivesTheSameSensorDataAndTruth) {

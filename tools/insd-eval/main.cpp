@@ -1,12 +1,13 @@
 // insd-eval: scores a recording (the recorder sink's folder) against a data set's ground truth.
 //
 //   insd-eval --truth DATASET_DIR --estimate RECORDING_DIR [--json] [--plot OUT.png]
-//             [--time-offset-ns N]
+//             [--time-offset-ns N] [--min-gap-s S]
 //
 // Exit status: 0 scored; 1 bad usage or unreadable data; 2 not scorable (frame mismatch, no
 // overlap in time), with the reason on stderr (and in the JSON).
 #include <charconv>
 #include <cstring>
+#include <filesystem>
 #include <iostream>
 #include <optional>
 #include <string>
@@ -15,7 +16,10 @@
 #include "insd/asl/asl_streams.hpp"
 #include "insd/asl/data_error.hpp"
 #include "insd/asl/dataset_info.hpp"
+#include "insd/asl/gnss_fixes.hpp"
+#include "insd/asl/nmea_log.hpp"
 #include "insd/eval/evaluate.hpp"
+#include "insd/eval/gnss_scores.hpp"
 #include "insd/eval/recording.hpp"
 #include "plot.hpp"
 #include "report.hpp"
@@ -24,16 +28,20 @@ namespace {
 
 constexpr const char* kUsage =
     "usage: insd-eval --truth DATASET_DIR --estimate RECORDING_DIR [--json] [--plot OUT.png]\n"
-    "                 [--time-offset-ns N]\n"
+    "                 [--time-offset-ns N] [--min-gap-s S]\n"
     "Scores the recorder's nav0/data.csv against the data set's ground truth, as its dataset.toml\n"
     "says (metric \"broad\": BROAD's total/heading/inclination RMSE over moving samples; navigation\n"
-    "truth: position, velocity and Euler RMSE). A real-time recording is aligned to the data set's\n"
+    "truth: position, velocity, Euler and height above take-off RMSE, the raw GPS's own RMSE over\n"
+    "its fixes, and the horizontal error at the end of each gap in the fixes longer than\n"
+    "--min-gap-s, default 2). The fixes are the recording's gnss0/ (what the estimator was given)\n"
+    "when it has one, else the data set's. A real-time recording is aligned to the data set's\n"
     "clock by its first raw IMU sample unless --time-offset-ns is given.\n";
 
 struct Args {
   std::string truth, estimate, plot;
   bool json = false;
   std::optional<std::int64_t> time_offset_ns;
+  double min_gap_s = 2.0;
 };
 
 std::optional<Args> parse(int argc, char** argv) {
@@ -62,6 +70,13 @@ std::optional<Args> parse(int argc, char** argv) {
       const auto [end, ec] = std::from_chars(v, v + std::strlen(v), n);
       if (ec != std::errc{} || *end != '\0') return std::nullopt;
       a.time_offset_ns = n;
+    } else if (k == "--min-gap-s") {
+      const char* v = value();
+      if (v == nullptr) return std::nullopt;
+      double s = 0.0;
+      const auto [end, ec] = std::from_chars(v, v + std::strlen(v), s);
+      if (ec != std::errc{} || *end != '\0' || !(s > 0.0)) return std::nullopt;
+      a.min_gap_s = s;
     } else {
       return std::nullopt;
     }
@@ -98,10 +113,27 @@ int run(const Args& args) {
     if (const auto off = eval::imu_time_offset(rec.imu, asl::read_imu(args.truth))) opt.time_offset_ns = *off;
   }
   const eval::Evaluation ev = eval::evaluate(truth, info, rec.track, opt);
+  eval_tool::GnssReport gnss;
+  if (info.truth == asl::TruthKind::kNavigation) {
+    // What the estimator was given: the recording's fixes (a replay's gnss_outages removed some),
+    // on the recording's clock; else the data set's own, on the data set's clock.
+    eval::GnssScoreOptions g;
+    g.min_gap_s = args.min_gap_s;
+    g.estimate_time_offset_ns = opt.time_offset_ns;
+    std::vector<GnssFix> fixes = rec.gnss;
+    if (!fixes.empty()) {
+      gnss.from = "recording";
+      g.fix_time_offset_ns = opt.time_offset_ns;
+    } else if (std::filesystem::exists(asl::nmea_log_file(args.truth))) {
+      gnss.from = "data set";
+      fixes = asl::read_gnss_fixes(args.truth);
+    }
+    if (!gnss.from.empty()) gnss.scores = eval::score_gnss(truth, info, fixes, rec.track, g);
+  }
   if (args.json) {
-    eval_tool::print_json(std::cout, info, ev, opt.time_offset_ns);
+    eval_tool::print_json(std::cout, info, ev, gnss, opt.time_offset_ns);
   } else if (ev.ok) {
-    eval_tool::print_text(std::cout, info, ev, opt.time_offset_ns);
+    eval_tool::print_text(std::cout, info, ev, gnss, opt.time_offset_ns);
   }
   if (!ev.ok) {
     std::cerr << "insd-eval: " << args.estimate << " not scored: " << ev.problem << "\n";

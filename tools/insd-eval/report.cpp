@@ -22,6 +22,9 @@ std::string json_num(double v) {
   return buf;
 }
 
+// A figure that may be missing: "n/a", never a 0 that reads as perfect.
+std::string num_or_na(double v, int decimals) { return std::isfinite(v) ? num(v, decimals) : "n/a"; }
+
 }  // namespace
 
 std::string json_escape(const std::string& s) {
@@ -42,7 +45,7 @@ std::string json_escape(const std::string& s) {
 }
 
 void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Evaluation& ev,
-                std::int64_t time_offset_ns) {
+                const GnssReport& gnss, std::int64_t time_offset_ns) {
   const eval::Scores& s = ev.scores;
   out << "data set   " << info.name << " (metric " << s.metric << ", truth " << asl::to_string(info.truth)
       << ", body " << asl::to_string(info.body_frame) << ")\n";
@@ -58,6 +61,21 @@ void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
     out << "velocity   RMSE " << num(s.velocity_rmse_m_s, 3) << " m/s\n";
     out << "euler      roll " << num(s.roll_rmse_deg, 3) << " deg, pitch " << num(s.pitch_rmse_deg, 3)
         << " deg, heading " << num(s.yaw_rmse_deg, 3) << " deg (RMSE)\n";
+    out << "height     above take-off RMSE " << num_or_na(s.height_above_takeoff_rmse_m, 3) << " m (max "
+        << num_or_na(s.height_above_takeoff_max_m, 3) << "), " << s.height_scored
+        << " samples (truth: height above its first sample)\n";
+  }
+  if (!gnss.from.empty()) {
+    const eval::GnssScores& g = gnss.scores;
+    out << "raw GPS    horizontal RMSE " << num_or_na(g.horizontal_rmse_m, 3) << " m, vertical RMSE "
+        << num_or_na(g.vertical_rmse_m, 3) << " m, " << g.scored << " of " << g.fixes << " fixes (the "
+        << gnss.from << "'s gnss0)\n";
+    out << "GNSS gaps  " << g.gaps.size() << ", end-of-gap horizontal error max " << num_or_na(g.gap_end_max_m, 3)
+        << " m\n";
+    for (const eval::GnssGap& gap : g.gaps) {
+      out << "  gap at " << num(gap.start_s, 2) << " s, " << num(gap.length_s, 2) << " s long: horizontal error "
+          << num_or_na(gap.end_horizontal_error_m, 3) << " m at its end\n";
+    }
   }
   if (std::isfinite(s.nees_attitude) || std::isfinite(s.nees_position)) {
     out << "NEES       attitude " << num(s.nees_attitude, 2) << ", position " << num(s.nees_position, 2)
@@ -66,7 +84,7 @@ void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
 }
 
 void print_json(std::ostream& out, const asl::DatasetInfo& info, const eval::Evaluation& ev,
-                std::int64_t time_offset_ns) {
+                const GnssReport& gnss, std::int64_t time_offset_ns) {
   const eval::Scores& s = ev.scores;
   out << "{\"dataset\": \"" << json_escape(info.name) << "\", \"metric\": \"" << s.metric << "\"";
   if (!ev.ok) {
@@ -84,7 +102,24 @@ void print_json(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
       << ", \"velocity_rmse_m_s\": " << json_num(s.velocity_rmse_m_s)
       << ", \"roll_rmse_deg\": " << json_num(s.roll_rmse_deg) << ", \"pitch_rmse_deg\": " << json_num(s.pitch_rmse_deg)
       << ", \"yaw_rmse_deg\": " << json_num(s.yaw_rmse_deg) << ", \"nees_attitude\": " << json_num(s.nees_attitude)
-      << ", \"nees_position\": " << json_num(s.nees_position) << "}\n";
+      << ", \"nees_position\": " << json_num(s.nees_position)
+      << ", \"height_scored\": " << s.height_scored
+      << ", \"height_above_takeoff_rmse_m\": " << json_num(s.height_above_takeoff_rmse_m)
+      << ", \"height_above_takeoff_max_m\": " << json_num(s.height_above_takeoff_max_m);
+  if (!gnss.from.empty()) {
+    const eval::GnssScores& g = gnss.scores;
+    out << ", \"gnss_from\": \"" << gnss.from << "\", \"gnss_fixes\": " << g.fixes
+        << ", \"gnss_scored\": " << g.scored << ", \"gnss_horizontal_rmse_m\": " << json_num(g.horizontal_rmse_m)
+        << ", \"gnss_vertical_rmse_m\": " << json_num(g.vertical_rmse_m)
+        << ", \"gnss_gap_end_max_m\": " << json_num(g.gap_end_max_m) << ", \"gnss_gaps\": [";
+    for (std::size_t i = 0; i < g.gaps.size(); ++i) {
+      out << (i == 0 ? "" : ", ") << "{\"start_s\": " << json_num(g.gaps[i].start_s)
+          << ", \"length_s\": " << json_num(g.gaps[i].length_s)
+          << ", \"end_horizontal_error_m\": " << json_num(g.gaps[i].end_horizontal_error_m) << "}";
+    }
+    out << "]";
+  }
+  out << "}\n";
 }
 
 }  // namespace insd::eval_tool

@@ -6,13 +6,19 @@
 
 #include "insd/asl/dataset_info.hpp"
 #include "insd/eval/evaluate.hpp"
+#include "insd/eval/gnss_scores.hpp"
 
 namespace insd::eval_tool {
 
+struct GnssReport {
+  std::string from;  // "recording", "data set", or "" (no fixes to score: nothing printed)
+  eval::GnssScores scores;
+};
+
 void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Evaluation& ev,
-                std::int64_t time_offset_ns);
+                const GnssReport& gnss, std::int64_t time_offset_ns);
 void print_json(std::ostream& out, const asl::DatasetInfo& info, const eval::Evaluation& ev,
-                std::int64_t time_offset_ns);
+                const GnssReport& gnss, std::int64_t time_offset_ns);
 std::string json_escape(const std::string& s);
 
 }  // namespace insd::eval_tool

@@ -26,6 +26,7 @@ class Rms {
   }
   double rms() const { return n_ == 0 ? kNaN : std::sqrt(sum2_ / static_cast<double>(n_)); }
   double max() const { return n_ == 0 ? kNaN : max_; }
+  std::size_t count() const { return n_; }
 
  private:
   double sum2_ = 0.0, max_ = 0.0;
@@ -67,7 +68,21 @@ bool to_truth_body(Eigen::Quaterniond& q, BodyFrame est, BodyFrame truth) {
   return true;
 }
 
+// Truth height reference: the first truth sample with a position (NaN without one).
+double first_down_m(const std::vector<TruthSample>& truth) {
+  for (const TruthSample& ts : truth) {
+    if (finite(ts.p_ned_m)) return ts.p_ned_m[2];
+  }
+  return kNaN;
+}
+
 }  // namespace
+
+Eigen::Vector3d ned_from_origin(const asl::DatasetInfo& info, double lat_deg, double lon_deg, double alt_m) {
+  const navmath::wgs84::Geodetic origin{navmath::deg_to_rad(info.origin_lat_deg),
+                                        navmath::deg_to_rad(info.origin_lon_deg), info.origin_alt_m};
+  return navmath::wgs84::ned_from_geodetic(origin, {navmath::deg_to_rad(lat_deg), navmath::deg_to_rad(lon_deg), alt_m});
+}
 
 std::vector<TruthSample> truth_in_ned(const asl::TruthTable& table, const asl::DatasetInfo& info) {
   const bool enu = info.world_frame == asl::WorldFrame::kEnu;
@@ -113,10 +128,9 @@ Evaluation evaluate(const std::vector<TruthSample>& truth, const asl::DatasetInf
   }
   const bool navigation = ev.scores.metric == "navigation";
   const bool score_position = navigation && info.has_origin();
-  const navmath::wgs84::Geodetic origin{navmath::deg_to_rad(info.origin_lat_deg),
-                                        navmath::deg_to_rad(info.origin_lon_deg), info.origin_alt_m};
+  const double takeoff_down_m = first_down_m(truth);
 
-  Rms total, heading, incl, horiz, vert, vel, roll, pitch, yaw;
+  Rms total, heading, incl, horiz, vert, vel, roll, pitch, yaw, height;
   Mean nees_att, nees_pos;
   std::vector<double> inclinations;
   const std::int64_t t0 = truth.empty() ? 0 : truth.front().t_ns;
@@ -146,10 +160,12 @@ Evaluation evaluate(const std::vector<TruthSample>& truth, const asl::DatasetInf
       if (finite(es->v_ned_m_s) && finite(ts.v_ned_m_s)) {
         vel.add((navmath::to_eigen(es->v_ned_m_s) - navmath::to_eigen(ts.v_ned_m_s)).norm());
       }
+      if (std::isfinite(es->height_above_takeoff_m) && finite(ts.p_ned_m)) {
+        pt.height_above_takeoff_m = es->height_above_takeoff_m + (ts.p_ned_m[2] - takeoff_down_m);
+        height.add(pt.height_above_takeoff_m);
+      }
       if (score_position && finite(es->lla) && finite(ts.p_ned_m)) {
-        const navmath::wgs84::Geodetic g{navmath::deg_to_rad(es->lla[0]), navmath::deg_to_rad(es->lla[1]),
-                                         es->lla[2]};
-        const Eigen::Vector3d p_est = navmath::wgs84::ned_from_geodetic(origin, g);
+        const Eigen::Vector3d p_est = ned_from_origin(info, es->lla[0], es->lla[1], es->lla[2]);
         const Eigen::Vector3d d = p_est - navmath::to_eigen(ts.p_ned_m);
         horiz.add(d.head<2>().norm());
         vert.add(d.z());
@@ -202,6 +218,9 @@ Evaluation evaluate(const std::vector<TruthSample>& truth, const asl::DatasetInf
     s.roll_rmse_deg = roll.rms();
     s.pitch_rmse_deg = pitch.rms();
     s.yaw_rmse_deg = yaw.rms();
+    s.height_scored = height.count();
+    s.height_above_takeoff_rmse_m = height.rms();
+    s.height_above_takeoff_max_m = height.max();
   }
   s.nees_attitude = nees_att.mean();
   s.nees_position = nees_pos.mean();

@@ -4,19 +4,23 @@
 
 #include "insd/asl/asl_streams.hpp"
 #include "insd/asl/csv_table.hpp"
+#include "insd/asl/gnss_fixes.hpp"
+#include "insd/asl/nmea_log.hpp"
 #include "insd/asl/nav_csv.hpp"
 
 namespace insd::eval {
 
 Recording read_recording(const std::filesystem::path& folder) {
-  // The scored columns: p, q, v, lat/lon/alt, attitude and position variances.
+  // The scored columns: p, q, v, lat/lon/alt, attitude and position variances, validity, height
+  // above take-off. By name: a recording from before a column existed reads it as empty (NaN).
   static constexpr std::size_t kWanted[] = {asl::kNavP,         asl::kNavP + 1,     asl::kNavP + 2,
                                             asl::kNavQ,         asl::kNavQ + 1,     asl::kNavQ + 2,
                                             asl::kNavQ + 3,     asl::kNavV,         asl::kNavV + 1,
                                             asl::kNavV + 2,     asl::kNavLla,       asl::kNavLla + 1,
                                             asl::kNavLla + 2,   asl::kNavVarAtt,    asl::kNavVarAtt + 1,
                                             asl::kNavVarAtt + 2, asl::kNavVarP,     asl::kNavVarP + 1,
-                                            asl::kNavVarP + 2,   asl::kNavValidity};
+                                            asl::kNavVarP + 2,   asl::kNavValidity,
+                                            asl::kNavHeightAboveTakeoff};
   std::vector<asl::ColumnRequest> req;
   for (const std::size_t i : kWanted) {
     // Only the quaternion is required: an attitude-only estimator leaves the rest empty.
@@ -37,6 +41,7 @@ Recording read_recording(const std::filesystem::path& folder) {
     s.pos_var_m2 = {t.at(r, 16), t.at(r, 17), t.at(r, 18)};
     // The estimator's own validity bits, where the recording has them: what it declares invalid
     // (an attitude before levelling, a position before the first fix) is not scored.
+    s.height_above_takeoff_m = t.at(r, 20);
     const double validity = t.at(r, 19);
     if (std::isfinite(validity)) {
       const auto bits = static_cast<std::uint32_t>(validity);
@@ -51,6 +56,7 @@ Recording read_recording(const std::filesystem::path& folder) {
   rec.track = EstimateTrack(std::move(samples));
   rec.info = asl::read_dataset_info(folder);
   if (std::filesystem::exists(folder / "imu0" / "data.csv")) rec.imu = asl::read_imu(folder);
+  if (std::filesystem::exists(asl::nmea_log_file(folder))) rec.gnss = asl::read_gnss_fixes(folder);
   return rec;
 }
 

@@ -181,6 +181,14 @@ void RecorderSink::write_nav(const NavState& n) {
   append_hex(r, n.validity);
   r += ',';
   append_int(r, n.failover_reason);
+  // ABI 5 columns, after the older ones (asl/nav_csv.hpp); NaN (not known yet) stays empty.
+  for (const double x : {n.alt_msl_m, n.height_above_takeoff_m, n.height_above_takeoff_var_m2,
+                         n.wind_ned_m_s[0], n.wind_ned_m_s[1]}) {
+    r += ',';
+    append_double(r, x, true);
+  }
+  r += ',';
+  append_int(r, n.reset_counter);
   r += '\n';
   nav_.commit();
 }

@@ -7,9 +7,9 @@
 #include <limits>
 
 #include "insd/asl/asl_streams.hpp"
+#include "insd/asl/gnss_fixes.hpp"
 #include "insd/asl/nmea_log.hpp"
 #include "insd/navmath/rotation.hpp"
-#include "insd/nmea/fix_assembler.hpp"
 #include "insd/nmea/line_framer.hpp"
 
 namespace insd::replay {
@@ -24,32 +24,6 @@ Vec3 rotate(const Eigen::Matrix3d& r, const Vec3& v) { return navmath::to_array(
 template <typename T>
 void crop(std::vector<T>& v, std::int64_t from, std::int64_t to) {
   std::erase_if(v, [&](const T& s) { return s.t_ns < from || s.t_ns > to; });
-}
-
-std::vector<GnssFix> assemble_fixes(const std::filesystem::path& folder, std::uint16_t source_id,
-                                    std::uint64_t& malformed, nmea::FramerCounters& framing) {
-  asl::ReadStats st;
-  const std::vector<asl::NmeaLine> lines = asl::read_nmea_log(folder, &st);
-  malformed += st.skipped_time;
-  nmea::FixAssembler::Options opt;
-  opt.source_id = source_id;
-  nmea::FixAssembler assembler(opt);
-  // The serial port's framing rule, a line at a time: " $GPRMC..." is decoded, its space counted.
-  nmea::LineFramer framer(opt.max_len);
-  std::vector<GnssFix> fixes;
-  for (const asl::NmeaLine& l : lines) {
-    if (auto f = assembler.poll(l.t_ns)) fixes.push_back(*f);
-    framer.push_line(l.sentence, l.t_ns, [&](std::string_view sentence, std::int64_t t_ns) {
-      if (auto f = assembler.feed(sentence, t_ns)) fixes.push_back(*f);
-    });
-  }
-  if (auto f = assembler.poll(std::numeric_limits<std::int64_t>::max(), true)) fixes.push_back(*f);
-  framing = framer.counters();
-  malformed += framing.malformed() + assembler.counters().malformed();
-  // Fixes come out in epoch order already; a sort keeps the merge correct if a receiver's epochs
-  // ever overlap.
-  std::stable_sort(fixes.begin(), fixes.end(), [](const GnssFix& a, const GnssFix& b) { return a.t_ns < b.t_ns; });
-  return fixes;
 }
 
 // <folder>/baro0/data.csv: pressure [Pa], temperature [degC] (optional column).
@@ -140,7 +114,10 @@ ReplayData ReplayData::load(const ReplayOptions& o, const asl::DatasetInfo& info
     d.malformed_ += st.skipped_time;
   }
   if (o.gnss && std::filesystem::exists(asl::nmea_log_file(o.path))) {
-    d.gnss_ = assemble_fixes(o.path, source_id, d.malformed_, d.nmea_framing_);
+    asl::GnssFixReadStats gst;
+    d.gnss_ = asl::read_gnss_fixes(o.path, source_id, &gst);
+    d.malformed_ += gst.malformed;
+    d.nmea_framing_ = gst.framing;
     std::erase_if(d.gnss_, [&](const GnssFix& f) {
       return std::any_of(o.gnss_outages_s.begin(), o.gnss_outages_s.end(), [&](const auto& w) {
         return f.t_ns >= t0 + seconds_to_ns(w.first) && f.t_ns <= t0 + seconds_to_ns(w.second);

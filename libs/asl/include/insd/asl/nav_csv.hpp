@@ -13,8 +13,10 @@ struct NavColumn {
   std::string_view unit;  // written in brackets after the name
 };
 
-// After "#timestamp [ns]". The first 13 are fixed by the ASL/EuRoC convention plus WGS-84.
-inline constexpr std::array<NavColumn, 38> kNavColumns{{
+// After "#timestamp [ns]". The first 13 are fixed by the ASL/EuRoC convention plus WGS-84. New
+// columns go at the end (the ABI 5 ones after failover_reason), so a file written before them
+// keeps its columns in place; readers look columns up by name and take a missing one as empty.
+inline constexpr std::array<NavColumn, 44> kNavColumns{{
     {"p_RS_R_x", "m"},        {"p_RS_R_y", "m"},        {"p_RS_R_z", "m"},
     {"q_RS_w", ""},           {"q_RS_x", ""},           {"q_RS_y", ""},           {"q_RS_z", ""},
     {"v_RS_R_x", "m s^-1"},   {"v_RS_R_y", "m s^-1"},   {"v_RS_R_z", "m s^-1"},
@@ -28,12 +30,16 @@ inline constexpr std::array<NavColumn, 38> kNavColumns{{
     {"utc", "ns"},            {"estimator", ""},        {"active", ""},
     {"failovers", ""},        {"health", "hex"},        {"validity", "hex"},
     {"failover_reason", ""},
+    // ABI 5: MSL height, height above take-off (positive up) and its variance, wind (NED), resets.
+    {"alt_msl", "m"},         {"height_above_takeoff", "m"}, {"var_height_above_takeoff", "m^2"},
+    {"wind_n", "m s^-1"},     {"wind_e", "m s^-1"},      {"reset_counter", ""},
 }};
 
 // Indices into kNavColumns of the groups the reader needs.
 inline constexpr std::size_t kNavP = 0, kNavQ = 3, kNavV = 7, kNavLla = 10, kNavEuler = 13,
                              kNavGyroBias = 16, kNavAccelBias = 19, kNavVarAtt = 22, kNavVarV = 25,
                              kNavVarP = 28, kNavUtc = 31, kNavEstimator = 32,
-                             kNavValidity = 36;
+                             kNavValidity = 36, kNavAltMsl = 38, kNavHeightAboveTakeoff = 39,
+                             kNavHeightAboveTakeoffVar = 40, kNavWind = 41, kNavResetCounter = 43;
 
 }  // namespace insd::asl

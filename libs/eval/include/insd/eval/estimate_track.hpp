@@ -19,6 +19,7 @@ struct EstimateSample {
   Vec3 lla = kNaN3;               // lat deg, lon deg, alt m (WGS-84)
   Vec3 att_var_rad2 = kNaN3;      // about N, E, D
   Vec3 pos_var_m2 = kNaN3;        // N, E, D
+  double height_above_takeoff_m = kNaN;  // positive up; NaN where the estimator publishes none
 };
 
 class EstimateTrack {

@@ -8,6 +8,10 @@
 //     columns against the truth placed with the data set's origin (so the estimator's own origin,
 //     usually its first fix, is not an error); velocity RMSE (norm of the NED error); roll, pitch
 //     and heading RMSE (ZYX Euler, heading wrapped)
+//   - height above take-off RMSE and max, navigation truth only: the estimate's own
+//     height_above_takeoff column against the truth's height above its first sample with a
+//     position, -(p_D - p_D(first)) (a data set starts on the ground, before take-off). Scored
+//     only where the estimate has the value; none at all leaves it NaN ("n/a"), never 0.
 //   - mean NEES of attitude (3 dof, world-axis variances) and position (3 dof) where the
 //     recording has the variances.
 // A frame mismatch is reported instead of scored: body frames that disagree and cannot be
@@ -50,6 +54,8 @@ struct Scores {
   double vertical_rmse_m = kNaN, vertical_max_m = kNaN;
   double velocity_rmse_m_s = kNaN;
   double roll_rmse_deg = kNaN, pitch_rmse_deg = kNaN, yaw_rmse_deg = kNaN;
+  std::size_t height_scored = 0;  // samples with an estimated height above take-off
+  double height_above_takeoff_rmse_m = kNaN, height_above_takeoff_max_m = kNaN;
   // NaN when the recording carries no variances
   double nees_attitude = kNaN, nees_position = kNaN;
 };
@@ -58,7 +64,7 @@ struct Scores {
 struct ErrorPoint {
   double t_s = 0.0;  // from the first truth sample
   double total_deg = 0.0, heading_deg = 0.0, inclination_deg = 0.0;
-  double horizontal_m = kNaN, vertical_m = kNaN;
+  double horizontal_m = kNaN, vertical_m = kNaN, height_above_takeoff_m = kNaN;  // errors
   double est_n_m = kNaN, est_e_m = kNaN, truth_n_m = kNaN, truth_e_m = kNaN;
 };
 
@@ -78,5 +84,9 @@ struct Evaluation {
 
 Evaluation evaluate(const std::vector<TruthSample>& truth, const asl::DatasetInfo& info,
                     const EstimateTrack& estimate, const EvalOptions& options = {});
+
+// A WGS-84 position (degrees, ellipsoidal metres) in NED metres from the data set's [origin], the
+// frame of a navigation truth's position.
+Eigen::Vector3d ned_from_origin(const asl::DatasetInfo& info, double lat_deg, double lon_deg, double alt_m);
 
 }  // namespace insd::eval

@@ -1,6 +1,7 @@
 // A recorder output folder read back for scoring: nav0/data.csv as an EstimateTrack, the
-// recording's own dataset.toml (its body frame), and its raw imu0/ when present (to align a
-// real-time recording, stamped in CLOCK_MONOTONIC, back to the data set's clock).
+// recording's own dataset.toml (its body frame), its raw imu0/ when present (to align a
+// real-time recording, stamped in CLOCK_MONOTONIC, back to the data set's clock) and its raw
+// gnss0/nmea.log when present (the fixes the estimator was given: gaps, raw GPS error).
 #pragma once
 
 #include <filesystem>
@@ -17,6 +18,7 @@ struct Recording {
   EstimateTrack track;
   asl::DatasetInfo info;        // info.present = false when the recording has no dataset.toml
   std::vector<ImuSample> imu;   // empty when the recording has no imu0/
+  std::vector<GnssFix> gnss;    // empty when the recording has no gnss0/nmea.log
   asl::ReadStats nav_stats;
 };
 

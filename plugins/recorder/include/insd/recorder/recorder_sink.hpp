@@ -2,7 +2,9 @@
 //
 //   <path>/nav0/data.csv           NavState rows (asl/nav_csv.hpp columns: p NED from the
 //                                  estimator's origin, q body->NED, v NED, WGS-84, Euler, biases,
-//                                  variance diagonals, estimator, health); unknown values empty
+//                                  variance diagonals, estimator, health, then MSL height,
+//                                  height above take-off and its variance, wind N/E, reset
+//                                  counter); unknown values empty
 //   <path>/diagnostics0/data.csv   Diagnostics rows (deadline statistics, streams, failover)
 //   with raw = true, what the sources delivered, readable by the replay source:
 //   <path>/imu0/data.csv, mag0/data.csv, gnss0/nmea.log (GGA + RMC regenerated from each fix),
