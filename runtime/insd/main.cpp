@@ -1,6 +1,5 @@
 // insd: the real-time strapdown inertial navigation service.
 #include <algorithm>
-#include <chrono>
 #include <cstdio>
 #include <exception>
 #include <string>
@@ -16,6 +15,7 @@
 #include "insd/loader/plugin_loader.hpp"
 #include "insd/system/system_check.hpp"
 #include "insd/system/systemd_notifier.hpp"
+#include "insd/time.hpp"
 
 namespace {
 
@@ -115,8 +115,7 @@ int run(const cli::Options& opt) {
     const std::int64_t every_ns = notifier.watchdog_interval_ns() / 2;
     hooks.on_tick = [&notifier, every_ns, last = std::int64_t{0}](bool healthy) mutable {
       if (every_ns <= 0 || !healthy) return;
-      const std::int64_t now = std::chrono::duration_cast<std::chrono::nanoseconds>(
-                                   std::chrono::steady_clock::now().time_since_epoch()).count();
+      const std::int64_t now = insd::monotonic_ns();
       if (now - last >= every_ns) {
         notifier.watchdog();
         last = now;

@@ -3,10 +3,10 @@
 
 #include <atomic>
 #include <cstdint>
-#include <ctime>
 #include <vector>
 
 #include "insd/plugin.hpp"
+#include "insd/time.hpp"
 
 namespace insd::test {
 
@@ -28,11 +28,7 @@ class FakeSourceContext final : public SourceContext {
   bool stop_requested() const override { return stop.load(); }
   bool lockstep() const override { return lockstep_; }
   std::uint16_t source_id() const override { return 3; }
-  std::int64_t now_ns() const override {
-    timespec ts{};
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-  }
+  std::int64_t now_ns() const override { return monotonic_ns(); }
 
   std::vector<SensorRecord> records;
   std::vector<ImuSample> imu;

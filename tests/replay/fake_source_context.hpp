@@ -1,11 +1,10 @@
 // A SourceContext that keeps everything pushed, for driving a source without the runtime.
 #pragma once
 
-#include <time.h>
-
 #include <vector>
 
 #include "insd/plugin.hpp"
+#include "insd/time.hpp"
 
 namespace insd::test {
 
@@ -23,11 +22,7 @@ class FakeSourceContext final : public SourceContext {
   bool stop_requested() const override { return stop; }
   bool lockstep() const override { return lockstep_; }
   std::uint16_t source_id() const override { return 3; }
-  std::int64_t now_ns() const override {
-    timespec ts{};
-    clock_gettime(CLOCK_MONOTONIC, &ts);
-    return std::int64_t{ts.tv_sec} * 1'000'000'000 + ts.tv_nsec;
-  }
+  std::int64_t now_ns() const override { return monotonic_ns(); }
 
   std::vector<SensorRecord> records;
   std::uint64_t malformed = 0;

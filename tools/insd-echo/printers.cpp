@@ -2,6 +2,7 @@
 
 #include <cstring>
 
+#include "insd/fixed_name.hpp"
 #include "insd_msgs.h"
 #include "ros2_msgs.h"
 
@@ -152,7 +153,7 @@ void nav_state(const insd_msg_NavState& m, Emitter& e) {
   e.field("active", std::uint64_t{m.active});
   e.field("failover_reason", std::uint64_t{m.failover_reason});
   e.field("failovers", std::uint64_t{m.failovers});
-  e.field("estimator", std::string_view(m.estimator, strnlen(m.estimator, sizeof m.estimator)));
+  e.field("estimator", insd::name_view(m.estimator));
 }
 
 void streams(const char* key, const dds_sequence_insd_msg_StreamStats& seq, Emitter& e) {
@@ -160,7 +161,7 @@ void streams(const char* key, const dds_sequence_insd_msg_StreamStats& seq, Emit
   for (std::uint32_t i = 0; i < seq._length; ++i) {
     const auto& s = seq._buffer[i];
     e.begin_item();
-    e.field("name", std::string_view(s.name, strnlen(s.name, sizeof s.name)));
+    e.field("name", insd::name_view(s.name));
     e.field("records_in", std::uint64_t{s.records_in});
     e.field("consumed", std::uint64_t{s.consumed});
     e.field("dropped", std::uint64_t{s.dropped});
@@ -200,8 +201,8 @@ void insd_diagnostics(const insd_msg_Diagnostics& m, Emitter& e) {
   e.field("failovers", std::uint64_t{m.failovers});
   e.field("primary_health", std::uint64_t{m.primary_health});
   e.field("fallback_health", std::uint64_t{m.fallback_health});
-  e.field("primary", std::string_view(m.primary, strnlen(m.primary, sizeof m.primary)));
-  e.field("fallback", std::string_view(m.fallback, strnlen(m.fallback, sizeof m.fallback)));
+  e.field("primary", insd::name_view(m.primary));
+  e.field("fallback", insd::name_view(m.fallback));
   e.begin("publisher");
   e.field("written", std::uint64_t{m.publisher.written});
   e.field("write_failures", std::uint64_t{m.publisher.write_failures});

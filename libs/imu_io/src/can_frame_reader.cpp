@@ -6,17 +6,9 @@
 #include <cstring>
 
 #include "insd/imu_io/can_frame_source.hpp"
+#include "insd/time.hpp"
 
 namespace insd::imu_io {
-namespace {
-
-std::int64_t clock_ns(clockid_t id) {
-  timespec ts{};
-  clock_gettime(id, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-}  // namespace
 
 bool enable_rx_timestamps(int fd) {
   const int on = 1;

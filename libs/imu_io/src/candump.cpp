@@ -6,6 +6,8 @@
 #include <charconv>
 #include <cstring>
 
+#include "insd/time.hpp"
+
 namespace insd::imu_io {
 namespace {
 
@@ -20,12 +22,6 @@ int hex_digit(char c) {
   if (c >= 'a' && c <= 'f') return c - 'a' + 10;
   if (c >= 'A' && c <= 'F') return c - 'A' + 10;
   return -1;
-}
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
 }
 
 }  // namespace
@@ -115,8 +111,7 @@ CanReadStatus CandumpSource::next(CanRx& out, int timeout_ms) {
     const std::int64_t wait_ns = pending_.t_ns - monotonic_ns();
     const std::int64_t slice_ns = static_cast<std::int64_t>(timeout_ms) * 1'000'000;
     const std::int64_t until_ns = wait_ns > slice_ns ? monotonic_ns() + slice_ns : pending_.t_ns;
-    const timespec wake{.tv_sec = static_cast<time_t>(until_ns / 1'000'000'000), .tv_nsec = static_cast<long>(until_ns % 1'000'000'000)};
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
+    sleep_until_monotonic_ns(until_ns);
     if (wait_ns > slice_ns) return CanReadStatus::kTimeout;
     has_pending_ = false;
     out = pending_;

@@ -4,12 +4,10 @@
 
 #include <spdlog/spdlog.h>
 
+#include "insd/time.hpp"
+
 namespace insd::imu_io {
 namespace {
-
-timespec to_timespec(std::int64_t ns) {
-  return timespec{.tv_sec = static_cast<time_t>(ns / 1'000'000'000), .tv_nsec = static_cast<long>(ns % 1'000'000'000)};
-}
 
 void log_stats(const I2cImuSampler& sampler, const I2cSourceConfig& config) {
   const I2cSourceStats& s = sampler.stats();
@@ -27,8 +25,7 @@ Status run_i2c_acquisition(SourceContext& ctx, I2cImuSampler& sampler, const I2c
   std::int64_t next_ns = monotonic_now_ns() + period_ns;
   std::int64_t next_stats_ns = monotonic_now_ns() + stats_every_ns;
   while (!ctx.stop_requested()) {
-    const timespec wake = to_timespec(next_ns);
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &wake, nullptr);
+    sleep_until_monotonic_ns(next_ns);
     // Wait for data-ready up to half a period: a chip whose clock runs slow still lands in its tick.
     I2cImuSampler::Output out = sampler.tick(next_ns + period_ns / 2);
     if (out.has_imu) {

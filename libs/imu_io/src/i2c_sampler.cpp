@@ -1,28 +1,11 @@
 #include "insd/imu_io/i2c_sampler.hpp"
 
-#include <time.h>
-
 #include <spdlog/spdlog.h>
 
 #include <algorithm>
 #include <cmath>
 
 namespace insd::imu_io {
-namespace {
-
-void sleep_ns(std::int64_t ns) {
-  if (ns <= 0) return;
-  timespec ts{.tv_sec = static_cast<time_t>(ns / 1'000'000'000), .tv_nsec = static_cast<long>(ns % 1'000'000'000)};
-  clock_nanosleep(CLOCK_MONOTONIC, 0, &ts, nullptr);
-}
-
-}  // namespace
-
-std::int64_t monotonic_now_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 Status I2cImuSampler::open(I2cTransport& bus, std::vector<DeviceSpec> devices, const SamplerTiming& timing) {
   bus_ = &bus;
@@ -64,7 +47,7 @@ I2cError I2cImuSampler::with_retry(F&& transfer) {
   I2cError e = transfer();
   for (int attempt = 0; e != I2cError::kOk && attempt < timing_.max_retries; ++attempt) {
     ++stats_.retries;
-    sleep_ns(timing_.retry_backoff_ns << attempt);
+    sleep_for_ns(timing_.retry_backoff_ns << attempt);
     e = transfer();
   }
   if (e != I2cError::kOk) ++stats_.failures;
@@ -139,7 +122,7 @@ I2cImuSampler::Output I2cImuSampler::tick(std::int64_t deadline_ns) {
         imu_ok = false;
         break;
       }
-      sleep_ns(poll_ns);
+      sleep_for_ns(poll_ns);
     }
   }
 

@@ -6,6 +6,7 @@
 #include <cstdarg>
 #include <cstring>
 
+#include "insd/fixed_name.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
 
@@ -18,12 +19,6 @@ double number_or(const toml::node* n, double fallback) {
   if (const auto* f = n->as_floating_point()) return f->get();
   if (const auto* i = n->as_integer()) return static_cast<double>(i->get());
   return fallback;
-}
-
-// Copies a fixed-size, maybe unterminated name into `out`.
-void copy_name(const char (&name)[kEstimatorNameLen], char (&out)[kEstimatorNameLen + 1]) {
-  std::memcpy(out, name, kEstimatorNameLen);
-  out[kEstimatorNameLen] = '\0';
 }
 
 // A fixed buffer filled by printf-style appends; overflowing text is cut, never overrun.
@@ -123,8 +118,8 @@ void ConsoleSink::on_diagnostics(const Diagnostics& d) {
   if (quiet_ || (diagnostics_seen_ - 1) % static_cast<std::uint64_t>(every_n_) != 0) return;
 
   char name[kEstimatorNameLen + 1];
-  if (have_nav_) copy_name(last_nav_.estimator, name);
-  else copy_name(d.active == 0 ? d.primary : d.fallback, name);
+  if (have_nav_) copy_name(name, last_nav_.estimator);  // a record's name may be unterminated
+  else copy_name(name, d.active == 0 ? d.primary : d.fallback);
   if (name[0] == '\0') std::strcpy(name, "-");
 
   std::uint64_t drops = 0;

@@ -3,20 +3,14 @@
 #include <algorithm>
 #include <cstring>
 
+#include "insd/fixed_name.hpp"
+
 namespace insd::dds {
 namespace {
 
 template <std::size_t N>
 void copy_array(const std::array<double, N>& from, double (&to)[N]) {
   std::copy(from.begin(), from.end(), to);
-}
-
-// Bounded IDL strings are char[N + 1]; the record's char[N] need not be terminated.
-template <std::size_t To, std::size_t From>
-void copy_name(const char (&from)[From], char (&to)[To]) {
-  static_assert(To > From);
-  std::memset(to, 0, To);
-  std::memcpy(to, from, strnlen(from, From));
 }
 
 void fill_stamp(std::int64_t t_ns, const Utc& utc, insd_msg_Stamp& out) {
@@ -27,7 +21,7 @@ void fill_stamp(std::int64_t t_ns, const Utc& utc, insd_msg_Stamp& out) {
 
 void fill_stream(const StreamStats& s, insd_msg_StreamStats& out) {
   out = {};
-  copy_name(s.name, out.name);
+  copy_name(out.name, s.name);  // bounded IDL strings are char[N + 1]
   out.records_in = s.records_in;
   out.consumed = s.consumed;
   out.dropped = s.dropped;
@@ -73,7 +67,7 @@ void fill_nav_state(const NavState& nav, const Utc& fallback, insd_msg_NavState&
   out.active = nav.active;
   out.failover_reason = nav.failover_reason;
   out.failovers = nav.failovers;
-  copy_name(nav.estimator, out.estimator);
+  copy_name(out.estimator, nav.estimator);
 }
 
 void fill_insd_diagnostics(const Diagnostics& d, const Utc& stamp, const PublisherCounts& pub,
@@ -110,8 +104,8 @@ void fill_insd_diagnostics(const Diagnostics& d, const Utc& stamp, const Publish
   out.failovers = d.failovers;
   out.primary_health = d.primary_health;
   out.fallback_health = d.fallback_health;
-  copy_name(d.primary, out.primary);
-  copy_name(d.fallback, out.fallback);
+  copy_name(out.primary, d.primary);
+  copy_name(out.fallback, d.fallback);
   out.publisher.written = pub.written;
   out.publisher.write_failures = pub.write_failures;
   out.publisher.unconverted = pub.unconverted;

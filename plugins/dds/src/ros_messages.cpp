@@ -4,6 +4,7 @@
 #include <cstring>
 
 #include "insd/dds/ros_frames.hpp"
+#include "insd/fixed_name.hpp"
 #include "insd/navmath/rotation.hpp"
 
 namespace insd::dds {
@@ -169,11 +170,9 @@ bool fill_odom(const NavState& nav, const Utc& stamp, const std::string& world_f
 
 namespace {
 
-std::string fixed_name(const char* s, std::size_t max_len) { return std::string(s, strnlen(s, max_len)); }
-
 DiagStatus stream_status(const char* kind, const StreamStats& s) {
   DiagStatus st;
-  st.name = std::string("insd: ") + kind + " " + fixed_name(s.name, kStreamNameLen);
+  st.name = std::string("insd: ") + kind + " " + std::string(name_view(s.name));
   if ((s.flags & kStreamFailed) != 0) {
     st.level = DiagLevel::kError;
     st.message = "failed";
@@ -218,8 +217,8 @@ std::vector<DiagStatus> diagnostic_statuses(const Diagnostics& d, const Publishe
   } else {
     est.message = "ok";
   }
-  est.values = {{"primary", fixed_name(d.primary, kEstimatorNameLen)},
-                {"fallback", fixed_name(d.fallback, kEstimatorNameLen)},
+  est.values = {{"primary", std::string(name_view(d.primary))},
+                {"fallback", std::string(name_view(d.fallback))},
                 {"active", d.active == 0 ? "primary" : "fallback"},
                 {"failovers", std::to_string(d.failovers)},
                 {"failover_reason", std::to_string(d.failover_reason)},

@@ -1,18 +1,6 @@
 #include "insd/dds/utc_clock.hpp"
 
-#include <ctime>
-
 namespace insd::dds {
-namespace {
-std::int64_t read_ns(clockid_t id) {
-  timespec ts{};
-  clock_gettime(id, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-}  // namespace
-
-std::int64_t monotonic_now_ns() { return read_ns(CLOCK_MONOTONIC); }
-std::int64_t realtime_now_ns() { return read_ns(CLOCK_REALTIME); }
 
 void UtcClock::refresh_realtime() {
   const std::int64_t mono_before = monotonic_now_ns();

@@ -8,6 +8,7 @@
 
 #include "insd/asl/dataset_info.hpp"
 #include "insd/asl/nav_csv.hpp"
+#include "insd/fixed_name.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/recorder/nmea_writer.hpp"
 #include "insd/recorder/number_format.hpp"
@@ -36,11 +37,8 @@ std::string nav_header() {
 }
 
 // A name field must not break the CSV.
-void append_name(std::string& r, const char* name, std::size_t max_len) {
-  for (std::size_t i = 0; i < max_len && name[i] != '\0'; ++i) {
-    const char c = name[i];
-    r += (c == ',' || c == '\n' || c == '\r' || c == ';') ? '_' : c;
-  }
+void append_name(std::string& r, std::string_view name) {
+  for (const char c : name) r += (c == ',' || c == '\n' || c == '\r' || c == ';') ? '_' : c;
 }
 
 }  // namespace
@@ -170,7 +168,7 @@ void RecorderSink::write_nav(const NavState& n) {
   r += ',';
   if (n.utc_ns != 0) append_int(r, n.utc_ns);
   r += ',';
-  append_name(r, n.estimator, sizeof n.estimator);
+  append_name(r, name_view(n.estimator));
   r += ',';
   append_int(r, n.active);
   r += ',';
@@ -216,14 +214,14 @@ void RecorderSink::write_diag(const Diagnostics& d) {
   r += ',';
   append_hex(r, d.fallback_health);
   r += ',';
-  append_name(r, d.primary, sizeof d.primary);
+  append_name(r, name_view(d.primary));
   r += ',';
-  append_name(r, d.fallback, sizeof d.fallback);
+  append_name(r, name_view(d.fallback));
   auto streams = [&r](const StreamStats* st, std::uint8_t n) {
     r += ',';
     for (int i = 0; i < n && i < kMaxStreams; ++i) {
       if (i > 0) r += ';';
-      append_name(r, st[i].name, sizeof st[i].name);
+      append_name(r, name_view(st[i].name));
       r += ':';
       append_int(r, static_cast<std::int64_t>(st[i].records_in));
       r += '/';

@@ -1,7 +1,5 @@
 #include "insd/replay/replay_source.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
@@ -12,31 +10,21 @@
 
 #include "insd/asl/data_error.hpp"
 #include "insd/replay/replay_data.hpp"
+#include "insd/time.hpp"
 
 namespace insd::replay {
 
 namespace {
 
-constexpr std::int64_t kNsPerS = 1'000'000'000;
 // Longest single sleep, so a stop request is seen promptly even across a long data gap.
 constexpr std::int64_t kMaxSleep_ns = 100'000'000;
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return std::int64_t{ts.tv_sec} * kNsPerS + ts.tv_nsec;
-}
 
 // Sleeps until CLOCK_MONOTONIC reaches deadline_ns or a stop is requested; false when stopped.
 bool sleep_until(std::int64_t deadline_ns, const SourceContext& ctx) {
   while (!ctx.stop_requested()) {
     const std::int64_t now = monotonic_ns();
     if (now >= deadline_ns) return true;
-    const std::int64_t wake = std::min(deadline_ns, now + kMaxSleep_ns);
-    timespec ts{};
-    ts.tv_sec = static_cast<time_t>(wake / kNsPerS);
-    ts.tv_nsec = static_cast<long>(wake % kNsPerS);
-    clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr);  // EINTR: loop again
+    sleep_until_monotonic_ns(std::min(deadline_ns, now + kMaxSleep_ns));
   }
   return false;
 }

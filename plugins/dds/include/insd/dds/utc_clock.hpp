@@ -9,6 +9,7 @@
 #include <cstdint>
 
 #include "insd/records.hpp"
+#include "insd/time.hpp"
 
 namespace insd::dds {
 
@@ -35,8 +36,8 @@ class UtcClock {
   bool gnss_known_ = false;
 };
 
-// Monotonic and realtime clocks, in ns.
-std::int64_t monotonic_now_ns();
-std::int64_t realtime_now_ns();
+// Monotonic and realtime clocks, in ns (insd/time.hpp, under the names the DDS tools use).
+inline std::int64_t monotonic_now_ns() { return insd::monotonic_ns(); }
+inline std::int64_t realtime_now_ns() { return insd::realtime_ns(); }
 
 }  // namespace insd::dds
