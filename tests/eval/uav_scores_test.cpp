@@ -72,22 +72,35 @@ Loaded load(const TempDir& d) {
   return l;
 }
 
+// A data set (data/) whose truth climbs straight up: down = first_down_m - climb_m * i at i s.
+void write_climb(const TempDir& d, int samples, double first_down_m, double climb_m) {
+  write_dataset_toml(d, "data");
+  std::string truth = kTruthHeader;
+  for (int i = 0; i < samples; ++i) truth += row(std::int64_t{i} * 1'000'000'000, 0.0, 0.0, first_down_m - climb_m * i);
+  d.write("data/state_groundtruth_estimate0/data.csv", truth);
+}
+
+// The data set's truth (data/) with the nav0 rows given (rec/), scored as insd-eval does.
+Evaluation evaluate_height(const TempDir& d, const std::string& nav_csv, Loaded& l) {
+  d.write("rec/nav0/data.csv", nav_csv);
+  l = load(d);
+  Evaluation ev = evaluate(l.truth, l.info, l.rec.track);
+  EXPECT_TRUE(ev.ok) << ev.problem;
+  return ev;
+}
+
 TEST(HeightAboveTakeoff, RmseAgainstTheTruthsHeightAboveItsFirstSample) {
   TempDir d;
-  write_dataset_toml(d, "data");
   // Truth down 2, -8, -18, -28, -38 m at 0..4 s: 0, 10, 20, 30, 40 m above the first sample.
-  std::string truth = kTruthHeader;
-  for (int i = 0; i < 5; ++i) truth += row(std::int64_t{i} * 1'000'000'000, 0.0, 0.0, 2.0 - 10.0 * i);
-  d.write("data/state_groundtruth_estimate0/data.csv", truth);
+  write_climb(d, 5, 2.0, 10.0);
   // Estimated 0, 11, 20, 27 m: errors 0, +1, 0, -3, so RMSE sqrt(10 / 4) = 1.5811 m, max 3 m. The
   // last row has no height (empty): not scored, not a zero.
-  d.write("rec/nav0/data.csv",
-          "#timestamp [ns],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z [],height_above_takeoff [m]\n"
-          "0,1,0,0,0,0\n1000000000,1,0,0,0,11\n2000000000,1,0,0,0,20\n3000000000,1,0,0,0,27\n"
-          "4000000000,1,0,0,0,\n");
-  const Loaded l = load(d);
-  const Evaluation ev = evaluate(l.truth, l.info, l.rec.track);
-  ASSERT_TRUE(ev.ok) << ev.problem;
+  Loaded l;
+  const Evaluation ev = evaluate_height(
+      d,
+      "#timestamp [ns],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z [],height_above_takeoff [m]\n"
+      "0,1,0,0,0,0\n1000000000,1,0,0,0,11\n2000000000,1,0,0,0,20\n3000000000,1,0,0,0,27\n4000000000,1,0,0,0,\n",
+      l);
   EXPECT_EQ(ev.scores.height_scored, 4u);
   EXPECT_NEAR(ev.scores.height_above_takeoff_rmse_m, std::sqrt(2.5), 1e-9);
   EXPECT_NEAR(ev.scores.height_above_takeoff_max_m, 3.0, 1e-9);
@@ -95,16 +108,11 @@ TEST(HeightAboveTakeoff, RmseAgainstTheTruthsHeightAboveItsFirstSample) {
 
 TEST(HeightAboveTakeoff, ARecordingWithoutTheColumnSaysNotAvailableNeverZero) {
   TempDir d;
-  write_dataset_toml(d, "data");
-  std::string truth = kTruthHeader;
-  for (int i = 0; i < 3; ++i) truth += row(std::int64_t{i} * 1'000'000'000, 0.0, 0.0, -1.0 * i);
-  d.write("data/state_groundtruth_estimate0/data.csv", truth);
+  write_climb(d, 3, 0.0, 1.0);
   // A nav0 written before the column existed.
-  d.write("rec/nav0/data.csv", "#timestamp [ns],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n"
-                               "0,1,0,0,0\n1000000000,1,0,0,0\n2000000000,1,0,0,0\n");
-  const Loaded l = load(d);
-  const Evaluation ev = evaluate(l.truth, l.info, l.rec.track);
-  ASSERT_TRUE(ev.ok) << ev.problem;
+  Loaded l;
+  const Evaluation ev = evaluate_height(
+      d, "#timestamp [ns],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n0,1,0,0,0\n1000000000,1,0,0,0\n2000000000,1,0,0,0\n", l);
   EXPECT_EQ(ev.scores.height_scored, 0u);
   EXPECT_TRUE(std::isnan(ev.scores.height_above_takeoff_rmse_m));
   std::ostringstream text, json;

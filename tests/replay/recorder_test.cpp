@@ -117,19 +117,26 @@ TEST(Recorder, NavHeaderStartsWithTheAslColumnsAndWgs84) {
   EXPECT_EQ(read_text(run.dir.path() / "rec" / "config.toml"), "[runtime]\nrate_hz = 100\n");
 }
 
-TEST(Recorder, UnknownValuesAreLeftEmpty) {
-  TempDir dir;
+// Records one NavState with a raw = false recorder into `dir`; returns its nav0/data.csv.
+std::string record_one_nav(const TempDir& dir, const NavState& nav) {
   RecorderSink sink;
   const toml::table o{{"path", dir.path().string()}, {"raw", false}};
-  ASSERT_TRUE(sink.configure(PluginConfig{o, "recorder", "", {}}).is_ok());
+  EXPECT_TRUE(sink.configure(PluginConfig{o, "recorder", "", {}}).is_ok());
   EXPECT_EQ(sink.wanted_kinds() & kind_bit(RecordKind::kImu), 0u);
-  ASSERT_TRUE(sink.start().is_ok());
+  EXPECT_TRUE(sink.start().is_ok());
   OutputRecord r;
   r.kind = RecordKind::kNav;
-  r.nav.t_ns = 7;  // p, v, lat/lon/alt are NaN by default
+  r.nav = nav;
   sink.consume(r);
   sink.stop();
-  const std::string nav = read_text(dir.path() / "nav0" / "data.csv");
+  return read_text(dir.path() / "nav0" / "data.csv");
+}
+
+TEST(Recorder, UnknownValuesAreLeftEmpty) {
+  TempDir dir;
+  NavState n;
+  n.t_ns = 7;  // p, v, lat/lon/alt are NaN by default
+  const std::string nav = record_one_nav(dir, n);
   const std::string row = nav.substr(nav.find('\n') + 1);
   EXPECT_EQ(row.substr(0, 14), "7,,,,1,0,0,0,,") << row;
   // The ABI 5 columns at the end: MSL height, height above take-off, its variance, wind N/E
@@ -140,23 +147,16 @@ TEST(Recorder, UnknownValuesAreLeftEmpty) {
 
 TEST(Recorder, Abi5FieldsAreTheLastColumnsWithTheirUnitsAndReadBackByName) {
   TempDir dir;
-  RecorderSink sink;
-  const toml::table o{{"path", dir.path().string()}, {"raw", false}};
-  ASSERT_TRUE(sink.configure(PluginConfig{o, "recorder", "", {}}).is_ok());
-  ASSERT_TRUE(sink.start().is_ok());
-  OutputRecord r;
-  r.kind = RecordKind::kNav;
-  r.nav.t_ns = 5;
-  r.nav.alt_msl_m = 512.25;
-  r.nav.height_above_takeoff_m = 12.5;
-  r.nav.height_above_takeoff_var_m2 = 0.04;
-  r.nav.wind_ned_m_s = {3.5, -1.25, 0.0};
-  r.nav.reset_counter = 7;
-  r.nav.failover_reason = 2;
-  r.nav.validity = kNavAttitudeValid;  // so insd-eval's reader keeps the row
-  sink.consume(r);
-  sink.stop();
-  const std::string nav = read_text(dir.path() / "nav0" / "data.csv");
+  NavState n;
+  n.t_ns = 5;
+  n.alt_msl_m = 512.25;
+  n.height_above_takeoff_m = 12.5;
+  n.height_above_takeoff_var_m2 = 0.04;
+  n.wind_ned_m_s = {3.5, -1.25, 0.0};
+  n.reset_counter = 7;
+  n.failover_reason = 2;
+  n.validity = kNavAttitudeValid;  // so insd-eval's reader keeps the row
+  const std::string nav = record_one_nav(dir, n);
   const std::string header = nav.substr(0, nav.find('\n') + 1);
   // The older columns keep their places (failover_reason was last), the new ones follow.
   const std::string tail =
