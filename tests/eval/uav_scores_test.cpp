@@ -26,11 +26,12 @@ using test::TempDir;
 constexpr const char* kTruthHeader =
     "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z []\n";
 
-// The origin at (0 deg, 0 deg, 100 m), t = 0 at 12:00:00 UTC on 2024-03-01.
-void write_dataset_toml(const TempDir& d, const std::string& folder) {
+// The origin at (0 deg, 0 deg, 100 m), t = 0 at 12:00:00 UTC on 2024-03-01 (or as given).
+void write_dataset_toml(const TempDir& d, const std::string& folder,
+                        const std::string& utc_start = "2024-03-01T12:00:00Z") {
   d.write(folder + "/dataset.toml",
-          "name = \"hand-made\"\ntruth = \"navigation\"\nworld_frame = \"NED\"\n"
-          "gnss_time_utc_start = \"2024-03-01T12:00:00Z\"\n[origin]\nlat_deg = 0.0\nlon_deg = 0.0\nalt_m = 100.0\n");
+          "name = \"hand-made\"\ntruth = \"navigation\"\nworld_frame = \"NED\"\ngnss_time_utc_start = \"" + utc_start +
+              "\"\n[origin]\nlat_deg = 0.0\nlon_deg = 0.0\nalt_m = 100.0\n");
 }
 
 std::string row(std::int64_t t_ns, double n, double e, double d) {
@@ -149,8 +150,23 @@ TEST(RawGps, RmseOfItsFixesAgainstTheTruthAtTheFixesUtc) {
   EXPECT_EQ(g.scored, 3u);
   EXPECT_NEAR(g.horizontal_rmse_m, std::sqrt(14.0 / 3.0), 1e-6);
   EXPECT_NEAR(g.vertical_rmse_m, 2.0, 1e-6);
+  EXPECT_TRUE(g.fix_time_from_utc);
   EXPECT_TRUE(g.gaps.empty());
   EXPECT_TRUE(std::isnan(g.gap_end_max_m));
+}
+
+TEST(RawGps, ADeclaredUtcStartThatIsNotTheDataClockFallsBackToReceptionTimes) {
+  TempDir d;
+  write_flight(d);
+  // The data set says t = 0 was 11:59:59, so the fixes' UTC would put them 0.95 s after they were
+  // received: no receiver's latency. They are placed at 1.05, 2.05, 3.05 s instead: horizontal
+  // errors 1.05, 2.05, 3.05 m, RMSE sqrt((1.05^2 + 2.05^2 + 3.05^2) / 3) = 2.2030 m.
+  write_dataset_toml(d, "data", "2024-03-01T11:59:59Z");
+  d.write("data/gnss0/nmea.log", epoch_at_origin(1, 102.0) + epoch_at_origin(2, 102.0) + epoch_at_origin(3, 102.0));
+  const Loaded l = load(d);
+  const GnssScores g = score_gnss(l.truth, l.info, asl::read_gnss_fixes(d.path() / "data"), l.rec.track);
+  EXPECT_FALSE(g.fix_time_from_utc);
+  EXPECT_NEAR(g.horizontal_rmse_m, std::sqrt((1.05 * 1.05 + 2.05 * 2.05 + 3.05 * 3.05) / 3.0), 1e-6);
 }
 
 TEST(GnssGaps, EachGapLongerThanTheThresholdWithTheErrorAtItsEnd) {

@@ -69,7 +69,7 @@ void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
     const eval::GnssScores& g = gnss.scores;
     out << "raw GPS    horizontal RMSE " << num_or_na(g.horizontal_rmse_m, 3) << " m, vertical RMSE "
         << num_or_na(g.vertical_rmse_m, 3) << " m, " << g.scored << " of " << g.fixes << " fixes (the "
-        << gnss.from << "'s gnss0)\n";
+        << gnss.from << "'s gnss0, at their " << (g.fix_time_from_utc ? "UTC" : "reception time") << ")\n";
     out << "GNSS gaps  " << g.gaps.size() << ", end-of-gap horizontal error max " << num_or_na(g.gap_end_max_m, 3)
         << " m\n";
     for (const eval::GnssGap& gap : g.gaps) {
@@ -109,7 +109,8 @@ void print_json(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
   if (!gnss.from.empty()) {
     const eval::GnssScores& g = gnss.scores;
     out << ", \"gnss_from\": \"" << gnss.from << "\", \"gnss_fixes\": " << g.fixes
-        << ", \"gnss_scored\": " << g.scored << ", \"gnss_horizontal_rmse_m\": " << json_num(g.horizontal_rmse_m)
+        << ", \"gnss_scored\": " << g.scored << ", \"gnss_time\": \"" << (g.fix_time_from_utc ? "utc" : "received")
+        << "\", \"gnss_horizontal_rmse_m\": " << json_num(g.horizontal_rmse_m)
         << ", \"gnss_vertical_rmse_m\": " << json_num(g.vertical_rmse_m)
         << ", \"gnss_gap_end_max_m\": " << json_num(g.gap_end_max_m) << ", \"gnss_gaps\": [";
     for (std::size_t i = 0; i < g.gaps.size(); ++i) {

@@ -8,22 +8,37 @@ namespace insd::eval {
 namespace {
 
 constexpr std::int64_t kTruthMaxGapNs = 1'000'000'000;
-constexpr std::int64_t kUtcAgreementNs = 1'000'000'000;
+// A receiver's latency is tens of milliseconds; a declared UTC start further than this from the
+// reception times is not this data set's clock (a simulator that stamps the epoch itself).
+constexpr std::int64_t kUtcAgreementNs = 500'000'000;
 constexpr std::int64_t kGapEndWindowNs = 1'000'000'000;
 
 bool finite(const Vec3& v) { return std::isfinite(v[0]) && std::isfinite(v[1]) && std::isfinite(v[2]); }
 
 double seconds(std::int64_t ns) { return static_cast<double>(ns) * 1e-9; }
 
-// When the fix's position was true, on the data set's clock: its UTC where it can be trusted (the
-// reception time lags it by the receiver's latency), else when it arrived.
-std::int64_t fix_time_ns(const GnssFix& f, const asl::DatasetInfo& info, std::int64_t offset_ns) {
-  const std::int64_t received = f.t_ns - offset_ns;
-  if (info.gnss_utc_start_ns != 0 && f.utc_ns != 0 && (f.flags & kGnssHasUtcDate) != 0) {
-    const std::int64_t utc = f.utc_ns - info.gnss_utc_start_ns;
-    if (std::llabs(utc - received) <= kUtcAgreementNs) return utc;
+bool has_utc(const GnssFix& f, const asl::DatasetInfo& info) {
+  return info.gnss_utc_start_ns != 0 && f.utc_ns != 0 && (f.flags & kGnssHasUtcDate) != 0;
+}
+
+// Whether the fixes' UTC, through the declared gnss_time_utc_start, is the data set's clock: the
+// median of (UTC time - reception time) over the fixes must be a plausible latency.
+bool utc_is_the_clock(const std::vector<GnssFix>& fixes, const asl::DatasetInfo& info, std::int64_t offset_ns) {
+  std::vector<std::int64_t> lag;
+  for (const GnssFix& f : fixes) {
+    if (has_utc(f, info)) lag.push_back(f.utc_ns - info.gnss_utc_start_ns - (f.t_ns - offset_ns));
   }
-  return received;
+  if (lag.empty()) return false;
+  const auto mid = lag.begin() + static_cast<std::ptrdiff_t>(lag.size() / 2);
+  std::nth_element(lag.begin(), mid, lag.end());
+  return std::llabs(*mid) <= kUtcAgreementNs;
+}
+
+// When the fix's position was true, on the data set's clock: its UTC where that is the clock (the
+// reception time lags it by the receiver's latency), else when it arrived.
+std::int64_t fix_time_ns(const GnssFix& f, const asl::DatasetInfo& info, std::int64_t offset_ns, bool by_utc) {
+  if (by_utc && has_utc(f, info)) return f.utc_ns - info.gnss_utc_start_ns;
+  return f.t_ns - offset_ns;
 }
 
 double rms(double sum2, std::size_t n) { return n == 0 ? kNaN : std::sqrt(sum2 / static_cast<double>(n)); }
@@ -62,10 +77,11 @@ GnssScores score_gnss(const std::vector<TruthSample>& truth, const asl::DatasetI
   if (truth.empty() || !info.has_origin()) return out;
   const std::int64_t t0 = truth.front().t_ns;
 
+  out.fix_time_from_utc = utc_is_the_clock(valid, info, options.fix_time_offset_ns);
   double h2 = 0.0, v2 = 0.0;
   std::size_t nv = 0;
   for (const GnssFix& f : valid) {
-    const std::int64_t t_fix = fix_time_ns(f, info, options.fix_time_offset_ns);
+    const std::int64_t t_fix = fix_time_ns(f, info, options.fix_time_offset_ns, out.fix_time_from_utc);
     const std::optional<Eigen::Vector3d> p_true = truth_position_at(truth, t_fix);
     if (!p_true) continue;
     const double alt = std::isfinite(f.alt_hae_m) ? f.alt_hae_m : info.origin_alt_m;

@@ -1,9 +1,11 @@
 // The GNSS receiver as the estimate sees it, scored against a navigation truth:
 //   - the raw GPS's own error: horizontal and vertical RMSE of each valid fix (finite latitude
-//     and longitude, a 2D/3D fix) against the truth interpolated to the fix's time (its UTC on
-//     the data set's clock where dataset.toml gives gnss_time_utc_start and the two agree within
-//     1 s, else its reception time). Vertical uses the ellipsoidal height; a fix without one
-//     enters the horizontal only. This is the bar an INS/GNSS estimate has to beat.
+//     and longitude, a 2D/3D fix) against the truth interpolated to the fix's time. That is its
+//     UTC on the data set's clock (dataset.toml's gnss_time_utc_start) when the median of UTC
+//     minus reception time over the fixes is a latency (within 0.5 s), else its reception time
+//     (a simulator that stamps the epoch itself, or a declared start that is not this clock's).
+//     Vertical uses the ellipsoidal height; a fix without one enters the horizontal only. This
+//     is the bar an INS/GNSS estimate has to beat.
 //   - the gaps in the fixes: every stretch longer than `min_gap_s` between two valid fixes (by
 //     reception time). Per gap its start (the last fix before it, from the first truth sample),
 //     its length, and the estimate's horizontal error at the gap's end: its last output in the
@@ -38,6 +40,7 @@ struct GnssScores {
   std::size_t fixes = 0;          // valid fixes
   std::size_t scored = 0;         // of those, inside the truth's span (horizontal RMSE)
   double horizontal_rmse_m = kNaN, vertical_rmse_m = kNaN;
+  bool fix_time_from_utc = false;  // the fixes were placed in time by their UTC, not their reception
   std::vector<GnssGap> gaps;
   double gap_end_max_m = kNaN;    // the largest end-of-gap horizontal error (NaN: no gap scored)
 };
