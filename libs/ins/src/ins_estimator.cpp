@@ -1,5 +1,6 @@
 #include "insd/ins/ins_estimator.hpp"
 
+#include <cmath>
 #include <cstring>
 #include <limits>
 
@@ -91,6 +92,13 @@ void InsEstimator::on_mag(const insd::MagSample& m) {
 void InsEstimator::on_gnss(const insd::GnssFix& fix) {
   // A fix without a position says nothing (the assembler already counted malformed sentences).
   if (!filter_.on_gnss(gnss_input_of(fix))) return;
+  // The filter's height is ellipsoidal, or the MSL one itself when the receiver gives no geoid
+  // separation (ins_filter.cpp fix_altitude): keep the latest separation for NavState.alt_msl_m.
+  if (std::isfinite(fix.alt_hae_m) && std::isfinite(fix.alt_msl_m)) {
+    geoid_separation_m_ = fix.alt_hae_m - fix.alt_msl_m;
+  } else if (std::isfinite(fix.alt_msl_m)) {
+    geoid_separation_m_ = 0.0;
+  }
   if (fix.utc_ns != 0 && (fix.flags & kGnssHasUtcDate) != 0) {
     utc_minus_mono_ns_ = fix.utc_ns - (fix.t_ns - static_cast<std::int64_t>(
                                                       filter_.params().gnss_latency_s * 1e9));
@@ -132,12 +140,13 @@ void InsEstimator::output(insd::NavState& out) const {
     out.lat_deg = navmath::rad_to_deg(x.nav.lat_rad);
     out.lon_deg = navmath::rad_to_deg(x.nav.lon_rad);
     out.alt_m = x.nav.alt_m;
+    out.alt_msl_m = x.nav.alt_m - geoid_separation_m_;  // NaN until a fix gave the separation
     out.p_ned_m = navmath::to_array(
         wgs84::ned_from_geodetic(st.origin, {x.nav.lat_rad, x.nav.lon_rad, x.nav.alt_m}));
     out.pos_var_m2 = {d(kPos), d(kPos + 1), d(kPos + 2)};
     if (filter_.dead_reckoning()) out.health |= kHealthDeadReckoning;
   } else {
-    out.lat_deg = out.lon_deg = out.alt_m = kNaN;
+    out.lat_deg = out.lon_deg = out.alt_m = out.alt_msl_m = kNaN;
     out.p_ned_m = kNaN3;
     out.pos_var_m2 = kNaN3;
   }

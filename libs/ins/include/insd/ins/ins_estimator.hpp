@@ -7,6 +7,7 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 
@@ -48,6 +49,7 @@ class InsEstimator final : public insd::Estimator {
   std::uint64_t dropped_ = 0;
   bool have_utc_ = false;
   std::int64_t utc_minus_mono_ns_ = 0;
+  double geoid_separation_m_ = std::numeric_limits<double>::quiet_NaN();  // latest fix's HAE - MSL
 };
 
 // The records' terms in the filter's (exposed for tests).
