@@ -18,7 +18,7 @@ target_link_libraries(insd_dds_types PUBLIC CycloneDDS::ddsc)
 
 insd_add_library(insd_dds_sink
   SOURCES src/dds_sink.cpp src/ros_frames.cpp src/ros_messages.cpp src/insd_messages.cpp src/topics.cpp
-          src/utc_clock.cpp src/security.cpp
+          src/utc_clock.cpp src/security.cpp src/domain_participant.cpp
   LIBS insd_dds_types insd_navmath spdlog::spdlog Eigen3::Eigen ${CMAKE_DL_LIBS})
 
 insd_add_plugin(dds SOURCES src/plugin.cpp LIBS insd_dds_sink)

@@ -1,4 +1,5 @@
 #include "insd/dds/dds_sink.hpp"
+#include "insd/dds/domain_participant.hpp"
 
 #include <filesystem>
 #include <system_error>
@@ -148,34 +149,17 @@ Status DdsSink::start() {
   // competes with the SCHED_FIFO estimator. Never create the participant on the estimator thread.
   if (participant_ > 0) return Status::ok();
   clock_.refresh_realtime();
-  if (!settings_.cyclone_config.empty()) {
-    const std::string uri = "file://" + settings_.cyclone_config;
-    const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(settings_.domain), uri.c_str());
-    if (dom > 0) {
-      domain_ = dom;
-    } else if (dom == DDS_RETCODE_PRECONDITION_NOT_MET) {
-      // Another part of this process made the domain first: its configuration stands.
-      spdlog::warn("dds: domain {} already exists in this process; {} not applied", settings_.domain,
-                   settings_.cyclone_config);
-    } else {
-      return Status::error(format_error("dds: cannot create domain with " + settings_.cyclone_config, dom));
-    }
-  }
   dds_qos_t* participant_qos = dds_create_qos();
   if (settings_.security) add_security_properties(participant_qos, *settings_.security);
-  participant_ = dds_create_participant(static_cast<dds_domainid_t>(settings_.domain), participant_qos, nullptr);
+  // With security the usual cause of a failure is a file that does not verify (wrong CA, expired,
+  // a permissions subject that is not the certificate's); Cyclone's log line above says which.
+  DomainParticipant opened;
+  const Status st = open_participant(settings_.domain, settings_.cyclone_config, participant_qos, "dds", opened,
+                                     settings_.security ? " (secure: see the security error above)" : "");
   dds_delete_qos(participant_qos);
-  if (participant_ < 0) {
-    const dds_return_t rc = participant_;
-    participant_ = 0;
-    stop();
-    // With security the usual cause is a file that does not verify (wrong CA, expired, a
-    // permissions subject that is not the certificate's); Cyclone's log line above says which.
-    return Status::error(format_error(settings_.security ? "dds: cannot create secure participant (see the "
-                                                           "security error above)"
-                                                         : "dds: cannot create participant",
-                                      rc));
-  }
+  if (!st) return st;
+  domain_ = opened.domain;
+  participant_ = opened.participant;
   for (const TopicInfo& info : topic_catalogue()) {
     const auto i = static_cast<std::size_t>(info.id);
     if (!settings_.enabled[i]) continue;
@@ -202,21 +186,15 @@ Status DdsSink::start() {
 
 void DdsSink::stop() {
   // Deleting the domain (when it is ours) or the participant deletes every writer below it.
-  if (domain_ > 0) {
-    dds_delete(domain_);
-  } else if (participant_ > 0) {
-    dds_delete(participant_);
-  }
+  DomainParticipant opened{domain_, participant_};
+  close_participant(opened);
   domain_ = 0;
   participant_ = 0;
   writers_.fill(0);
 }
 
 std::uint32_t DdsSink::matched_subscriptions(TopicId id) const {
-  const dds_entity_t writer = writers_[static_cast<std::size_t>(id)];
-  dds_publication_matched_status_t status{};
-  if (writer <= 0 || dds_get_publication_matched_status(writer, &status) != DDS_RETCODE_OK) return 0;
-  return status.current_count;
+  return matched_readers(writers_[static_cast<std::size_t>(id)]);
 }
 
 void DdsSink::publish(TopicId id, const void* sample) {

@@ -1,0 +1,48 @@
+#include "insd/dds/domain_participant.hpp"
+
+#include <spdlog/spdlog.h>
+
+namespace insd::dds {
+
+Status open_participant(int id, const std::string& cyclone_config, const dds_qos_t* qos, std::string_view who,
+                        DomainParticipant& out, std::string_view participant_hint) {
+  out = {};
+  if (!cyclone_config.empty()) {
+    const std::string uri = "file://" + cyclone_config;
+    const dds_entity_t dom = dds_create_domain(static_cast<dds_domainid_t>(id), uri.c_str());
+    if (dom > 0) {
+      out.domain = dom;
+    } else if (dom == DDS_RETCODE_PRECONDITION_NOT_MET) {
+      // Another part of this process made the domain first: its configuration stands.
+      spdlog::warn("{}: domain {} already exists in this process; {} not applied", who, id, cyclone_config);
+    } else {
+      return Status::error(std::string(who) + ": cannot create domain with " + cyclone_config + ": " +
+                           dds_strretcode(dom));
+    }
+  }
+  const dds_entity_t participant = dds_create_participant(static_cast<dds_domainid_t>(id), qos, nullptr);
+  if (participant < 0) {
+    close_participant(out);
+    return Status::error(std::string(who) + ": cannot create participant" + std::string(participant_hint) + ": " +
+                         dds_strretcode(participant));
+  }
+  out.participant = participant;
+  return Status::ok();
+}
+
+void close_participant(DomainParticipant& p) {
+  if (p.domain > 0) {
+    dds_delete(p.domain);
+  } else if (p.participant > 0) {
+    dds_delete(p.participant);
+  }
+  p = {};
+}
+
+std::uint32_t matched_readers(dds_entity_t writer) {
+  dds_publication_matched_status_t status{};
+  if (writer <= 0 || dds_get_publication_matched_status(writer, &status) != DDS_RETCODE_OK) return 0;
+  return status.current_count;
+}
+
+}  // namespace insd::dds
