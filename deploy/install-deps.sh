@@ -11,6 +11,9 @@ run_pkgs=(build-essential cmake pkg-config libeigen3-dev libtomlplusplus-dev lib
 # Cyclone's security plugins (libddsc0debian ships them) for the DDS Security suite's test PKI.
 test_pkgs=(clang libclang-rt-dev gnuplot-nox can-utils libddsc0debian
            qemu-system-x86 busybox-static i2c-tools cpio openssl python3)
+# The px4_dds sink's independent subscriber (tests/px4): Fast DDS, what PX4's uXRCE-DDS agent is
+# built on, with fastddsgen generating its types from interfaces/dds/px4_msgs.idl.
+test_pkgs+=(libfastrtps-dev fastddsgen)
 
 pkgs=("${run_pkgs[@]}")
 [ "$want" = test ] && pkgs+=("${test_pkgs[@]}")
