@@ -10,6 +10,9 @@ set(px4_test_defs INSD_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}" INSD_TEST_BIN_DIR="
 insd_add_test(test_px4_messages SOURCES messages_test.cpp LIBS insd_px4_sink TIMEOUT 60)
 target_compile_definitions(test_px4_messages PRIVATE ${px4_test_defs})
 
+# The real INS estimator into the messages (synthetic drive of tests/ins).
+insd_add_test(test_px4_estimator SOURCES estimator_mapping_test.cpp LIBS insd_px4_sink insd_ins_synthetic TIMEOUT 60)
+
 insd_add_bench(bench_px4 SOURCES bench_px4.cpp LIBS insd_px4_sink GTest::gtest)
 target_compile_definitions(bench_px4 PRIVATE ${px4_test_defs})
 
@@ -41,3 +44,13 @@ set_target_properties(px4-fastdds-echo PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMA
 insd_add_test(test_px4_fastdds SOURCES fastdds_test.cpp LIBS insd_px4_sink TIMEOUT 120)
 target_compile_definitions(test_px4_fastdds PRIVATE ${px4_test_defs})
 add_dependencies(test_px4_fastdds px4-fastdds-echo)
+
+# The service flying the simulated multirotor with a GNSS outage, seen through Fast DDS.
+insd_add_test(test_px4_service SOURCES service_test.cpp LIBS insd_px4_sink TIMEOUT 180 LABELS spawns)
+target_compile_definitions(test_px4_service PRIVATE ${px4_test_defs})
+add_dependencies(test_px4_service px4-fastdds-echo)
+foreach(needed insd insd_plugin_sim insd_plugin_ekf insd_plugin_complementary insd_plugin_px4_dds)
+  if(TARGET ${needed})
+    add_dependencies(test_px4_service ${needed})
+  endif()
+endforeach()
