@@ -5,7 +5,7 @@
 #include <gtest/gtest.h>
 
 #include "insd/px4/px4_messages.hpp"
-#include "insd/px4/px4_rate_gate.hpp"
+#include "insd/dds/rate_gate.hpp"
 #include "px4_test_support.hpp"
 
 namespace insd::px4 {
@@ -190,7 +190,7 @@ TEST(Px4Topics, UnknownTopicIsRefused) {
 }
 
 TEST(Px4RateGate, FiftyHertzOutOfAJitteryHundred) {
-  RateGate gate;
+  dds::RateGate gate;
   gate.set_rate(50.0);
   int admitted = 0;
   for (int i = 0; i < 1000; ++i) {  // 10 s at 100 Hz, the newest IMU sample's time +-1 ms
@@ -201,7 +201,7 @@ TEST(Px4RateGate, FiftyHertzOutOfAJitteryHundred) {
 }
 
 TEST(Px4RateGate, AGapRestartsTheGridWithoutABurst) {
-  RateGate gate;
+  dds::RateGate gate;
   gate.set_rate(50.0);
   EXPECT_TRUE(gate.admit(0));
   EXPECT_TRUE(gate.admit(20'000'000));

@@ -1,8 +1,27 @@
 #include "insd/dds/domain_participant.hpp"
 
+#include <filesystem>
+#include <system_error>
+
 #include <spdlog/spdlog.h>
 
 namespace insd::dds {
+
+Status resolve_cyclone_config(const std::string& value, std::string_view config_path, std::string_view who,
+                              std::string& absolute) {
+  absolute.clear();
+  if (value.empty()) return Status::ok();
+  std::error_code ec;
+  std::filesystem::path p(value);
+  if (p.is_relative() && !config_path.empty()) {
+    p = std::filesystem::absolute(std::filesystem::path(config_path), ec).parent_path() / p;
+  }
+  if (!std::filesystem::is_regular_file(p, ec)) {
+    return Status::error(std::string(who) + ": cyclone_config " + p.string() + " is not a readable file");
+  }
+  absolute = std::filesystem::absolute(p, ec).string();
+  return Status::ok();
+}
 
 Status open_participant(int id, const std::string& cyclone_config, const dds_qos_t* qos, std::string_view who,
                         DomainParticipant& out, std::string_view participant_hint) {

@@ -1,8 +1,5 @@
 #include "insd/px4/px4_sink.hpp"
 
-#include <filesystem>
-#include <system_error>
-
 #include <spdlog/spdlog.h>
 
 #include "insd/dds/topics.hpp"
@@ -45,17 +42,10 @@ Status Px4Sink::configure(const PluginConfig& config) {
   if (agp_id < 1 || agp_id > 255) return Status::error("px4_dds: agp_id must be 1..255");
   s.agp_id = static_cast<std::uint8_t>(agp_id);
 
-  const std::string cyclone = o["cyclone_config"].value_or<std::string>("");
-  if (!cyclone.empty()) {
-    std::error_code ec;
-    std::filesystem::path p(cyclone);
-    if (p.is_relative() && !config.config_path.empty()) {
-      p = std::filesystem::absolute(std::filesystem::path(config.config_path), ec).parent_path() / p;
-    }
-    if (!std::filesystem::is_regular_file(p, ec)) {
-      return Status::error("px4_dds: cyclone_config " + p.string() + " is not a readable file");
-    }
-    s.cyclone_config = std::filesystem::absolute(p, ec).string();
+  if (Status st = dds::resolve_cyclone_config(o["cyclone_config"].value_or<std::string>(""), config.config_path,
+                                              "px4_dds", s.cyclone_config);
+      !st) {
+    return st;
   }
   settings_ = std::move(s);
   gate_.set_rate(settings_.rate_hz);

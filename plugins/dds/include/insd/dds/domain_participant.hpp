@@ -17,6 +17,11 @@ struct DomainParticipant {
   dds_entity_t participant = 0;  // > 0 once open
 };
 
+// A `cyclone_config` option made absolute: relative to the directory of the config file
+// `config_path` (or the working directory when there is none); "" stays "". The error names `who`.
+Status resolve_cyclone_config(const std::string& value, std::string_view config_path, std::string_view who,
+                              std::string& absolute);
+
 // Creates domain `id` from `cyclone_config` (an absolute path; "" = Cyclone's default or
 // CYCLONEDDS_URI) and a participant on it with `qos` (may be nullptr). When another part of this
 // process made the domain first, its configuration stands and a warning names `who`. On failure

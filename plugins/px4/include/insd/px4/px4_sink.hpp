@@ -19,7 +19,7 @@
 #include "insd/dds/domain_participant.hpp"
 #include "insd/dds/utc_clock.hpp"
 #include "insd/plugin.hpp"
-#include "insd/px4/px4_rate_gate.hpp"
+#include "insd/dds/rate_gate.hpp"
 #include "insd/px4/px4_topics.hpp"
 #include "px4_msgs.h"
 
@@ -65,7 +65,7 @@ class Px4Sink final : public Sink {
 
   Px4Settings settings_;
   Px4Counts counts_;
-  RateGate gate_;
+  dds::RateGate gate_;
   dds::UtcClock clock_;  // CLOCK_REALTIME offset only: PX4's timesync is against the agent's clock
   dds::DomainParticipant dds_;
   std::array<dds_entity_t, kPx4TopicCount> writers_{};

@@ -1,13 +1,13 @@
-// Publication slots at a fixed rate on the estimate's own clock: an estimate goes out when it is
-// at or past the next slot (less a quarter period, so the jitter of the newest IMU sample's time
-// does not push a slot to the next estimate); slots advance by exactly one period, so the mean
-// rate is the configured one for any estimator rate above it. After a gap (estimator stalled, a
-// replay paused) the grid restarts at the next estimate instead of bursting to catch up.
+// Publication slots at a fixed rate on the estimate's own clock (px4_dds, ardupilot_dds): an
+// estimate goes out when it is at or past the next slot (less a quarter period, so the jitter of
+// the newest IMU sample's time does not push a slot to the next estimate); slots advance by exactly
+// one period, so the mean rate is the configured one for any estimator rate above it. After a gap
+// (estimator stalled, a replay paused) the grid restarts at the next estimate instead of bursting.
 #pragma once
 
 #include <cstdint>
 
-namespace insd::px4 {
+namespace insd::dds {
 
 class RateGate {
  public:
@@ -26,4 +26,4 @@ class RateGate {
   bool started_ = false;
 };
 
-}  // namespace insd::px4
+}  // namespace insd::dds
