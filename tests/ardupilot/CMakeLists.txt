@@ -1,0 +1,8 @@
+# The ardupilot_dds sink: the transform as ArduPilot's AP_DDS_External_Odom converts it back, and
+# a reader on rt/ap/tf with ArduPilot's QoS receiving every sample on loopback.
+if(INSD_CONCURRENCY_ONLY)
+  return()
+endif()
+insd_add_test(test_ardupilot_tf SOURCES tf_test.cpp LIBS insd_ardupilot_sink insd_px4_sink TIMEOUT 60)
+target_compile_definitions(test_ardupilot_tf PRIVATE INSD_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}"
+                           INSD_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
