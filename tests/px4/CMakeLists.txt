@@ -54,3 +54,6 @@ foreach(needed insd insd_plugin_sim insd_plugin_ekf insd_plugin_complementary in
     add_dependencies(test_px4_service ${needed})
   endif()
 endforeach()
+
+# bench_px4's fastdds_reader case runs the subscriber.
+add_dependencies(bench_px4 px4-fastdds-echo)
