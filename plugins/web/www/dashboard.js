@@ -18,6 +18,7 @@ const VALIDITY_FLAGS = ["attitude", "heading", "velocity", "position", "utc_from
 const state = {
   nav: null, navT: null, navArrival: 0, gnss: null, diag: null, health: null,
   dirty: false, connected: false,
+  renderTimes: [],  // performance.now() of the last redraws of the navigation view (read by the browser test)
   track: [], fixes: [], history: [],  // INS points {n, e, dr}, GNSS fixes {n, e}, {t, speed, h}
 };
 
@@ -254,6 +255,8 @@ function render() {
   state.dirty = false;
   const m = state.nav;
   if (m) {
+    state.renderTimes.push(performance.now());
+    if (state.renderTimes.length > 100) state.renderTimes.shift();
     $("nav-values").dataset.tNs = state.navT.toString();
     $("roll").textContent = fmt(m.roll_rad * DEG, 2);
     $("pitch").textContent = fmt(m.pitch_rad * DEG, 2);
@@ -291,5 +294,6 @@ function render() {
   }
 }
 
+window.insdRenderTimes = state.renderTimes;
 connect();
 setInterval(render, RENDER_MS);
