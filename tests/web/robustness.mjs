@@ -1,5 +1,5 @@
 // Hostile and careless clients against a running insd (web sink with max_clients = 64 and a
-// 64 KiB client queue, tests/web/web_test.cpp). Two steps:
+// 256 KiB client queue, tests/web/web_test.cpp). Two steps:
 //   node robustness.mjs abuse WS_URL WITNESS.txt   while insd runs; prints /stats.json at the end
 //   node robustness.mjs check RECORDING WITNESS.txt after it exited: the sinks lost nothing
 // Throughout the abuse one well-behaved client receives every /nav message insd recorded
@@ -107,6 +107,7 @@ async function abuse(url, witnessFile) {
   await waitFor("data on each of 50 clients", () => fifty.every((c) => c.binary.length > 0), 10);
   fifty.forEach((c, i) => (i % 2 ? c.ws.close() : c.ws.terminate()));
   await Promise.all(fifty.map((c) => c.closed));
+  await waitFor("the server to let the 50 go", async () => (await stats()).ws_now === 1, 10);
   console.log("50 clients connected, received data and left");
 
   // 2. A client that subscribes to everything and never reads.
@@ -132,6 +133,9 @@ async function abuse(url, witnessFile) {
   const asker = await client(url).ready;
   const before = (await stats()).bad_requests;
   asker.ws.send("not json");
+  // Deep nesting within max_frame_kb (64 KiB), on a thread with a 256 kB stack: refused, not a crash.
+  asker.ws.send("[".repeat(30000) + "]".repeat(30000));
+  asker.ws.send('{"op":"subscribe","subscriptions":' + "[".repeat(60000));
   asker.ws.send(JSON.stringify({ op: "setParameters", parameters: [{ name: "/x", value: 1 }] }));
   asker.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 1, channelId: 9999 }, { id: 2, channelId: 0 }] }));
   asker.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: -1, channelId: 1 }, { id: 3 }] }));
@@ -139,10 +143,10 @@ async function abuse(url, witnessFile) {
   asker.ws.send(Buffer.from([1, 2, 3, 4]));
   asker.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 4, channelId: asker.channels.get("/nav") }] }));
   asker.ws.send(JSON.stringify({ op: "subscribe", subscriptions: [{ id: 4, channelId: asker.channels.get("/imu") }] }));
-  await waitFor("the refused requests' answers and /nav on the same connection", () => asker.statuses.length >= 7 && asker.binary.length > 5, 10);
+  await waitFor("the refused requests' answers and /nav on the same connection", () => asker.statuses.length >= 9 && asker.binary.length > 5, 10);
   const after = await stats();
   if (after.unknown_channel < 2) fail(`unknown_channel ${after.unknown_channel}, expected 2`);
-  if (after.bad_requests - before < 5) fail(`bad_requests grew by ${after.bad_requests - before}, expected >= 5`);
+  if (after.bad_requests - before < 7) fail(`bad_requests grew by ${after.bad_requests - before}, expected >= 7`);
   asker.ws.close();
 
   // 5. HTTP: read-only, nothing outside the dashboard's files.

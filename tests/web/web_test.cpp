@@ -34,7 +34,8 @@ std::string slurp(const std::string& path) {
 // A running insd whose output goes to a file, so the test can read its address while it runs.
 class LiveInsd {
  public:
-  LiveInsd(const std::string& name, double duration_s) {
+  // client_queue_kb: the default 1 MiB, or less where a stalled client must be dropped quickly.
+  LiveInsd(const std::string& name, double duration_s, int client_queue_kb = 1024) {
     dir_ = std::filesystem::temp_directory_path() / ("insd_web_" + name + "_" + std::to_string(getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
@@ -47,7 +48,7 @@ class LiveInsd {
                              "  { kind = \"turn\", duration_s = 8.0, yaw_rate_deg_s = 20.0 },\n]\n"
                              "[estimator]\nprimary = \"ekf\"\nfallback = \"complementary\"\nvehicle = \"ground\"\n"
                              "[[sink]]\nplugin = \"recorder\"\npath = \"" << recording_ << "\"\n"
-                             "[[sink]]\nplugin = \"web\"\nport = 0\nmax_clients = 64\nclient_queue_kb = 64\n";
+                             "[[sink]]\nplugin = \"web\"\nport = 0\nmax_clients = 64\nclient_queue_kb = " << client_queue_kb << "\n";
     chmod(config.c_str(), 0644);
     log_ = (dir_ / "insd.log").string();
     std::vector<std::string> argv = insd::test::exec_wrapper();
@@ -125,7 +126,7 @@ TEST(WebSink, FoxgloveClientDecodesEveryChannelAsRecorded) {
 }
 
 TEST(WebSink, HostileClientsCostOnlyThemselves) {
-  LiveInsd insd("robustness", 9.0);
+  LiveInsd insd("robustness", 10.0, 256);
   ASSERT_FALSE(insd.ws().empty()) << insd.log();
   const auto abused = node("robustness.mjs", {"abuse", insd.ws(), insd.file("witness.txt")});
   EXPECT_EQ(abused.exit_code, 0) << abused.output;
