@@ -28,11 +28,14 @@
 
 #include "insd/options.hpp"
 #include "insd/records.hpp"
+#include "insd/site_info.hpp"
 #include "insd/state.hpp"
+#include "insd/status.hpp"
 
 namespace insd {
 
-// Bumped whenever records.hpp, options.hpp or this file change in a way that breaks binaries.
+// Bumped whenever records.hpp, options.hpp, site_info.hpp, status.hpp or this file change in a
+// way that breaks binaries.
 // 2: Estimator::export_state / import_state (state.hpp) added to the vtable.
 // 3: GnssFix::vel_down_m_s (records.hpp): every GnssFix field after `course_deg` moved.
 // 4: BaroSample and RecordKind::kBaro (records.hpp) in the record unions; Estimator::on_baro in
@@ -41,51 +44,6 @@ namespace insd {
 // 5: NavState gains alt_msl_m, height_above_takeoff_m (+ variance), wind_ned_m_s and reset_counter
 //    (records.hpp): every later NavState field moved.
 inline constexpr std::uint32_t kPluginAbiVersion = 5;
-
-// The outcome of a lifecycle step: ok, or an error with a message meant for a person.
-class Status {
- public:
-  static Status ok() { return Status{}; }
-  static Status error(std::string message) { return Status{std::move(message)}; }
-  bool is_ok() const { return !failed_; }
-  explicit operator bool() const { return is_ok(); }
-  const std::string& message() const { return message_; }
-
- private:
-  Status() = default;
-  explicit Status(std::string m) : failed_(true), message_(std::move(m)) {}
-  bool failed_ = false;
-  std::string message_;
-};
-
-enum class BodyFrame : std::uint8_t { kFrd = 0, kFlu, kSensor };
-
-// What carries the sensors; it decides which motion models an estimator may assume. Only a
-// ground vehicle's wheels hold its body sideways and vertical velocity at zero (the non-holonomic
-// constraint), and only there is the GNSS course its heading; a multirotor moves in every body
-// direction and is slowed by rotor drag; generic (the default) assumes nothing.
-enum class VehicleKind : std::uint8_t { kGeneric = 0, kMultirotor, kGround };
-// The names used in configs and dataset.toml ("generic", "multirotor", "ground").
-constexpr std::string_view to_string(VehicleKind v) {
-  return v == VehicleKind::kGround ? "ground" : v == VehicleKind::kMultirotor ? "multirotor" : "generic";
-}
-constexpr std::optional<VehicleKind> vehicle_kind_of(std::string_view name) {
-  for (VehicleKind v : {VehicleKind::kGeneric, VehicleKind::kMultirotor, VehicleKind::kGround})
-    if (name == to_string(v)) return v;
-  return std::nullopt;
-}
-
-// What a source knows about where and how it measures; the runtime hands the first source's
-// site to the estimators (config keys in [estimator] override it).
-struct SiteInfo {
-  double declination_rad = kNaN;  // true heading = magnetic heading + declination
-  Vec3 field_ned_uT = kNaN3;      // reference magnetic field in NED
-  double origin_lat_deg = kNaN;   // fixed navigation origin (WGS-84), NaN = use the first fix
-  double origin_lon_deg = kNaN;
-  double origin_alt_m = kNaN;
-  BodyFrame body_frame = BodyFrame::kFrd;
-  VehicleKind vehicle = VehicleKind::kGeneric;  // what the source knows carries it ([estimator] vehicle overrides)
-};
 
 struct PluginConfig {
   const toml::table& options;     // validated, defaults filled in

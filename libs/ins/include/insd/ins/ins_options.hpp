@@ -6,7 +6,8 @@
 
 #include "insd/ins/ins_params.hpp"
 #include "insd/options.hpp"
-#include "insd/plugin.hpp"
+#include "insd/site_info.hpp"
+#include "insd/status.hpp"
 
 namespace insd::ins {
 

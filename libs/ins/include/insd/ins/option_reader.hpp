@@ -14,7 +14,7 @@
 #include <toml++/toml.h>
 
 #include "insd/options.hpp"
-#include "insd/plugin.hpp"
+#include "insd/status.hpp"
 
 namespace insd::ins {
 
