@@ -15,6 +15,7 @@
 //   };
 #pragma once
 
+#include <array>
 #include <cstddef>
 #include <limits>
 
@@ -63,6 +64,20 @@ struct OptionTable {
 template <std::size_t N>
 constexpr OptionTable options_of(const OptionSpec (&specs)[N]) {
   return OptionTable{specs, N};
+}
+template <std::size_t N>
+constexpr OptionTable options_of(const std::array<OptionSpec, N>& specs) {
+  return OptionTable{specs.data(), N};
+}
+
+// One table from a shared fragment and a plugin's own options (e.g. the attitude estimators'
+// common keys, plugins/common): `inline constexpr auto kOptions = join_options(kShared, kOwn);`.
+template <std::size_t N, std::size_t M>
+constexpr std::array<OptionSpec, N + M> join_options(const OptionSpec (&a)[N], const OptionSpec (&b)[M]) {
+  std::array<OptionSpec, N + M> out{};
+  for (std::size_t i = 0; i < N; ++i) out[i] = a[i];
+  for (std::size_t i = 0; i < M; ++i) out[N + i] = b[i];
+  return out;
 }
 
 }  // namespace insd

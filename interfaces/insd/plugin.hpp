@@ -14,7 +14,8 @@
 //
 // Options: the runtime validates a plugin's config table against its declared OptionSpec table
 // (options.hpp) and fills in the defaults before configure(), so a plugin reads its keys without
-// re-checking types or ranges: `cfg.options["rate_hz"].value_or(0.0)`.
+// re-checking types or ranges, through the typed view of option_view.hpp:
+// `insd::Options(cfg.options, kOptions).number("rate_hz")`.
 #pragma once
 
 #include <cstdint>

@@ -24,6 +24,7 @@
 #include "insd/nmea/fix_assembler.hpp"
 #include "insd/nmea/line_framer.hpp"
 #include "insd/nmea/mtk.hpp"
+#include "insd/option_view.hpp"
 #include "insd/plugin.hpp"
 #include "serial_port.hpp"
 
@@ -69,30 +70,25 @@ std::int64_t ms_to_ns(double ms) { return static_cast<std::int64_t>(ms * 1e6); }
 class GpsNmeaSource final : public Source {
  public:
   Status configure(const PluginConfig& config) override {
-    const toml::table& o = config.options;
+    const Options o(config.options, kOptions);
     name_ = std::string(config.instance_name);
-    device_ = o["device"].value_or(std::string("/dev/ttyAMA0"));
-    baud_ = static_cast<int>(o["baud"].value_or(std::int64_t{57600}));
+    device_ = o.text("device");
+    baud_ = static_cast<int>(o.integer("baud"));
     if (!baud_constant(baud_)) return Status::error(name_ + ": baud " + std::to_string(baud_) + " is not a serial rate");
-    options_.require_checksum = o["require_checksum"].value_or(true);
-    options_.epoch_timeout_ns = ms_to_ns(o["epoch_timeout_ms"].value_or(150.0));
-    options_.max_len = static_cast<std::size_t>(o["max_sentence_len"].value_or(std::int64_t{120}));
+    options_.require_checksum = o.flag("require_checksum");
+    options_.epoch_timeout_ns = ms_to_ns(o.number("epoch_timeout_ms"));
+    options_.max_len = static_cast<std::size_t>(o.integer("max_sentence_len"));
     // At low bauds one sentence takes longer than the timeout to arrive (80 characters at 4800
     // baud: 167 ms), which would cut an epoch in two: never wait less than two longest sentences.
     const std::int64_t two_sentences_ns =
         static_cast<std::int64_t>(2.0 * static_cast<double>(options_.max_len) * 10.0 / baud_ * 1e9);
     options_.epoch_timeout_ns = std::max(options_.epoch_timeout_ns, two_sentences_ns);
-    reopen_min_ns_ = ms_to_ns(o["reopen_min_ms"].value_or(250.0));
-    reopen_max_ns_ = std::max(reopen_min_ns_, ms_to_ns(o["reopen_max_ms"].value_or(5000.0)));
-    ack_timeout_ns_ = ms_to_ns(o["mtk_ack_timeout_ms"].value_or(1000.0));
-    mtk_baud_ = static_cast<int>(o["mtk_baud"].value_or(std::int64_t{0}));
-    const int rate_hz = static_cast<int>(o["mtk_rate_hz"].value_or(std::int64_t{0}));
-    std::vector<std::string> sentences;
-    if (const toml::array* a = o["mtk_sentences"].as_array()) {
-      for (const toml::node& n : *a) {
-        if (auto s = n.value<std::string>()) sentences.push_back(*s);
-      }
-    }
+    reopen_min_ns_ = ms_to_ns(o.number("reopen_min_ms"));
+    reopen_max_ns_ = std::max(reopen_min_ns_, ms_to_ns(o.number("reopen_max_ms")));
+    ack_timeout_ns_ = ms_to_ns(o.number("mtk_ack_timeout_ms"));
+    mtk_baud_ = static_cast<int>(o.integer("mtk_baud"));
+    const int rate_hz = static_cast<int>(o.integer("mtk_rate_hz"));
+    const std::vector<std::string> sentences = o.texts("mtk_sentences");
     if (mtk_baud_ != 0 && !baud_constant(mtk_baud_)) {
       return Status::error(name_ + ": mtk_baud " + std::to_string(mtk_baud_) + " is not a serial rate");
     }

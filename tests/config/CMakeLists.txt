@@ -5,7 +5,7 @@ if(INSD_CONCURRENCY_ONLY)
 endif()
 
 insd_add_test(test_config
-  SOURCES validate_test.cpp service_config_test.cpp describe_test.cpp
+  SOURCES validate_test.cpp service_config_test.cpp describe_test.cpp option_view_test.cpp
   LIBS insd_config TIMEOUT 60)
 target_compile_definitions(test_config PRIVATE
   INSD_TEST_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/test_plugins")

@@ -9,17 +9,11 @@
 #include "insd/fixed_name.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
+#include "insd/option_view.hpp"
 
 namespace insd::console {
 
 namespace {
-
-double number_or(const toml::node* n, double fallback) {
-  if (n == nullptr) return fallback;
-  if (const auto* f = n->as_floating_point()) return f->get();
-  if (const auto* i = n->as_integer()) return static_cast<double>(i->get());
-  return fallback;
-}
 
 // A fixed buffer filled by printf-style appends; overflowing text is cut, never overrun.
 class LineBuffer {
@@ -52,11 +46,11 @@ double ErrorScore::heading_rms_deg() const {
 }
 
 Status ConsoleSink::configure(const PluginConfig& config) {
-  const toml::table& o = config.options;
-  skip_s_ = number_or(o.get("skip_s"), 5.0);
-  every_n_ = o["every_n"].value_or(std::int64_t{1});
-  quiet_ = o["quiet"].value_or(false);
-  truth_max_age_ns_ = std::llround(number_or(o.get("truth_max_age_ms"), 0.0) * 1e6);
+  const Options o(config.options, kConsoleOptions);
+  skip_s_ = o.number("skip_s");
+  every_n_ = o.integer("every_n");
+  quiet_ = o.flag("quiet");
+  truth_max_age_ns_ = std::llround(o.number("truth_max_age_ms") * 1e6);
   if (!(skip_s_ >= 0.0)) return Status::error("skip_s: expected a number >= 0");
   if (every_n_ < 1) return Status::error("every_n: expected an integer >= 1");
   if (truth_max_age_ns_ < 0) return Status::error("truth_max_age_ms: expected a number >= 0");

@@ -1,6 +1,6 @@
-// Reads a plugin's validated option table, falling back to the declared defaults for keys the
-// table lacks (the runtime fills them in already; code that builds a PluginConfig by hand, such as
-// a test, need not). Private to the sim plugin.
+// The sim plugin's view of its options: the shared typed view (insd/option_view.hpp: the
+// validated table, defaults from the declaration alone) plus the Eigen vectors and matrices the
+// simulator works in. Private to the sim plugin.
 #pragma once
 
 #include <cstddef>
@@ -10,26 +10,16 @@
 #include <Eigen/Core>
 #include <toml++/toml.h>
 
-#include "insd/options.hpp"
-#include "insd/plugin.hpp"
+#include "insd/option_view.hpp"
+#include "insd/status.hpp"
 
 namespace insd::sim {
 
-class OptionReader {
+class OptionReader : public Options {
  public:
-  OptionReader(const toml::table& given, const OptionSpec* specs, std::size_t n_specs);
-
-  bool has(std::string_view key) const { return table_.contains(key); }
-  const toml::node* node(std::string_view key) const { return table_.get(key); }
-  double number(std::string_view key) const;  // integer or float
-  std::int64_t integer(std::string_view key) const;
-  bool boolean(std::string_view key) const;
-  std::string string(std::string_view key) const;
-  Eigen::Vector3d vec3(std::string_view key) const;
-  Eigen::Matrix3d mat3(std::string_view key) const;
-
- private:
-  toml::table table_;
+  using Options::Options;
+  Eigen::Vector3d vec3(std::string_view key) const;  // a kFloatArray of 3 (NaN where short)
+  Eigen::Matrix3d mat3(std::string_view key) const;  // a 3 x 3 kMatrix (NaN where short)
 };
 
 // A number from a node that holds an integer or a float (NaN otherwise).

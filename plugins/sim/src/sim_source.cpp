@@ -59,7 +59,7 @@ Status parse_course(const toml::node* node, std::vector<Segment>& out) {
 }  // namespace
 
 Status SimSource::configure(const PluginConfig& config) {
-  const OptionReader o(config.options, kSimOptions, std::size(kSimOptions));
+  const OptionReader o(config.options, kSimOptions);
   SimSettings s;
 
   if (const toml::node* speed = o.node("speed"); speed != nullptr && speed->is_string()) {
@@ -89,10 +89,11 @@ Status SimSource::configure(const PluginConfig& config) {
   s.initial_heading_rad = navmath::deg_to_rad(o.number("initial_heading_deg"));
   s.field_ned_uT = o.vec3("mag_field_ned_uT");
   if (!s.field_ned_uT.allFinite()) return Status::error("mag_field_ned_uT: expected 3 numbers");
-  s.declination_rad = o.has("declination_deg")
-                          ? navmath::deg_to_rad(o.number("declination_deg"))
-                          : std::atan2(s.field_ned_uT.y(), s.field_ned_uT.x());
-  const std::string utc_text = o.string("start_utc");
+  // Explicit option, else the simulated field's own declination.
+  const std::optional<double> declination_deg = o.maybe_number("declination_deg");
+  s.declination_rad = declination_deg ? navmath::deg_to_rad(*declination_deg)
+                                      : std::atan2(s.field_ned_uT.y(), s.field_ned_uT.x());
+  const std::string utc_text = o.text("start_utc");
   const std::optional<std::int64_t> utc = parse_utc_ns(utc_text);
   if (!utc) return Status::error("start_utc: \"" + utc_text + "\" is not YYYY-MM-DDTHH:MM:SSZ");
   s.start_utc_ns = *utc;
@@ -100,15 +101,15 @@ Status SimSource::configure(const PluginConfig& config) {
   s.imu_rate_hz = o.number("imu_rate_hz");
   s.mag_rate_hz = o.number("mag_rate_hz");
   s.gps_rate_hz = o.number("gps_rate_hz");
-  s.mag_enabled = o.boolean("mag_enabled");
-  s.gps_enabled = o.boolean("gps_enabled");
-  s.gps_via_nmea = o.boolean("gps_via_nmea");
+  s.mag_enabled = o.flag("mag_enabled");
+  s.gps_enabled = o.flag("gps_enabled");
+  s.gps_via_nmea = o.flag("gps_via_nmea");
   s.gps_first_fix_s = o.number("gps_first_fix_s");
   if (!(s.imu_rate_hz > 0.0) || !(s.mag_rate_hz > 0.0) || !(s.gps_rate_hz > 0.0)) {
     return Status::error("imu_rate_hz, mag_rate_hz and gps_rate_hz must be positive");
   }
 
-  const bool ideal = o.boolean("ideal_sensors");
+  const bool ideal = o.flag("ideal_sensors");
   const double keep = ideal ? 0.0 : 1.0;
   const double deg = navmath::kDegToRad;
   s.gyro.noise_std = keep * o.number("gyro_noise_density_deg_s_rthz") * deg * std::sqrt(s.imu_rate_hz);
@@ -144,7 +145,7 @@ Status SimSource::configure(const PluginConfig& config) {
   s.gps.satellites = static_cast<std::uint8_t>(std::clamp<std::int64_t>(o.integer("gps_satellites"), 0, 255));
   s.gps.geoid_separation_m = o.number("geoid_separation_m");
 
-  s.multirotor = o.string("vehicle") == "multirotor";
+  s.multirotor = o.text("vehicle") == "multirotor";
   if (s.multirotor) {
     if (Status st = configure_multirotor(o, keep, s.uav, flight_); !st) return st;
   }
