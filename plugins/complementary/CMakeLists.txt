@@ -1,1 +1,1 @@
-insd_add_plugin(complementary SOURCES complementary_plugin.cpp LIBS insd_attitude)
+insd_add_plugin(complementary SOURCES complementary_plugin.cpp LIBS insd_attitude_adapter)

@@ -1,16 +1,14 @@
 // The ekf plugin's declared options, and their translation into the cores' parameter structs.
 #pragma once
 
-#include <cstddef>
-
-#include <toml++/toml.h>
-
 #include "insd/attitude/euler_ekf.hpp"
 #include "insd/attitude/mekf.hpp"
+#include "insd/estimator_kit/attitude_options.hpp"
+#include "insd/estimator_kit/attitude_with_position.hpp"
 #include "insd/ins/ins_options.hpp"
 #include "insd/ins/seed_position.hpp"
+#include "insd/option_view.hpp"
 #include "insd/options.hpp"
-#include "insd/plugin.hpp"
 
 namespace insd::ekf_plugin {
 
@@ -18,7 +16,7 @@ using OT = OptionType;
 
 // Not constexpr: the nested [estimator.ekf.ins] / [estimator.ekf.seed] tables take their option
 // lists from libs/ins, which owns them (initialised when the plugin is loaded).
-inline const OptionSpec kOptions[] = {
+inline const OptionSpec kOwnOptions[] = {
     {.key = "attitude_model", .type = OT::kEnum, .default_toml = "\"quaternion\"",
      .meaning = "quaternion: error-state EKF, no singularity; euler: the seed paper's Euler EKF (singular at +-90 deg pitch)",
      .choices = "quaternion|euler"},
@@ -32,10 +30,6 @@ inline const OptionSpec kOptions[] = {
     {.key = "seed", .type = OT::kTable, .default_toml = "{}",
      .meaning = "options of position_model = \"seed\" ([estimator.ekf.seed])",
      .children = ins::seed_options().specs, .n_children = ins::seed_options().size},
-    {.key = "imu_rate_hz", .type = OT::kFloat, .default_toml = "100.0",
-     .meaning = "nominal IMU rate (sample time when timestamps are unusable)", .min = 1.0, .max = 10000.0},
-    {.key = "gravity_m_s2", .type = OT::kFloat, .default_toml = "9.81",
-     .meaning = "local gravity magnitude", .min = 9.7, .max = 9.9},
     {.key = "gyro_noise_rad_s_rthz", .type = OT::kFloat, .default_toml = "",
      .meaning = "gyro angle random walk (default 0.002)", .min = 1e-6, .max = 1.0},
     {.key = "gyro_bias_walk_rad_s2_rthz", .type = OT::kFloat, .default_toml = "2e-5",
@@ -54,34 +48,19 @@ inline const OptionSpec kOptions[] = {
      .meaning = "magnetometer heading noise incl. slow disturbances (1 sigma)", .min = 0.01, .max = 180.0},
     {.key = "mag_gate_chi2", .type = OT::kFloat, .default_toml = "10.83",
      .meaning = "chi-square gate of the heading innovation (1 dof)", .min = 0.1, .max = 1e9},
-    {.key = "mag_norm_tol", .type = OT::kFloat, .default_toml = "0.05",
-     .meaning = "relative departure of |B| from the reference that rejects the magnetometer", .min = 0.001, .max = 10.0},
-    {.key = "mag_dip_tol_deg", .type = OT::kFloat, .default_toml = "3.0",
-     .meaning = "departure of the dip angle from the reference that rejects the magnetometer", .min = 0.1, .max = 90.0},
     {.key = "mag_reject_max_s", .type = OT::kFloat, .default_toml = "30.0",
      .meaning = "after this long disturbed, a learnt field reference is replaced", .min = 0.1, .max = 1e6},
-    {.key = "declination_deg", .type = OT::kFloat, .default_toml = "",
-     .meaning = "magnetic declination (default: the source's site, else 0)", .min = -180.0, .max = 180.0},
-    {.key = "rest_gyro_deg_s", .type = OT::kFloat, .default_toml = "2.0",
-     .meaning = "rest detection: largest low-passed turn rate", .min = 0.01, .max = 100.0},
-    {.key = "rest_accel_m_s2", .type = OT::kFloat, .default_toml = "0.5",
-     .meaning = "rest detection: largest accelerometer deviation from its low-passed value", .min = 0.001, .max = 20.0},
-    {.key = "rest_time_s", .type = OT::kFloat, .default_toml = "1.5",
-     .meaning = "rest detection: how long the test must hold", .min = 0.0, .max = 100.0},
 };
 
-enum class AttitudeModel { kQuaternion, kEuler };
-enum class PositionModel { kNone, kSeed, kIns };
+inline const auto kOptions = join_options(kOwnOptions, estimator_kit::kAttitudeOptions);
 
-struct EkfConfig {
-  AttitudeModel model = AttitudeModel::kQuaternion;
-  PositionModel position = PositionModel::kIns;
-  double nominal_dt_s = 0.01;
-  attitude::MekfParams mekf{};
-  attitude::EulerEkfParams euler{};
-  Eigen::Vector3d site_field_ned_uT{kNaN, kNaN, kNaN};
-};
+// The attitude core: "quaternion" (attitude::Mekf) or "euler" (attitude::EulerEkf).
+bool euler_model(const Options& o);
+estimator_kit::PositionModel position_model(const Options& o);
 
-EkfConfig read_config(const PluginConfig& cfg);
+// The keys of the model-dependent defaults (noise, dynamic gain) are declared with none: given,
+// they win; absent, each core keeps its own documented default.
+void read_params(const Options& o, const SiteInfo& site, attitude::MekfParams& p);
+void read_params(const Options& o, const SiteInfo& site, attitude::EulerEkfParams& p);
 
 }  // namespace insd::ekf_plugin
