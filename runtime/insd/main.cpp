@@ -5,11 +5,15 @@
 #include <string>
 #include <vector>
 
+#include <signal.h>
+#include <time.h>
+
 #include <spdlog/spdlog.h>
 
 #include "cli.hpp"
 #include "insd/config/describe.hpp"
 #include "insd/config/service_config.hpp"
+#include "insd/core/process_setup.hpp"
 #include "insd/core/service.hpp"
 #include "insd/loader/file_safety.hpp"
 #include "insd/loader/plugin_loader.hpp"
@@ -66,6 +70,35 @@ int describe(loader::PluginLoader& loader, const std::string& name) {
   return cli::kExitOk;
 }
 
+// The signals insd acts on. Blocked in every thread before the first one starts (the threads
+// inherit the mask), and taken by the main thread alone, with sigtimedwait between the service's
+// ticks: never by a worker in the middle of a cycle.
+sigset_t stop_and_reload_signals() {
+  sigset_t set;
+  sigemptyset(&set);
+  sigaddset(&set, SIGINT);
+  sigaddset(&set, SIGTERM);
+  sigaddset(&set, SIGHUP);
+  return set;
+}
+
+// One wait of the main thread: SIGINT/SIGTERM stop the service, SIGHUP re-reads the config.
+void take_signals(core::Service& service, const std::string& config_path, sys::SystemdNotifier& notifier,
+                  std::int64_t max_ns) {
+  const sigset_t set = stop_and_reload_signals();
+  const timespec wait{static_cast<time_t>(max_ns / 1'000'000'000), static_cast<long>(max_ns % 1'000'000'000)};
+  const int sig = sigtimedwait(&set, nullptr, &wait);
+  if (sig == SIGINT || sig == SIGTERM) {
+    spdlog::info("signal {}: stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
+    service.request_stop();
+  } else if (sig == SIGHUP) {
+    spdlog::info("signal SIGHUP: re-reading {}", config_path);
+    notifier.reloading();
+    service.reload(config_path);  // accepted or refused, the service runs on
+    notifier.ready();
+  }
+}
+
 int run(const cli::Options& opt) {
   loader::PluginLoader loader;
   if (opt.action == cli::Action::kListPlugins) return list_plugins(loader);
@@ -105,6 +138,9 @@ int run(const cli::Options& opt) {
   }
 
   spdlog::set_level(spdlog::level::from_str(loaded.config->runtime.log_level));
+  const sigset_t signals = stop_and_reload_signals();
+  pthread_sigmask(SIG_BLOCK, &signals, nullptr);
+  const config::RuntimeConfig runtime = loaded.config->runtime;
   core::Service service(std::move(*loaded.config), loader);
   service.allow_unsafe_config(allow_unsafe);
   // systemd (Type=notify): READY once every plugin runs, WATCHDOG only while the pipeline is
@@ -121,15 +157,19 @@ int run(const cli::Options& opt) {
         last = now;
       }
     };
-    hooks.on_reloading = [&notifier] { notifier.reloading(); };
-    hooks.on_reloaded = [&notifier] { notifier.ready(); };
     hooks.on_stopping = [&notifier] { notifier.stopping(); };
   }
+  hooks.wait = [&service, &opt, &notifier](std::int64_t max_ns) {
+    take_signals(service, opt.config_path, notifier, max_ns);
+  };
   service.set_hooks(std::move(hooks));
   if (Status st = service.build(); !st) {
     spdlog::error("{}", st.message());
     return cli::kExitStartFailed;
   }
+  const core::ProcessSetup process = core::set_up_process(runtime);
+  if (!process.warning.empty()) spdlog::warn("{}", process.warning);
+  service.set_memory_locked(process.memory_locked);
   if (Status st = service.start(); !st) {
     spdlog::error("{}", st.message());
     return cli::kExitStartFailed;

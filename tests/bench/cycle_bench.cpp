@@ -32,7 +32,7 @@ void BM_EstimatorCycle(benchmark::State& state) {
   insd::core::SourceChannel* sources[] = {&src};
   insd::core::SinkChannel* sinks[] = {&sink_a, &sink_b};
   Integrator primary, fallback;
-  insd::core::Supervisor sup(&primary, "p", &fallback, "f", insd::core::SupervisorParams{});
+  insd::core::Supervisor sup(insd::core::EstimatorSet::unguarded(&primary, "p", &fallback, "f"), insd::core::SupervisorParams{});
   insd::core::EstimatorStage stage(sources, sinks, &sup, insd::core::StageParams{}, stop);
   insd::DeadlineStats deadline{};
   std::int64_t t = 0;

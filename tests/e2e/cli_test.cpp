@@ -142,6 +142,19 @@ TEST(Cli, SigintStopsWithinOneSecondAndExitsZero) {
   EXPECT_LT(r.seconds_after_signal, 1.0 * insd::test::time_scale());
 }
 
+// The signals are insd's main's, not the Service's: SIGHUP re-reads the file and swaps the
+// estimators without stopping (the run goes on to a clean SIGINT), SIGTERM stops like SIGINT.
+TEST(Cli, SighupReloadsAndTheRunGoesOnToACleanStop) {
+  const double scale = insd::test::time_scale();
+  const auto r = insd::test::run_process({insd_binary(), "--config", default_config()},
+                                         {{2.0 * scale, SIGHUP}, {3.5 * scale, SIGTERM}});
+  EXPECT_EQ(r.exit_code, 0) << r.output;
+  EXPECT_NE(r.output.find("signal SIGHUP: re-reading"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("swapping at the next cycle"), std::string::npos) << r.output;
+  EXPECT_NE(r.output.find("signal SIGTERM: stopping"), std::string::npos) << r.output;
+  EXPECT_LT(r.seconds_after_signal, 1.0 * scale);
+}
+
 // The simulated 5-minute drive in lockstep: attitude error (heading included) after the first
 // 5 s under 2 deg RMS, and two runs agree to the last digit.
 TEST(Cli, LockstepDriveIsAccurateAndDeterministic) {

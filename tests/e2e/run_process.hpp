@@ -29,7 +29,12 @@ struct ProcessResult {
   int exit_code = -1;
   std::string output;
   double seconds = 0.0;
-  double seconds_after_signal = -1.0;
+  double seconds_after_signal = -1.0;  // after the last signal sent
+};
+
+struct TimedSignal {
+  double after_s;  // from the start of the child
+  int signal;
 };
 
 inline std::string env_or(const char* name, const char* fallback) {
@@ -54,10 +59,10 @@ inline double time_scale() {
   return scale >= 1.0 ? scale : 1.0;
 }
 
-// Runs argv (behind the exec wrapper, if any); if signal_after_s >= 0 sends SIGINT then. Output
+// Runs argv (behind the exec wrapper, if any), sending each signal at its time (in order). Output
 // goes through a pipe. posix_spawn: argv is built before the child exists (nothing allocates
 // between fork and exec) and a program that cannot be started is an error here, not exit 127.
-inline ProcessResult run_process(const std::vector<std::string>& argv, double signal_after_s = -1.0) {
+inline ProcessResult run_process(const std::vector<std::string>& argv, const std::vector<TimedSignal>& signals) {
   ProcessResult r;
   std::vector<std::string> command = exec_wrapper();
   command.insert(command.end(), argv.begin(), argv.end());
@@ -85,11 +90,14 @@ inline ProcessResult run_process(const std::vector<std::string>& argv, double si
   }
   std::thread killer;
   std::chrono::steady_clock::time_point signalled{};
-  if (signal_after_s >= 0) {
+  if (!signals.empty()) {
     killer = std::thread([&] {
-      std::this_thread::sleep_for(std::chrono::duration<double>(signal_after_s));
-      signalled = std::chrono::steady_clock::now();
-      kill(pid, SIGINT);
+      for (const TimedSignal& s : signals) {
+        std::this_thread::sleep_until(t0 + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                               std::chrono::duration<double>(s.after_s)));
+        signalled = std::chrono::steady_clock::now();
+        kill(pid, s.signal);
+      }
     });
   }
   char buf[4096];
@@ -102,8 +110,14 @@ inline ProcessResult run_process(const std::vector<std::string>& argv, double si
   if (killer.joinable()) killer.join();
   r.exit_code = WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   r.seconds = std::chrono::duration<double>(t1 - t0).count();
-  if (signal_after_s >= 0) r.seconds_after_signal = std::chrono::duration<double>(t1 - signalled).count();
+  if (!signals.empty()) r.seconds_after_signal = std::chrono::duration<double>(t1 - signalled).count();
   return r;
+}
+
+// Runs argv; if signal_after_s >= 0 sends SIGINT then.
+inline ProcessResult run_process(const std::vector<std::string>& argv, double signal_after_s = -1.0) {
+  if (signal_after_s < 0) return run_process(argv, std::vector<TimedSignal>{});
+  return run_process(argv, std::vector<TimedSignal>{{signal_after_s, SIGINT}});
 }
 
 }  // namespace insd::test

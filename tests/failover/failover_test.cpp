@@ -128,7 +128,7 @@ class Failover : public ::testing::Test {
     faulty.fault = fault;
     core::SupervisorParams params;
     params.max_update_ns = std::numeric_limits<double>::infinity();  // sanitizer builds are slow
-    core::Supervisor sup(&faulty, "ekf", fallback.estimator.get(), "complementary", params);
+    core::Supervisor sup(core::EstimatorSet::unguarded(&faulty, "ekf", fallback.estimator.get(), "complementary"), params);
 
     attitude::testing::SyntheticImu sim(attitude::testing::seed_chips(), Eigen::Quaterniond::Identity());
     Outcome o;

@@ -271,9 +271,10 @@ std::string realtime_config(const std::string& primary) {
 
 }  // namespace
 
-// SIGHUP re-reads the file and swaps the estimators between two cycles; the source and the
-// sink keep running (no record lost from the ring, the output never stops).
-TEST(Service, SighupSwapsEstimatorsAndRefusesABadConfig) {
+// reload() (insd's SIGHUP, from the main thread) re-reads the file and swaps the estimators
+// between two cycles; the source and the sink keep running (no record lost from the ring, the
+// output never stops). The Service takes no signal itself: the reloads come from its wait hook.
+TEST(Service, ReloadSwapsEstimatorsAndRefusesABadConfig) {
   const std::string path = write_file("reload.toml", realtime_config("test_gyro"));
   loader::PluginLoader loader;
   config::LoadResult cfg = config::load_service_config(path, loader);
@@ -282,18 +283,27 @@ TEST(Service, SighupSwapsEstimatorsAndRefusesABadConfig) {
   auto sink = std::make_unique<CaptureSink>();
   CaptureSink* capture = sink.get();
   service.add_sink("capture", std::move(sink), 1 << 14);
+  const auto started = std::chrono::steady_clock::now();
+  int edits = 0;
+  core::ServiceHooks hooks;
+  hooks.wait = [&](std::int64_t max_ns) {
+    std::this_thread::sleep_for(std::chrono::nanoseconds(max_ns));
+    const auto since = std::chrono::steady_clock::now() - started;
+    if (edits == 0 && since > std::chrono::milliseconds(500)) {
+      write_file("reload.toml", realtime_config("no_such_estimator"));  // a bad edit first
+      EXPECT_FALSE(service.reload(path));
+      ++edits;
+    } else if (edits == 1 && since > std::chrono::milliseconds(1000)) {
+      write_file("reload.toml", realtime_config("test_gyro2"));
+      EXPECT_TRUE(service.reload(path));
+      ++edits;
+    }
+  };
+  service.set_hooks(std::move(hooks));
   ASSERT_TRUE(service.build().is_ok());
   ASSERT_TRUE(service.start().is_ok());
-  std::thread operator_([&] {
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    write_file("reload.toml", realtime_config("no_such_estimator"));  // a bad edit first
-    kill(getpid(), SIGHUP);
-    std::this_thread::sleep_for(std::chrono::milliseconds(500));
-    write_file("reload.toml", realtime_config("test_gyro2"));
-    kill(getpid(), SIGHUP);
-  });
   EXPECT_EQ(service.run_until_stopped(2.0), 0);
-  operator_.join();
+  EXPECT_EQ(edits, 2);
   EXPECT_EQ(service.estimator_swaps(), 1u);  // only the good edit was taken
   ASSERT_GT(capture->nav.size(), 100u);
   EXPECT_STREQ(capture->nav.front().estimator, "test_gyro");

@@ -51,7 +51,7 @@ void set_yaw(NavState& s, double yaw_rad) {
 struct Rig {
   ScriptedEstimator primary, fallback;
   SupervisorParams params;
-  Supervisor sup{&primary, "primary", &fallback, "fallback", params};
+  Supervisor sup{EstimatorSet::unguarded(&primary, "primary", &fallback, "fallback"), params};
   std::int64_t t_ns = 0;
   // Runs n cycles of 10 ms; `mutate` may spoil the primary's state before each output.
   template <class F>
@@ -175,7 +175,7 @@ TEST(Supervisor, ASickPrimaryStaysOutAndIsRestartedFromTheFallback) {
 
 TEST(Supervisor, WithoutAFallbackThePrimaryIsAlwaysPublished) {
   ScriptedEstimator primary;
-  Supervisor sup(&primary, "primary", nullptr, "", SupervisorParams{});
+  Supervisor sup(EstimatorSet::unguarded(&primary, "primary"), SupervisorParams{});
   primary.state.q_nb[2] = std::nan("");
   NavState out{};
   sup.output(out);

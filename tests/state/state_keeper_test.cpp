@@ -59,12 +59,12 @@ TEST(StateKeeper, SavesTheNewestCaptureOncePerPeriod) {
   const std::string path = (dir.path() / "state.bin").string();
   StateKeeper keeper(params(path));
   FakeEstimator ekf;
-  keeper.capture(&ekf, "ekf", nullptr, "");
+  keeper.capture(EstimatorSet::unguarded(&ekf, "ekf", nullptr, ""));
   keeper.tick(1 * kSecond);
   keeper.tick(30 * kSecond);
   EXPECT_FALSE(std::filesystem::exists(path));  // not before a period has passed
   ekf.bias_x = 0.02;
-  keeper.capture(&ekf, "ekf", nullptr, "");
+  keeper.capture(EstimatorSet::unguarded(&ekf, "ekf", nullptr, ""));
   keeper.tick(61 * kSecond);
   ASSERT_EQ(keeper.saves(), 1u);
   StateFile f;
@@ -84,8 +84,8 @@ TEST(StateKeeper, NothingLearntNothingWritten) {
   StateKeeper keeper(params(path));
   FakeEstimator ekf;
   ekf.learnt = false;
-  keeper.capture(&ekf, "ekf", nullptr, "");
-  keeper.save_final(&ekf, "ekf", nullptr, "");
+  keeper.capture(EstimatorSet::unguarded(&ekf, "ekf", nullptr, ""));
+  keeper.save_final(EstimatorSet::unguarded(&ekf, "ekf", nullptr, ""));
   EXPECT_FALSE(std::filesystem::exists(path));
 }
 
@@ -97,11 +97,11 @@ TEST(StateKeeper, RestoresEachEstimatorItsOwnEntry) {
     FakeEstimator a, b;
     a.bias_x = 0.011;
     b.bias_x = 0.022;
-    keeper.save_final(&a, "ekf", &b, "complementary");
+    keeper.save_final(EstimatorSet::unguarded(&a, "ekf", &b, "complementary"));
   }
   StateKeeper keeper(params(path));
   FakeEstimator a, b;
-  EXPECT_EQ(keeper.restore(&b, "complementary", &a, "ekf"), 2);  // the roles swapped
+  EXPECT_EQ(keeper.restore(EstimatorSet::unguarded(&b, "complementary", &a, "ekf")), 2);  // the roles swapped
   EXPECT_EQ(a.imported_bias_x, 0.011);
   EXPECT_EQ(b.imported_bias_x, 0.022);
 }
@@ -113,11 +113,11 @@ TEST(StateKeeper, RefusesImplausibleValuesWhateverTheChecksum) {
     StateKeeper keeper(params(path));
     FakeEstimator a;
     a.bias_x = 3.0;  // rad/s: no gyro has a bias like that
-    keeper.save_final(&a, "ekf", nullptr, "");
+    keeper.save_final(EstimatorSet::unguarded(&a, "ekf", nullptr, ""));
   }
   StateKeeper keeper(params(path));
   FakeEstimator a;
-  EXPECT_EQ(keeper.restore(&a, "ekf", nullptr, ""), 0);
+  EXPECT_EQ(keeper.restore(EstimatorSet::unguarded(&a, "ekf", nullptr, "")), 0);
   EXPECT_EQ(a.imported_bias_x, 0.0);
 }
 
@@ -126,7 +126,7 @@ TEST(StateKeeper, AFailingSaveKeepsItsErrorAndTheServiceGoesOn) {
   const std::string path = (dir.path() / "no_such_dir" / "state.bin").string();
   StateKeeper keeper(params(path));
   FakeEstimator ekf;
-  keeper.save_final(&ekf, "ekf", nullptr, "");
+  keeper.save_final(EstimatorSet::unguarded(&ekf, "ekf", nullptr, ""));
   EXPECT_EQ(keeper.saves(), 0u);
   EXPECT_EQ(keeper.save_failures(), 1u);
   EXPECT_NE(keeper.last_error().find("no_such_dir"), std::string::npos) << keeper.last_error();
@@ -136,8 +136,8 @@ TEST(StateKeeper, DisabledWithoutAPath) {
   StateKeeper keeper(params(""));
   FakeEstimator ekf;
   EXPECT_FALSE(keeper.enabled());
-  keeper.capture(&ekf, "ekf", nullptr, "");
-  keeper.save_final(&ekf, "ekf", nullptr, "");
-  EXPECT_EQ(keeper.restore(&ekf, "ekf", nullptr, ""), 0);
+  keeper.capture(EstimatorSet::unguarded(&ekf, "ekf", nullptr, ""));
+  keeper.save_final(EstimatorSet::unguarded(&ekf, "ekf", nullptr, ""));
+  EXPECT_EQ(keeper.restore(EstimatorSet::unguarded(&ekf, "ekf", nullptr, "")), 0);
   EXPECT_EQ(keeper.saves(), 0u);
 }

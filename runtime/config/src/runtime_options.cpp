@@ -2,6 +2,11 @@
 // options: one validator, and `insd --describe runtime` documents exactly what is accepted.
 #include "insd/config/service_config.hpp"
 
+#include <cstdlib>
+#include <span>
+#include <stdexcept>
+#include <string>
+
 namespace insd::config {
 namespace {
 
@@ -133,7 +138,25 @@ constexpr OptionSpec kEstimator[] = {
      .n_children = std::size(kSupervisor)},
 };
 
+// A declared float default, as a number (the declaration is the only place it is written).
+double declared_default(std::span<const OptionSpec> specs, std::string_view key) {
+  for (const OptionSpec& s : specs)
+    if (s.key == key && s.default_toml != nullptr) return std::strtod(s.default_toml, nullptr);
+  throw std::logic_error("no declared default for " + std::string(key));
+}
+
 }  // namespace
+
+SupervisorConfig supervisor_defaults() {
+  return SupervisorConfig{
+      .disagreement_deg = declared_default(kSupervisor, "disagreement_deg"),
+      .disagreement_s = declared_default(kSupervisor, "disagreement_s"),
+      .recovery_s = declared_default(kSupervisor, "recovery_s"),
+      .max_update_us = declared_default(kSupervisor, "max_update_us"),
+      .innovation_window_s = declared_default(kSupervisor, "innovation_window_s"),
+      .innovation_limit = declared_default(kSupervisor, "innovation_limit"),
+  };
+}
 
 insd::OptionTable runtime_options() { return insd::options_of(kRuntime); }
 insd::OptionTable source_generic_options() { return insd::options_of(kSourceGeneric); }

@@ -32,7 +32,9 @@ std::int64_t realtime_minus_monotonic_ns() {
 EstimatorStage::EstimatorStage(std::span<SourceChannel* const> sources,
                                std::span<SinkChannel* const> sinks, Supervisor* supervisor,
                                const StageParams& params, const std::atomic<bool>& stop)
-    : sources_(sources), sinks_(sinks), supervisor_(supervisor), params_(params), stop_(stop) {}
+    : sources_(sources), sinks_(sinks), supervisor_(nullptr), params_(params), stop_(stop) {
+  set_supervisor(supervisor);
+}
 
 std::size_t EstimatorStage::drain(std::int64_t horizon_ns) {
   std::size_t budget = 0;
@@ -182,8 +184,10 @@ void EstimatorStage::compose_diagnostics(std::int64_t now_ns, const DeadlineStat
     d.primary_health = supervisor_->primary_health();
     d.fallback_health = supervisor_->fallback_health();
   }
-  d.primary_faults = guards_[0] ? guards_[0]->faults() : 0;
-  d.fallback_faults = guards_[1] ? guards_[1]->faults() : 0;
+  const GuardedEstimator* primary_guard = supervisor_ ? supervisor_->estimators().primary.guard : nullptr;
+  const GuardedEstimator* fallback_guard = supervisor_ ? supervisor_->estimators().fallback.guard : nullptr;
+  d.primary_faults = primary_guard ? primary_guard->faults() : 0;
+  d.fallback_faults = fallback_guard ? fallback_guard->faults() : 0;
 }
 
 void EstimatorStage::compose_source(std::size_t i, std::int64_t now_ns, double interval_s, bool final) {
@@ -232,9 +236,10 @@ void EstimatorStage::compose_sink(std::size_t i, bool final) {
   if (final && st.records_in != pushed + s.dropped()) st.flags |= kStreamUnbalanced;
 }
 
-void EstimatorStage::name_estimators(const char* primary, const char* fallback) {
-  copy_name(diag_.primary, primary);
-  copy_name(diag_.fallback, fallback);
+void EstimatorStage::set_supervisor(Supervisor* supervisor) {
+  supervisor_ = supervisor;
+  copy_name(diag_.primary, supervisor ? supervisor->estimators().primary.name : "");
+  copy_name(diag_.fallback, supervisor ? supervisor->estimators().fallback.name : "");
 }
 
 bool EstimatorStage::sources_done() const {

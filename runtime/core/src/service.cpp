@@ -1,17 +1,17 @@
 #include "insd/core/service.hpp"
 
-#include <pthread.h>
-#include <signal.h>
 #include <time.h>
 
 #include <chrono>
 #include <cmath>
 #include <exception>
 #include <limits>
+#include <type_traits>
 
 #include <spdlog/spdlog.h>
 
 #include "insd/core/accounting.hpp"
+#include "insd/core/clock.hpp"
 #include "insd/core/realtime.hpp"
 #include "insd/loader/file_safety.hpp"
 #include "insd/navmath/angles.hpp"
@@ -19,19 +19,37 @@
 namespace insd::core {
 namespace {
 
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
 timespec to_timespec(std::int64_t ns) {
   return timespec{static_cast<time_t>(ns / 1'000'000'000), static_cast<long>(ns % 1'000'000'000)};
 }
 
-void sleep_ns(std::int64_t ns) {
-  const timespec ts = to_timespec(ns);
-  nanosleep(&ts, nullptr);
+template <class T>
+constexpr PluginKind kind_of() {
+  if constexpr (std::is_same_v<T, Source>) return PluginKind::kSource;
+  else if constexpr (std::is_same_v<T, Estimator>) return PluginKind::kEstimator;
+  else return PluginKind::kSink;
+}
+
+// Finds, instantiates and configures one plugin; every failure is a Status that names the
+// instance (cfg.instance_name), a configure() that throws included.
+template <class T>
+Status make_plugin(loader::PluginLoader& loader, const std::string& plugin, const PluginConfig& cfg,
+                   loader::PluginPtr<T>& out) {
+  std::string err;
+  const PluginDescriptor* d = loader.load(plugin, kind_of<T>(), err);
+  if (d == nullptr) return Status::error(err);
+  out = loader::PluginLoader::instantiate<T>(*d);
+  if (!out)
+    return Status::error("could not instantiate " + std::string(loader::kind_name(kind_of<T>())) + " plugin '" +
+                         plugin + "'");
+  const std::string instance(cfg.instance_name);
+  try {
+    const Status st = out->configure(cfg);
+    if (!st) return Status::error(instance + ": " + st.message());
+  } catch (const std::exception& e) {
+    return Status::error(instance + ": configure threw: " + e.what());
+  }
+  return Status::ok();
 }
 
 SourceCalibration to_core(const config::Calibration& c, const Vec3& mounting_deg) {
@@ -82,28 +100,16 @@ void Service::add_sink(std::string name, std::unique_ptr<Sink> sink, std::size_t
 }
 
 Status Service::build() {
-  std::string err;
   // Sources first: lockstep is decided by what they can do, and they tell the estimators the site.
-  std::vector<const PluginDescriptor*> source_desc;
-  for (const auto& sc : config_.sources) {
-    const PluginDescriptor* d = loader_.load(sc.plugin, PluginKind::kSource, err);
-    if (d == nullptr) return Status::error(err);
-    source_desc.push_back(d);
-  }
   SiteInfo site{};
   bool all_fast = !config_.sources.empty();
   for (std::size_t i = 0; i < config_.sources.size(); ++i) {
     const auto& sc = config_.sources[i];
     SourceSlot slot;
-    slot.plugin = loader::PluginLoader::instantiate<Source>(*source_desc[i]);
-    if (!slot.plugin) return Status::error("could not instantiate source plugin '" + sc.plugin + "'");
     const std::string instance = "source[" + std::to_string(i) + "] " + sc.name;
-    try {
-      const Status st = slot.plugin->configure(PluginConfig{sc.options, instance, config_.path, {}});
-      if (!st) return Status::error(instance + ": " + st.message());
-    } catch (const std::exception& e) {
-      return Status::error(instance + ": configure threw: " + e.what());
-    }
+    if (Status st = make_plugin(loader_, sc.plugin, PluginConfig{sc.options, instance, config_.path, {}}, slot.plugin);
+        !st)
+      return st;
     if (i == 0) site = slot.plugin->site_info();
     all_fast = all_fast && slot.plugin->as_fast_as_possible();
     slot.required = sc.required;
@@ -128,11 +134,11 @@ Status Service::build() {
   // Estimators.
   site_ = site;
   if (!config_.estimator.primary.empty()) {
-    std::unique_ptr<EstimatorSet> set;
+    std::unique_ptr<LoadedEstimators> set;
     if (Status st = make_estimator_set(config_.estimator, set); !st) return st;
     // A restart in flight starts from the biases the last run learnt, not from zero.
     state_ = make_state_keeper(config_, loader_);
-    state_->restore(set->primary.get(), set->primary_name, set->fallback.get(), set->fallback_name);
+    state_->restore(set->set);
     current_set_.store(set.release(), std::memory_order_release);
   }
 
@@ -140,20 +146,13 @@ Status Service::build() {
   std::vector<std::shared_ptr<SinkWorker>> configured;
   for (std::size_t i = 0; i < config_.sinks.size(); ++i) {
     const auto& kc = config_.sinks[i];
-    const PluginDescriptor* d = loader_.load(kc.plugin, PluginKind::kSink, err);
-    if (d == nullptr) return Status::error(err);
     auto worker = std::make_shared<SinkWorker>();
     SinkWorker& slot = *worker;
-    slot.plugin = loader::PluginLoader::instantiate<Sink>(*d);
-    if (!slot.plugin) return Status::error("could not instantiate sink plugin '" + kc.plugin + "'");
-    slot.sink = slot.plugin.get();
     const std::string instance = "sink[" + std::to_string(i) + "] " + kc.name;
-    try {
-      const Status st = slot.sink->configure(PluginConfig{kc.options, instance, config_.path, site});
-      if (!st) return Status::error(instance + ": " + st.message());
-    } catch (const std::exception& e) {
-      return Status::error(instance + ": configure threw: " + e.what());
-    }
+    if (Status st = make_plugin(loader_, kc.plugin, PluginConfig{kc.options, instance, config_.path, site}, slot.plugin);
+        !st)
+      return st;
+    slot.sink = slot.plugin.get();
     slot.channel = std::make_unique<SinkChannel>(kc.name.empty() ? kc.plugin : kc.name,
                                                  kc.ring_capacity, slot.sink->wanted_kinds());
     slot.priority = kc.priority;
@@ -171,75 +170,63 @@ Status Service::build() {
   return Status::ok();
 }
 
-Status Service::make_estimator_set(const config::EstimatorConfig& ec, std::unique_ptr<EstimatorSet>& out) {
+Status Service::make_estimator_set(const config::EstimatorConfig& ec, std::unique_ptr<LoadedEstimators>& out) {
   SiteInfo site = site_;
   if (std::isfinite(ec.declination_deg)) site.declination_rad = navmath::deg_to_rad(ec.declination_deg);
   if (ec.vehicle) site.vehicle = *ec.vehicle;
-  auto set = std::make_unique<EstimatorSet>();
-  set->primary_name = ec.primary;
-  set->fallback_name = ec.fallback;
-  std::string err;
-  auto make = [&](const std::string& name, const toml::table& options,
-                  loader::PluginPtr<Estimator>& est) -> Status {
-    const PluginDescriptor* d = loader_.load(name, PluginKind::kEstimator, err);
-    if (d == nullptr) return Status::error(err);
-    est = loader::PluginLoader::instantiate<Estimator>(*d);
-    if (!est) return Status::error("could not instantiate estimator plugin '" + name + "'");
-    try {
-      const Status st = est->configure(PluginConfig{options, "estimator " + name, config_.path, site});
-      if (!st) return Status::error("estimator " + name + ": " + st.message());
-    } catch (const std::exception& e) {
-      return Status::error("estimator " + name + ": configure threw: " + e.what());
-    }
-    return Status::ok();
-  };
-  if (Status st = make(ec.primary, ec.primary_options, set->primary); !st) return st;
-  if (!ec.fallback.empty())
-    if (Status st = make(ec.fallback, ec.fallback_options, set->fallback); !st) return st;
-  set->primary_guard = std::make_unique<GuardedEstimator>(*set->primary, set->primary_name);
-  if (set->fallback) set->fallback_guard = std::make_unique<GuardedEstimator>(*set->fallback, set->fallback_name);
-  SupervisorParams p;
-  p.disagreement_rad = navmath::deg_to_rad(ec.supervisor.disagreement_deg);
-  p.disagreement_s = ec.supervisor.disagreement_s;
-  p.recovery_s = ec.supervisor.recovery_s;
-  // Lockstep output must not depend on how fast this machine is: no update-time verdicts there.
-  p.max_update_ns = lockstep_ ? std::numeric_limits<double>::infinity() : ec.supervisor.max_update_us * 1e3;
-  p.innovation_window_s = ec.supervisor.innovation_window_s;
-  p.innovation_limit = ec.supervisor.innovation_limit;
-  set->supervisor = std::make_unique<Supervisor>(set->primary_guard.get(), set->primary_name.c_str(),
-                                                 set->fallback_guard.get(), set->fallback_name.c_str(), p);
-  out = std::move(set);
+  auto e = std::make_unique<LoadedEstimators>();
+  e->primary_name = ec.primary;
+  e->fallback_name = ec.fallback;
+  if (Status st = make_plugin(loader_, ec.primary,
+                              PluginConfig{ec.primary_options, "estimator " + ec.primary, config_.path, site}, e->primary);
+      !st)
+    return st;
+  if (!ec.fallback.empty()) {
+    if (Status st = make_plugin(loader_, ec.fallback,
+                                PluginConfig{ec.fallback_options, "estimator " + ec.fallback, config_.path, site},
+                                e->fallback);
+        !st)
+      return st;
+  }
+  e->primary_guard = std::make_unique<GuardedEstimator>(*e->primary, e->primary_name);
+  e->set.primary = {e->primary.get(), e->primary_guard.get(), e->primary_guard.get(), e->primary_name.c_str()};
+  if (e->fallback) {
+    e->fallback_guard = std::make_unique<GuardedEstimator>(*e->fallback, e->fallback_name);
+    e->set.fallback = {e->fallback.get(), e->fallback_guard.get(), e->fallback_guard.get(), e->fallback_name.c_str()};
+  }
+  e->supervisor = std::make_unique<Supervisor>(e->set, SupervisorParams(ec.supervisor, lockstep_));
+  out = std::move(e);
   return Status::ok();
 }
 
 bool Service::reload(const std::string& path) {
   if (!allow_unsafe_config_) {
     if (const std::string unsafe = loader::check_config_file_safety(path); !unsafe.empty()) {
-      spdlog::error("SIGHUP: {}; the running configuration stays", unsafe);
+      spdlog::error("reload: {}; the running configuration stays", unsafe);
       return false;
     }
   }
   config::LoadResult loaded = config::load_service_config(path, loader_);
   if (!loaded.config) {
-    spdlog::error("SIGHUP: {} is not valid; the running configuration stays:\n{}", path,
+    spdlog::error("reload: {} is not valid; the running configuration stays:\n{}", path,
                   config::format_issues(loaded.issues));
     return false;
   }
   const config::EstimatorConfig& ec = loaded.config->estimator;
   if (ec.primary.empty()) {
-    spdlog::error("SIGHUP: the new configuration has no estimator; the running one stays");
+    spdlog::error("reload: the new configuration has no estimator; the running one stays");
     return false;
   }
-  std::unique_ptr<EstimatorSet> set;
+  std::unique_ptr<LoadedEstimators> set;
   if (Status st = make_estimator_set(ec, set); !st) {
-    spdlog::error("SIGHUP: {}; the running estimators stay", st.message());
+    spdlog::error("reload: {}; the running estimators stay", st.message());
     return false;
   }
   if (loaded.config->sources.size() != config_.sources.size() || loaded.config->sinks.size() != config_.sinks.size())
-    spdlog::warn("SIGHUP: sources and sinks are not changed by a reload (restart the service for that)");
+    spdlog::warn("reload: sources and sinks are not changed by a reload (restart the service for that)");
   // Hand the new set to the estimator thread, which swaps it in at a cycle boundary.
   delete pending_set_.exchange(set.release(), std::memory_order_acq_rel);  // a reload not yet taken
-  spdlog::info("SIGHUP: estimators {}{} configured; swapping at the next cycle", ec.primary,
+  spdlog::info("reload: estimators {}{} configured; swapping at the next cycle", ec.primary,
                ec.fallback.empty() ? "" : " + " + ec.fallback);
   return true;
 }
@@ -251,20 +238,19 @@ void Service::collect_retired_sets() {
 // On the estimator thread, between cycles: the new estimators start from the last published
 // estimate, so the attitude stays continuous across the swap.
 void Service::take_pending_set(EstimatorStage& stage) {
-  EstimatorSet* next = pending_set_.exchange(nullptr, std::memory_order_acq_rel);
+  LoadedEstimators* next = pending_set_.exchange(nullptr, std::memory_order_acq_rel);
   if (next == nullptr) return;
   if (retired_set_.load(std::memory_order_acquire) != nullptr) {
     // The main thread has not freed the previous one yet: try again next cycle.
     pending_set_.store(next, std::memory_order_release);
     return;
   }
-  EstimatorSet* old = current_set_.load(std::memory_order_relaxed);
+  LoadedEstimators* old = current_set_.load(std::memory_order_relaxed);
   if (stage.has_published()) {
     next->primary->reinitialise(stage.last_nav());
     if (next->fallback) next->fallback->reinitialise(stage.last_nav());
   }
-  stage.set_supervisor(next->supervisor.get(), next->primary_name.c_str(), next->fallback_name.c_str());
-  stage.set_guards(next->primary_guard.get(), next->fallback_guard.get());
+  stage.set_supervisor(next->supervisor.get());
   current_set_.store(next, std::memory_order_release);
   retired_set_.store(old, std::memory_order_release);
   swaps_.fetch_add(1, std::memory_order_relaxed);
@@ -273,14 +259,12 @@ void Service::take_pending_set(EstimatorStage& stage) {
 // On the estimator thread, after each published cycle: the estimators' learnt state, copied for
 // the main thread to save (StateKeeper::capture: no I/O, no allocation).
 void Service::capture_state() {
-  EstimatorSet* set = current_set_.load(std::memory_order_relaxed);
-  if (state_ && set)
-    state_->capture(set->primary.get(), set->primary_name.c_str(), set->fallback.get(),
-                    set->fallback_name.c_str());
+  LoadedEstimators* set = current_set_.load(std::memory_order_relaxed);
+  if (state_ && set) state_->capture(set->set);
 }
 
 Supervisor* Service::supervisor() {
-  EstimatorSet* set = current_set_.load(std::memory_order_acquire);
+  LoadedEstimators* set = current_set_.load(std::memory_order_acquire);
   return set ? set->supervisor.get() : nullptr;
 }
 
@@ -290,25 +274,10 @@ Status Service::start() {
   // construction is guarded inside libspdlog; created first from several threads at once, the
   // workers would read it without a happens-before edge that ThreadSanitizer can see.
   (void)spdlog::default_logger_raw();
-  // Signals are taken by the main thread only (sigtimedwait), never by a worker mid-cycle.
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGHUP);
-  pthread_sigmask(SIG_BLOCK, &set, nullptr);
-
-  if (config_.runtime.lock_memory) {
-    std::string warning;
-    memory_locked_ = lock_all_memory(warning);
-    if (!memory_locked_) spdlog::warn("{}", warning);
-  }
-  // Threads of libraries (Cyclone DDS's, started by a sink) get a bounded stack too.
-  use_bounded_default_stacks(kLibraryStackBytes);
   for (auto& w : sinks_) sink_threads_.push_back(start_sink_worker(w));
   estimator_ = start_thread(kEstimatorStackBytes, [this] { estimator_thread(); });
   // Report what the estimator thread really obtained before the sources start producing.
-  while (!rt_report_ready_.load(std::memory_order_acquire)) sleep_ns(100'000);
+  while (!rt_report_ready_.load(std::memory_order_acquire)) sleep_for_ns(100'000);
   if (!rt_warning_.empty()) spdlog::warn("estimator thread: {}", rt_warning_);
   for (std::size_t i = 0; i < sources_.size(); ++i)
     sources_[i].thread = start_thread(kWorkerStackBytes, [this, i] { source_thread(i); });
@@ -366,10 +335,8 @@ void Service::estimator_thread() {
   params.lockstep = lockstep_;
   params.realtime_flags = flags;
   params.priority = static_cast<std::uint8_t>(rt.priority);
-  EstimatorSet* set = current_set_.load(std::memory_order_acquire);
+  LoadedEstimators* set = current_set_.load(std::memory_order_acquire);
   EstimatorStage stage(source_channels_, sink_channels_, set ? set->supervisor.get() : nullptr, params, estimator_stop_);
-  stage.name_estimators(config_.estimator.primary.c_str(), config_.estimator.fallback.c_str());
-  if (set) stage.set_guards(set->primary_guard.get(), set->fallback_guard.get());
   if (lockstep_)
     lockstep_loop(stage);
   else
@@ -381,7 +348,6 @@ void Service::realtime_loop(EstimatorStage& stage) {
   const auto period_ns = static_cast<std::int64_t>(1e9 / config_.runtime.rate_hz);
   DeadlineMonitor monitor(period_ns);
   std::int64_t next = (monotonic_ns() / period_ns + 1) * period_ns;
-  std::uint64_t diag_seen = 0;
   while (!estimator_stop_.load(std::memory_order_relaxed)) {
     const timespec ts = to_timespec(next);
     while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
@@ -389,23 +355,33 @@ void Service::realtime_loop(EstimatorStage& stage) {
     const std::int64_t woke = monotonic_ns();
     take_pending_set(stage);
     stage.drain(std::numeric_limits<std::int64_t>::max());
-    stage.publish(woke, monitor.stats());
-    capture_state();
-    if (stage.diagnostics_composed() != diag_seen) {
-      diag_seen = stage.diagnostics_composed();
-      diag_out_.try_push(stage.last_diagnostics());
-    }
-    if (hooks_.on_cycle) hooks_.on_cycle(stage.cycles_published());
-    const std::int64_t end = monotonic_ns();
-    last_cycle_ns_.store(end, std::memory_order_relaxed);
-    monitor.record(next, woke, end);
+    const std::int64_t end = finish_cycle(stage, monitor, woke, next, woke);
     next = monitor.next_wakeup(next, end);
     if (stage.sources_done()) break;  // e.g. a real-time replay reached its end
   }
-  // Final drain so records already read from the sensors reach the sinks.
+  // Records already read from the sensors reach the sinks, with one last estimate.
   stage.drain(std::numeric_limits<std::int64_t>::max());
   stage.publish(monotonic_ns(), monitor.stats());
-  stage.publish_final_diagnostics(monotonic_ns(), monitor.stats());
+  finish_run(stage, monitor, monotonic_ns());
+}
+
+std::int64_t Service::finish_cycle(EstimatorStage& stage, DeadlineMonitor& monitor, std::int64_t publish_t_ns,
+                                   std::int64_t scheduled_ns, std::int64_t woke_ns) {
+  stage.publish(publish_t_ns, monitor.stats());
+  capture_state();
+  if (stage.diagnostics_composed() != diag_seen_) {
+    diag_seen_ = stage.diagnostics_composed();
+    diag_out_.try_push(stage.last_diagnostics());
+  }
+  if (hooks_.on_cycle) hooks_.on_cycle(stage.cycles_published());
+  const std::int64_t end = monotonic_ns();
+  last_cycle_ns_.store(end, std::memory_order_relaxed);
+  monitor.record(scheduled_ns, woke_ns, end);
+  return end;
+}
+
+void Service::finish_run(EstimatorStage& stage, const DeadlineMonitor& monitor, std::int64_t t_ns) {
+  stage.publish_final_diagnostics(t_ns, monitor.stats());
   diag_out_.try_push(stage.last_diagnostics());
 }
 
@@ -421,7 +397,6 @@ void Service::lockstep_loop(EstimatorStage& stage) {
   std::int64_t cycle_end = t0 == std::numeric_limits<std::int64_t>::max()
                                ? 0
                                : (t0 / period_ns + 1) * period_ns;
-  std::uint64_t diag_seen = 0;
   while (!estimator_stop_.load(std::memory_order_relaxed)) {
     const bool ready = stage.sources_reached(cycle_end);
     if (!ready && !stage.any_source_full()) {
@@ -432,17 +407,8 @@ void Service::lockstep_loop(EstimatorStage& stage) {
     take_pending_set(stage);
     stage.drain(cycle_end);
     if (!ready) continue;  // a full ring was relieved; the cycle is not complete yet
-    stage.publish(cycle_end, monitor.stats());
-    capture_state();
-    if (stage.diagnostics_composed() != diag_seen) {
-      diag_seen = stage.diagnostics_composed();
-      diag_out_.try_push(stage.last_diagnostics());
-    }
-    if (hooks_.on_cycle) hooks_.on_cycle(stage.cycles_published());
     // Wake-up latency has no meaning on the data's clock; execution time does.
-    const std::int64_t end = monotonic_ns();
-    monitor.record(start, start, end);
-    last_cycle_ns_.store(end, std::memory_order_relaxed);
+    finish_cycle(stage, monitor, cycle_end, start, start);
     cycle_end += period_ns;
     if (stage.sources_done()) break;
   }
@@ -450,8 +416,7 @@ void Service::lockstep_loop(EstimatorStage& stage) {
   // their rings is all there will be. Delivered, not silently left behind, so the accounting
   // adds up (a run that reached its end has nothing left here).
   stage.drain(std::numeric_limits<std::int64_t>::max());
-  stage.publish_final_diagnostics(cycle_end, monitor.stats());
-  diag_out_.try_push(stage.last_diagnostics());
+  finish_run(stage, monitor, cycle_end);
 }
 
 bool Service::pipeline_healthy() const {
@@ -488,27 +453,13 @@ void Service::log_new_diagnostics() {
 Diagnostics Service::latest_diagnostics() const { return last_diag_; }
 
 int Service::run_until_stopped(double duration_s) {
-  sigset_t set;
-  sigemptyset(&set);
-  sigaddset(&set, SIGINT);
-  sigaddset(&set, SIGTERM);
-  sigaddset(&set, SIGHUP);
+  constexpr std::int64_t kTickNs = 50'000'000;
   const std::int64_t deadline = duration_s > 0 ? monotonic_ns() + static_cast<std::int64_t>(duration_s * 1e9) : 0;
   while (!stop_requested_.load(std::memory_order_relaxed)) {
-    const timespec wait{0, 50'000'000};
-    const int sig = sigtimedwait(&set, nullptr, &wait);
-    if (sig == SIGINT || sig == SIGTERM) {
-      spdlog::info("signal {}: stopping", sig == SIGINT ? "SIGINT" : "SIGTERM");
-      break;
-    }
-    if (sig == SIGHUP) {
-      if (hooks_.on_reloading) hooks_.on_reloading();
-      if (config_.path.empty())
-        spdlog::warn("SIGHUP: no configuration file to re-read");
-      else
-        reload(config_.path);
-      if (hooks_.on_reloaded) hooks_.on_reloaded();
-    }
+    if (hooks_.wait)
+      hooks_.wait(kTickNs);
+    else
+      sleep_for_ns(kTickNs);
     collect_retired_sets();
     log_new_diagnostics();
     if (state_) state_->tick(monotonic_ns());
@@ -553,7 +504,7 @@ void Service::report_new_faults() {
                   i, ch.name(), config_.sources[i].plugin, reject_reason_name(why),
                   ch.first_reject_t_ns.load(std::memory_order_relaxed));
   }
-  EstimatorSet* set = current_set_.load(std::memory_order_acquire);
+  LoadedEstimators* set = current_set_.load(std::memory_order_acquire);
   if (set == nullptr) return;
   for (GuardedEstimator* g : {set->primary_guard.get(), set->fallback_guard.get()}) {
     if (g == nullptr) continue;
@@ -574,9 +525,8 @@ void Service::shutdown() {
   if (estimator_.joinable()) estimator_.join();
   estimator_done_.store(true, std::memory_order_release);
   // After the estimator thread, before the estimators go: the state they end with is kept.
-  if (EstimatorSet* set = current_set_.load(std::memory_order_acquire); state_ && set)
-    state_->save_final(set->primary.get(), set->primary_name.c_str(), set->fallback.get(),
-                       set->fallback_name.c_str());
+  if (LoadedEstimators* set = current_set_.load(std::memory_order_acquire); state_ && set)
+    state_->save_final(set->set);
   // A sink blocked for ever must not hang the shutdown: waited for, then abandoned.
   stop_sink_workers(sinks_, sink_threads_, sink_stop_timeout_ns_);
   if (built_) check_final_accounting();

@@ -63,8 +63,7 @@ std::unique_ptr<StateKeeper> make_state_keeper(const config::ServiceConfig& conf
   return std::make_unique<StateKeeper>(std::move(p));
 }
 
-int StateKeeper::restore(Estimator* primary, const std::string& primary_name, Estimator* fallback,
-                         const std::string& fallback_name) {
+int StateKeeper::restore(const EstimatorSet& estimators) {
   if (!enabled()) return 0;
   if (::access(p_.path.c_str(), F_OK) != 0 && errno == ENOENT) {
     spdlog::info("state file {}: none yet, the estimators start cold", p_.path);
@@ -82,7 +81,9 @@ int StateKeeper::restore(Estimator* primary, const std::string& primary_name, Es
   }
   const double age_s = static_cast<double>(realtime_ns() - file.saved_utc_ns) * 1e-9;
   int taken = 0;
-  auto give = [&](Estimator* e, const std::string& name) {
+  auto give = [&](const EstimatorRole& role) {
+    Estimator* e = role.plugin;
+    const std::string name = role.name;
     if (e == nullptr || name.empty()) return;
     const std::string version = p_.version_of ? p_.version_of(name) : std::string{};
     std::string why;
@@ -110,17 +111,16 @@ int StateKeeper::restore(Estimator* primary, const std::string& primary_name, Es
                  "[{:.5f}, {:.5f}, {:.5f}] rad/s)", p_.path, name, age_s, b[0], b[1], b[2]);
     ++taken;
   };
-  give(primary, primary_name);
-  give(fallback, fallback_name);
+  give(estimators.primary);
+  give(estimators.fallback);
   return taken;
 }
 
-void StateKeeper::capture(const Estimator* primary, const char* primary_name, const Estimator* fallback,
-                          const char* fallback_name) noexcept {
+void StateKeeper::capture(const EstimatorSet& estimators) noexcept {
   if (!enabled()) return;
   Captured c;
-  const Estimator* est[kSavedEstimators] = {primary, fallback};
-  const char* names[kSavedEstimators] = {primary_name, fallback_name};
+  const Estimator* est[kSavedEstimators] = {estimators.primary.plugin, estimators.fallback.plugin};
+  const char* names[kSavedEstimators] = {estimators.primary.name, estimators.fallback.name};
   for (std::size_t i = 0; i < kSavedEstimators; ++i) {
     if (est[i] == nullptr) continue;
     try {
@@ -146,10 +146,9 @@ void StateKeeper::tick(std::int64_t now_ns) {
   if (save(c)) saved_version_ = version;
 }
 
-void StateKeeper::save_final(const Estimator* primary, const char* primary_name, const Estimator* fallback,
-                             const char* fallback_name) {
+void StateKeeper::save_final(const EstimatorSet& estimators) {
   if (!enabled()) return;
-  capture(primary, primary_name, fallback, fallback_name);
+  capture(estimators);
   Captured c;
   std::uint64_t version = 0;
   if (latest_.load(c, version) && version != saved_version_ && save(c)) {

@@ -5,7 +5,9 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <limits>
 
+#include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
 
 namespace insd::core {
@@ -33,11 +35,21 @@ void copy_name(char (&dst)[kEstimatorNameLen], const char* src) {
 
 }  // namespace
 
-Supervisor::Supervisor(Estimator* primary, const char* primary_name, Estimator* fallback,
-                       const char* fallback_name, const SupervisorParams& params)
-    : primary_(primary), fallback_(fallback), params_(params) {
-  copy_name(primary_name_, primary_name);
-  copy_name(fallback_name_, fallback_name);
+SupervisorParams::SupervisorParams(const config::SupervisorConfig& c, bool lockstep)
+    : disagreement_rad(navmath::deg_to_rad(c.disagreement_deg)),
+      disagreement_s(c.disagreement_s),
+      recovery_s(c.recovery_s),
+      max_update_ns(lockstep ? std::numeric_limits<double>::infinity() : c.max_update_us * 1e3),
+      innovation_window_s(c.innovation_window_s),
+      innovation_limit(c.innovation_limit) {}
+
+Supervisor::Supervisor(const EstimatorSet& estimators, const SupervisorParams& params)
+    : estimators_(estimators),
+      primary_(estimators.primary.driven),
+      fallback_(estimators.fallback.driven),
+      params_(params) {
+  copy_name(primary_name_, estimators.primary.name);
+  copy_name(fallback_name_, estimators.fallback.name);
 }
 
 void Supervisor::on_imu(const ImuSample& s) {

@@ -51,19 +51,22 @@ struct SinkConfig {
   int cpu = -1;
 };
 
+// [estimator.supervisor]. No defaults of its own: they are declared once, with the options
+// (runtime_options.cpp), and supervisor_defaults() reads them from there.
 struct SupervisorConfig {
-  double disagreement_deg = 15.0;
-  double disagreement_s = 2.0;
-  double recovery_s = 5.0;
-  double max_update_us = 2000.0;
-  double innovation_window_s = 2.0;
-  double innovation_limit = 3.0;
+  double disagreement_deg;
+  double disagreement_s;
+  double recovery_s;
+  double max_update_us;
+  double innovation_window_s;
+  double innovation_limit;
 };
+SupervisorConfig supervisor_defaults();
 
 struct EstimatorConfig {
   std::string primary, fallback;  // fallback "" = none; primary "" = no estimator at all
   toml::table primary_options, fallback_options;
-  SupervisorConfig supervisor;
+  SupervisorConfig supervisor = supervisor_defaults();
   double declination_deg = insd::kNaN;  // overrides the source's SiteInfo when set
   std::optional<insd::VehicleKind> vehicle;  // overrides what the first source declares when set
 };

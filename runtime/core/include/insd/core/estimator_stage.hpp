@@ -60,17 +60,9 @@ class EstimatorStage {
 
   const Diagnostics& last_diagnostics() const { return diag_; }
   std::uint64_t diagnostics_composed() const { return diag_count_; }
-  void name_estimators(const char* primary, const char* fallback);
-  // Between cycles only (the estimator thread): the estimators after a reload.
-  void set_supervisor(Supervisor* supervisor, const char* primary, const char* fallback) {
-    supervisor_ = supervisor;
-    name_estimators(primary, fallback);
-  }
-  // The guards around the supervisor's estimators, whose fault counts the diagnostics report.
-  void set_guards(const GuardedEstimator* primary, const GuardedEstimator* fallback) {
-    guards_[0] = primary;
-    guards_[1] = fallback;
-  }
+  // Between cycles only (the estimator thread): the estimators after a reload. Their names and
+  // the guards whose fault counts the diagnostics report come with the supervisor's set.
+  void set_supervisor(Supervisor* supervisor);
   bool has_published() const { return published_ > 0; }
   const NavState& last_nav() const { return last_nav_; }
   std::uint64_t cycles_published() const { return published_; }
@@ -105,7 +97,6 @@ class EstimatorStage {
   std::uint64_t diag_count_ = 0;
   std::uint64_t consumed_at_report_[kMaxStreams] = {};
   StreamHealth health_[kMaxStreams];
-  const GuardedEstimator* guards_[2] = {nullptr, nullptr};
   bool sink_blocked_[kMaxStreams] = {};
   std::uint32_t sink_stalls_[kMaxStreams] = {};
   std::uint64_t sink_dropped_seen_[kMaxStreams] = {};

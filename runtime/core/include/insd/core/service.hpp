@@ -3,10 +3,15 @@
 //   sources (own threads) --SpscRing--> estimator thread (SCHED_FIFO) --SpscRing--> sinks (own threads)
 //
 // Lifecycle: build() instantiates and configures every plugin (nothing runs yet); start()
-// starts the sinks, then the estimator, then the sources; run_until_stopped() waits for a signal,
-// the duration, or the end of the data (lockstep), then shuts down in order: sources stop, the
-// estimator finishes its cycle and drains, sinks drain and flush. Exit code: 0 on a clean stop,
-// non-zero when a required plugin failed.
+// starts the sinks, then the estimator, then the sources; run_until_stopped() waits for
+// request_stop(), the duration, or the end of the data (lockstep), then shuts down in order:
+// sources stop, the estimator finishes its cycle and drains, sinks drain and flush. Exit code: 0
+// on a clean stop, non-zero when a required plugin failed.
+//
+// A Service composes plugins; it does not own the process. Signals, the process's memory locking
+// and the default stack of library threads belong to the program that embeds it (insd's main:
+// process_setup.hpp, and its signal loop in ServiceHooks::wait calling request_stop() and
+// reload()); insd-calibrate embeds a Service with neither.
 #pragma once
 
 #include <atomic>
@@ -19,6 +24,7 @@
 #include "insd/config/service_config.hpp"
 #include "insd/core/channels.hpp"
 #include "insd/core/deadline_monitor.hpp"
+#include "insd/core/estimator_set.hpp"
 #include "insd/core/estimator_stage.hpp"
 #include "insd/core/state_keeper.hpp"
 #include "insd/core/guarded_estimator.hpp"
@@ -36,9 +42,10 @@ struct ServiceHooks {
   // cycles keep coming and most of the last second's cycles met their deadline. The systemd
   // watchdog is fed from here, so a hung estimator stops the feeding and systemd restarts us.
   std::function<void(bool healthy)> on_tick;
-  std::function<void()> on_reloading;  // SIGHUP taken, before the config is re-read
-  std::function<void()> on_reloaded;   // after it (accepted or refused: the service runs on)
   std::function<void()> on_stopping;   // shutdown begins
+  // How the main thread waits between two ticks, at most `max_ns` (a plain sleep when unset).
+  // insd's main takes its signals here (sigtimedwait) and calls request_stop() or reload().
+  std::function<void(std::int64_t max_ns)> wait;
 };
 
 class Service {
@@ -54,18 +61,21 @@ class Service {
 
   Status build();
   Status start();
-  // Blocks until SIGINT/SIGTERM, `duration_s` of wall time (<= 0: no limit), or the end of the
+  // Blocks until request_stop(), `duration_s` of wall time (<= 0: no limit), or the end of the
   // data in lockstep; then stops everything. Returns the process exit code.
   int run_until_stopped(double duration_s);
+  // From any thread (a signal loop, a tool's progress check, a failing source).
   void request_stop() { stop_requested_.store(true, std::memory_order_relaxed); }
+  // What the process set-up obtained (process_setup.hpp), reported in the diagnostics.
+  void set_memory_locked(bool locked) { memory_locked_ = locked; }
 
   bool lockstep() const { return lockstep_; }
   // The supervisor of the estimators now running (changes after a reload).
   Supervisor* supervisor();
-  // SIGHUP: re-reads `path`; if it is valid, configures new estimators on the calling thread and
-  // hands them to the estimator thread, which swaps them in between two cycles without stopping
-  // sources or sinks. A bad config is reported and the running estimators stay. Returns whether
-  // the new estimators were accepted.
+  // Re-reads `path` (insd: on SIGHUP, from the main thread); if it is valid, configures new
+  // estimators on the calling thread and hands them to the estimator thread, which swaps them in
+  // between two cycles without stopping sources or sinks. A bad config is reported and the
+  // running estimators stay. Returns whether the new estimators were accepted.
   bool reload(const std::string& path);
   std::uint64_t estimator_swaps() const { return swaps_.load(std::memory_order_relaxed); }
   // The health the watchdog is fed on (main thread).
@@ -77,7 +87,7 @@ class Service {
   const Diagnostics& final_accounting() const { return final_accounting_; }
   // A blocked sink is waited for this long at shutdown before its thread is abandoned.
   void set_sink_stop_timeout(double seconds) { sink_stop_timeout_ns_ = static_cast<std::int64_t>(seconds * 1e9); }
-  // SIGHUP re-reads the config only if the file is safe (see loader::check_config_file_safety),
+  // reload() re-reads the config only if the file is safe (see loader::check_config_file_safety),
   // unless this is set (the CLI's --allow-unsafe-config, for development).
   void allow_unsafe_config(bool allow) { allow_unsafe_config_ = allow; }
 
@@ -88,6 +98,12 @@ class Service {
   void estimator_thread();
   void realtime_loop(EstimatorStage& stage);
   void lockstep_loop(EstimatorStage& stage);
+  // The tail both loops share: publish the cycle's estimate, keep the state, hand the main
+  // thread a new Diagnostics, time the cycle. Returns when it ended (CLOCK_MONOTONIC).
+  std::int64_t finish_cycle(EstimatorStage& stage, DeadlineMonitor& monitor, std::int64_t publish_t_ns,
+                            std::int64_t scheduled_ns, std::int64_t woke_ns);
+  // After either loop: what is left in the rings, and the run's final Diagnostics.
+  void finish_run(EstimatorStage& stage, const DeadlineMonitor& monitor, std::int64_t t_ns);
   void shutdown();
   void log_new_diagnostics();
 
@@ -111,28 +127,30 @@ class Service {
   std::vector<SourceChannel*> source_channels_;
   std::vector<SinkChannel*> sink_channels_;
   // The estimators and their supervisor, swapped as a whole on reload. Ownership: the main
-  // thread creates a set and publishes it in pending_set_; the estimator thread moves it to
-  // current_set_ and the old one to retired_set_; the main thread deletes retired sets. So the
+  // thread creates them and publishes them in pending_set_; the estimator thread moves them to
+  // current_set_ and the old ones to retired_set_; the main thread deletes retired ones. So the
   // real-time thread never allocates or frees.
-  struct EstimatorSet {
+  struct LoadedEstimators {
+    std::string primary_name, fallback_name;
     loader::PluginPtr<Estimator> primary;
     loader::PluginPtr<Estimator> fallback;
     // The supervisor drives the estimators through these, so their exceptions stay contained.
     std::unique_ptr<GuardedEstimator> primary_guard;
     std::unique_ptr<GuardedEstimator> fallback_guard;
+    EstimatorSet set;  // the view of all the above the supervisor, stage and state keeper take
     std::unique_ptr<Supervisor> supervisor;
-    std::string primary_name, fallback_name;
   };
-  Status make_estimator_set(const config::EstimatorConfig& ec, std::unique_ptr<EstimatorSet>& out);
+  Status make_estimator_set(const config::EstimatorConfig& ec, std::unique_ptr<LoadedEstimators>& out);
   void take_pending_set(EstimatorStage& stage);
   void capture_state();
   void collect_retired_sets();
-  std::atomic<EstimatorSet*> current_set_{nullptr};
-  std::atomic<EstimatorSet*> pending_set_{nullptr};
-  std::atomic<EstimatorSet*> retired_set_{nullptr};
+  std::atomic<LoadedEstimators*> current_set_{nullptr};
+  std::atomic<LoadedEstimators*> pending_set_{nullptr};
+  std::atomic<LoadedEstimators*> retired_set_{nullptr};
   std::atomic<std::uint64_t> swaps_{0};
   std::unique_ptr<StateKeeper> state_;  // the estimators' learnt state across restarts
   std::atomic<std::int64_t> last_cycle_ns_{0};  // CLOCK_MONOTONIC end of the latest cycle
+  std::uint64_t diag_seen_ = 0;  // estimator thread: Diagnostics composed so far, handed on
   Diagnostics prev_diag_{};
   SiteInfo site_{};
 

@@ -17,6 +17,7 @@
 #include <string>
 
 #include "insd/config/service_config.hpp"
+#include "insd/core/estimator_set.hpp"
 #include "insd/core/latest_value.hpp"
 #include "insd/core/state_store.hpp"
 #include "insd/plugin.hpp"
@@ -42,16 +43,13 @@ class StateKeeper {
 
   // Main thread, after configure() and before the first sample. Returns how many estimators
   // took a saved state.
-  int restore(Estimator* primary, const std::string& primary_name, Estimator* fallback,
-              const std::string& fallback_name);
-  // Estimator thread, every cycle. Real-time: copies only. Names must outlive the call only.
-  void capture(const Estimator* primary, const char* primary_name, const Estimator* fallback,
-               const char* fallback_name) noexcept;
+  int restore(const EstimatorSet& estimators);
+  // Estimator thread, every cycle. Real-time: copies only.
+  void capture(const EstimatorSet& estimators) noexcept;
   // Main thread: saves the newest capture when a save period has passed since the last save.
   void tick(std::int64_t now_ns);
   // Main thread, once the estimator thread has stopped: capture from the estimators and save.
-  void save_final(const Estimator* primary, const char* primary_name, const Estimator* fallback,
-                  const char* fallback_name);
+  void save_final(const EstimatorSet& estimators);
 
   std::uint64_t saves() const { return saves_; }
   std::uint64_t save_failures() const { return save_failures_; }

@@ -24,26 +24,36 @@
 
 #include <Eigen/Geometry>
 
+#include "insd/config/service_config.hpp"
+#include "insd/core/estimator_set.hpp"
 #include "insd/plugin.hpp"
 
 namespace insd::core {
 
+// The configurable thresholds come from [estimator.supervisor]; their defaults are written once,
+// in the option declaration (runtime_options.cpp): a default-constructed SupervisorParams holds
+// them, so no number here repeats one.
 struct SupervisorParams {
-  double disagreement_rad = 0.26;  // ~15 deg
-  double disagreement_s = 2.0;
-  double recovery_s = 5.0;
-  double max_update_ns = 2.0e6;
-  double innovation_window_s = 2.0;
-  double innovation_limit = 3.0;
-  double variance_limit_rad2 = 1.0;
-  double blend_s = 1.0;
+  SupervisorParams() : SupervisorParams(config::supervisor_defaults()) {}
+  // In lockstep there are no update-time verdicts: the output must not depend on how fast the
+  // machine is.
+  explicit SupervisorParams(const config::SupervisorConfig& c, bool lockstep = false);
+
+  double disagreement_rad;
+  double disagreement_s;
+  double recovery_s;
+  double max_update_ns;
+  double innovation_window_s;
+  double innovation_limit;
+  double variance_limit_rad2 = 1.0;  // not configurable
+  double blend_s = 1.0;              // not configurable
 };
 
 class Supervisor {
  public:
-  // `fallback` may be null (then the primary is always published, its health still reported).
-  Supervisor(Estimator* primary, const char* primary_name, Estimator* fallback,
-             const char* fallback_name, const SupervisorParams& params);
+  // Drives each role's `driven` estimator. The fallback may be absent (then the primary is
+  // always published, its health still reported). The estimators must outlive the supervisor.
+  Supervisor(const EstimatorSet& estimators, const SupervisorParams& params);
 
   void on_imu(const ImuSample& s);
   void on_mag(const MagSample& s);
@@ -62,6 +72,7 @@ class Supervisor {
   std::uint32_t primary_health() const { return primary_state_.health; }
   std::uint32_t fallback_health() const { return fallback_state_.health; }
   bool has_fallback() const { return fallback_ != nullptr; }
+  const EstimatorSet& estimators() const { return estimators_; }
 
   // The health verdict on one estimate (exposed for tests).
   FailoverReason check(const NavState& primary, const NavState* fallback, double dt_s);
@@ -69,8 +80,9 @@ class Supervisor {
  private:
   void switch_to(std::uint8_t which, FailoverReason why, const NavState& from_state);
 
-  Estimator* primary_;
-  Estimator* fallback_;
+  EstimatorSet estimators_;
+  Estimator* primary_;   // estimators_.primary.driven
+  Estimator* fallback_;  // estimators_.fallback.driven (null: none)
   char primary_name_[kEstimatorNameLen] = {};
   char fallback_name_[kEstimatorNameLen] = {};
   SupervisorParams params_;
