@@ -33,6 +33,7 @@ insd_add_test(test_thread SOURCES thread_test.cpp LIBS insd_runtime)
 
 insd_add_test(test_deadline_monitor SOURCES deadline_monitor_test.cpp LIBS insd_runtime)
 insd_add_test(test_supervisor SOURCES supervisor_test.cpp LIBS insd_runtime)
+insd_add_test(test_reset_counter SOURCES reset_counter_test.cpp LIBS insd_runtime)
 
 # Counts heap allocations on the estimator thread (replaces global operator new).
 insd_add_test(test_realtime_alloc SOURCES realtime_alloc_test.cpp LIBS insd_runtime TIMEOUT 300)

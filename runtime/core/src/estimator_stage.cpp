@@ -96,6 +96,20 @@ void EstimatorStage::feed(const SensorRecord& r) {
   forward(scratch_);
 }
 
+// NavState.reset_counter as published: one step for every output that does not continue the
+// previous one. Another estimator published (failover, switch back, the new set of a reload),
+// one the supervisor re-initialised, or the active estimator's own reset (an estimator may step
+// its own reset_counter when it realigns or resets its position). Wraps at 256, as PX4's does.
+void EstimatorStage::count_resets(NavState& nav) {
+  const std::uint8_t own = nav.reset_counter;
+  const std::uint32_t made = supervisor_->published_resets();
+  if (published_ > 0 && (estimators_changed_ || made != seen_resets_ || own != seen_own_reset_)) ++reset_counter_;
+  estimators_changed_ = false;
+  seen_resets_ = made;
+  seen_own_reset_ = own;
+  nav.reset_counter = reset_counter_;
+}
+
 void EstimatorStage::forward(const OutputRecord& r) {
   const std::uint32_t bit = kind_bit(r.kind);
   for (SinkChannel* sink : sinks_) {
@@ -130,6 +144,7 @@ void EstimatorStage::publish(std::int64_t now_ns, const DeadlineStats& deadline)
     scratch_.kind = RecordKind::kNav;
     NavState& nav = scratch_.nav;
     supervisor_->output(nav);
+    count_resets(nav);
     if (utc_from_gnss_) {
       nav.utc_ns = nav.t_ns + utc_offset_ns_;
       nav.validity |= kNavUtcFromGnss;
@@ -237,6 +252,7 @@ void EstimatorStage::compose_sink(std::size_t i, bool final) {
 }
 
 void EstimatorStage::set_supervisor(Supervisor* supervisor) {
+  estimators_changed_ = supervisor_ != supervisor;
   supervisor_ = supervisor;
   copy_name(diag_.primary, supervisor ? supervisor->estimators().primary.name : "");
   copy_name(diag_.fallback, supervisor ? supervisor->estimators().fallback.name : "");

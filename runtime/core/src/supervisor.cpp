@@ -119,6 +119,7 @@ void Supervisor::switch_to(std::uint8_t which, FailoverReason why, const NavStat
   active_ = which;
   last_reason_ = why;
   ++failovers_;
+  ++published_resets_;
   // Keep the published attitude continuous: carry the jump as an offset that decays.
   if (published_any_) {
     blend_offset_ = last_published_ * navmath::to_eigen(from_state.q_nb).conjugate();

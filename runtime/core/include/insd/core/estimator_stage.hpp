@@ -5,6 +5,7 @@
 // across sources (ties by source index: deterministic), applies each source's calibration,
 // feeds the supervisor's estimators and forwards the raw record to every sink that wants it.
 // publish(now): one NavState for the cycle and, once a diagnostics period, a Diagnostics record.
+// The stage owns the published NavState.reset_counter (see count_resets()).
 //
 // Real-time: no allocation, no locks, no logging; every loop is bounded (a drain takes at most
 // the rings' capacity, so a producer that never stops cannot hold the cycle).
@@ -73,6 +74,7 @@ class EstimatorStage {
 
  private:
   void feed(const SensorRecord& r);
+  void count_resets(NavState& nav);
   void forward(const OutputRecord& r);
   void compose_diagnostics(std::int64_t now_ns, const DeadlineStats& deadline, bool final);
   void compose_source(std::size_t i, std::int64_t now_ns, double interval_s, bool final);
@@ -94,6 +96,10 @@ class EstimatorStage {
   std::int64_t utc_offset_ns_ = 0;  // UTC - t_ns, from the latest GNSS fix with a date
   bool utc_from_gnss_ = false;
   std::uint64_t published_ = 0;
+  std::uint8_t reset_counter_ = 0;     // published; wraps at 256
+  std::uint32_t seen_resets_ = 0;      // supervisor_->published_resets() at the previous output
+  std::uint8_t seen_own_reset_ = 0;    // the active estimator's own reset_counter then
+  bool estimators_changed_ = false;    // set_supervisor() since the previous output
   std::uint64_t diag_count_ = 0;
   std::uint64_t consumed_at_report_[kMaxStreams] = {};
   StreamHealth health_[kMaxStreams];

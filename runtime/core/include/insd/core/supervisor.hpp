@@ -68,6 +68,9 @@ class Supervisor {
 
   std::uint8_t active() const { return active_; }
   std::uint16_t failovers() const { return failovers_; }
+  // Discontinuities the supervisor made in what it publishes: every switch of estimator and
+  // every re-initialisation of the estimator being published (the stage's reset_counter).
+  std::uint32_t published_resets() const { return published_resets_; }
   FailoverReason last_reason() const { return last_reason_; }
   std::uint32_t primary_health() const { return primary_state_.health; }
   std::uint32_t fallback_health() const { return fallback_state_.health; }
@@ -91,6 +94,7 @@ class Supervisor {
   NavState fallback_state_{};
   std::uint8_t active_ = 0;
   std::uint16_t failovers_ = 0;
+  std::uint32_t published_resets_ = 0;
   FailoverReason last_reason_ = FailoverReason::kNone;
   std::atomic<bool> forced_{false};
 
