@@ -131,6 +131,47 @@ void Supervisor::switch_to(std::uint8_t which, FailoverReason why, const NavStat
   slow_updates_ = 0;
 }
 
+// Every cycle the primary is healthy and published, a slot every quarter disagreement window.
+void Supervisor::keep_handover(const NavState& p, const NavState& f) {
+  const auto every_ns = static_cast<std::int64_t>(params_.disagreement_s * 0.25e9);
+  if (handover_last_ns_ != 0 && p.t_ns - handover_last_ns_ < every_ns) return;
+  if ((p.health | f.health) & kHealthInitialising) return;
+  const Vec3 bias = p.gyro_bias_rad_s;
+  const bool finite_bias = std::isfinite(bias[0]) && std::isfinite(bias[1]) && std::isfinite(bias[2]);
+  Handover& h = handover_[handover_next_];
+  h.t_ns = p.t_ns;
+  const double yaw_p = navmath::euler_from_quat(navmath::to_eigen(p.q_nb))[2];
+  const double yaw_f = navmath::euler_from_quat(navmath::to_eigen(f.q_nb))[2];
+  h.heading_offset_rad = std::remainder(yaw_p - yaw_f, 2.0 * M_PI);
+  h.gyro_bias_rad_s = finite_bias ? bias : f.gyro_bias_rad_s;
+  h.valid = std::isfinite(h.heading_offset_rad);
+  handover_next_ = (handover_next_ + 1) % kHandoverSlots;
+  handover_last_ns_ = p.t_ns;
+}
+
+// At a failover: the fallback's own estimate, turned to the primary's heading of before the
+// window and given its gyro biases. Without such a slot (a failover in the first seconds) the
+// fallback goes on unseeded. The slots are spent: the next failover needs a healthy primary again.
+void Supervisor::seed_fallback() {
+  const std::int64_t now_ns = fallback_state_.t_ns;
+  const auto window_ns = static_cast<std::int64_t>(params_.disagreement_s * 1e9);
+  const Handover* best = nullptr;
+  for (const Handover& h : handover_)
+    if (h.valid && now_ns - h.t_ns >= window_ns && (best == nullptr || h.t_ns > best->t_ns)) best = &h;
+  if (best != nullptr) {
+    NavState seed = fallback_state_;
+    const Eigen::Quaterniond turn(Eigen::AngleAxisd(best->heading_offset_rad, Eigen::Vector3d::UnitZ()));
+    const Eigen::Quaterniond q = (turn * navmath::to_eigen(fallback_state_.q_nb)).normalized();
+    seed.q_nb = navmath::to_array(q);
+    seed.euler_rad = navmath::to_array(navmath::euler_from_quat(q));
+    seed.gyro_bias_rad_s = best->gyro_bias_rad_s;
+    fallback_->reinitialise(seed);
+    fallback_->output(fallback_state_);
+  }
+  for (Handover& h : handover_) h.valid = false;
+  handover_last_ns_ = 0;
+}
+
 void Supervisor::output(NavState& out) {
   primary_->output(primary_state_);
   if (fallback_) fallback_->output(fallback_state_);
@@ -144,7 +185,9 @@ void Supervisor::output(NavState& out) {
   if (forced_.exchange(false, std::memory_order_relaxed)) verdict = FailoverReason::kForced;
 
   if (fallback_) {
+    if (active_ == 0 && verdict == FailoverReason::kNone) keep_handover(primary_state_, fallback_state_);
     if (active_ == 0 && verdict != FailoverReason::kNone) {
+      seed_fallback();
       switch_to(1, verdict, fallback_state_);
       primary_->reinitialise(fallback_state_);
       primary_->output(primary_state_);

@@ -16,6 +16,13 @@
 // estimate and lets it decay to zero over `blend_s`), so the attitude an autopilot sees is
 // continuous. Times are the estimates' own validity times, so lockstep runs are deterministic.
 //
+// Seeding the fallback at a failover: the fallback takes over with the primary's heading and gyro
+// biases as they were before the disagreement window (a few fixed slots of the two estimates,
+// kept every cycle the primary is healthy and published; the newest one older than
+// `disagreement_s` is used), so a primary that was failing slowly inside the window hands over
+// none of it; the tilt stays the fallback's own (only its heading is turned, about NED down, by
+// the primary-minus-fallback heading of that slot). Through Estimator::reinitialise.
+//
 // Real-time: no allocation, no locks; force_failover() may be called from any thread.
 #pragma once
 
@@ -82,6 +89,20 @@ class Supervisor {
 
  private:
   void switch_to(std::uint8_t which, FailoverReason why, const NavState& from_state);
+  void keep_handover(const NavState& primary, const NavState& fallback);
+  void seed_fallback();
+
+  // The primary's heading (as an offset from the fallback's) and gyro biases, as they were.
+  struct Handover {
+    std::int64_t t_ns = 0;
+    double heading_offset_rad = 0.0;  // primary minus fallback heading, wrapped to +-pi
+    Vec3 gyro_bias_rad_s{};
+    bool valid = false;
+  };
+  static constexpr std::size_t kHandoverSlots = 8;  // one every disagreement_s / 4: 2 windows
+  Handover handover_[kHandoverSlots]{};
+  std::size_t handover_next_ = 0;
+  std::int64_t handover_last_ns_ = 0;
 
   EstimatorSet estimators_;
   Estimator* primary_;   // estimators_.primary.driven
