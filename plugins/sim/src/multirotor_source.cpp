@@ -4,8 +4,11 @@
 // rigid-body readings, the rotors add their vibration (rotor_effects.hpp), and the IMU's own
 // errors (sensor_errors.hpp) come last, as in the chip. The magnetometer reads the Earth's field
 // through the vehicle's soft/hard iron plus the motors' field. GNSS: the robot's Gauss-Markov
-// receiver error (gps_model.hpp) plus white noise, no fix inside an outage window. Records go out
-// in timestamp order, Truth before the IMU sample of the same instant, as for the robot.
+// receiver error (gps_model.hpp) plus white noise, no fix inside an outage window. The barometer
+// (baro_model.hpp) reads the static pressure at the vehicle's height above sea level, with the
+// weather's trend, the rotor wash at its airspeed and the ground effect under it, at IMU instants
+// (every baro_every-th one). Records go out in timestamp order, Truth before the IMU sample of the
+// same instant, as for the robot.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -111,17 +114,24 @@ Status SimSource::run_multirotor(SourceContext& ctx) {
   std::mt19937_64 gyro_rng = stream(s.seed, 1), accel_rng = stream(s.seed, 2),
                   mag_rng = stream(s.seed, 3), gps_rng = stream(s.seed, 4),
                   vibration_rng = stream(s.seed, 5), wind_rng = stream(s.seed, 6),
-                  gps_white_rng = stream(s.seed, 7);
+                  gps_white_rng = stream(s.seed, 7), baro_rng = stream(s.seed, 8);
   TriadErrorModel gyro(s.gyro, gyro_rng), accel(s.accel, accel_rng), mag(s.mag, mag_rng);
   GpsModel gps(s.gps, origin, gps_rng);
   RotorEffects rotors(u.rotor, vibration_rng);
   WindModel wind(u.wind, wind_rng);
+  BaroModel baro(u.baro, baro_rng);
   std::normal_distribution<double> unit(0.0, 1.0);
   const Eigen::Matrix3d soft_iron_distortion = s.mag_soft_iron.inverse();
   NmeaRoundTrip nmea(ctx.source_id());
 
   const std::uint16_t id = ctx.source_id();
   const double imu_dt_s = 1.0 / s.imu_rate_hz, mag_dt_s = 1.0 / s.mag_rate_hz;
+  const std::uint64_t baro_every =
+      u.baro_rate_hz > 0.0
+          ? std::max<std::uint64_t>(1, static_cast<std::uint64_t>(std::llround(s.imu_rate_hz / u.baro_rate_hz)))
+          : 0;
+  const double baro_dt_s = static_cast<double>(baro_every) * imu_dt_s;
+  const double origin_msl_m = s.origin_alt_m - s.gps.geoid_separation_m;
   SampleClock clock(s, end_time_ns(), ctx);
   auto push = [&](const SensorRecord& r) { return ctx.push(r) || !ctx.lockstep(); };
 
@@ -143,6 +153,21 @@ Status SimSource::run_multirotor(SourceContext& ctx) {
       const ImuSample imu = imu_record(t_ns, clock.imu_index(), id, ts.gyro_rad_s + vib_gyro,
                                        ts.accel_m_s2 + vib_accel, imu_dt_s, gyro, gyro_rng, accel, accel_rng);
       if (!push(SensorRecord::of(imu))) return Status::ok();
+      if (baro_every != 0 && clock.imu_index() % baro_every == 0) {
+        BaroInputs in;
+        in.height_msl_m = origin_msl_m - ts.p_ned_m.z();
+        in.height_agl_m = ts.height_m;  // the take-off point is the ground
+        in.air_velocity_body_m_s = ts.r_nb.transpose() * (ts.v_ned_m_s - ts.wind_ned_m_s);
+        in.thrust_ratio = ts.thrust_ratio;
+        const BaroReading r = baro.read(in, baro_dt_s, baro_rng);
+        BaroSample b;
+        b.t_ns = t_ns;
+        b.pressure_pa = r.pressure_pa;
+        b.temperature_degc = r.temperature_c;
+        b.counter = static_cast<std::uint32_t>(clock.imu_index() / baro_every);
+        b.source_id = id;
+        if (!push(SensorRecord::of(b))) return Status::ok();
+      }
       clock.imu_done();
     }
     if (clock.mag_due(t)) {

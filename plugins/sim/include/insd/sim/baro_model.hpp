@@ -17,9 +17,8 @@
 //              (r = thrust ratio), an altitude that reads low near the ground
 //   n:         white noise, `noise_pa` per sample (MS5611 at OSR 4096: ~1.2 Pa rms)
 //   temperature: ISA at h plus the site's offset, plus `temperature_noise_c` white noise.
-// TODO(baro): the sim pushes no BaroSample record yet: the record is being added on branch
-// `baro`. Once it is on main, sample this model at `baro_rate_hz` in multirotor_source.cpp (a
-// stream of its own, so the other sensors' noise stays as it is) and push the record.
+// multirotor_source.cpp samples it at MultirotorSettings::baro_rate_hz on a random stream of its
+// own (so the other sensors' noise is what it was before the barometer) and pushes BaroSample.
 #pragma once
 
 #include <random>

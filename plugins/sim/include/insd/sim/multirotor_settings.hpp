@@ -4,6 +4,7 @@
 #include <utility>
 #include <vector>
 
+#include "insd/sim/baro_model.hpp"
 #include "insd/sim/flight_plan.hpp"
 #include "insd/sim/rotor_effects.hpp"
 #include "insd/sim/wind_model.hpp"
@@ -17,6 +18,10 @@ struct MultirotorSettings {
   RotorEffectParams rotor{};
   double gps_white_m = 0.0, gps_alt_white_m = 0.0;
   std::vector<std::pair<double, double>> gps_outages_s;  // [start, end) in simulated time
+  // The barometer (baro_model.hpp), sampled at IMU instants: the nearest whole divisor of the
+  // IMU rate to baro_rate_hz (50 Hz: an MS5611 at OSR 4096 alternating pressure and temperature).
+  BaroParams baro{};
+  double baro_rate_hz = 50.0;
 
   bool in_outage(double t_s) const {
     for (const auto& [start, end] : gps_outages_s) {
