@@ -5,6 +5,7 @@ insd_add_library(insd_ins
     src/error_state_filter.cpp
     src/observations.cpp
     src/gnss_updates.cpp
+    src/baro_updates.cpp
     src/alignment.cpp
     src/in_motion_alignment.cpp
     src/rest_detector.cpp

@@ -9,6 +9,9 @@ if(NOT INSD_CONCURRENCY_ONLY)
   add_executable(ins_drive_report ins_drive_report.cpp)
   insd_target_defaults(ins_drive_report)
   target_link_libraries(ins_drive_report PRIVATE insd_ins_drive)
+  add_executable(uav_baro_report uav_baro_report.cpp)
+  insd_target_defaults(uav_baro_report)
+  target_link_libraries(uav_baro_report PRIVATE insd_ins_drive)
 endif()
 
 add_library(insd_ins_synthetic STATIC synthetic.cpp)
@@ -20,5 +23,6 @@ insd_add_test(test_ins_mechanisation SOURCES mechanisation_test.cpp LIBS insd_in
 insd_add_test(test_ins_jacobians SOURCES jacobian_test.cpp LIBS insd_ins TIMEOUT 60)
 insd_add_test(test_ins_estimator SOURCES estimator_test.cpp in_motion_alignment_test.cpp gnss_updates_test.cpp
                 ins_filter_test.cpp LIBS insd_ins_synthetic TIMEOUT 120)
+insd_add_test(test_ins_baro SOURCES baro_fusion_test.cpp LIBS insd_ins_synthetic insd_sim TIMEOUT 120)
 insd_add_test(test_ins_seed SOURCES seed_test.cpp LIBS insd_ins_synthetic TIMEOUT 60)
 insd_add_test(test_ins_drive_accuracy SOURCES drive_accuracy_test.cpp LIBS insd_ins_drive LABELS accuracy TIMEOUT 300)

@@ -1,6 +1,7 @@
 #include "drive_runner.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdlib>
 #include <random>
@@ -8,6 +9,7 @@
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "insd/navmath/wgs84.hpp"
+#include "insd/asl/csv_table.hpp"
 #include "insd/nmea/fix_assembler.hpp"
 
 namespace insd::ins::testing {
@@ -25,6 +27,16 @@ DriveData load_drive(const std::filesystem::path& folder) {
   d.imu = asl::read_imu(folder);
   if (std::filesystem::exists(folder / "mag0" / "data.csv")) d.mag = asl::read_mag(folder);
   d.nmea = asl::read_nmea_log(folder);
+  if (std::filesystem::exists(folder / "baro0" / "data.csv")) {
+    static constexpr std::array<asl::ColumnRequest, 2> kColumns{{{"pressure"}, {"temperature", false}}};
+    const asl::CsvTable t = asl::read_csv(folder / "baro0" / "data.csv", kColumns);
+    d.baro.resize(t.rows());
+    for (std::size_t i = 0; i < t.rows(); ++i) {
+      d.baro[i].t_ns = t.t_ns(i);
+      d.baro[i].pressure_pa = t.at(i, 0);
+      d.baro[i].temperature_degc = t.at(i, 1);
+    }
+  }
   d.truth = eval::truth_in_ned(asl::read_truth(folder), d.info);
   return d;
 }
@@ -76,10 +88,11 @@ DriveRun run_drive_with_vertical_velocity(Estimator& est, const DriveData& data,
   run.nav.reserve(data.imu.size());
   nmea::FixAssembler fixes;
   const std::int64_t t0 = data.imu.empty() ? 0 : data.imu.front().t_ns;
-  std::size_t im = 0, ig = 0;
+  std::size_t im = 0, ig = 0, ib = 0;
   for (const ImuSample& s : data.imu) {
     // Everything received up to this IMU sample's time goes first.
     while (im < data.mag.size() && data.mag[im].t_ns <= s.t_ns) est.on_mag(data.mag[im++]);
+    while (ib < data.baro.size() && data.baro[ib].t_ns <= s.t_ns) est.on_baro(data.baro[ib++]);
     while (ig < data.nmea.size() && data.nmea[ig].t_ns <= s.t_ns) {
       const std::int64_t t = data.nmea[ig].t_ns;
       const bool drop = in_outage(t, t0, outages);

@@ -22,6 +22,7 @@ struct DriveData {
   std::vector<ImuSample> imu;
   std::vector<MagSample> mag;
   std::vector<asl::NmeaLine> nmea;
+  std::vector<BaroSample> baro;  // baro0/data.csv, when the data set has one
   std::vector<eval::TruthSample> truth;
 };
 

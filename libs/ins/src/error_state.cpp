@@ -46,7 +46,8 @@ StateMat error_dynamics(const FullState& x, const Vector3d& gyro_meas_rad_s,
   f.block<3, 3>(kVel, kVel) = -skew(2.0 * e.w_ie_n + e.w_en_n) + skew(v) * dwen_dv;
   f(kVel + 2, kPos + 2) = -2.0 * e.g_n.z() / std::sqrt(rm_h * rn_h);
   f.block<3, 3>(kVel, kAccelBias) = -r_nb;
-  // Position: the NED offset grows with the velocity error.
+  // Position: the NED offset grows with the velocity error. The barometer's offset is a random
+  // walk: no dynamics.
   f.block<3, 3>(kPos, kVel) = Matrix3d::Identity();
   return f;
 }
@@ -58,6 +59,7 @@ void inject(FullState& x, const StateVec& dx) {
   displace(x.nav, dx.segment<3>(kPos));
   x.gyro_bias_rad_s += dx.segment<3>(kGyroBias);
   x.accel_bias_m_s2 += dx.segment<3>(kAccelBias);
+  x.baro_offset_m += dx(kBaroOffset);
 }
 
 StateVec error_between(const FullState& est, const FullState& truth) {
@@ -68,6 +70,7 @@ StateVec error_between(const FullState& est, const FullState& truth) {
       local_offset_ned(est.nav, truth.nav.lat_rad, truth.nav.lon_rad, truth.nav.alt_m);
   dx.segment<3>(kGyroBias) = truth.gyro_bias_rad_s - est.gyro_bias_rad_s;
   dx.segment<3>(kAccelBias) = truth.accel_bias_m_s2 - est.accel_bias_m_s2;
+  dx(kBaroOffset) = truth.baro_offset_m - est.baro_offset_m;
   return dx;
 }
 

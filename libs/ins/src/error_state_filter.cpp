@@ -29,6 +29,7 @@ void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
     p(kGyroBias + i, kGyroBias + i) += qbg;
     p(kAccelBias + i, kAccelBias + i) += qba;
   }
+  p(kBaroOffset, kBaroOffset) += q.baro_offset_m_sqrt_s * q.baro_offset_m_sqrt_s * dt_s;
   p = 0.5 * (p + p.transpose()).eval();
 }
 

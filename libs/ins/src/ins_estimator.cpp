@@ -106,6 +106,12 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
   }
 }
 
+void InsEstimator::on_baro(const insd::BaroSample& b) {
+  if ((b.flags & kBaroValid) == 0 || !filter_.on_baro(b.t_ns, b.pressure_pa, b.temperature_degc)) {
+    ++dropped_;
+  }
+}
+
 void InsEstimator::output(insd::NavState& out) const {
   const InsState& st = filter_.state();
   out.t_ns = st.t_imu_ns;
@@ -149,6 +155,13 @@ void InsEstimator::output(insd::NavState& out) const {
     out.lat_deg = out.lon_deg = out.alt_m = out.alt_msl_m = kNaN;
     out.p_ned_m = kNaN3;
     out.pos_var_m2 = kNaN3;
+  }
+  double hat_m = kNaN, hat_var_m2 = kNaN;
+  if (st.aligned && filter_.height_above_takeoff(hat_m, hat_var_m2)) {
+    out.height_above_takeoff_m = hat_m;
+    out.height_above_takeoff_var_m2 = hat_var_m2;
+  } else {
+    out.height_above_takeoff_m = out.height_above_takeoff_var_m2 = kNaN;
   }
   if (st.origin_set) {
     out.origin_lat_deg = navmath::rad_to_deg(st.origin.lat_rad);

@@ -4,6 +4,7 @@
 #include <cmath>
 
 #include "insd/ins/alignment.hpp"
+#include "insd/ins/baro_updates.hpp"
 #include "insd/ins/gnss_updates.hpp"
 #include "insd/ins/in_motion_alignment.hpp"
 #include "insd/ins/observations.hpp"
@@ -41,6 +42,8 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   q_.accel_m_s2_sqrt_hz = params_.accel_noise_m_s2_sqrt_hz;
   q_.gyro_bias_rad_s2_sqrt_hz = params_.gyro_bias_walk_rad_s2_sqrt_hz;
   q_.accel_bias_m_s3_sqrt_hz = params_.accel_bias_walk_m_s3_sqrt_hz;
+  q_.baro_offset_m_sqrt_s = params_.baro_offset_walk_m_sqrt_s;
+  takeoff_ = TakeoffFrame{};
   // Declination: the option, else the site's, else the reference field's own, else none.
   if (std::isfinite(params_.declination_deg)) {
     declination_rad_ = navmath::deg_to_rad(params_.declination_deg);
@@ -197,7 +200,13 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   }
 
   const Vector3d v_before = state_.kf.x.nav.v_ned_m_s;
-  state_.kf.predict(gyro, accel, dt, q_);
+  if (state_.baro_offset_known) {
+    state_.kf.predict(gyro, accel, dt, q_);
+  } else {
+    ProcessNoise q = q_;
+    q.baro_offset_m_sqrt_s = 0.0;  // no barometer: its row of P stays zero
+    state_.kf.predict(gyro, accel, dt, q);
+  }
   state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;
 
   if (state_.at_rest && params_.zupt &&
@@ -322,6 +331,9 @@ void InsFilter::initialise_position(const GnssInput& fix) {
 }
 
 void InsFilter::set_position(const wgs84::Geodetic& ant, double var_h_m2, double var_v_m2) {
+  // The barometric height does not move with the position: only its offset from it does.
+  const double baro_h_m = baro_height_m(state_.kf.x);
+  const double baro_var_m2 = baro_height_var_m2(state_.kf.p);
   state_.kf.x.nav.lat_rad = ant.lat_rad;
   state_.kf.x.nav.lon_rad = ant.lon_rad;
   state_.kf.x.nav.alt_m = ant.alt_m;
@@ -331,6 +343,7 @@ void InsFilter::set_position(const wgs84::Geodetic& ant, double var_h_m2, double
   state_.kf.p.block<kStates, 3>(0, kPos).setZero();
   state_.kf.p(kPos, kPos) = state_.kf.p(kPos + 1, kPos + 1) = var_h_m2;
   state_.kf.p(kPos + 2, kPos + 2) = var_v_m2;
+  if (state_.baro_offset_known) initialise_baro_offset(state_.kf, baro_h_m, baro_var_m2);
   state_.position_known = true;
   if (!state_.origin_set) {
     state_.origin = {ant.lat_rad, ant.lon_rad, ant.alt_m};
@@ -438,6 +451,99 @@ void InsFilter::apply_gnss_verdicts(const GnssInput& fix, bool has_vel, const Ve
     for (int i = 0; i < 3; ++i) state_.kf.p(kVel + i, kVel + i) += 1.0;
     state_.t_gnss_accept_ns = fix.t_ns;
   }
+}
+
+// ------------------------------------------------------------------------------------------------
+// Barometer
+
+bool InsFilter::on_baro(std::int64_t t_ns, double pressure_pa, double temperature_c) {
+  if (!std::isfinite(pressure_pa) || pressure_pa <= 0.0) return false;
+  if (!params_.baro) return true;
+  if (!takeoff_.temperature_set) {
+    // The day's temperature sets the height scale for the whole run (a change would stretch the
+    // heights already flown).
+    takeoff_.temperature_offset_k = temperature_offset_k(pressure_pa, temperature_c);
+    takeoff_.temperature_set = true;
+  }
+  state_.baro_block.add(t_ns, pressure_altitude_m(pressure_pa, takeoff_.temperature_offset_k));
+  if (t_ns - state_.t_baro_update_ns < period_ns(params_.baro_rate_hz)) return true;
+  state_.t_baro_update_ns = t_ns;
+  const BaroBlock block = state_.baro_block;
+  state_.baro_block.clear();
+  if (!state_.aligned || !state_.position_known) return true;
+
+  FullState& x = state_.kf.x;
+  const double lag_s =
+      std::clamp(static_cast<double>(state_.t_imu_ns - block.mean_t_ns()) * kNsToS, 0.0, 1.0);
+  const double sigma_m = baro_sigma_m(params_.baro_noise_m, params_.baro_wash_coef,
+                                      x.nav.v_ned_m_s.head<2>().norm());
+  const double var_fused_m2 = sigma_m * sigma_m;
+  if (!state_.baro_offset_known) {
+    start_baro_offset(block.mean_h_m() - x.nav.v_ned_m_s.z() * lag_s, var_fused_m2);
+    return true;
+  }
+  // At rest the zero-velocity updates hold the height. Low enough for the ground effect (the
+  // rotor wash trapped under the vehicle raises the static pressure), the barometer reads low by
+  // up to baro_ground_effect_m: a reading that much below the prediction says nothing, one above
+  // it still bounds the height from below (PX4 EKF2's ground-effect dead zone).
+  if (state_.at_rest && !takeoff_.flown) {
+    // On the ground before the first take-off: the take-off point is the mean of the readings.
+    takeoff_.zero_sum_m += block.mean_h_m();
+    ++takeoff_.zero_blocks;
+    takeoff_.zero_m = takeoff_.zero_sum_m / takeoff_.zero_blocks;
+    takeoff_.zero_var_m2 = var_fused_m2 / takeoff_.zero_blocks;
+    initialise_baro_offset(state_.kf, takeoff_.zero_m, takeoff_.zero_var_m2);
+    return true;
+  }
+  if (!state_.at_rest) takeoff_.flown = true;
+  const double hat_m = baro_height_m(x) - takeoff_.zero_m;
+  const bool ground_effect = hat_m < params_.baro_ground_effect_height_m;
+  state_.baro_on_ground = state_.at_rest || ground_effect;
+  if (!state_.at_rest) {
+    double h_m = block.mean_h_m();
+    if (ground_effect) {
+      const double low_m = baro_height_m(x) + x.nav.v_ned_m_s.z() * lag_s - h_m;
+      if (low_m > 0.0) h_m += std::min(low_m, params_.baro_ground_effect_m);
+    }
+    const UpdateResult res = update_baro_height(state_.kf, h_m, var_fused_m2, lag_s);
+    state_.baro_ratio = static_cast<float>(res.test_ratio);
+    state_.baro_rejected = !res.accepted;
+    if (res.accepted) {
+      state_.baro_rejections = 0;
+    } else if (++state_.baro_rejections >= params_.baro_reset_after_rejections) {
+      // The barometer has left the INS for good (a pressure step, a vent): start it again.
+      start_baro_offset(block.mean_h_m() - x.nav.v_ned_m_s.z() * lag_s, var_fused_m2);
+    }
+  }
+  check_numerics();
+  return true;
+}
+
+void InsFilter::start_baro_offset(double h_now_m, double var_m2) {
+  // The take-off point's barometric height is taken once: a restart (after a reset, or after
+  // the barometer left the INS) keeps it, so the height above take-off goes on in the same frame.
+  if (!takeoff_.zero_set) {
+    takeoff_.zero_set = true;
+    takeoff_.zero_m = h_now_m;
+    takeoff_.zero_var_m2 = var_m2;
+    takeoff_.zero_sum_m = h_now_m;
+    takeoff_.zero_blocks = 1;
+    takeoff_.t_zero_ns = state_.t_imu_ns;
+  }
+  initialise_baro_offset(state_.kf, h_now_m, var_m2);
+  state_.baro_offset_known = true;
+  state_.baro_rejections = 0;
+}
+
+bool InsFilter::height_above_takeoff(double& h_m, double& var_m2) const {
+  if (!takeoff_.zero_set || !state_.baro_offset_known) return false;
+  h_m = baro_height_m(state_.kf.x) - takeoff_.zero_m;
+  // The barometric height's own variance, the zero's, and the weather's walk since the zero was
+  // taken (which GNSS can tell from a climb only over minutes).
+  const double since_s = static_cast<double>(state_.t_imu_ns - takeoff_.t_zero_ns) * kNsToS;
+  const double q = params_.baro_offset_walk_m_sqrt_s;
+  var_m2 = baro_height_var_m2(state_.kf.p) + takeoff_.zero_var_m2 + q * q * std::max(0.0, since_s);
+  return true;
 }
 
 // ------------------------------------------------------------------------------------------------

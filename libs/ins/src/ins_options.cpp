@@ -87,6 +87,25 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "rate of magnetometer heading updates (Hz)", .min = 0.1, .max = 1000.0},
     {.key = "declination_deg", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "magnetic declination, true = magnetic + this (default: the site's)", .min = -180.0, .max = 180.0},
+    {.key = "baro", .type = OptionType::kBool, .default_toml = "true",
+     .meaning = "fuse barometer records (pressure altitude + an offset state) when a source sends them"},
+    {.key = "baro_noise_m", .type = OptionType::kFloat, .default_toml = "0.3",
+     .meaning = "1-sigma of one barometric height update, turbulence included (m)", .min = 0.01, .max = 100.0},
+    {.key = "baro_rate_hz", .type = OptionType::kFloat, .default_toml = "10.0",
+     .meaning = "rate of barometer updates, each the mean of the samples since the last (Hz)", .min = 0.1, .max = 1000.0},
+    {.key = "baro_offset_walk_m_sqrt_s", .type = OptionType::kFloat, .default_toml = "0.02",
+     .meaning = "random walk of the barometric offset from the ellipsoid (the weather) (m/sqrt(s))", .min = 0.0, .max = 10.0},
+    {.key = "baro_wash_coef", .type = OptionType::kFloat, .default_toml = "0.1",
+     .meaning = "rotor-wash static-pressure error as a fraction of the dynamic pressure: de-weights the "
+                "barometer with speed", .min = 0.0, .max = 2.0},
+    {.key = "baro_ground_effect_height_m", .type = OptionType::kFloat, .default_toml = "2.0",
+     .meaning = "below this height above take-off the barometer may read low (ground effect) (m)",
+     .min = 0.0, .max = 100.0},
+    {.key = "baro_ground_effect_m", .type = OptionType::kFloat, .default_toml = "1.5",
+     .meaning = "in ground effect, a barometric height up to this much below the estimate is no news (m)",
+     .min = 0.0, .max = 100.0},
+    {.key = "baro_reset_after_rejections", .type = OptionType::kInteger, .default_toml = "50",
+     .meaning = "consecutive rejected barometer updates after which its offset starts again", .min = 1, .max = 100000},
     {.key = "origin_lat_deg", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "fixed navigation origin latitude (default: the site's, else the first fix)", .min = -90.0, .max = 90.0},
     {.key = "origin_lon_deg", .type = OptionType::kFloat, .default_toml = "",
@@ -154,6 +173,14 @@ insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, In
   r.read("mag_dip_tolerance_deg", p.mag_dip_tolerance_deg);
   r.read("mag_rate_hz", p.mag_rate_hz);
   r.read("declination_deg", p.declination_deg);
+  r.read("baro", p.baro);
+  r.read("baro_noise_m", p.baro_noise_m);
+  r.read("baro_rate_hz", p.baro_rate_hz);
+  r.read("baro_offset_walk_m_sqrt_s", p.baro_offset_walk_m_sqrt_s);
+  r.read("baro_wash_coef", p.baro_wash_coef);
+  r.read("baro_ground_effect_height_m", p.baro_ground_effect_height_m);
+  r.read("baro_ground_effect_m", p.baro_ground_effect_m);
+  r.read("baro_reset_after_rejections", p.baro_reset_after_rejections);
   r.read("origin_lat_deg", p.origin_lat_deg);
   r.read("origin_lon_deg", p.origin_lon_deg);
   r.read("origin_alt_m", p.origin_alt_m);

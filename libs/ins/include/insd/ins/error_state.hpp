@@ -1,11 +1,15 @@
-// The 15-state error model of the INS/GNSS filter: what the errors are, how they grow, and how
-// the filter's corrections are folded back into the nominal solution.
+// The error model of the INS/GNSS filter: what the errors are, how they grow, and how the
+// filter's corrections are folded back into the nominal solution.
 //
-// Error state dx = [dtheta (3), dv (3), dp (3), dbg (3), dba (3)]:
+// Error state dx = [dtheta (3), dv (3), dp (3), dbg (3), dba (3), dbaro (1)]:
 //   - dtheta: attitude error as a small rotation in NED, R_true = Exp(dtheta) * R_est;
 //   - dv: velocity error in NED (m/s), v_true = v_est + dv;
 //   - dp: position error as a NED offset (m) from the estimated point;
-//   - dbg, dba: gyro and accelerometer bias errors, b_true = b_est + db.
+//   - dbg, dba: gyro and accelerometer bias errors, b_true = b_est + db;
+//   - dbaro: the barometric height's offset from the ellipsoidal height (m, baro_updates.hpp), a
+//     random walk (the weather). Until a barometer is seen its row and column of P stay zero, so
+//     the 15 states above compute exactly what they would alone.
+// States beyond the first 15 are appended, each with its named index; kStates is their count.
 // The sensors read w_m = w + bg + noise and f_m = f + ba + noise (body frame).
 #pragma once
 
@@ -20,7 +24,8 @@ inline constexpr int kVel = 3;
 inline constexpr int kPos = 6;
 inline constexpr int kGyroBias = 9;
 inline constexpr int kAccelBias = 12;
-inline constexpr int kStates = 15;
+inline constexpr int kBaroOffset = 15;
+inline constexpr int kStates = 16;
 
 using StateVec = Eigen::Matrix<double, kStates, 1>;
 using StateMat = Eigen::Matrix<double, kStates, kStates>;
@@ -29,6 +34,7 @@ struct FullState {
   NavSolution nav;
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d::Zero();
+  double baro_offset_m = 0.0;  // barometric height - ellipsoidal height
 };
 
 // Propagates the nominal state over dt with raw sensor readings (biases removed inside).

@@ -26,6 +26,7 @@ class InsEstimator final : public insd::Estimator {
   void on_imu(const insd::ImuSample& sample) override;
   void on_mag(const insd::MagSample& sample) override;
   void on_gnss(const insd::GnssFix& fix) override;
+  void on_baro(const insd::BaroSample& sample) override;
   void output(insd::NavState& out) const override;
   void reinitialise(const insd::NavState& from) override;
 

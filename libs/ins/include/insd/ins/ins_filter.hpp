@@ -43,6 +43,9 @@ class InsFilter {
   bool on_mag(std::int64_t t_ns, const Eigen::Vector3d& mag_uT);
   // One GNSS fix. False when it has no usable position (and was ignored).
   bool on_gnss(const GnssInput& fix);
+  // One barometer sample: static pressure (Pa) and the sensor's temperature (degC, NaN if
+  // unknown). False when it cannot be used (not finite, not positive).
+  bool on_baro(std::int64_t t_ns, double pressure_pa, double temperature_c);
   // Start again from another estimator's estimate (failover), keeping the IMU's timing.
   void reinitialise(const InsHandover& from);
 
@@ -62,6 +65,9 @@ class InsFilter {
   }
   // No accepted fix for longer than gnss_timeout_s.
   bool dead_reckoning() const;
+  // Height above the take-off point (m, up) in the barometer's frame and its variance; false
+  // without a barometer (or before its offset has started).
+  bool height_above_takeoff(double& h_m, double& var_m2) const;
 
   const InsState& state() const { return state_; }
   const InsParams& params() const { return params_; }
@@ -101,6 +107,9 @@ class InsFilter {
   void apply_gnss_verdicts(const GnssInput& fix, bool has_vel, const Eigen::Vector2d& v_ne,
                            bool position_accepted, bool velocity_accepted);
   void check_numerics();
+  // Starts the offset state from a barometric height now (the first start also sets the
+  // height above take-off's zero).
+  void start_baro_offset(double h_now_m, double var_m2);
 
   // Configured: survives a reset.
   InsParams params_{};
@@ -108,6 +117,22 @@ class InsFilter {
   ProcessNoise q_{};
   double declination_rad_ = 0.0;
   RestDetector::Thresholds rest_thresholds_{};
+
+  // The height above take-off's frame: its zero and the day's temperature offset, both from the
+  // barometer (pressure altitudes), so they survive a reset: after a failover the height above
+  // take-off carries on in the same frame.
+  struct TakeoffFrame {
+    bool zero_set = false;
+    double zero_m = 0.0;       // barometric height of the take-off point
+    double zero_var_m2 = 0.0;
+    std::int64_t t_zero_ns = 0;
+    double zero_sum_m = 0.0;  // at rest before the first take-off, the zero is the readings' mean
+    int zero_blocks = 0;
+    bool flown = false;       // not at rest since the zero was set
+    bool temperature_set = false;
+    double temperature_offset_k = 0.0;
+  };
+  TakeoffFrame takeoff_{};
 
   InsState state_{};
 };

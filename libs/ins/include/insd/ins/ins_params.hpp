@@ -66,6 +66,24 @@ struct InsParams {
   double mag_dip_tolerance_deg = 5.0;
   double mag_rate_hz = 10.0;
   double declination_deg = kUnset;  // NaN: from the site
+  // Barometer (baro_updates.hpp): fused when a source sends BaroSample records. MS5611/BMP388
+  // class: ~1.5 Pa (0.13 m) per sample; the averaged update's sigma covers turbulence and the
+  // airframe's pressure field at low speed; the weather moves the offset ~1 hPa/h (8 m/h) at
+  // most, as a random walk 0.02 m/sqrt(s) (1.2 m in an hour; GNSS re-ties it meanwhile).
+  bool baro = true;
+  double baro_noise_m = 0.3;
+  double baro_rate_hz = 10.0;
+  double baro_offset_walk_m_sqrt_s = 0.02;
+  // Rotor wash: a static-pressure error up to this fraction of the dynamic pressure (PX4's
+  // EKF2_PCOEF_*: |coef| <= ~0.1); the update is de-weighted by it at the estimated speed.
+  double baro_wash_coef = 0.1;
+  // Ground effect: below baro_ground_effect_height_m above take-off the rotor wash trapped under
+  // the vehicle raises the static pressure, and the height reads low by up to
+  // baro_ground_effect_m: a reading up to that much low is taken as no news there (a dead zone).
+  // At rest the barometer is not fused (the zero-velocity updates hold the height).
+  double baro_ground_effect_height_m = 2.0;
+  double baro_ground_effect_m = 1.5;
+  int baro_reset_after_rejections = 50;
   // Fixed navigation origin (NaN: the site's, else the first fix).
   double origin_lat_deg = kUnset;
   double origin_lon_deg = kUnset;

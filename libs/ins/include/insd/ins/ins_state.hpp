@@ -9,6 +9,7 @@
 
 #include <Eigen/Core>
 
+#include "insd/ins/baro_updates.hpp"
 #include "insd/ins/error_state_filter.hpp"
 #include "insd/ins/gnss_rejection_policy.hpp"
 #include "insd/ins/in_motion_alignment.hpp"
@@ -55,6 +56,15 @@ struct InsState {
   std::int64_t t_gnss_speed_ns = 0;
   GnssRejectionPolicy gnss_rejections{};
   bool gnss_rejected = false;
+
+  // Barometer: the samples since the last update, and the offset state's life.
+  BaroBlock baro_block{};
+  std::int64_t t_baro_update_ns = 0;
+  bool baro_offset_known = false;  // kBaroOffset started (its row of P is zero until then)
+  bool baro_on_ground = false;     // the last block was not fused: at rest or in ground effect
+  bool baro_rejected = false;
+  int baro_rejections = 0;         // in a row
+  float baro_ratio = std::numeric_limits<float>::quiet_NaN();
 
   std::int64_t t_rest_update_ns = 0;
   std::int64_t t_nhc_ns = 0;
