@@ -26,8 +26,20 @@ string(FIND "${text}" "\n[origin]" at)
 if(at LESS 0)
   message(FATAL_ERROR "${OUT}/dataset.toml has no [origin] table")
 endif()
+# The simulator's UTC is start_utc at its own t = 0, which a lockstep run stamps as data set time
+# 1 s (SimSource::kLockstepBase_ns), while gnss_time_utc_start is the UTC of data set time 0: one
+# second earlier. Flight configs give start_utc with a seconds field of at least 1 so the
+# subtraction needs no carry.
 file(STRINGS "${CONFIG}" utc REGEX "^start_utc *=")
 string(REGEX REPLACE "^start_utc *= *\"([^\"]*)\".*" "\\1" utc "${utc}")
+if(NOT utc MATCHES "^(.*T[0-9][0-9]:[0-9][0-9]:)([0-9][0-9])Z$" OR CMAKE_MATCH_2 LESS 1)
+  message(FATAL_ERROR "${CONFIG}: start_utc \"${utc}\" must be YYYY-MM-DDTHH:MM:SSZ with SS >= 01")
+endif()
+math(EXPR seconds "${CMAKE_MATCH_2} - 1")
+if(seconds LESS 10)
+  set(seconds "0${seconds}")
+endif()
+set(utc "${CMAKE_MATCH_1}${seconds}Z")
 string(SUBSTRING "${text}" 0 ${at} head)
 string(SUBSTRING "${text}" ${at} -1 tail)
 file(WRITE "${OUT}/dataset.toml"
