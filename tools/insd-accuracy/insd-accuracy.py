@@ -338,6 +338,21 @@ def main():
         if "published" in r:
             line += f"  {fmt(r['published']['vqf_total'], 9)}"
         print(line)
+    # Navigation rows beside the raw GPS they were given: the bar a navigator has to beat.
+    nav = [r for r in rows if r["group"] == "nav" and "error" not in r and r.get("gnss_horizontal_rmse_m") is not None]
+    if nav:
+        print()
+        print(f"{'navigation vs its raw GPS':<46} {'estimator':<14} {'GPS h':>7} {'GPS v':>7} {'horiz':>7} "
+              f"{'vert':>7} {'h.a.t.':>7} {'gap end':>7}")
+        print(f"{'':<46} {'':<14} {'m':>7} {'m':>7} {'m':>7} {'m':>7} {'m':>7} {'m':>7}")
+        for r in nav:
+            g = r.get
+            print(f"{r['dataset']:<46} {r['estimator']:<14} " +
+                  " ".join(fmt(g(k)) for k in ("gnss_horizontal_rmse_m", "gnss_vertical_rmse_m", "horizontal_rmse_m",
+                                               "vertical_rmse_m", "height_above_takeoff_rmse_m",
+                                               "gnss_gap_end_max_m")))
+        print("(GPS h/v: the receiver's own RMSE over its fixes; h.a.t.: height above take-off RMSE; "
+              "gap end: the largest horizontal error at the end of a GNSS gap; n/a: not published or no gap)")
     if means:
         print()
         print(f"BROAD mean over trials{'':<24} {'':<14} {'total':>7} {'head':>7} {'incl':>7}")
