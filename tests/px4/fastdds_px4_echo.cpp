@@ -98,6 +98,13 @@ class Printer final : public DataReaderListener {
 
 }  // namespace
 
+// Under AddressSanitizer (make test-asan): Debian's libfastrtps 2.9 deletes its
+// StatisticsReaderImpl (64 bytes) through RTPSReader's sized delete (56 bytes) when a reader is
+// deleted, a new-delete size mismatch inside Fast DDS, not in this program. Only that check is off,
+// only in this helper (Fast DDS stands for PX4's agent here, as uninstrumented as Cyclone).
+extern "C" const char* __asan_default_options();
+extern "C" const char* __asan_default_options() { return "new_delete_type_mismatch=0"; }
+
 int main(int argc, char** argv) {
   int domain = 0;
   std::string ns;
