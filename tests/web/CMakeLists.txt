@@ -4,7 +4,12 @@
 # aarch64 build's tests run under qemu, these need the host's node and browser (CI runs them in
 # make test). deploy/install-deps.sh test installs node, npm and chromium; under CI a missing one
 # fails configure rather than dropping the tests.
-if(INSD_CONCURRENCY_ONLY OR CMAKE_CROSSCOMPILING)
+if(INSD_CONCURRENCY_ONLY)
+  return()
+endif()
+# make bench: CPU and latency per client at 100 Hz (in-process server, raw WebSocket clients).
+insd_add_bench(bench_web SOURCES web_bench.cpp LIBS insd_web_core)
+if(CMAKE_CROSSCOMPILING)
   return()
 endif()
 find_program(INSD_NODE node)

@@ -1,5 +1,6 @@
 #include "insd/web/ws_server.hpp"
 
+#include <pthread.h>
 #include <spdlog/spdlog.h>
 
 #include <array>
@@ -505,7 +506,10 @@ Status WsServer::start(const ServerOptions& options) {
 
   m.do_accept();
   m.work.emplace(net::make_work_guard(m.ioc));
-  m.thread = std::thread([&m] { m.ioc.run(); });
+  m.thread = std::thread([&m] {
+    pthread_setname_np(pthread_self(), "web-io");  // top/ps -L name it; bench_web reads its CPU time
+    m.ioc.run();
+  });
   return Status::ok();
 }
 
