@@ -5,6 +5,7 @@
 set -euo pipefail
 
 host_pkgs=(crossbuild-essential-arm64 qemu-user cmake pkg-config libeigen3-dev cyclonedds-dev
+           libboost-dev nlohmann-json3-dev  # header-only (the web sink): the host's headers serve the arm64 build
            cyclonedds-tools dpkg-dev file)
 arm64_pkgs=(libtomlplusplus-dev:arm64 libspdlog-dev:arm64 libfmt-dev:arm64 cyclonedds-dev:arm64
             libgtest-dev:arm64 libgmock-dev:arm64 libbenchmark-dev:arm64 libsystemd-dev:arm64)
