@@ -40,7 +40,7 @@ add_custom_command(OUTPUT ${node_dir}/node_modules/.package-lock.json
   COMMENT "tests/web: npm ci (@foxglove/ws-protocol, ws)")
 add_custom_target(web_test_node ALL DEPENDS ${copies} ${node_dir}/node_modules/.package-lock.json)
 
-insd_add_test(test_web_channels SOURCES channels_test.cpp LIBS insd_web_core TIMEOUT 60)
+insd_add_test(test_web_channels SOURCES channels_test.cpp server_test.cpp LIBS insd_web_core TIMEOUT 60)
 
 insd_add_test(test_web SOURCES web_test.cpp TIMEOUT 180)
 target_compile_definitions(test_web PRIVATE INSD_NODE="${INSD_NODE}" INSD_CHROMIUM="${INSD_CHROMIUM}"

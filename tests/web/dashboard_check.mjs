@@ -18,7 +18,7 @@ function launchChromium() {
   const profile = fs.mkdtempSync(path.join(os.tmpdir(), "insd-chromium-"));
   const args = ["--headless", "--disable-gpu", "--no-first-run", "--no-default-browser-check", "--remote-debugging-port=0",
     // A page the test opens is not a hidden tab: no timer throttling (the view must redraw >= 10 Hz).
-    "--disable-background-timer-throttling", "--disable-renderer-backgrounding", "--disable-backgrounding-occluded-windows",
+    "--disable-dev-shm-usage", "--disable-background-timer-throttling", "--disable-renderer-backgrounding", "--disable-backgrounding-occluded-windows",
     `--user-data-dir=${profile}`, "--window-size=1400,1700", "about:blank"];
   if (process.getuid && process.getuid() === 0) args.unshift("--no-sandbox");  // as root (CI): Chromium refuses its sandbox
   const bin = process.env.CHROMIUM ?? "chromium";

@@ -82,6 +82,7 @@ class LiveInsd {
       kill(pid_, SIGTERM);
       wait();
     }
+    if (!::testing::Test::HasFailure()) std::filesystem::remove_all(dir_);  // kept to look at when it failed
   }
   int wait() {
     int status = 0;

@@ -61,8 +61,10 @@ std::uint32_t WebSink::wanted_kinds() const {
 Status WebSink::start() {
   if (Status s = load_files(www_dir_, options_.files); !s) return s;
   if (Status s = server_.start(options_); !s) return Status::error("web: " + s.message());
-  spdlog::info("web: dashboard at http://{}:{}/ (Foxglove: ws://{}:{})", server_.bound_address(),
-               server_.bound_port(), server_.bound_address(), server_.bound_port());
+  const std::string a = server_.bound_address();
+  const std::string host = a.find(':') == std::string::npos ? a : "[" + a + "]";  // IPv6 in a URL
+  spdlog::info("web: dashboard at http://{}:{}/ (Foxglove: ws://{}:{})", host, server_.bound_port(), host,
+               server_.bound_port());
   return Status::ok();
 }
 
