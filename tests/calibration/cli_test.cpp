@@ -15,6 +15,7 @@
 #include <toml++/toml.h>
 
 #include "insd/config/service_config.hpp"
+#include "../e2e/run_process.hpp"
 
 namespace {
 
@@ -169,6 +170,30 @@ TEST_F(InsdCalibrate, TheDefaultConfigsCalibrationIsWhatTheSimulatedDanceGives) 
     fb << *b;
     EXPECT_EQ(fa.str(), fb.str()) << key << ": config/default.toml is not what the dance gives";
   }
+}
+
+TEST_F(InsdCalibrate, CtrlCEndsALiveRecordingAndTheFitGoesOn) {
+  // The dance at 8 times real time (16 s), interrupted after 3 s: the tool ends the recording on
+  // SIGINT and fits (or refuses, saying why) what it has; the signal does not kill it.
+  std::ifstream in(env("INSD_SOURCE_DIR") + "/tools/insd-calibrate/sim-calibration-dance.toml");
+  std::ostringstream text;
+  text << in.rdbuf();
+  std::string config = text.str();
+  const std::string max_speed = "speed = \"max\"";
+  const std::size_t at = config.find(max_speed);
+  ASSERT_NE(at, std::string::npos);
+  config.replace(at, max_speed.size(), "speed = 8.0");
+  const fs::path path = dir_ / "dance-8x.toml";
+  std::ofstream(path) << config;
+
+  const double scale = insd::test::time_scale();
+  const insd::test::ProcessResult r = insd::test::run_process(
+      {env("INSD_BIN_DIR") + "/insd-calibrate", "mag", "--config", path.string(), "--duration", "128",
+       "--field-uT", "29.49"},
+      3.0 * scale);
+  EXPECT_TRUE(r.exit_code == 0 || r.exit_code == 1) << "exit " << r.exit_code << "\n" << r.output;
+  EXPECT_EQ(r.output.find("the source stopped with an error"), std::string::npos) << r.output;
+  EXPECT_LT(r.seconds_after_signal, 5.0 * scale) << "the recording did not end at the signal";
 }
 
 }  // namespace

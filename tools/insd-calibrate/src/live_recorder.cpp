@@ -1,5 +1,8 @@
 #include "insd/calibrate/live_recorder.hpp"
 
+#include <csignal>
+#include <ctime>
+
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
@@ -62,9 +65,29 @@ bool record_live(const LiveOptions& options, Recording& out, std::string& error)
   cfg.estimator = {};  // primary "" = no estimator
   cfg.runtime.lock_memory = false;
 
+  // Ctrl-C (or SIGTERM) ends the recording, and the fit goes on with what was recorded. The
+  // Service takes no signals (it is a library class): this tool blocks them before its threads
+  // start, so they inherit the mask, and takes them on this thread between the service's ticks.
+  sigset_t stop_signals;
+  sigemptyset(&stop_signals);
+  sigaddset(&stop_signals, SIGINT);
+  sigaddset(&stop_signals, SIGTERM);
+  sigset_t previous_mask;
+  pthread_sigmask(SIG_BLOCK, &stop_signals, &previous_mask);
+  struct RestoreMask {
+    const sigset_t& mask;
+    ~RestoreMask() { pthread_sigmask(SIG_SETMASK, &mask, nullptr); }
+  } restore_mask{previous_mask};
+
   std::mutex mutex;
   core::Service service(std::move(cfg), loader);
   service.add_sink("insd-calibrate", std::make_unique<RecordingSink>(out, mutex), 1u << 16);
+  core::ServiceHooks hooks;
+  hooks.wait = [&service, &stop_signals](std::int64_t max_ns) {
+    const timespec wait{static_cast<time_t>(max_ns / 1'000'000'000), static_cast<long>(max_ns % 1'000'000'000)};
+    if (sigtimedwait(&stop_signals, nullptr, &wait) > 0) service.request_stop();
+  };
+  service.set_hooks(std::move(hooks));
   if (Status st = service.build(); !st) {
     error = st.message();
     return false;
