@@ -1,0 +1,26 @@
+# MAVLink encoder and sink tests. The frames are checked by an independent decoder, node-mavlink
+# from npm (pinned by package-lock.json), installed with `npm ci` into this build folder.
+if(INSD_CONCURRENCY_ONLY)
+  return()
+endif()
+find_program(INSD_NPM npm REQUIRED)
+find_program(INSD_NODE node REQUIRED)
+set(npm_dir ${CMAKE_CURRENT_BINARY_DIR}/npm)
+file(MAKE_DIRECTORY ${npm_dir})
+add_custom_command(
+  OUTPUT ${npm_dir}/node_modules/.package-lock.json
+  COMMAND ${CMAKE_COMMAND} -E copy ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json ${npm_dir}
+  COMMAND ${INSD_NPM} ci --ignore-scripts --no-audit --no-fund --loglevel=error
+  WORKING_DIRECTORY ${npm_dir}
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/package.json ${CMAKE_CURRENT_SOURCE_DIR}/package-lock.json
+  COMMENT "npm ci: node-mavlink for tests/mavlink")
+add_custom_target(mavlink_npm DEPENDS ${npm_dir}/node_modules/.package-lock.json)
+
+insd_add_test(test_mavlink SOURCES encoder_test.cpp sink_test.cpp node_decoder.cpp
+              LIBS insd_mavlink insd_mavlink_sink insd_navmath TIMEOUT 120)
+if(TARGET test_mavlink)
+  target_compile_definitions(test_mavlink PRIVATE INSD_NODE="${INSD_NODE}"
+                             INSD_MAVLINK_NODE_MODULES="${npm_dir}/node_modules"
+                             INSD_MAVLINK_DECODER="${CMAKE_CURRENT_SOURCE_DIR}/decode.js")
+  add_dependencies(test_mavlink mavlink_npm)
+endif()

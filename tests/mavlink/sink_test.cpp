@@ -1,0 +1,180 @@
+// The mavlink sink end to end on this host: over UDP on the loopback and over a serial link
+// through a pseudo-terminal, decoded by node-mavlink; and a link that is missing or closed is
+// reported once per outage and reopened with back-off while the sink keeps consuming.
+#include <fcntl.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <cstdlib>
+#include <filesystem>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+
+#include "insd/mavlink_sink/mavlink_sink.hpp"
+#include "nav_fixture.hpp"
+#include "node_decoder.hpp"
+
+namespace insd::mavlink_test {
+namespace {
+
+using mavlink_sink::MavlinkSink;
+
+Status configure(MavlinkSink& sink, const std::string& text) {
+  const toml::table options = toml::parse(text);
+  return sink.configure(PluginConfig{options, "sink[0] mavlink", "", SiteInfo{}});
+}
+
+// One second of a 100 Hz estimator (data time from t0_ns), yawing 90 deg, rolled 30 deg,
+// climbing; the first record is still initialising.
+void feed_one_second(MavlinkSink& sink, std::int64_t t0_ns) {
+  for (int i = 0; i < 100; ++i) {
+    OutputRecord r;
+    r.kind = RecordKind::kNav;
+    r.nav = valid_nav(t0_ns + i * 10'000'000LL, 30.0, 0.0, 90.0, {0.0, 4.0, -2.0}, {1.0 * i, 2.0, -3.0});
+    if (i == 0 && t0_ns == 0) r.nav.health = kHealthInitialising;
+    sink.consume(r);
+  }
+}
+
+std::vector<std::uint8_t> drain(int fd) {
+  std::vector<std::uint8_t> all;
+  std::uint8_t buf[4096];
+  for (;;) {
+    const ssize_t n = read(fd, buf, sizeof(buf));
+    if (n <= 0) break;
+    all.insert(all.end(), buf, buf + n);
+  }
+  return all;
+}
+
+struct Pty {
+  int master = -1;
+  std::string slave;
+  Pty() {
+    master = posix_openpt(O_RDWR | O_NOCTTY);
+    EXPECT_GE(master, 0);
+    EXPECT_EQ(grantpt(master), 0);
+    EXPECT_EQ(unlockpt(master), 0);
+    slave = ptsname(master);
+    fcntl(master, F_SETFL, fcntl(master, F_GETFL) | O_NONBLOCK);
+  }
+  ~Pty() { close_master(); }
+  void close_master() {
+    if (master >= 0) ::close(master);
+    master = -1;
+  }
+};
+
+void check_stream(const DecodeResult& r, std::size_t odometry_expected) {
+  EXPECT_EQ(r.summary.number("crc_errors"), 0);
+  EXPECT_EQ(r.summary.number("invalid"), 0);
+  const auto odometry = r.named("ODOMETRY");
+  EXPECT_EQ(odometry.size(), odometry_expected);
+  EXPECT_GE(r.named("HEARTBEAT").size(), 1u);
+  for (const Decoded& d : odometry) {
+    EXPECT_EQ(d.number("frame_id"), 20);
+    EXPECT_EQ(d.number("child_frame_id"), 12);
+    EXPECT_EQ(d.number("compid"), 197);
+    EXPECT_EQ(d.number("reset_counter"), 7);
+    EXPECT_NEAR(d.number("vx"), 4.0, 1e-5);
+  }
+  // Sequence numbers run on without a gap across both messages.
+  for (std::size_t i = 1; i < r.packets.size(); ++i)
+    EXPECT_EQ(static_cast<int>(r.packets[i].number("seq")), (static_cast<int>(r.packets[i - 1].number("seq")) + 1) % 256);
+}
+
+TEST(MavlinkSink, UdpOnLoopbackAt30Hz) {
+  const int rx = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+  ASSERT_GE(rx, 0);
+  sockaddr_in addr{};
+  addr.sin_family = AF_INET;
+  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+  ASSERT_EQ(bind(rx, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+  socklen_t len = sizeof(addr);
+  ASSERT_EQ(getsockname(rx, reinterpret_cast<sockaddr*>(&addr), &len), 0);
+
+  MavlinkSink sink;
+  ASSERT_TRUE(configure(sink, "transport = \"udp\"\nhost = \"127.0.0.1\"\nport = " + std::to_string(ntohs(addr.sin_port)) +
+                                  "\nrate_hz = 30.0\n"));
+  ASSERT_TRUE(sink.start());
+  feed_one_second(sink, 0);
+  sink.flush();
+  std::vector<std::uint8_t> bytes;
+  std::uint8_t datagram[512];
+  for (ssize_t n; (n = recv(rx, datagram, sizeof(datagram), 0)) > 0;) bytes.insert(bytes.end(), datagram, datagram + n);
+  const DecodeResult r = decode_with_node(bytes);
+  check_stream(r, 30);  // 100 estimates over 0.99 s at 30 Hz (the initialising one not sent)
+  const auto odometry = r.named("ODOMETRY");
+  ASSERT_FALSE(odometry.empty());
+  EXPECT_EQ(odometry.front().number("time_usec"), 10'000);  // the first valid estimate, t = 10 ms
+  EXPECT_EQ(odometry.back().number("x"), 98.0);
+  EXPECT_EQ(sink.counters().outages, 0u);
+  sink.stop();
+  close(rx);
+}
+
+TEST(MavlinkSink, SerialThroughAPty) {
+  Pty pty;
+  MavlinkSink sink;
+  ASSERT_TRUE(configure(sink, "transport = \"serial\"\ndevice = \"" + pty.slave + "\"\nbaud = 115200\nrate_hz = 10.0\n"));
+  ASSERT_TRUE(sink.start());
+  feed_one_second(sink, 0);
+  const DecodeResult r = decode_with_node(drain(pty.master));
+  check_stream(r, 10);
+  EXPECT_EQ(sink.counters().frames_sent, sink.odometry_sent() + sink.heartbeats_sent());
+  sink.stop();
+}
+
+TEST(MavlinkSink, MissingOrClosedLinkReportedOnceAndRetried) {
+  const std::filesystem::path dir = std::filesystem::temp_directory_path() / ("insd_mavlink_" + std::to_string(getpid()));
+  std::filesystem::create_directories(dir);
+  const std::filesystem::path device = dir / "ttyFC";  // not there yet: the flight controller is unplugged
+  MavlinkSink sink;
+  ASSERT_TRUE(configure(sink, "transport = \"serial\"\ndevice = \"" + device.string() +
+                                  "\"\nrate_hz = 50.0\nretry_min_s = 0.05\nretry_max_s = 0.1\n"));
+  ASSERT_TRUE(sink.start());
+  feed_one_second(sink, 0);
+  EXPECT_EQ(sink.counters().outages, 1u);   // reported once, not per frame
+  EXPECT_EQ(sink.counters().frames_sent, 0u);
+  EXPECT_GT(sink.counters().frames_dropped_down, 40u);
+  EXPECT_LT(sink.counters().open_attempts, 10u);  // backed off, not retried on every frame
+
+  // Plugged in: the next attempt after the back-off opens it.
+  auto pty = std::make_unique<Pty>();
+  std::filesystem::create_symlink(pty->slave, device);
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  feed_one_second(sink, 1'000'000'000);
+  EXPECT_EQ(sink.counters().recoveries, 1u);
+  const DecodeResult up = decode_with_node(drain(pty->master));
+  EXPECT_EQ(up.summary.number("crc_errors"), 0);
+  EXPECT_GE(up.named("ODOMETRY").size(), 49u);
+
+  // Pulled out: writes fail (EIO), reported once more, and it comes back on a new port.
+  pty->close_master();
+  feed_one_second(sink, 2'000'000'000);
+  EXPECT_EQ(sink.counters().outages, 2u);
+  auto pty2 = std::make_unique<Pty>();
+  std::filesystem::remove(device);
+  std::filesystem::create_symlink(pty2->slave, device);
+  std::this_thread::sleep_for(std::chrono::milliseconds(150));
+  feed_one_second(sink, 3'000'000'000);
+  EXPECT_EQ(sink.counters().recoveries, 2u);
+  EXPECT_GE(decode_with_node(drain(pty2->master)).named("ODOMETRY").size(), 49u);
+  sink.stop();
+  std::filesystem::remove_all(dir);
+}
+
+TEST(MavlinkSink, SerialNeedsADeviceAndATermiosBaud) {
+  MavlinkSink sink;
+  EXPECT_FALSE(configure(sink, "transport = \"serial\"\n"));
+  EXPECT_FALSE(configure(sink, "transport = \"serial\"\ndevice = \"/dev/null\"\nbaud = 12345\n"));
+}
+
+}  // namespace
+}  // namespace insd::mavlink_test
