@@ -165,7 +165,7 @@ TEST(NodeMavlink, OdometryFramesAndValues) {
   EXPECT_EQ(d.number("quality"), 100);
 }
 
-TEST(NodeMavlink, UnknownPartsAreNaNFirstAndLowerTheQuality) {
+TEST(NodeMavlink, UnknownPartsAreNaNFirstAndMarkedFailed) {
   NavState nav = valid_nav(2'000'000, 0.0, 0.0, 0.0, {1.0, 0.0, 0.0}, {0.0, 0.0, 0.0});
   nav.validity = kNavAttitudeValid | kNavHeadingValid;  // no GNSS yet: no position, no velocity
   nav.p_ned_m = kNaN3;
@@ -179,7 +179,7 @@ TEST(NodeMavlink, UnknownPartsAreNaNFirstAndLowerTheQuality) {
   EXPECT_TRUE(std::isnan(d.number("pose_covariance[0]")));
   EXPECT_TRUE(std::isnan(d.number("velocity_covariance[0]")));
   EXPECT_EQ(d.number("q[0]"), 1.0);  // the attitude is still sent
-  EXPECT_EQ(d.number("quality"), 10);
+  EXPECT_EQ(d.number("quality"), -1);  // "failed": ArduPilot (VISO_QUAL_MIN >= 0) does not fuse it
 }
 
 TEST(Quality, FromHealthAndValidity) {
@@ -191,6 +191,11 @@ TEST(Quality, FromHealthAndValidity) {
   nav.active = 1;
   EXPECT_EQ(mavlink_sink::quality_percent(nav), 50);
   nav.active = 0;
+  nav.validity = kNavAttitudeValid | kNavVelocityValid | kNavPositionValid;  // heading free-running
+  EXPECT_EQ(mavlink_sink::quality_percent(nav), 20);
+  nav.validity |= kNavHeadingValid;
+  nav.health = kHealthGnssRejected | kHealthMagDisturbed;
+  EXPECT_EQ(mavlink_sink::quality_percent(nav), 70);
   nav.health = kHealthNumericalFault;
   EXPECT_EQ(mavlink_sink::quality_percent(nav), -1);
   EXPECT_EQ(mavlink_sink::system_status(nav), kMavStateCritical);

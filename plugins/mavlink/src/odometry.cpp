@@ -27,6 +27,9 @@ bool publishable(const NavState& nav) {
 
 std::int8_t quality_percent(const NavState& nav) {
   if (!publishable(nav) || (nav.health & kHealthNumericalFault) != 0) return -1;
+  // ArduPilot fuses x, y, z and q as one pose once quality >= VISO_QUAL_MIN (default 0): a message
+  // without a position (NaN) must say "failed", or EKF3 would take the NaN.
+  if ((nav.validity & (kNavPositionValid | kNavVelocityValid)) != (kNavPositionValid | kNavVelocityValid)) return -1;
   int q = 100;
   if ((nav.health & kHealthGnssRejected) != 0) q -= 20;
   if ((nav.health & (kHealthMagRejected | kHealthMagDisturbed)) != 0) q -= 10;
@@ -35,8 +38,6 @@ std::int8_t quality_percent(const NavState& nav) {
   if (nav.active != 0) q = std::min(q, 50);  // the fallback estimator: no position fusion of its own quality
   if ((nav.health & kHealthDeadReckoning) != 0) q = std::min(q, 30);
   if ((nav.validity & kNavHeadingValid) == 0) q = std::min(q, 20);
-  if ((nav.validity & (kNavPositionValid | kNavVelocityValid)) != (kNavPositionValid | kNavVelocityValid))
-    q = std::min(q, 10);
   return static_cast<std::int8_t>(std::clamp(q, 1, 100));
 }
 

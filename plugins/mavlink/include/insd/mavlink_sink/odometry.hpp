@@ -30,8 +30,10 @@ using HeartbeatPayload = mavlink::Payload<mavlink::kHeartbeat>;
 // Indices of the diagonal of a 6x6 row-major upper triangle (21 elements).
 inline constexpr int kCovDiagonal[6] = {0, 6, 11, 15, 18, 20};
 
-// -1 when the estimate must not be used (not aligned, attitude invalid, numerical fault), else
-// 1..100 falling with what the health flags say is missing or rejected.
+// -1 when the estimate must not be used (not aligned, attitude invalid, numerical fault, no
+// position or velocity yet), else 1..100 falling with what the health flags say is missing or
+// rejected: 30 at most while dead reckoning, 50 on the fallback, 20 without a referenced heading.
+// ArduPilot's AP_VisualOdom fuses a message only when quality >= VISO_QUAL_MIN.
 std::int8_t quality_percent(const NavState& nav);
 
 // The MAV_STATE insd reports in its HEARTBEAT for this estimate (STANDBY while initialising).
