@@ -6,6 +6,7 @@ insd_add_library(insd_ins
     src/observations.cpp
     src/gnss_updates.cpp
     src/baro_updates.cpp
+    src/drag_fusion.cpp
     src/alignment.cpp
     src/in_motion_alignment.cpp
     src/rest_detector.cpp

@@ -60,6 +60,8 @@ void inject(FullState& x, const StateVec& dx) {
   x.gyro_bias_rad_s += dx.segment<3>(kGyroBias);
   x.accel_bias_m_s2 += dx.segment<3>(kAccelBias);
   x.baro_offset_m += dx(kBaroOffset);
+  x.wind_ne_m_s += dx.segment<2>(kWind);
+  x.drag_coeff_1_s += dx(kDragCoeff);
 }
 
 StateVec error_between(const FullState& est, const FullState& truth) {
@@ -71,6 +73,8 @@ StateVec error_between(const FullState& est, const FullState& truth) {
   dx.segment<3>(kGyroBias) = truth.gyro_bias_rad_s - est.gyro_bias_rad_s;
   dx.segment<3>(kAccelBias) = truth.accel_bias_m_s2 - est.accel_bias_m_s2;
   dx(kBaroOffset) = truth.baro_offset_m - est.baro_offset_m;
+  dx.segment<2>(kWind) = truth.wind_ne_m_s - est.wind_ne_m_s;
+  dx(kDragCoeff) = truth.drag_coeff_1_s - est.drag_coeff_1_s;
   return dx;
 }
 

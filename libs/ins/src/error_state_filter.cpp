@@ -23,6 +23,11 @@ void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
   const double qv = q.accel_m_s2_sqrt_hz * q.accel_m_s2_sqrt_hz * dt_s;
   const double qbg = q.gyro_bias_rad_s2_sqrt_hz * q.gyro_bias_rad_s2_sqrt_hz * dt_s;
   const double qba = q.accel_bias_m_s3_sqrt_hz * q.accel_bias_m_s3_sqrt_hz * dt_s;
+  const double qw = q.wind_m_s2_sqrt_hz * q.wind_m_s2_sqrt_hz * dt_s;
+  const double qk = q.drag_coeff_1_s2_sqrt_hz * q.drag_coeff_1_s2_sqrt_hz * dt_s;
+  p(kWind, kWind) += qw;
+  p(kWind + 1, kWind + 1) += qw;
+  p(kDragCoeff, kDragCoeff) += qk;
   for (int i = 0; i < 3; ++i) {
     p(kAtt + i, kAtt + i) += qa;
     p(kVel + i, kVel + i) += qv;

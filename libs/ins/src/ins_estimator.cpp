@@ -163,6 +163,11 @@ void InsEstimator::output(insd::NavState& out) const {
   } else {
     out.height_above_takeoff_m = out.height_above_takeoff_var_m2 = kNaN;
   }
+  if (filter_.params().drag && st.aligned) {
+    out.wind_ned_m_s = {x.wind_ne_m_s.x(), x.wind_ne_m_s.y(), 0.0};
+  } else {
+    out.wind_ned_m_s = kNaN3;
+  }
   if (st.origin_set) {
     out.origin_lat_deg = navmath::rad_to_deg(st.origin.lat_rad);
     out.origin_lon_deg = navmath::rad_to_deg(st.origin.lon_rad);

@@ -5,6 +5,7 @@
 
 #include "insd/ins/alignment.hpp"
 #include "insd/ins/baro_updates.hpp"
+#include "insd/ins/drag_fusion.hpp"
 #include "insd/ins/gnss_updates.hpp"
 #include "insd/ins/in_motion_alignment.hpp"
 #include "insd/ins/observations.hpp"
@@ -24,6 +25,9 @@ namespace {
 constexpr double kNsToS = 1e-9;
 constexpr double kMaxImuGap_s = 0.5;      // a longer gap is a restart of the stream, not a step
 constexpr double kKnownRecentGnss_s = 1.5;
+constexpr double kMinDragCoeff_1_s = 0.01;
+constexpr double kLearnDragSpeed_m_s = 2.0;  // over ground: k is learnt in motion only
+constexpr double kDragGateScale = 10.0;      // drag_fusion.hpp: the outage's only witness
 
 bool finite3(const Vector3d& v) { return v.allFinite(); }
 
@@ -44,6 +48,10 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   q_.accel_bias_m_s3_sqrt_hz = params_.accel_bias_walk_m_s3_sqrt_hz;
   q_.baro_offset_m_sqrt_s = params_.baro_offset_walk_m_sqrt_s;
   takeoff_ = TakeoffFrame{};
+  // Without drag fusion the wind and drag states keep zero covariance: inert.
+  q_.wind_m_s2_sqrt_hz = params_.drag ? params_.wind_walk_m_s2_sqrt_hz : 0.0;
+  q_.drag_coeff_1_s2_sqrt_hz =
+      params_.drag && params_.drag_coeff_sigma_1_s > 0.0 ? params_.drag_coeff_walk_1_s2_sqrt_hz : 0.0;
   // Declination: the option, else the site's, else the reference field's own, else none.
   if (std::isfinite(params_.declination_deg)) {
     declination_rad_ = navmath::deg_to_rad(params_.declination_deg);
@@ -80,6 +88,7 @@ void InsFilter::reset_state() {
     state_.kf.x.nav.lon_rad = state_.origin.lon_rad;
     state_.kf.x.nav.alt_m = state_.origin.alt_m;
   }
+  state_.kf.x.drag_coeff_1_s = params_.drag_coeff_1_s;
 }
 
 void InsFilter::initialise_covariance() {
@@ -111,6 +120,11 @@ void InsFilter::initialise_covariance() {
     p(kPos + i, kPos + i) = 100.0;  // replaced by the first fix's own variance
     p(kGyroBias + i, kGyroBias + i) = bg0 * bg0;
     p(kAccelBias + i, kAccelBias + i) = ba0 * ba0;
+  }
+  if (params_.drag) {
+    // The wind is unknown, the drag coefficient known to its prior.
+    p(kWind, kWind) = p(kWind + 1, kWind + 1) = params_.wind_init_m_s * params_.wind_init_m_s;
+    p(kDragCoeff, kDragCoeff) = params_.drag_coeff_sigma_1_s * params_.drag_coeff_sigma_1_s;
   }
 }
 
@@ -200,13 +214,12 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   }
 
   const Vector3d v_before = state_.kf.x.nav.v_ned_m_s;
-  if (state_.baro_offset_known) {
-    state_.kf.predict(gyro, accel, dt, q_);
-  } else {
-    ProcessNoise q = q_;
-    q.baro_offset_m_sqrt_s = 0.0;  // no barometer: its row of P stays zero
-    state_.kf.predict(gyro, accel, dt, q);
-  }
+  // A multirotor's accelerometer shakes with its rotors far beyond the chip's own noise: the
+  // prediction allows what the drag window measured (never less than configured).
+  ProcessNoise q = q_;
+  q.accel_m_s2_sqrt_hz = std::max(q_.accel_m_s2_sqrt_hz, state_.vibration_noise_m_s2_sqrt_hz);
+  if (!state_.baro_offset_known) q.baro_offset_m_sqrt_s = 0.0;  // no barometer: its row of P stays zero
+  state_.kf.predict(gyro, accel, dt, q);
   state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;
 
   if (state_.at_rest && params_.zupt &&
@@ -218,6 +231,7 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
     apply_nhc();
     state_.t_nhc_ns = t_ns;
   }
+  if (params_.drag) apply_drag(t_ns, accel);
   check_numerics();
   return true;
 }
@@ -238,6 +252,46 @@ void InsFilter::apply_nhc() {
                      params_.nhc_vertical_noise_m_s * params_.nhc_vertical_noise_m_s);
   const Matrix2d r = var.asDiagonal();
   state_.kf.update<2>(-o.predicted, o.h, r, 1e6);
+}
+
+bool InsFilter::airborne() const {
+  // On the ground the accelerometer's horizontal part is the ground's reaction, not drag, and
+  // just above it ground effect and the surface's still air bend the model: the vehicle must be
+  // off its rest and drag_min_height_m above where it last rested.
+  if (state_.at_rest || !state_.heading_known) return false;
+  return !state_.rest_alt_known ||
+         state_.kf.x.nav.alt_m - state_.rest_alt_m >= params_.drag_min_height_m;
+}
+
+void InsFilter::apply_drag(std::int64_t t_ns, const Vector3d& accel) {
+  if (state_.at_rest) {
+    state_.rest_alt_m = state_.kf.x.nav.alt_m;
+    state_.rest_alt_known = state_.position_known;
+  }
+  if (!airborne()) {
+    state_.drag_window.clear();
+    state_.t_drag_ns = t_ns;
+    state_.drag_fused = false;
+    return;
+  }
+  state_.drag_window.add(accel);
+  const std::int64_t window_ns = t_ns - state_.t_drag_ns;
+  if (window_ns < period_ns(params_.drag_rate_hz)) return;
+  // White noise of density d has a per-sample variance d^2 / dt: d = sigma sqrt(dt).
+  const double dt_sample_s =
+      static_cast<double>(window_ns) * kNsToS / std::max(1, state_.drag_window.count());
+  state_.vibration_noise_m_s2_sqrt_hz =
+      std::sqrt(state_.drag_window.sample_var_m2_s4().maxCoeff() * dt_sample_s);
+  const bool learn_coeff = params_.drag_coeff_sigma_1_s > 0.0 &&
+                           state_.kf.x.nav.v_ned_m_s.head<2>().norm() >= kLearnDragSpeed_m_s;
+  const UpdateResult res = update_rotor_drag(state_.kf, state_.drag_window, params_.drag_noise_m_s2,
+                                             learn_coeff, kDragGateScale);
+  state_.drag_ratio = static_cast<float>(res.test_ratio);
+  state_.drag_fused = res.accepted;
+  // A coefficient is positive; a collapse towards zero would make the wind unobservable.
+  state_.kf.x.drag_coeff_1_s = std::max(state_.kf.x.drag_coeff_1_s, kMinDragCoeff_1_s);
+  state_.drag_window.clear();
+  state_.t_drag_ns = t_ns;
 }
 
 void InsFilter::check_numerics() {

@@ -75,6 +75,25 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "1-sigma of the vertical part of the non-holonomic pseudo-measurement (m/s)", .min = 1e-4, .max = 10.0},
     {.key = "nhc_rate_hz", .type = OptionType::kFloat, .default_toml = "10.0",
      .meaning = "rate of non-holonomic updates (Hz)", .min = 0.1, .max = 1000.0},
+    {.key = "drag", .type = OptionType::kEnum, .default_toml = "\"auto\"",
+     .meaning = "rotor-drag fusion with wind (north, east) and drag-coefficient states: the body-horizontal "
+                "specific force is -k (v_body - R^T wind); auto = on for vehicle = \"multirotor\" only", .choices = "auto|on|off"},
+    {.key = "drag_coeff_1_s", .type = OptionType::kFloat, .default_toml = "0.25",
+     .meaning = "rotor drag coefficient k: its prior, or its value when drag_coeff_sigma_1_s = 0 (1/s)", .min = 0.01, .max = 5.0},
+    {.key = "drag_coeff_sigma_1_s", .type = OptionType::kFloat, .default_toml = "0.15",
+     .meaning = "1-sigma of the drag coefficient's prior; 0 holds the configured value (1/s)", .min = 0.0, .max = 5.0},
+    {.key = "drag_coeff_walk_1_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "1.0e-4",
+     .meaning = "random walk density of the drag coefficient (payload, air density)", .min = 0.0, .max = 1.0},
+    {.key = "wind_init_m_s", .type = OptionType::kFloat, .default_toml = "5.0",
+     .meaning = "1-sigma of the unknown wind per horizontal axis before any drag update (m/s)", .min = 0.01, .max = 50.0},
+    {.key = "wind_walk_m_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "0.02",
+     .meaning = "random walk density of the wind states", .min = 0.0, .max = 10.0},
+    {.key = "drag_noise_m_s2", .type = OptionType::kFloat, .default_toml = "0.1",
+     .meaning = "1-sigma of what the drag model misses per body axis, beyond the window's own scatter (m/s^2)", .min = 1e-3, .max = 10.0},
+    {.key = "drag_rate_hz", .type = OptionType::kFloat, .default_toml = "10.0",
+     .meaning = "rate of drag updates; the accelerometer is averaged over each period (Hz)", .min = 0.5, .max = 100.0},
+    {.key = "drag_min_height_m", .type = OptionType::kFloat, .default_toml = "2.0",
+     .meaning = "no drag update below this height above the last rest (ground effect, ground layer) (m)", .min = 0.0, .max = 100.0},
     {.key = "mag_heading", .type = OptionType::kBool, .default_toml = "true",
      .meaning = "heading update from the magnetometer when one is present"},
     {.key = "mag_heading_noise_deg", .type = OptionType::kFloat, .default_toml = "2.0",
@@ -131,11 +150,14 @@ insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, In
   OptionReader r(t, ins_options());
   // The motion models a vehicle allows: the option forces them, "auto" leaves it to the vehicle.
   const bool ground = vehicle == insd::VehicleKind::kGround;
-  std::string nhc = "auto", course_heading = "auto";
+  const bool multirotor = vehicle == insd::VehicleKind::kMultirotor;
+  std::string nhc = "auto", course_heading = "auto", drag = "auto";
   r.read("nhc", nhc);
   r.read("course_heading", course_heading);
+  r.read("drag", drag);
   p.nhc = model_on(nhc, ground);
   p.course_heading = model_on(course_heading, ground);
+  p.drag = model_on(drag, multirotor);
   r.read("gyro_noise_rad_s_sqrt_hz", p.gyro_noise_rad_s_sqrt_hz);
   r.read("accel_noise_m_s2_sqrt_hz", p.accel_noise_m_s2_sqrt_hz);
   r.read("gyro_bias_walk_rad_s2_sqrt_hz", p.gyro_bias_walk_rad_s2_sqrt_hz);
@@ -167,6 +189,14 @@ insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, In
   r.read("nhc_noise_m_s", p.nhc_noise_m_s);
   r.read("nhc_vertical_noise_m_s", p.nhc_vertical_noise_m_s);
   r.read("nhc_rate_hz", p.nhc_rate_hz);
+  r.read("drag_coeff_1_s", p.drag_coeff_1_s);
+  r.read("drag_coeff_sigma_1_s", p.drag_coeff_sigma_1_s);
+  r.read("drag_coeff_walk_1_s2_sqrt_hz", p.drag_coeff_walk_1_s2_sqrt_hz);
+  r.read("wind_init_m_s", p.wind_init_m_s);
+  r.read("wind_walk_m_s2_sqrt_hz", p.wind_walk_m_s2_sqrt_hz);
+  r.read("drag_noise_m_s2", p.drag_noise_m_s2);
+  r.read("drag_rate_hz", p.drag_rate_hz);
+  r.read("drag_min_height_m", p.drag_min_height_m);
   r.read("mag_heading", p.mag_heading);
   r.read("mag_heading_noise_deg", p.mag_heading_noise_deg);
   r.read("mag_norm_tolerance", p.mag_norm_tolerance);

@@ -1,14 +1,18 @@
 // The error model of the INS/GNSS filter: what the errors are, how they grow, and how the
 // filter's corrections are folded back into the nominal solution.
 //
-// Error state dx = [dtheta (3), dv (3), dp (3), dbg (3), dba (3), dbaro (1)]:
+// Error state dx = [dtheta (3), dv (3), dp (3), dbg (3), dba (3), dbaro (1), dwind (2), dk (1)]:
 //   - dtheta: attitude error as a small rotation in NED, R_true = Exp(dtheta) * R_est;
 //   - dv: velocity error in NED (m/s), v_true = v_est + dv;
 //   - dp: position error as a NED offset (m) from the estimated point;
 //   - dbg, dba: gyro and accelerometer bias errors, b_true = b_est + db;
 //   - dbaro: the barometric height's offset from the ellipsoidal height (m, baro_updates.hpp), a
 //     random walk (the weather). Until a barometer is seen its row and column of P stay zero, so
-//     the 15 states above compute exactly what they would alone.
+//     the 15 states above compute exactly what they would alone;
+//   - dwind: error of the wind (air mass velocity over ground) north and east (m/s);
+//   - dk: error of the rotor drag coefficient (1/s), k_true = k_est + dk.
+// The wind and drag states serve the multirotor's rotor-drag model (drag_fusion.hpp); on any other
+// vehicle their covariance stays zero, so they never move and change nothing else.
 // States beyond the first 15 are appended, each with its named index; kStates is their count.
 // The sensors read w_m = w + bg + noise and f_m = f + ba + noise (body frame).
 #pragma once
@@ -25,7 +29,10 @@ inline constexpr int kPos = 6;
 inline constexpr int kGyroBias = 9;
 inline constexpr int kAccelBias = 12;
 inline constexpr int kBaroOffset = 15;
-inline constexpr int kStates = 16;
+inline constexpr int kWind = 16;       // north, east
+inline constexpr int kDragCoeff = 18;
+// Every index above is named: a state appended later goes after the last one and moves kStates.
+inline constexpr int kStates = 19;
 
 using StateVec = Eigen::Matrix<double, kStates, 1>;
 using StateMat = Eigen::Matrix<double, kStates, kStates>;
@@ -35,6 +42,8 @@ struct FullState {
   Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d::Zero();
   double baro_offset_m = 0.0;  // barometric height - ellipsoidal height
+  Eigen::Vector2d wind_ne_m_s = Eigen::Vector2d::Zero();  // air mass over ground, NED north/east
+  double drag_coeff_1_s = 0.0;  // rotor drag: body-horizontal specific force per m/s of airspeed
 };
 
 // Propagates the nominal state over dt with raw sensor readings (biases removed inside).

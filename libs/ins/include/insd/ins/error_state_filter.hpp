@@ -21,6 +21,8 @@ struct ProcessNoise {
   double gyro_bias_rad_s2_sqrt_hz = 0.0;  // gyro bias random walk
   double accel_bias_m_s3_sqrt_hz = 0.0;   // accelerometer bias random walk
   double baro_offset_m_sqrt_s = 0.0;      // barometer offset random walk (0 until a barometer)
+  double wind_m_s2_sqrt_hz = 0.0;         // wind random walk (0: the wind states stay put)
+  double drag_coeff_1_s2_sqrt_hz = 0.0;   // drag coefficient random walk
 };
 
 struct UpdateResult {
@@ -41,11 +43,12 @@ class ErrorStateFilter {
                double dt_s, const ProcessNoise& q);
 
   // measured - predicted = innovation; r = measurement noise covariance; gate_scale multiplies the
-  // chi-square gate (a huge value disables gating).
+  // chi-square gate (a huge value disables gating). held: a state the update must not move (its
+  // gain row zeroed; the Joseph form keeps the covariance right for any gain), -1 for none.
   template <int M>
   UpdateResult update(const Eigen::Matrix<double, M, 1>& innovation,
                       const Eigen::Matrix<double, M, kStates>& h,
-                      const Eigen::Matrix<double, M, M>& r, double gate_scale) {
+                      const Eigen::Matrix<double, M, M>& r, double gate_scale, int held = -1) {
     const Eigen::Matrix<double, kStates, M> pht = p * h.transpose();
     const Eigen::Matrix<double, M, M> s = h * pht + r;
     const Eigen::Matrix<double, M, M> s_inv = s.inverse();
@@ -53,7 +56,8 @@ class ErrorStateFilter {
     UpdateResult res;
     res.test_ratio = nis / (gate_scale * chi2_gate(M));
     if (!(res.test_ratio <= 1.0)) return res;  // also rejects NaN
-    const Eigen::Matrix<double, kStates, M> k = pht * s_inv;
+    Eigen::Matrix<double, kStates, M> k = pht * s_inv;
+    if (held >= 0) k.row(held).setZero();
     const StateMat ikh = StateMat::Identity() - k * h;
     p = ikh * p * ikh.transpose() + k * r * k.transpose();
     p = 0.5 * (p + p.transpose()).eval();

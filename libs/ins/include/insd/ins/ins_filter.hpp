@@ -79,6 +79,9 @@ class InsFilter {
   void set_heading(double yaw_rad);
   void apply_rest_updates();
   void apply_nhc();
+  // Rotor drag (multirotor): the accelerometer's window, fused every 1/drag_rate_hz in the air.
+  void apply_drag(std::int64_t t_ns, const Eigen::Vector3d& accel_m_s2);
+  bool airborne() const;
   // 1-sigma position noise of a fix: horizontal from its HDOP, vertical from its VDOP (HDOP
   // times gnss_vdop_per_hdop when the receiver gives none), both times gnss_uere_m.
   struct FixSigmas {

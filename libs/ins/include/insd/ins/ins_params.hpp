@@ -59,6 +59,19 @@ struct InsParams {
   double nhc_noise_m_s = 0.05;           // sideways
   double nhc_vertical_noise_m_s = 0.05;  // vertical (road slope changes, suspension)
   double nhc_rate_hz = 10.0;
+  // Rotor drag and wind: multirotors only (the adapter resolves the option's "auto" from the
+  // vehicle kind; drag_fusion.hpp). Physics, not tuning: k of small multirotors is 0.1-0.5 1/s;
+  // the wind walks at gust rates (gusts of 1-1.5 m/s over a few seconds); what the model misses
+  // is a tenth of a m/s^2 class.
+  bool drag = false;
+  double drag_coeff_1_s = 0.25;        // the coefficient's prior (or, with sigma 0, its value)
+  double drag_coeff_sigma_1_s = 0.15;  // its prior 1-sigma: learnt while GNSS holds the velocity
+  double drag_coeff_walk_1_s2_sqrt_hz = 1.0e-4;
+  double wind_init_m_s = 5.0;          // 1-sigma of the unknown wind, per axis
+  double wind_walk_m_s2_sqrt_hz = 0.02;
+  double drag_noise_m_s2 = 0.1;        // what the model misses, 1-sigma per axis
+  double drag_rate_hz = 10.0;          // updates per second (the accelerometer's window)
+  double drag_min_height_m = 2.0;      // above the last rest: no drag in ground effect / on the ground
   // Magnetometer heading.
   bool mag_heading = true;
   double mag_heading_noise_deg = 2.0;

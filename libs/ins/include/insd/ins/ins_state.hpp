@@ -10,6 +10,7 @@
 #include <Eigen/Core>
 
 #include "insd/ins/baro_updates.hpp"
+#include "insd/ins/drag_fusion.hpp"
 #include "insd/ins/error_state_filter.hpp"
 #include "insd/ins/gnss_rejection_policy.hpp"
 #include "insd/ins/in_motion_alignment.hpp"
@@ -68,6 +69,18 @@ struct InsState {
 
   std::int64_t t_rest_update_ns = 0;
   std::int64_t t_nhc_ns = 0;
+
+  // Rotor drag: the accelerometer's window since the last update, and where the vehicle last
+  // rested (the ground it takes off from).
+  DragWindow drag_window{};
+  std::int64_t t_drag_ns = 0;
+  bool rest_alt_known = false;
+  double rest_alt_m = 0.0;
+  bool drag_fused = false;  // the last drag window was fused
+  // The accelerometer's white-noise density as the rotors' vibration makes it, measured over the
+  // last drag window (0 until one): the velocity random walk the prediction must allow.
+  double vibration_noise_m_s2_sqrt_hz = 0.0;
+  float drag_ratio = std::numeric_limits<float>::quiet_NaN();
   bool numerical_fault = false;
 
   float mag_ratio = std::numeric_limits<float>::quiet_NaN();
