@@ -26,3 +26,13 @@ insd_add_test(test_ins_estimator SOURCES estimator_test.cpp in_motion_alignment_
 insd_add_test(test_ins_baro SOURCES baro_fusion_test.cpp LIBS insd_ins_synthetic insd_sim TIMEOUT 120)
 insd_add_test(test_ins_seed SOURCES seed_test.cpp LIBS insd_ins_synthetic TIMEOUT 60)
 insd_add_test(test_ins_drive_accuracy SOURCES drive_accuracy_test.cpp LIBS insd_ins_drive LABELS accuracy TIMEOUT 300)
+
+# Rotor-drag fusion on the simulated multirotor (the sim's static core flies it in process).
+if(TARGET insd_sim)
+  insd_add_test(test_ins_drag SOURCES drag_fusion_test.cpp uav_flight_runner.cpp
+                LIBS insd_ins insd_sim insd_navmath TIMEOUT 300)
+  if(TARGET test_ins_drag)
+    target_include_directories(test_ins_drag PRIVATE ${CMAKE_SOURCE_DIR}/tests/sim ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(test_ins_drag PRIVATE INSD_SIM_UAV_CONFIG="${CMAKE_SOURCE_DIR}/config/sim-uav.toml")
+  endif()
+endif()

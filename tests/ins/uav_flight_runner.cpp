@@ -1,0 +1,94 @@
+#include "uav_flight_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include <gtest/gtest.h>
+#include <toml++/toml.h>
+
+#include "insd/ins/ins_estimator.hpp"
+#include "insd/navmath/rotation.hpp"
+#include "multirotor_fixture.hpp"
+
+namespace insd::ins::testing {
+
+UavFlight fly_uav(const std::string& overrides) {
+  UavFlight f;
+  sim::SimSource sim;
+  const Status st = sim::testing::configure_uav(sim, overrides);
+  EXPECT_TRUE(st.is_ok()) << st.message();
+  f.site = sim.site_info();
+  sim::testing::CollectingContext ctx(true);
+  const Status r = sim.run(ctx);
+  EXPECT_TRUE(r.is_ok()) << r.message();
+  f.records = std::move(ctx.records);
+  return f;
+}
+
+UavRun run_ins(const UavFlight& flight, VehicleKind vehicle, const std::string& ins_options) {
+  UavRun run;
+  const toml::table options = toml::parse(ins_options);
+  InsParams p{};
+  const Status st = load_ins_params(options, vehicle, p);
+  EXPECT_TRUE(st.is_ok()) << st.message();
+  SiteInfo site = flight.site;
+  site.vehicle = vehicle;
+  InsEstimator ins;
+  ins.configure(p, site);
+  std::int64_t last_fix_ns = 0;
+  NavState nav{};
+  for (const SensorRecord& r : flight.records) {
+    switch (r.kind) {
+      case RecordKind::kImu: ins.on_imu(r.imu); break;
+      case RecordKind::kMag: ins.on_mag(r.mag); break;
+      case RecordKind::kGnss:
+        if (last_fix_ns != 0 && r.gnss.t_ns - last_fix_ns > run.outage_end_ns - run.outage_start_ns) {
+          run.outage_start_ns = last_fix_ns;
+          run.outage_end_ns = r.gnss.t_ns;
+        }
+        last_fix_ns = r.gnss.t_ns;
+        ins.on_gnss(r.gnss);
+        break;
+      case RecordKind::kTruth: {
+        ins.output(nav);
+        if ((nav.validity & kNavPositionValid) == 0 || (nav.validity & kNavVelocityValid) == 0) break;
+        UavSample s;
+        s.t_ns = r.truth.t_ns;
+        s.p_est_ned_m = navmath::to_eigen(nav.p_ned_m);
+        s.p_true_ned_m = navmath::to_eigen(r.truth.p_ned_m);
+        s.v_est_ned_m_s = navmath::to_eigen(nav.v_ned_m_s);
+        s.v_true_ned_m_s = navmath::to_eigen(r.truth.v_ned_m_s);
+        s.r_nb_true = navmath::to_eigen(r.truth.q_nb).toRotationMatrix();
+        s.wind_est_ned_m_s = navmath::to_eigen(nav.wind_ned_m_s);
+        s.dead_reckoning = (nav.health & kHealthDeadReckoning) != 0;
+        run.samples.push_back(s);
+        break;
+      }
+      default: break;
+    }
+  }
+  run.drag_coeff_1_s = ins.filter().x.drag_coeff_1_s;
+  return run;
+}
+
+double outage_end_error_m(const UavRun& run) {
+  double e = std::nan("");
+  for (const UavSample& s : run.samples) {
+    if (s.t_ns >= run.outage_end_ns) break;
+    e = (s.p_est_ned_m - s.p_true_ned_m).head<2>().norm();
+  }
+  return e;
+}
+
+double horizontal_rmse_m(const UavRun& run, std::int64_t from_ns, std::int64_t to_ns) {
+  double sum = 0.0;
+  int n = 0;
+  for (const UavSample& s : run.samples) {
+    if (s.t_ns < from_ns || s.t_ns >= to_ns) continue;
+    sum += (s.p_est_ned_m - s.p_true_ned_m).head<2>().squaredNorm();
+    ++n;
+  }
+  return n > 0 ? std::sqrt(sum / n) : std::nan("");
+}
+
+}  // namespace insd::ins::testing

@@ -1,0 +1,52 @@
+// Flies the simulated multirotor (plugins/sim, from config/sim-uav.toml's source with overrides)
+// through the INS/GNSS filter in process and scores it against the simulator's truth: the
+// drag-fusion tests' harness.
+#pragma once
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include <Eigen/Core>
+
+#include "insd/ins/ins_params.hpp"
+#include "insd/plugin.hpp"
+#include "insd/records.hpp"
+
+namespace insd::ins::testing {
+
+// One flight's records (IMU, magnetometer, GNSS, truth) and the site the simulator declares.
+struct UavFlight {
+  std::vector<SensorRecord> records;
+  SiteInfo site{};
+};
+
+// `overrides`: TOML lines replacing keys of config/sim-uav.toml's [[source]] table.
+UavFlight fly_uav(const std::string& overrides);
+
+// The INS's output beside the truth at every truth sample once the position is valid.
+struct UavSample {
+  std::int64_t t_ns = 0;
+  Eigen::Vector3d p_est_ned_m, p_true_ned_m;
+  Eigen::Vector3d v_est_ned_m_s, v_true_ned_m_s;
+  Eigen::Matrix3d r_nb_true;
+  Eigen::Vector3d wind_est_ned_m_s;
+  bool dead_reckoning = false;
+};
+
+struct UavRun {
+  std::vector<UavSample> samples;
+  std::int64_t outage_start_ns = 0, outage_end_ns = 0;  // the longest gap between fixes
+  double drag_coeff_1_s = 0.0;  // learnt at the end
+};
+
+// Runs the flight through InsEstimator with the service's defaults for `vehicle` plus the TOML
+// `ins_options` ([estimator.ekf.ins] keys).
+UavRun run_ins(const UavFlight& flight, VehicleKind vehicle, const std::string& ins_options);
+
+// Horizontal error at the last sample before the outage's end (the first fix after it).
+double outage_end_error_m(const UavRun& run);
+// Horizontal RMSE over [from_ns, to_ns).
+double horizontal_rmse_m(const UavRun& run, std::int64_t from_ns, std::int64_t to_ns);
+
+}  // namespace insd::ins::testing
