@@ -86,7 +86,7 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "random walk density of the drag coefficient (payload, air density)", .min = 0.0, .max = 1.0},
     {.key = "wind_init_m_s", .type = OptionType::kFloat, .default_toml = "5.0",
      .meaning = "1-sigma of the unknown wind per horizontal axis before any drag update (m/s)", .min = 0.01, .max = 50.0},
-    {.key = "wind_walk_m_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "0.02",
+    {.key = "wind_walk_m_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "0.1",
      .meaning = "random walk density of the wind states", .min = 0.0, .max = 10.0},
     {.key = "drag_noise_m_s2", .type = OptionType::kFloat, .default_toml = "0.1",
      .meaning = "1-sigma of what the drag model misses per body axis, beyond the window's own scatter (m/s^2)", .min = 1e-3, .max = 10.0},

@@ -68,7 +68,7 @@ struct InsParams {
   double drag_coeff_sigma_1_s = 0.15;  // its prior 1-sigma: learnt while GNSS holds the velocity
   double drag_coeff_walk_1_s2_sqrt_hz = 1.0e-4;
   double wind_init_m_s = 5.0;          // 1-sigma of the unknown wind, per axis
-  double wind_walk_m_s2_sqrt_hz = 0.02;
+  double wind_walk_m_s2_sqrt_hz = 0.1;
   double drag_noise_m_s2 = 0.1;        // what the model misses, 1-sigma per axis
   double drag_rate_hz = 10.0;          // updates per second (the accelerometer's window)
   double drag_min_height_m = 2.0;      // above the last rest: no drag in ground effect / on the ground
