@@ -24,3 +24,6 @@ if(TARGET test_mavlink)
                              INSD_MAVLINK_DECODER="${CMAKE_CURRENT_SOURCE_DIR}/decode.js")
   add_dependencies(test_mavlink mavlink_npm)
 endif()
+
+# Per-sample cost of the output on the sink thread (Google Benchmark; not run by ctest).
+insd_add_bench(bench_mavlink SOURCES sink_bench.cpp LIBS insd_mavlink insd_mavlink_sink insd_navmath)

@@ -74,8 +74,9 @@ struct MessageDef {
     return order;
   }
 
-  // Byte offset of a field in the payload; fails to compile (throw in constexpr) for a bad name.
-  constexpr std::size_t offset_of(std::string_view field) const {
+  // Byte offset of a field in the payload. consteval: found while compiling (a misspelt name does
+  // not compile), so the encoder does no name look-up at run time.
+  consteval std::size_t offset_of(std::string_view field) const {
     std::size_t offset = 0;
     for (std::size_t i : wire_order()) {
       if (fields[i].name == field) return offset;
