@@ -3,6 +3,11 @@
 if(INSD_CONCURRENCY_ONLY)
   return()
 endif()
+# Host-only, like tests/web and tests/px4: the decoder is the host's node; the encoder is plain
+# little-endian byte packing, the same code on aarch64.
+if(CMAKE_CROSSCOMPILING)
+  return()
+endif()
 find_program(INSD_NPM npm REQUIRED)
 find_program(INSD_NODE node REQUIRED)
 set(npm_dir ${CMAKE_CURRENT_BINARY_DIR}/npm)
