@@ -182,8 +182,8 @@ async function abuse(url, witnessFile) {
   fs.writeFileSync(witnessFile, ts.map(String).join("\n") + "\n");
 }
 
-// The recorder's and the web sink's rings dropped nothing: the last diagnostics row's sinks
-// column (name:in/consumed/dropped/malformed/rate_hz;...).
+// The recorder's and the web sink's rings dropped nothing (the last diagnostics row's sinks
+// column: name:in/consumed/dropped/malformed/rate_hz;...) and the estimator kept its deadlines.
 function check(rec, witnessFile) {
   const lines = fs.readFileSync(path.join(rec, "diagnostics0", "data.csv"), "utf8").trim().split("\n");
   const header = lines[0].split(",");
@@ -197,6 +197,11 @@ function check(rec, witnessFile) {
     if (recordsIn <= 0) fail(`sink ${name} received nothing`);
     if (dropped !== 0) fail(`sink ${name} dropped ${dropped} records`);
   }
+  // insd kept its deadlines while it was abused: a web sink that blocked the estimator (a lock, a
+  // socket write on the real-time path) would miss most cycles of the abuse. 5 % leaves room for a
+  // loaded, unprivileged CI machine; runs here saw 0 misses in about 1000 cycles.
+  if (!(Number(cycles) > 500)) fail(`deadline: only ${cycles} cycles recorded`);
+  if (Number(misses) > 0.05 * Number(cycles)) fail(`deadline: ${misses} misses in ${cycles} cycles while clients abused the web sink`);
   const navT = fs.readFileSync(path.join(rec, "nav0", "data.csv"), "utf8").trim().split("\n").slice(1).map((l) => l.split(",")[0]);
   const got = fs.readFileSync(witnessFile, "utf8").trim().split("\n");
   const first = navT.indexOf(got[0]), lastIdx = navT.indexOf(got[got.length - 1]);
