@@ -140,7 +140,16 @@ async function view(url, out, screenshot) {
     const exited = new Promise((resolve) => chrome.proc.on("exit", resolve));
     chrome.proc.kill("SIGKILL");
     await exited;
-    fs.rmSync(chrome.profile, { recursive: true, force: true, maxRetries: 5 });
+    // Chromium's helper processes can still be writing into the profile for a moment after the
+    // browser is gone: removing it is clean-up, retried, and never what fails the test.
+    for (let attempt = 0; attempt < 10; ++attempt) {
+      try {
+        fs.rmSync(chrome.profile, { recursive: true, force: true, maxRetries: 5 });
+        break;
+      } catch {
+        await sleep(200);
+      }
+    }
   }
 }
 
