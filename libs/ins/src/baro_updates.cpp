@@ -2,17 +2,17 @@
 
 #include <cmath>
 
+#include "insd/navmath/atmosphere.hpp"
+
 namespace insd::ins {
 
 namespace {
 
-// ICAO standard atmosphere, troposphere.
-constexpr double kSeaLevelPressure_pa = 101325.0;
-constexpr double kSeaLevelTemperature_k = 288.15;
-constexpr double kLapseRate_k_m = 0.0065;
-constexpr double kStandardGravity_m_s2 = 9.80665;
-// R L / (g0 M): R = 8.3144598 J/(mol K), M = 0.0289644 kg/mol.
-constexpr double kInverseExponent = 8.3144598 * kLapseRate_k_m / (kStandardGravity_m_s2 * 0.0289644);
+using namespace navmath::isa;
+// R L / (g0 M), written as before the constants moved to navmath (the same operations in the same
+// order: the same double).
+constexpr double kInverseExponent =
+    kGasConstant_j_mol_k * kLapseRate_k_m / (kStandardGravity_m_s2 * kMolarMassAir_kg_mol);
 
 }  // namespace
 
@@ -24,7 +24,7 @@ double pressure_altitude_m(double pressure_pa, double temperature_offset_k) {
 double temperature_offset_k(double pressure_pa, double air_temperature_c) {
   if (!std::isfinite(air_temperature_c) || std::abs(air_temperature_c) > 60.0) return 0.0;
   // In the day's atmosphere the air at pressure p is T(p) = (T0 + offset) (p / p0)^(R L / g M).
-  return (air_temperature_c + 273.15) * std::pow(kSeaLevelPressure_pa / pressure_pa, kInverseExponent) -
+  return (air_temperature_c + kCelsiusToKelvin) * std::pow(kSeaLevelPressure_pa / pressure_pa, kInverseExponent) -
          kSeaLevelTemperature_k;
 }
 

@@ -2,16 +2,19 @@
 
 #include <cmath>
 
+#include "insd/navmath/atmosphere.hpp"
+
 namespace insd::sim {
 
 namespace {
 
-constexpr double kP0_pa = 101325.0;
-constexpr double kT0_k = 288.15;
-constexpr double kLapse_k_m = 0.0065;
-constexpr double kG0_m_s2 = 9.80665;
-constexpr double kMolarMass_kg_mol = 0.0289644;
-constexpr double kGasConstant_j_mol_k = 8.3144598;
+// The standard atmosphere's constants are navmath's (the fusion in libs/ins uses the same ones).
+constexpr double kP0_pa = navmath::isa::kSeaLevelPressure_pa;
+constexpr double kT0_k = navmath::isa::kSeaLevelTemperature_k;
+constexpr double kLapse_k_m = navmath::isa::kLapseRate_k_m;
+constexpr double kG0_m_s2 = navmath::isa::kStandardGravity_m_s2;
+constexpr double kMolarMass_kg_mol = navmath::isa::kMolarMassAir_kg_mol;
+constexpr double kGasConstant_j_mol_k = navmath::isa::kGasConstant_j_mol_k;
 constexpr double kAirGasConstant_j_kg_k = kGasConstant_j_mol_k / kMolarMass_kg_mol;
 constexpr double kExponent = kG0_m_s2 * kMolarMass_kg_mol / (kGasConstant_j_mol_k * kLapse_k_m);
 
