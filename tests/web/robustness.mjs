@@ -95,7 +95,17 @@ async function abuse(url, witnessFile) {
   const u = new URL(url);
   const port = Number(u.port);
   const httpBase = `http://${u.host}`;
-  const stats = async () => JSON.parse((await getJson(`${httpBase}/stats.json`)).body);
+  // A refused connection is closed at once (a reset here). Right after the crowd of step 6 leaves,
+  // the server may not have seen all of them go yet and still be full, so a stats request retries
+  // for a while, as any client refused at max_clients would; a server that stays unreachable fails.
+  const stats = async () => {
+    for (let attempt = 0; ; ++attempt) {
+      try { return JSON.parse((await getJson(`${httpBase}/stats.json`)).body); } catch (e) {
+        if (attempt >= 50 || !["ECONNRESET", "EPIPE", "ECONNREFUSED"].includes(e.code)) throw e;
+        await sleep(100);
+      }
+    }
+  };
 
   // The well-behaved witness.
   const witness = await client(url).ready;
