@@ -44,7 +44,10 @@ namespace insd {
 //    appended to SiteInfo, which PluginConfig carries by value).
 // 5: NavState gains alt_msl_m, height_above_takeoff_m (+ variance), wind_ned_m_s and reset_counter
 //    (records.hpp): every later NavState field moved.
-inline constexpr std::uint32_t kPluginAbiVersion = 5;
+// 6: GnssFix::latency_ns; NavState gains odom_ned_m / odom_var_m2 (the local position) and
+//    alignment / alignment_wait; SiteInfo gains imu_model and the GNSS error's Gauss-Markov
+//    tau and sigma.
+inline constexpr std::uint32_t kPluginAbiVersion = 6;
 
 struct PluginConfig {
   const toml::table& options;     // validated, defaults filled in

@@ -99,6 +99,11 @@ struct GnssFix {
   std::uint8_t satellites = 0;   // satellites used
   std::uint8_t flags = 0;        // GnssFlags
   std::uint16_t source_id = 0;
+  // Added in ABI 6. The fix's latency as its source knows it: t_ns minus the monotonic time of the
+  // epoch the fix is valid at (a receiver computes an epoch, then sends it; gps_nmea stamps the
+  // first byte, so its latency is real; the simulator stamps the epoch itself, 0). -1 = the source
+  // does not know: the estimator uses its configured default.
+  std::int64_t latency_ns = -1;
 };
 
 enum TruthFlags : std::uint16_t {
@@ -145,6 +150,25 @@ enum NavValidity : std::uint32_t {
   kNavUtcFromGnss = 1u << 4,   // utc_ns comes from GNSS time (else CLOCK_REALTIME)
 };
 
+// How the estimate was aligned (NavState::alignment); added in ABI 6.
+enum class AlignmentKind : std::uint8_t {
+  kNone = 0,         // not aligned yet (AlignmentWait says why)
+  kStatic,           // at rest: gravity for tilt, the magnetometer (if any) for heading
+  kGravityAveraged,  // gravity averaged through vibration (not a clean rest), magnetometer heading
+  kGnssVelocity,     // in motion: GNSS velocity and course against the INS (fast enough)
+  kGnssCourse,       // a ground vehicle: its GNSS course at low speed, with the sigma the speed allows
+  kHandover,         // seeded from another estimator's state (failover, warm start)
+  kAttitudeOnly,     // attitude estimators: gravity and magnetometer, no position to align
+};
+
+// Why an estimator has not aligned yet (NavState::alignment_wait bits); added in ABI 6.
+enum AlignmentWait : std::uint8_t {
+  kAlignWaitGnss = 1u << 0,     // no usable GNSS fix yet
+  kAlignWaitHeading = 1u << 1,  // no heading source: no magnetometer and too slow for a course
+  kAlignWaitGravity = 1u << 2,  // the specific force is not yet a steady enough gravity estimate
+  kAlignWaitSpeed = 1u << 3,    // waits for motion (in-motion alignment needs GNSS speed)
+};
+
 inline constexpr int kEstimatorNameLen = 24;
 
 struct NavState {
@@ -164,6 +188,12 @@ struct NavState {
   double height_above_takeoff_m = kNaN;
   double height_above_takeoff_var_m2 = kNaN;
   Vec3 wind_ned_m_s = kNaN3;  // estimated wind (air mass velocity over ground), NED; D is 0
+  // Added in ABI 6 (the seed robot issue): the local position, as ROS's `odom` beside p_ned_m's
+  // `map`. NED axes from the start point; continuous (it never jumps, also not at a GNSS
+  // correction or a failover), tied to GNSS only through slow corrections: a vehicle at rest stays
+  // put while its receiver wanders. NaN until the estimator keeps one.
+  Vec3 odom_ned_m = kNaN3;
+  Vec3 odom_var_m2 = kNaN3;  // its variance (relative to the start point), N, E, D
   Vec3 gyro_bias_rad_s{};
   Vec3 accel_bias_m_s2{};
   // Variances (1-sigma squared) of the estimate. Attitude: error angles about NED N, E, D axes.
@@ -186,6 +216,10 @@ struct NavState {
   // reinitialisation, a position reset. A consumer (PX4's EKF2: VehicleOdometry.reset_counter)
   // treats a change as "do not difference across this sample". Wraps at 256 as PX4's does.
   std::uint8_t reset_counter = 0;
+  // Added in ABI 6: how the estimator aligned (AlignmentKind), or while it has not, why not yet
+  // (AlignmentWait bits). A position estimator that publishes no position says so here.
+  std::uint8_t alignment = 0;
+  std::uint8_t alignment_wait = 0;
   char estimator[kEstimatorNameLen] = {};      // plugin name of the estimator that produced it
 };
 

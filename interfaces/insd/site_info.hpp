@@ -38,6 +38,15 @@ struct SiteInfo {
   double origin_alt_m = kNaN;
   BodyFrame body_frame = BodyFrame::kFrd;
   VehicleKind vehicle = VehicleKind::kGeneric;  // what the source knows carries it ([estimator] vehicle overrides)
+  // Added in ABI 6. What the source knows of its sensors, so that an estimator's noise defaults
+  // follow the configured chips (explicit estimator option > this preset > the declared default).
+  // The IMU chip ("mpu9250", "adis16405", "itg3200-adxl345", ...; empty = unknown).
+  char imu_model[24] = {};
+  // The GNSS receiver's position error as a first-order Gauss-Markov process per axis (a real
+  // receiver's error wanders): its correlation time and 1-sigma size. NaN = unknown (the
+  // estimator's default: white).
+  double gnss_error_tau_s = kNaN;
+  double gnss_error_sigma_m = kNaN;
 };
 
 }  // namespace insd
