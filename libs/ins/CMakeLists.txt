@@ -9,6 +9,7 @@ insd_add_library(insd_ins
     src/drag_fusion.cpp
     src/alignment.cpp
     src/in_motion_alignment.cpp
+    src/stationary_alignment.cpp
     src/rest_detector.cpp
     src/option_reader.cpp
     src/ins_options.cpp

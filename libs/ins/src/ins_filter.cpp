@@ -9,6 +9,7 @@
 #include "insd/ins/gnss_updates.hpp"
 #include "insd/ins/in_motion_alignment.hpp"
 #include "insd/ins/observations.hpp"
+#include "insd/ins/stationary_alignment.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
 
@@ -147,6 +148,26 @@ void InsFilter::set_heading(double yaw_rad) {
 }
 
 // ------------------------------------------------------------------------------------------------
+// Alignment
+
+void InsFilter::try_stationary_alignment(std::int64_t t_ns) {
+  if (!state_.at_rest || state_.rest.rest_duration_s() < params_.align_static_s) return;
+  // Level with the bias removed where one is already known (seeded from an earlier run).
+  const LevelAndHeading a =
+      align_stationary(state_.rest.accel_mean_m_s2(), state_.kf.x.accel_bias_m_s2,
+                       state_.mag_seen && params_.mag_heading, state_.mag_mean_b, declination_rad_);
+  state_.kf.x.nav.v_ned_m_s.setZero();
+  align(navmath::quat_from_euler(a.level.roll_rad, a.level.pitch_rad, a.yaw_rad), a.heading_known);
+  // A fix taken during this rest still says where the vehicle is.
+  const double rested_since_fix_s =
+      static_cast<double>(t_ns - state_.fix_before_alignment.t_ns) * kNsToS;
+  if (state_.have_fix_before_alignment && rested_since_fix_s <= state_.rest.rest_duration_s()) {
+    initialise_position(state_.fix_before_alignment);
+    state_.t_gnss_accept_ns = t_ns;
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
 // IMU
 
 bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& accel) {
@@ -188,28 +209,7 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   state_.at_rest = rest;
 
   if (!state_.aligned) {
-    if (state_.at_rest && state_.rest.rest_duration_s() >= params_.align_static_s) {
-      // Level with the bias removed where one is already known (seeded from an earlier run).
-      const RollPitch rp =
-          level_from_specific_force(state_.rest.accel_mean_m_s2() - state_.kf.x.accel_bias_m_s2);
-      bool heading = false;
-      double yaw = 0.0;
-      if (state_.mag_seen && params_.mag_heading) {
-        yaw = navmath::wrap_pi(
-            tilt_compensated_heading(state_.mag_mean_b, rp.roll_rad, rp.pitch_rad) +
-            declination_rad_);
-        heading = true;
-      }
-      state_.kf.x.nav.v_ned_m_s.setZero();
-      align(navmath::quat_from_euler(rp.roll_rad, rp.pitch_rad, yaw), heading);
-      // A fix taken during this rest still says where the vehicle is.
-      const double rested_since_fix_s =
-          static_cast<double>(t_ns - state_.fix_before_alignment.t_ns) * kNsToS;
-      if (state_.have_fix_before_alignment && rested_since_fix_s <= state_.rest.rest_duration_s()) {
-        initialise_position(state_.fix_before_alignment);
-        state_.t_gnss_accept_ns = t_ns;
-      }
-    }
+    try_stationary_alignment(t_ns);
     return true;
   }
 

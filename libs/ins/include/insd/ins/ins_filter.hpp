@@ -75,6 +75,9 @@ class InsFilter {
  private:
   void reset_state();
   void align(const Eigen::Quaterniond& q_nb, bool heading_known);
+  // At rest for align_static_s: level from gravity, heading from the magnetometer
+  // (stationary_alignment.hpp).
+  void try_stationary_alignment(std::int64_t t_ns);
   void initialise_covariance();
   void set_heading(double yaw_rad);
   void apply_rest_updates();
