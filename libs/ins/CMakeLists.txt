@@ -10,6 +10,7 @@ insd_add_library(insd_ins
     src/alignment.cpp
     src/in_motion_alignment.cpp
     src/stationary_alignment.cpp
+    src/gravity_averager.cpp
     src/rest_detector.cpp
     src/option_reader.cpp
     src/ins_options.cpp

@@ -63,31 +63,6 @@ Trajectory still(double roll, double pitch, double yaw) {
   };
 }
 
-// Rest for `rest_s`, then along `course` with constant acceleration a up to v_max, then cruise,
-// heading `heading` throughout (a car: heading = course; a multirotor may fly sideways).
-Trajectory move(double heading, double course, double rest_s, double a, double v_max) {
-  return [=](double t) {
-    Kinematics k;
-    k.rpy_rad = {0.0, 0.0, heading};
-    const double tm = std::max(0.0, t - rest_s);
-    const double t_acc = v_max / a;
-    double s = 0.0, v = 0.0, acc = 0.0;
-    if (tm < t_acc) {
-      s = 0.5 * a * tm * tm;
-      v = a * tm;
-      acc = tm > 0.0 ? a : 0.0;
-    } else {
-      s = 0.5 * a * t_acc * t_acc + v_max * (tm - t_acc);
-      v = v_max;
-    }
-    const Vector3d dir(std::cos(course), std::sin(course), 0.0);
-    k.p_ned_m = s * dir;
-    k.v_ned_m_s = v * dir;
-    k.a_ned_m_s2 = acc * dir;
-    return k;
-  };
-}
-
 Trajectory drive(double yaw, double rest_s, double a, double v_max) { return move(yaw, yaw, rest_s, a, v_max); }
 
 double yaw_of(const NavState& n) { return n.euler_rad[2]; }

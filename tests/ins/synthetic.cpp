@@ -1,5 +1,6 @@
 #include "synthetic.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "insd/ins/strapdown.hpp"
@@ -27,6 +28,30 @@ NavSolution solution_of(const Kinematics& k) {
 }
 
 }  // namespace
+
+Trajectory move(double heading, double course, double rest_s, double a, double v_max, double roll,
+                double pitch) {
+  return [=](double t) {
+    Kinematics k;
+    k.rpy_rad = {roll, pitch, heading};
+    const double tm = std::max(0.0, t - rest_s);
+    const double t_acc = v_max / a;
+    double s = 0.0, v = 0.0, acc = 0.0;
+    if (tm < t_acc) {
+      s = 0.5 * a * tm * tm;
+      v = a * tm;
+      acc = tm > 0.0 ? a : 0.0;
+    } else {
+      s = 0.5 * a * t_acc * t_acc + v_max * (tm - t_acc);
+      v = v_max;
+    }
+    const Vector3d dir(std::cos(course), std::sin(course), 0.0);
+    k.p_ned_m = s * dir;
+    k.v_ned_m_s = v * dir;
+    k.a_ned_m_s2 = acc * dir;
+    return k;
+  };
+}
 
 ImuSample imu_at(const Trajectory& traj, double t, const SensorErrors& err) {
   const Kinematics k = traj(t);

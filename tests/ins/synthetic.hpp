@@ -34,6 +34,12 @@ struct SensorErrors {
   Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d::Zero();
 };
 
+// Rest for `rest_s`, then along `course` with constant acceleration a up to v_max, then cruise,
+// heading `heading` throughout (a car: heading = course; a multirotor may fly sideways), at a
+// constant roll and pitch.
+Trajectory move(double heading, double course, double rest_s, double a, double v_max,
+                double roll = 0.0, double pitch = 0.0);
+
 // Perfect IMU reading (plus constant biases) at time t.
 ImuSample imu_at(const Trajectory& traj, double t_s, const SensorErrors& err = {});
 // Field reading of a magnetometer for the given NED field.

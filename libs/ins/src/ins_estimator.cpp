@@ -13,6 +13,14 @@ namespace insd::ins {
 
 namespace wgs84 = navmath::wgs84;
 
+// The filter's AlignedBy is the records' AlignmentKind in the same order.
+static_assert(static_cast<int>(AlignedBy::kStaticRest) == static_cast<int>(AlignmentKind::kStatic));
+static_assert(static_cast<int>(AlignedBy::kGravityAveraged) ==
+              static_cast<int>(AlignmentKind::kGravityAveraged));
+static_assert(static_cast<int>(AlignedBy::kGnssVelocity) == static_cast<int>(AlignmentKind::kGnssVelocity));
+static_assert(static_cast<int>(AlignedBy::kGnssCourse) == static_cast<int>(AlignmentKind::kGnssCourse));
+static_assert(static_cast<int>(AlignedBy::kHandover) == static_cast<int>(AlignmentKind::kHandover));
+
 InsSite site_of(const insd::SiteInfo& site) {
   InsSite s;
   s.field_ned_uT = navmath::to_eigen(site.field_ned_uT);
@@ -187,6 +195,14 @@ void InsEstimator::output(insd::NavState& out) const {
   out.gnss_pos_test_ratio = st.pos_ratio;
   out.gnss_vel_test_ratio = st.vel_ratio;
   out.accel_test_ratio = std::numeric_limits<float>::quiet_NaN();
+  const InsFilter::AlignmentStatus a = filter_.alignment_status();
+  out.alignment = static_cast<std::uint8_t>(a.by);  // AlignedBy follows AlignmentKind's order
+  unsigned wait = 0;
+  if (a.wait_gnss) wait |= kAlignWaitGnss;
+  if (a.wait_heading) wait |= kAlignWaitHeading;
+  if (a.wait_gravity) wait |= kAlignWaitGravity;
+  if (a.wait_speed) wait |= kAlignWaitSpeed;
+  out.alignment_wait = static_cast<std::uint8_t>(wait);
   std::memset(out.estimator, 0, sizeof(out.estimator));
   std::memcpy(out.estimator, "ekf/ins", 7);
 }

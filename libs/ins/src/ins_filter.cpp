@@ -67,6 +67,9 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   rest_thresholds_.gyro_std_rad_s = params_.rest_gyro_std_rad_s;
   rest_thresholds_.accel_std_m_s2 = params_.rest_accel_std_m_s2;
   rest_thresholds_.accel_shift_m_s2 = params_.rest_accel_shift_m_s2;
+  gravity_thresholds_.window_s = params_.align_gravity_window_s;
+  gravity_thresholds_.max_rate_rad_s = navmath::deg_to_rad(params_.align_gravity_rate_deg_s);
+  gravity_thresholds_.max_shift_m_s2 = params_.align_gravity_shift_m_s2;
   reset_state();
 }
 
@@ -90,6 +93,7 @@ void InsFilter::reset_state() {
     state_.kf.x.nav.alt_m = state_.origin.alt_m;
   }
   state_.kf.x.drag_coeff_1_s = params_.drag_coeff_1_s;
+  state_.gravity.configure(gravity_thresholds_, earth_terms(state_.kf.x.nav).g_n.z());
 }
 
 void InsFilter::initialise_covariance() {
@@ -129,18 +133,37 @@ void InsFilter::initialise_covariance() {
   }
 }
 
-void InsFilter::align(const Eigen::Quaterniond& q_nb, bool heading_known) {
+void InsFilter::align(const Eigen::Quaterniond& q_nb, bool heading_known, AlignedBy by,
+                      double heading_sigma_rad, double tilt_sigma_rad) {
   state_.kf.x.nav.q_nb = q_nb.normalized();
   state_.aligned = true;
   state_.heading_known = heading_known;
+  state_.levelled_by = by;
   initialise_covariance();
+  // Where the source knows its own sigma, it replaces the configured one (the tilt's only when
+  // larger: the option already counts what leveling misses).
+  const double tilt_min = navmath::deg_to_rad(params_.align_tilt_sigma_deg);
+  const double extra_tilt_var = std::max(0.0, tilt_sigma_rad * tilt_sigma_rad - tilt_min * tilt_min);
+  state_.kf.p(kAtt, kAtt) += extra_tilt_var;
+  state_.kf.p(kAtt + 1, kAtt + 1) += extra_tilt_var;
+  if (heading_known && std::isfinite(heading_sigma_rad)) {
+    state_.kf.p(kAtt + 2, kAtt + 2) = heading_sigma_rad * heading_sigma_rad;
+  }
+  if (heading_known) note_aligned(by);
 }
 
-void InsFilter::set_heading(double yaw_rad) {
+void InsFilter::note_aligned(AlignedBy by) {
+  state_.aligned_by = by;
+  state_.t_aligned_ns = state_.t_imu_ns;
+}
+
+void InsFilter::set_heading(double yaw_rad, double sigma_rad, AlignedBy by) {
   const Vector3d rpy = navmath::euler_from_quat(state_.kf.x.nav.q_nb);
   state_.kf.x.nav.q_nb = navmath::quat_from_euler(rpy.x(), rpy.y(), yaw_rad);
+  note_aligned(by == AlignedBy::kNone ? state_.levelled_by : by);
   // The heading is new: forget its correlations with everything else.
-  const double head = navmath::deg_to_rad(params_.align_heading_sigma_deg);
+  const double head =
+      std::isfinite(sigma_rad) ? sigma_rad : navmath::deg_to_rad(params_.align_heading_sigma_deg);
   state_.kf.p.row(kAtt + 2).setZero();
   state_.kf.p.col(kAtt + 2).setZero();
   state_.kf.p(kAtt + 2, kAtt + 2) = head * head;
@@ -150,14 +173,29 @@ void InsFilter::set_heading(double yaw_rad) {
 // ------------------------------------------------------------------------------------------------
 // Alignment
 
-void InsFilter::try_stationary_alignment(std::int64_t t_ns) {
-  if (!state_.at_rest || state_.rest.rest_duration_s() < params_.align_static_s) return;
+MagHeading InsFilter::mag_heading(const Vector3d& mag_mean_b, const RollPitch& level,
+                                  double tilt_sigma_rad, double turned_rad) const {
+  MagHeadingLimits lim;
+  lim.noise_rad = navmath::deg_to_rad(params_.mag_heading_noise_deg);
+  lim.floor_rad = navmath::deg_to_rad(params_.align_heading_sigma_deg);
+  lim.norm_tolerance = params_.mag_norm_tolerance;
+  lim.dip_tolerance_rad = navmath::deg_to_rad(params_.mag_dip_tolerance_deg);
+  return mag_heading_of(mag_mean_b, level, declination_rad_, site_.field_ned_uT, tilt_sigma_rad,
+                        turned_rad, lim);
+}
+
+bool InsFilter::try_stationary_alignment(std::int64_t t_ns) {
+  if (!state_.at_rest || state_.rest.rest_duration_s() < params_.align_static_s) return false;
   // Level with the bias removed where one is already known (seeded from an earlier run).
   const LevelAndHeading a =
       align_stationary(state_.rest.accel_mean_m_s2(), state_.kf.x.accel_bias_m_s2,
                        state_.mag_seen && params_.mag_heading, state_.mag_mean_b, declination_rad_);
+  MagHeading h;
+  if (a.heading_known) h = mag_heading(state_.mag_mean_b, a.level, 0.0, 0.0);
+  state_.mag_refused = a.heading_known && !h.usable;
   state_.kf.x.nav.v_ned_m_s.setZero();
-  align(navmath::quat_from_euler(a.level.roll_rad, a.level.pitch_rad, a.yaw_rad), a.heading_known);
+  align(navmath::quat_from_euler(a.level.roll_rad, a.level.pitch_rad, h.usable ? a.yaw_rad : 0.0),
+        h.usable, AlignedBy::kStaticRest, h.sigma_rad);
   // A fix taken during this rest still says where the vehicle is.
   const double rested_since_fix_s =
       static_cast<double>(t_ns - state_.fix_before_alignment.t_ns) * kNsToS;
@@ -165,6 +203,72 @@ void InsFilter::try_stationary_alignment(std::int64_t t_ns) {
     initialise_position(state_.fix_before_alignment);
     state_.t_gnss_accept_ns = t_ns;
   }
+  return true;
+}
+
+void InsFilter::try_gravity_alignment(std::int64_t t_ns) {
+  const GravityAverager& g = state_.gravity;
+  if (!g.steady()) return;
+  // Fast enough for the in-motion alignment: that one removes the acceleration gravity carries.
+  const bool speed_recent = gnss_speed_recent(t_ns);
+  if (speed_recent && state_.last_gnss_speed_m_s >= params_.align_speed_m_s) return;
+  const RollPitch level = level_from_specific_force(g.specific_force_mean_b() - state_.kf.x.accel_bias_m_s2);
+  MagHeading h;
+  const bool use_mag = params_.mag_heading && g.mag_seen();
+  if (use_mag) {
+    h = mag_heading(g.mag_mean_b(), level, g.tilt_sigma_rad(), g.rate_rad_s() * params_.align_gravity_window_s);
+  }
+  state_.mag_refused = use_mag && !h.usable;
+  // Velocity: the latest GNSS one where recent (a slow robot creeps on), else standing.
+  Vector3d v = Vector3d::Zero();
+  const GnssInput& fix = state_.fix_before_alignment;
+  if (speed_recent && state_.have_fix_before_alignment && fix.has_velocity) {
+    const double c = navmath::deg_to_rad(fix.course_deg);
+    v = {fix.speed_m_s * std::cos(c), fix.speed_m_s * std::sin(c), 0.0};
+  }
+  state_.kf.x.nav.v_ned_m_s = v;
+  // The motors shake the accelerometer beyond the chip's own noise: the prediction allows what
+  // the averaged blocks measured, until the drag window measures it again in the air.
+  state_.vibration_noise_m_s2_sqrt_hz =
+      std::max(state_.vibration_noise_m_s2_sqrt_hz, g.noise_density_m_s2_sqrt_hz());
+  align(navmath::quat_from_euler(level.roll_rad, level.pitch_rad, h.usable ? h.yaw_rad : 0.0), h.usable,
+        AlignedBy::kGravityAveraged, h.sigma_rad, g.tilt_sigma_rad());
+  // Standing (GNSS says so), the blocks' mean rate is the gyro's bias: learnt now, as a rest's
+  // zero-rate update would, within the mean's own noise. Without that word a slow steady turn
+  // would read as a bias, so a vehicle that may be moving is left to GNSS to teach it.
+  if (speed_recent && state_.last_gnss_speed_m_s <= params_.rest_max_speed_m_s) {
+    const Observation<3> zr = observe_gyro_at_rest(state_.kf.x);
+    const double sd = std::max(params_.zaru_noise_rad_s, g.gyro_mean_sd_rad_s());
+    const Matrix3d r = Matrix3d::Identity() * (sd * sd);
+    state_.kf.update<3>(g.gyro_mean_rad_s() + state_.kf.x.gyro_bias_rad_s - zr.predicted, zr.h, r, 1e6);
+  }
+}
+
+InsFilter::AlignmentStatus InsFilter::alignment_status() const {
+  const InsState& s = state_;
+  AlignmentStatus a;
+  a.by = s.aligned && s.heading_known ? s.aligned_by : AlignedBy::kNone;
+  a.wait_gnss = !s.position_known;
+  if (a.by != AlignedBy::kNone) return a;
+  const double speed = gnss_speed_recent(s.t_imu_ns) ? s.last_gnss_speed_m_s : 0.0;
+  const bool mag_usable = params_.mag_heading && s.mag_seen && !s.mag_refused;
+  const bool course_usable = params_.course_heading && speed >= course_min_speed_m_s();
+  a.wait_heading = !mag_usable && !course_usable;
+  a.wait_gravity = !s.aligned && !s.at_rest && !s.gravity.steady();
+  a.wait_speed = !s.aligned && a.wait_gravity && params_.course_heading &&
+                 speed > params_.rest_max_speed_m_s && speed < params_.align_speed_m_s;
+  return a;
+}
+
+bool InsFilter::gnss_speed_recent(std::int64_t t_ns) const {
+  return std::isfinite(state_.last_gnss_speed_m_s) &&
+         static_cast<double>(t_ns - state_.t_gnss_speed_ns) * kNsToS < kKnownRecentGnss_s;
+}
+
+double InsFilter::course_min_speed_m_s() const {
+  // Course sigma ~ velocity sigma / speed; and the vehicle must be moving, not standing in noise.
+  return std::max(params_.rest_max_speed_m_s,
+                  params_.gnss_vel_noise_m_s / std::tan(navmath::deg_to_rad(params_.align_course_sigma_deg)));
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -174,6 +278,7 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   if (!finite3(gyro) || !finite3(accel)) return false;
   if (!state_.have_imu) {
     state_.have_imu = true;
+    if (state_.t_first_imu_ns == 0) state_.t_first_imu_ns = t_ns;
     state_.t_imu_ns = t_ns;
     state_.gyro = gyro;
     state_.accel = accel;
@@ -189,6 +294,7 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   state_.rest.update(gyro, accel, dt);
   if (!state_.aligned) {
     state_.in_motion.integrate(accel, dt);
+    state_.gravity.add_imu(gyro, accel, dt, state_.kf.x.gyro_bias_rad_s);
   }
 
   // Rest needs a quiet IMU and, where known, small estimated and GNSS speeds.
@@ -201,15 +307,13 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
                             params_.rest_max_speed_m_s + 3.0 * speed_sd) {
     rest = false;
   }
-  if (std::isfinite(state_.last_gnss_speed_m_s) &&
-      static_cast<double>(t_ns - state_.t_gnss_speed_ns) * kNsToS < kKnownRecentGnss_s &&
-      state_.last_gnss_speed_m_s > params_.rest_max_speed_m_s) {
+  if (gnss_speed_recent(t_ns) && state_.last_gnss_speed_m_s > params_.rest_max_speed_m_s) {
     rest = false;
   }
   state_.at_rest = rest;
 
   if (!state_.aligned) {
-    try_stationary_alignment(t_ns);
+    if (!try_stationary_alignment(t_ns)) try_gravity_alignment(t_ns);
     return true;
   }
 
@@ -315,6 +419,7 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& mag_b) {
   // A short running mean for the static alignment's heading.
   state_.mag_mean_b = state_.mag_seen ? (0.9 * state_.mag_mean_b + 0.1 * mag_b).eval() : mag_b;
   state_.mag_seen = true;
+  if (!state_.aligned) state_.gravity.add_mag(mag_b);
   if (!state_.aligned || !params_.mag_heading) return true;
   if (t_ns - state_.t_mag_update_ns < period_ns(params_.mag_rate_hz)) return true;
   state_.t_mag_update_ns = t_ns;
@@ -422,8 +527,24 @@ bool InsFilter::try_in_motion_alignment(const GnssInput& fix, const Vector2d& v_
   const double lag = fix_lag_s(fix.t_ns);
   const double v_down = has_vertical_velocity(fix) ? fix.vel_down_m_s : 0.0;
   state_.kf.x.nav.v_ned_m_s = Vector3d(v_ne.x(), v_ne.y(), v_down) + sol.accel_ned_m_s2 * lag;
-  align(navmath::quat_from_euler(sol.level.roll_rad, sol.level.pitch_rad, sol.yaw_rad), true);
+  align(navmath::quat_from_euler(sol.level.roll_rad, sol.level.pitch_rad, sol.yaw_rad), true,
+        AlignedBy::kGnssVelocity);
   return true;
+}
+
+void InsFilter::try_course_heading(const Vector2d& v_ne) {
+  const double speed = v_ne.norm();
+  if (speed >= params_.align_speed_m_s) {
+    set_heading(std::atan2(v_ne.y(), v_ne.x()), kUnknownSigma, AlignedBy::kGnssCourse);
+  } else if (speed >= course_min_speed_m_s() && !state_.at_rest) {
+    // Slower: the course is as good as the velocity's noise across it allows.
+    const double sigma = std::max(navmath::deg_to_rad(params_.align_heading_sigma_deg),
+                                  std::atan2(params_.gnss_vel_noise_m_s, speed));
+    set_heading(std::atan2(v_ne.y(), v_ne.x()), sigma, AlignedBy::kGnssCourse);
+  } else {
+    return;
+  }
+  state_.kf.x.nav.v_ned_m_s.head<2>() = v_ne;
 }
 
 bool InsFilter::on_gnss(const GnssInput& fix) {
@@ -444,6 +565,7 @@ bool InsFilter::on_gnss(const GnssInput& fix) {
   const bool has_alt = alt.known;
   const wgs84::Geodetic ant = antenna_of(fix, alt);
   const FixSigmas s = fix_sigmas(fix);
+  if (state_.t_first_fix_ns == 0) state_.t_first_fix_ns = fix.t_ns;
 
   if (!state_.aligned) {
     state_.fix_before_alignment = fix;
@@ -461,12 +583,7 @@ bool InsFilter::on_gnss(const GnssInput& fix) {
     return true;
   }
 
-  if (!state_.heading_known && params_.course_heading) {
-    if (has_vel && v_ne.norm() >= params_.align_speed_m_s) {
-      set_heading(std::atan2(v_ne.y(), v_ne.x()));
-      state_.kf.x.nav.v_ned_m_s.head<2>() = v_ne;
-    }
-  }
+  if (!state_.heading_known && params_.course_heading && has_vel) try_course_heading(v_ne);
   if (!state_.position_known) {
     initialise_position(fix);
     state_.t_gnss_accept_ns = fix.t_ns;
@@ -638,7 +755,7 @@ void InsFilter::reinitialise(const InsHandover& from) {
                      std::isfinite(from.origin_alt_m) ? from.origin_alt_m : 0.0};
     state_.origin_set = true;
   }
-  align(q, from.heading_valid);
+  align(q, from.heading_valid, AlignedBy::kHandover);
   if (from.position_valid && std::isfinite(from.lat_deg) && std::isfinite(from.lon_deg) &&
       std::isfinite(from.alt_m)) {
     state_.kf.x.nav.lat_rad = navmath::deg_to_rad(from.lat_deg);

@@ -34,6 +34,18 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "1-sigma of roll/pitch right after alignment (deg)", .min = 0.01, .max = 30.0},
     {.key = "align_heading_sigma_deg", .type = OptionType::kFloat, .default_toml = "5.0",
      .meaning = "1-sigma of heading right after alignment (deg)", .min = 0.01, .max = 90.0},
+    {.key = "align_gravity_window_s", .type = OptionType::kFloat, .default_toml = "1.0",
+     .meaning = "block of the gravity averaged through vibration (s); two steady blocks align",
+     .min = 0.1, .max = 30.0},
+    {.key = "align_gravity_rate_deg_s", .type = OptionType::kFloat, .default_toml = "5.0",
+     .meaning = "largest mean gyro rate of a block averaged for gravity (deg/s): the body does not turn",
+     .min = 0.1, .max = 90.0},
+    {.key = "align_gravity_shift_m_s2", .type = OptionType::kFloat, .default_toml = "0.1",
+     .meaning = "largest change of the mean specific force between two blocks, beyond its noise (m/s^2)",
+     .min = 0.001, .max = 5.0},
+    {.key = "align_course_sigma_deg", .type = OptionType::kFloat, .default_toml = "10.0",
+     .meaning = "largest 1-sigma of a ground vehicle's GNSS course (velocity noise over speed) that may "
+                "start its heading below align_speed_m_s (deg)", .min = 0.5, .max = 45.0},
     {.key = "gnss_uere_m", .type = OptionType::kFloat, .default_toml = "5.5",
      .meaning = "user-equivalent range error: position sigma = DOP x UERE per axis (m)", .min = 0.01, .max = 100.0},
     {.key = "gnss_vdop_per_hdop", .type = OptionType::kFloat, .default_toml = "2.0",
@@ -170,6 +182,10 @@ insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, In
   r.read("align_speed_m_s", p.align_speed_m_s);
   r.read("align_tilt_sigma_deg", p.align_tilt_sigma_deg);
   r.read("align_heading_sigma_deg", p.align_heading_sigma_deg);
+  r.read("align_gravity_window_s", p.align_gravity_window_s);
+  r.read("align_gravity_rate_deg_s", p.align_gravity_rate_deg_s);
+  r.read("align_gravity_shift_m_s2", p.align_gravity_shift_m_s2);
+  r.read("align_course_sigma_deg", p.align_course_sigma_deg);
   r.read("gnss_uere_m", p.gnss_uere_m);
   r.read("gnss_vdop_per_hdop", p.gnss_vdop_per_hdop);
   r.read("gnss_vel_noise_m_s", p.gnss_vel_noise_m_s);

@@ -95,6 +95,7 @@ void SeedPosition::reset() {
   rate_b_.setZero();
   q_nb_.setIdentity();
   attitude_init_ = heading_init_ = mag_seen_ = false;
+  heading_from_course_ = handed_over_ = false;
   v_int_b_.setZero();
   v_corr_b_.setZero();
   sign_latch_.setZero();
@@ -197,6 +198,7 @@ void SeedPosition::on_gnss(const insd::GnssFix& fix) {
     const Vector3d rpy = navmath::euler_from_quat(q_nb_);
     q_nb_ = navmath::quat_from_euler(rpy.x(), rpy.y(), navmath::deg_to_rad(fix.course_deg));
     heading_init_ = true;
+    heading_from_course_ = true;
   }
   if (!anchored_ || params_.reanchor_on_fix) {
     anchor_ = g;  // the first GPS fix is the point the displacement is added to
@@ -242,6 +244,18 @@ void SeedPosition::output(insd::NavState& out) const {
   out.origin_alt_m = origin_set_ ? origin_.alt_m : kNaN;
   out.att_var_rad2 = out.vel_var_m2_s2 = out.pos_var_m2 = kNaN3;
   out.gyro_bias_var = out.accel_bias_var = kNaN3;
+  // Levelled from the first sample, heading from the magnetometer (or the course at speed): the
+  // seed's alignment is static; it waits for a heading and for the fix it adds its displacement to.
+  out.alignment = static_cast<std::uint8_t>(
+      !(attitude_init_ && heading_init_) ? AlignmentKind::kNone
+      : heading_from_course_            ? AlignmentKind::kGnssCourse
+      : handed_over_                    ? AlignmentKind::kHandover
+                                        : AlignmentKind::kStatic);
+  unsigned wait = 0;
+  if (!anchored_) wait |= kAlignWaitGnss;
+  if (!heading_init_ && !mag_seen_) wait |= kAlignWaitHeading | kAlignWaitSpeed;
+  if (!attitude_init_) wait |= kAlignWaitGravity;
+  out.alignment_wait = static_cast<std::uint8_t>(wait);
   std::memset(out.estimator, 0, sizeof(out.estimator));
   std::memcpy(out.estimator, "ekf/seed", 8);
 }
@@ -256,6 +270,7 @@ void SeedPosition::reinitialise(const insd::NavState& from) {
     q_nb_ = navmath::to_eigen(from.q_nb).normalized();
     attitude_init_ = true;
     heading_init_ = (from.validity & kNavHeadingValid) != 0;
+    handed_over_ = true;
   }
   if ((from.validity & kNavPositionValid) && std::isfinite(from.lat_deg) &&
       std::isfinite(from.lon_deg)) {

@@ -2,9 +2,21 @@
 // vehicle's acceleration from GNSS removed), heading from a tilt-compensated magnetometer.
 #pragma once
 
+#include <cstdint>
+
 #include <Eigen/Core>
 
 namespace insd::ins {
+
+// What aligned an estimate (the records' AlignmentKind, in the filter's own terms; same order).
+enum class AlignedBy : std::uint8_t {
+  kNone = 0,
+  kStaticRest,       // a clean rest: the rest detector's mean specific force
+  kGravityAveraged,  // gravity averaged through vibration (gravity_averager.hpp)
+  kGnssVelocity,     // in motion, fast enough: GNSS velocity and course (in_motion_alignment.hpp)
+  kGnssCourse,       // a ground vehicle's GNSS course, at the speed's own sigma
+  kHandover,         // another estimator's state
+};
 
 struct RollPitch {
   double roll_rad = 0.0;

@@ -19,20 +19,26 @@
 #pragma once
 
 #include <cstdint>
+#include <limits>
 
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "insd/ins/alignment.hpp"
 #include "insd/ins/error_state_filter.hpp"
+#include "insd/ins/gravity_averager.hpp"
 #include "insd/ins/ins_inputs.hpp"
 #include "insd/ins/ins_params.hpp"
 #include "insd/ins/ins_state.hpp"
 #include "insd/ins/rest_detector.hpp"
+#include "insd/ins/stationary_alignment.hpp"
 #include "insd/navmath/wgs84.hpp"
 
 namespace insd::ins {
 
 class InsFilter {
+  static constexpr double kUnknownSigma = std::numeric_limits<double>::quiet_NaN();
+
  public:
   void configure(const InsParams& params, const InsSite& site);
 
@@ -69,17 +75,43 @@ class InsFilter {
   // without a barometer (or before its offset has started).
   bool height_above_takeoff(double& h_m, double& var_m2) const;
 
+  // How the filter aligned, or what it still waits for (the records' AlignmentWait, as flags).
+  struct AlignmentStatus {
+    AlignedBy by = AlignedBy::kNone;  // kNone until attitude and heading are both known
+    bool wait_gnss = false;     // no position yet (no usable fix)
+    bool wait_heading = false;  // no heading source: no usable magnetometer, too slow for a course
+    bool wait_gravity = false;  // neither a clean rest nor a steady mean specific force yet
+    bool wait_speed = false;    // moving, but too slow for the in-motion alignment
+  };
+  AlignmentStatus alignment_status() const;
+
   const InsState& state() const { return state_; }
   const InsParams& params() const { return params_; }
 
  private:
   void reset_state();
-  void align(const Eigen::Quaterniond& q_nb, bool heading_known);
+  // heading_sigma_rad: the heading's own 1-sigma where its source knows it (NaN: the configured
+  // align_heading_sigma_deg); tilt_sigma_rad likewise for roll and pitch (never below the option).
+  void align(const Eigen::Quaterniond& q_nb, bool heading_known, AlignedBy by,
+             double heading_sigma_rad = kUnknownSigma, double tilt_sigma_rad = 0.0);
   // At rest for align_static_s: level from gravity, heading from the magnetometer
-  // (stationary_alignment.hpp).
-  void try_stationary_alignment(std::int64_t t_ns);
+  // (stationary_alignment.hpp). False while not at rest long enough.
+  bool try_stationary_alignment(std::int64_t t_ns);
+  // Not at a clean rest, but the mean specific force is steady through vibration
+  // (gravity_averager.hpp): level from it, heading from the magnetometer where usable.
+  void try_gravity_alignment(std::int64_t t_ns);
+  MagHeading mag_heading(const Eigen::Vector3d& mag_mean_b, const RollPitch& level,
+                         double tilt_sigma_rad, double turned_rad) const;
   void initialise_covariance();
-  void set_heading(double yaw_rad);
+  // by: what gave the heading (kNone: whatever levelled the attitude, e.g. a magnetometer later).
+  void note_aligned(AlignedBy by);
+  // A ground vehicle's heading from its GNSS course: at align_speed_m_s as before, below it from
+  // course_min_speed_m_s() with the sigma the speed allows.
+  void try_course_heading(const Eigen::Vector2d& v_ne_m_s);
+  double course_min_speed_m_s() const;
+  // A GNSS speed (last_gnss_speed_m_s) from a fix of the last kKnownRecentGnss_s, at t_ns.
+  bool gnss_speed_recent(std::int64_t t_ns) const;
+  void set_heading(double yaw_rad, double sigma_rad = kUnknownSigma, AlignedBy by = AlignedBy::kNone);
   void apply_rest_updates();
   void apply_nhc();
   // Rotor drag (multirotor): the accelerometer's window, fused every 1/drag_rate_hz in the air.
@@ -123,6 +155,7 @@ class InsFilter {
   ProcessNoise q_{};
   double declination_rad_ = 0.0;
   RestDetector::Thresholds rest_thresholds_{};
+  GravityAverager::Thresholds gravity_thresholds_{};
 
   // The height above take-off's frame: its zero and the day's temperature offset, both from the
   // barometer (pressure altitudes), so they survive a reset: after a failover the height above

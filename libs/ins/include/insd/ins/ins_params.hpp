@@ -34,6 +34,13 @@ struct InsParams {
   double align_speed_m_s = 2.0;
   double align_tilt_sigma_deg = 3.0;
   double align_heading_sigma_deg = 5.0;
+  // Gravity averaged through vibration (gravity_averager.hpp): one block, the largest mean rate
+  // and block-to-block shift of a steady mean. And the largest course sigma (GNSS velocity noise
+  // over speed) a ground vehicle's heading may start from below align_speed_m_s.
+  double align_gravity_window_s = 1.0;
+  double align_gravity_rate_deg_s = 5.0;
+  double align_gravity_shift_m_s2 = 0.1;
+  double align_course_sigma_deg = 10.0;
   // GNSS.
   double gnss_uere_m = 5.5;
   double gnss_vdop_per_hdop = 2.0;

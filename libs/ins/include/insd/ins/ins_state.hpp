@@ -12,7 +12,9 @@
 #include "insd/ins/baro_updates.hpp"
 #include "insd/ins/drag_fusion.hpp"
 #include "insd/ins/error_state_filter.hpp"
+#include "insd/ins/alignment.hpp"
 #include "insd/ins/gnss_rejection_policy.hpp"
+#include "insd/ins/gravity_averager.hpp"
 #include "insd/ins/in_motion_alignment.hpp"
 #include "insd/ins/ins_inputs.hpp"
 #include "insd/ins/rest_detector.hpp"
@@ -41,6 +43,16 @@ struct InsState {
 
   // Before alignment: the specific force integral and recent fixes for an in-motion alignment.
   InMotionAlignment in_motion{};
+  // Before alignment: block means of gravity through vibration.
+  GravityAverager gravity{};
+  // What levelled the attitude, and what completed the alignment (the heading too): kNone until
+  // then. The times (IMU clock) of the first sample, the first fix and the alignment.
+  AlignedBy levelled_by = AlignedBy::kNone;
+  AlignedBy aligned_by = AlignedBy::kNone;
+  std::int64_t t_first_imu_ns = 0;
+  std::int64_t t_first_fix_ns = 0;
+  std::int64_t t_aligned_ns = 0;
+  bool mag_refused = false;  // the averaged field was too disturbed for a heading
 
   // Magnetometer.
   bool mag_seen = false;

@@ -86,6 +86,8 @@ class SeedPosition final : public insd::Estimator {
   bool attitude_init_ = false;
   bool heading_init_ = false;
   bool mag_seen_ = false;
+  bool heading_from_course_ = false;  // NavState::alignment: what gave the heading
+  bool handed_over_ = false;
   Eigen::Vector3d mag_b_ = Eigen::Vector3d::Zero();
 
   Eigen::Vector3d v_int_b_ = Eigen::Vector3d::Zero();   // integral of the filtered acceleration
