@@ -56,9 +56,14 @@ TEST(AttitudeAdapter, NamesTheEstimatorAndDeclaresAttitudeAndHeadingOnceTheCoreH
   Adapted<ComplementaryFilter> e(false);
   EXPECT_EQ(output_of(e).validity, 0U);  // nothing seen yet
   EXPECT_NE(output_of(e).health & insd::kHealthInitialising, 0U);
+  // Not aligned yet: it waits for gravity (ABI 6's alignment fields).
+  EXPECT_EQ(output_of(e).alignment, static_cast<std::uint8_t>(insd::AlignmentKind::kNone));
+  EXPECT_EQ(output_of(e).alignment_wait, insd::kAlignWaitGravity);
   SyntheticImu imu(SensorModel{}, Eigen::Quaterniond::Identity());
   feed(e, imu, 3.0);
   const insd::NavState out = output_of(e);
+  EXPECT_EQ(out.alignment, static_cast<std::uint8_t>(insd::AlignmentKind::kAttitudeOnly));
+  EXPECT_EQ(out.alignment_wait, 0);
   EXPECT_EQ(std::strncmp(out.estimator, "adapted", sizeof out.estimator), 0);
   EXPECT_NE(out.validity & insd::kNavAttitudeValid, 0U);
   EXPECT_NE(out.validity & insd::kNavHeadingValid, 0U);

@@ -215,6 +215,23 @@ TEST(ConsoleSink, StatusLineMarksUnknownPositionAndVelocity) {
   EXPECT_EQ(line.find("att_err_deg"), std::string::npos) << line;  // no truth: no error shown
 }
 
+TEST(ConsoleSink, StatusLineSaysHowItAlignedOrWhatItWaitsFor) {
+  ConsoleSink sink;
+  ASSERT_TRUE(configure(sink, "").is_ok());
+  OutputRecord waiting = nav_record(0, Eigen::Quaterniond::Identity());
+  waiting.nav.alignment_wait = kAlignWaitGnss | kAlignWaitHeading;
+  OutputRecord aligned = nav_record(1'000'000'000, Eigen::Quaterniond::Identity());
+  aligned.nav.alignment = static_cast<std::uint8_t>(AlignmentKind::kGravityAveraged);
+  ::testing::internal::CaptureStdout();
+  sink.consume(waiting);
+  sink.consume(diag_record());
+  sink.consume(aligned);
+  sink.consume(diag_record());
+  const std::string lines = ::testing::internal::GetCapturedStdout();
+  EXPECT_NE(lines.find(" align=none wait=gnss+heading wake_us="), std::string::npos) << lines;
+  EXPECT_NE(lines.find(" align=gravity_averaged wake_us="), std::string::npos) << lines;
+}
+
 TEST(ConsoleSink, EveryNAndQuietThinTheStatusLines) {
   ConsoleSink every3, quiet;
   ASSERT_TRUE(configure(every3, "every_n = 3\n").is_ok());

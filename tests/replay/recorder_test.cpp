@@ -140,8 +140,8 @@ TEST(Recorder, UnknownValuesAreLeftEmpty) {
   const std::string row = nav.substr(nav.find('\n') + 1);
   EXPECT_EQ(row.substr(0, 14), "7,,,,1,0,0,0,,") << row;
   // The ABI 5 columns at the end: MSL height, height above take-off, its variance, wind N/E
-  // unknown (empty), no reset yet.
-  EXPECT_EQ(row.substr(row.size() - 8), ",,,,,,0\n") << row;
+  // unknown (empty), no reset yet; then ABI 6's alignment: none, nothing waited for.
+  EXPECT_EQ(row.substr(row.size() - 14), ",,,,,,0,0,0x0\n") << row;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "imu0"));
 }
 
@@ -156,16 +156,19 @@ TEST(Recorder, Abi5FieldsAreTheLastColumnsWithTheirUnitsAndReadBackByName) {
   n.reset_counter = 7;
   n.failover_reason = 2;
   n.validity = kNavAttitudeValid;  // so insd-eval's reader keeps the row
+  n.alignment = static_cast<std::uint8_t>(AlignmentKind::kGravityAveraged);  // ABI 6
+  n.alignment_wait = kAlignWaitGnss;
   const std::string nav = record_one_nav(dir, n);
   const std::string header = nav.substr(0, nav.find('\n') + 1);
   // The older columns keep their places (failover_reason was last), the new ones follow.
   const std::string tail =
       ",failover_reason [],alt_msl [m],height_above_takeoff [m],var_height_above_takeoff [m^2],wind_n [m s^-1],"
-      "wind_e [m s^-1],reset_counter []\n";
+      "wind_e [m s^-1],reset_counter [],alignment [],alignment_wait [hex]\n";
   ASSERT_GE(header.size(), tail.size());
   EXPECT_EQ(header.substr(header.size() - tail.size()), tail) << header;
   const std::string row = nav.substr(header.size());
-  const std::string values = ",0x1,2,512.25,12.5,0.04,3.5,-1.25,7\n";  // validity, failover_reason, then ABI 5
+  // validity, failover_reason, then ABI 5, then ABI 6's alignment
+  const std::string values = ",0x1,2,512.25,12.5,0.04,3.5,-1.25,7,2,0x1\n";
   ASSERT_GE(row.size(), values.size());
   EXPECT_EQ(row.substr(row.size() - values.size()), values) << row;
   // insd-eval's reader finds the height by its name.

@@ -56,6 +56,9 @@ void AttitudeWithPosition::output(NavState& out) const {
       out = position_scratch_;  // GNSS-aided: the INS's whole state
       attitude::set_estimator_name(out, name_);
     }
+    // A position estimator says how it aligned, or why it has no position yet.
+    out.alignment = position_scratch_.alignment;
+    out.alignment_wait = position_scratch_.alignment_wait;
   } else if (position_ == PositionModel::kSeed) {
     seed_.output(position_scratch_);
     const NavState& p = position_scratch_;
@@ -70,6 +73,8 @@ void AttitudeWithPosition::output(NavState& out) const {
     out.vel_var_m2_s2 = p.vel_var_m2_s2;
     out.pos_var_m2 = p.pos_var_m2;
     out.validity |= p.validity & (kNavVelocityValid | kNavPositionValid);
+    out.alignment = p.alignment;
+    out.alignment_wait = p.alignment_wait;
   }
 }
 

@@ -6,6 +6,7 @@
 #include <cstdarg>
 #include <cstring>
 
+#include "insd/alignment_text.hpp"
 #include "insd/fixed_name.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
@@ -137,6 +138,11 @@ void ConsoleSink::on_diagnostics(const Diagnostics& d) {
     } else {
       out.put(" vel_m_s=-");
     }
+    // How it aligned, or what it waits for (never silent about a missing position).
+    const std::string_view kind = alignment_name(v.alignment);
+    out.put(" align=%.*s", static_cast<int>(kind.size()), kind.data());
+    char wait[48];
+    if (alignment_wait_text(v.alignment_wait, wait, sizeof wait) > 0) out.put(" wait=%s", wait);
   }
   out.put(" wake_us=%.0f/%.0f exec_us=%.0f/%.0f misses=%" PRIu64 " drops=%" PRIu64,
       static_cast<double>(d.deadline.wake_mean_ns) * 1e-3,

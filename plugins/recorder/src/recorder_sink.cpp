@@ -187,6 +187,11 @@ void RecorderSink::write_nav(const NavState& n) {
   }
   r += ',';
   append_int(r, n.reset_counter);
+  // ABI 6: the alignment.
+  r += ',';
+  append_int(r, n.alignment);
+  r += ',';
+  append_hex(r, n.alignment_wait);
   r += '\n';
   nav_.commit();
 }

@@ -10,6 +10,7 @@
 
 #include <spdlog/spdlog.h>
 
+#include "insd/alignment_text.hpp"
 #include "insd/core/accounting.hpp"
 #include "insd/core/clock.hpp"
 #include "insd/core/realtime.hpp"
@@ -368,6 +369,7 @@ void Service::realtime_loop(EstimatorStage& stage) {
 std::int64_t Service::finish_cycle(EstimatorStage& stage, DeadlineMonitor& monitor, std::int64_t publish_t_ns,
                                    std::int64_t scheduled_ns, std::int64_t woke_ns) {
   stage.publish(publish_t_ns, monitor.stats());
+  note_alignment(stage.last_nav());
   capture_state();
   if (stage.diagnostics_composed() != diag_seen_) {
     diag_seen_ = stage.diagnostics_composed();
@@ -432,7 +434,35 @@ bool Service::pipeline_healthy() const {
   return cycles == 0 || misses * 2 <= cycles;
 }
 
+// On the estimator thread: the published estimate has aligned (from none to a kind), for the main
+// thread to log. A failover from one aligned estimator to another is no new alignment; a reset to
+// none is, once it aligns again. One word (kind, a sequence number, the data time since the first
+// estimate in ms), so it is never read half-written; the thread only stores it.
+void Service::note_alignment(const NavState& nav) {
+  if (!first_nav_seen_ && nav.t_ns != 0) {
+    first_nav_seen_ = true;
+    first_nav_t_ns_ = nav.t_ns;
+  }
+  const bool aligned = nav.alignment != 0;
+  if (aligned == published_aligned_) return;
+  published_aligned_ = aligned;
+  if (!aligned) return;
+  const auto after_ms = static_cast<std::uint64_t>(std::max<std::int64_t>(0, nav.t_ns - first_nav_t_ns_) / 1'000'000);
+  ++alignment_seq_;
+  alignment_note_.store((after_ms << 16) | (std::uint64_t{alignment_seq_} << 8) | nav.alignment,
+                        std::memory_order_release);
+}
+
+void Service::log_alignment() {
+  const std::uint64_t note = alignment_note_.load(std::memory_order_acquire);
+  if (note == logged_alignment_note_) return;
+  logged_alignment_note_ = note;
+  const std::string_view kind = alignment_name(static_cast<std::uint8_t>(note & 0xffu));
+  spdlog::info("estimate aligned ({}) after {:.1f} s of data", kind, static_cast<double>(note >> 16) * 1e-3);
+}
+
 void Service::log_new_diagnostics() {
+  log_alignment();
   Diagnostics d;
   while (diag_out_.try_pop(d)) {
     prev_diag_ = last_diag_;

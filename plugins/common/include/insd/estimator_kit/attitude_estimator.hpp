@@ -99,6 +99,10 @@ class AttitudeEstimator : public AttitudePart {
     const bool vouched = !settings_.valid_after_gravity_alone || leveled_ || aligned_elsewhere;
     if (!h.initialising && vouched) out.validity |= kNavAttitudeValid;
     if ((out.validity & kNavAttitudeValid) && h.heading_initialised && mag_fresh) out.validity |= kNavHeadingValid;
+    // No position to align: aligned once the attitude is valid (gravity, and the field if any).
+    const bool attitude_valid = (out.validity & kNavAttitudeValid) != 0;
+    out.alignment = static_cast<std::uint8_t>(attitude_valid ? AlignmentKind::kAttitudeOnly : AlignmentKind::kNone);
+    out.alignment_wait = attitude_valid ? std::uint8_t{0} : std::uint8_t{kAlignWaitGravity};
     out.accel_test_ratio = kNoRatio;
     out.mag_test_ratio = kNoRatio;
     if constexpr (requires { h.accel_test_ratio; h.mag_test_ratio; }) {

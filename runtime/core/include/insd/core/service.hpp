@@ -166,6 +166,15 @@ class Service {
   Diagnostics last_diag_{};
   std::uint64_t logged_misses_ = 0;
   std::uint16_t logged_failovers_ = 0;
+  // The published estimate's alignment: noted by the estimator thread, logged by the main one.
+  void note_alignment(const NavState& nav);
+  void log_alignment();
+  std::atomic<std::uint64_t> alignment_note_{0};
+  std::uint64_t logged_alignment_note_ = 0;
+  bool first_nav_seen_ = false;        // estimator thread
+  std::int64_t first_nav_t_ns_ = 0;    // estimator thread
+  bool published_aligned_ = false;     // estimator thread
+  std::uint8_t alignment_seq_ = 0;     // estimator thread
   std::string rt_warning_;
   bool memory_locked_ = false;
   std::atomic<bool> rt_report_ready_{false};
