@@ -61,6 +61,12 @@ constexpr OptionSpec kOptions[] = {
      .min = 0, .max = 115200},
     {.key = "mtk_ack_timeout_ms", .type = OptionType::kFloat, .default_toml = "1000.0",
      .meaning = "how long to wait for each PMTK001 acknowledgement", .min = 10.0, .max = 10000.0},
+    // The receiver's wandering position error (SiteInfo): a consumer single-frequency receiver
+    // (MTK / LS20031 / u-blox M8 class, no RTK) wanders about 1.5 m over about a minute.
+    {.key = "error_tau_s", .type = OptionType::kFloat, .default_toml = "60.0",
+     .meaning = "correlation time of the receiver's position error, 0 = white", .min = 0.0, .max = 3600.0},
+    {.key = "error_sigma_m", .type = OptionType::kFloat, .default_toml = "1.5",
+     .meaning = "1-sigma of the receiver's wandering horizontal position error per axis", .min = 0.0, .max = 100.0},
 };
 
 constexpr std::int64_t kNsPerMs = 1'000'000;
@@ -69,6 +75,8 @@ std::int64_t ms_to_ns(double ms) { return static_cast<std::int64_t>(ms * 1e6); }
 
 class GpsNmeaSource final : public Source {
  public:
+  SiteInfo site_info() const override { return site_; }
+
   Status configure(const PluginConfig& config) override {
     const Options o(config.options, kOptions);
     name_ = std::string(config.instance_name);
@@ -87,6 +95,10 @@ class GpsNmeaSource final : public Source {
     reopen_max_ns_ = std::max(reopen_min_ns_, ms_to_ns(o.number("reopen_max_ms")));
     ack_timeout_ns_ = ms_to_ns(o.number("mtk_ack_timeout_ms"));
     mtk_baud_ = static_cast<int>(o.integer("mtk_baud"));
+    if (o.number("error_tau_s") > 0.0 && o.number("error_sigma_m") > 0.0) {
+      site_.gnss_error_tau_s = o.number("error_tau_s");
+      site_.gnss_error_sigma_m = o.number("error_sigma_m");
+    }
     const int rate_hz = static_cast<int>(o.integer("mtk_rate_hz"));
     const std::vector<std::string> sentences = o.texts("mtk_sentences");
     if (mtk_baud_ != 0 && !baud_constant(mtk_baud_)) {
@@ -183,6 +195,7 @@ class GpsNmeaSource final : public Source {
   }
 
  private:
+  SiteInfo site_{};  // the receiver class's error model (options error_tau_s / error_sigma_m)
   void start_setup(SerialPort& port, nmea::MtkSetup& setup, SourceContext& ctx) {
     setup = mtk_plan_;
     for (auto& step : setup.steps()) {

@@ -144,6 +144,8 @@ DatasetInfo parse_dataset_info(std::string_view text, const std::filesystem::pat
   read_number<double>(t, "imu_rate_hz", info.imu_rate_hz, source);
   read_number<double>(t, "magnetic_declination_deg", info.magnetic_declination_deg, source);
   read_number<double>(t, "magnetic_dip_deg", info.magnetic_dip_deg, source);
+  read_number<double>(t, "gnss_error_tau_s", info.gnss_error_tau_s, source);
+  read_number<double>(t, "gnss_error_sigma_m", info.gnss_error_sigma_m, source);
   if (const toml::node* n = t.get("magnetic_field_uT")) {
     const toml::array* a = n->as_array();
     if (a == nullptr || a->size() != 3) {
@@ -206,6 +208,8 @@ SiteInfo site_info_of(const DatasetInfo& info) {
   site.origin_alt_m = info.origin_alt_m;
   site.body_frame = info.body_frame;
   site.vehicle = info.vehicle;
+  site.gnss_error_tau_s = info.gnss_error_tau_s;
+  site.gnss_error_sigma_m = info.gnss_error_sigma_m;
   return site;
 }
 

@@ -47,7 +47,7 @@ StateMat error_dynamics(const FullState& x, const Vector3d& gyro_meas_rad_s,
   f(kVel + 2, kPos + 2) = -2.0 * e.g_n.z() / std::sqrt(rm_h * rn_h);
   f.block<3, 3>(kVel, kAccelBias) = -r_nb;
   // Position: the NED offset grows with the velocity error. The barometer's offset is a random
-  // walk: no dynamics.
+  // walk: no dynamics. The GNSS error's decay is the receiver's (ErrorStateFilter::predict).
   f.block<3, 3>(kPos, kVel) = Matrix3d::Identity();
   return f;
 }
@@ -62,6 +62,7 @@ void inject(FullState& x, const StateVec& dx) {
   x.baro_offset_m += dx(kBaroOffset);
   x.wind_ne_m_s += dx.segment<2>(kWind);
   x.drag_coeff_1_s += dx(kDragCoeff);
+  x.gnss_error_ned_m += dx.segment<3>(kGnssError);
 }
 
 StateVec error_between(const FullState& est, const FullState& truth) {
@@ -75,6 +76,7 @@ StateVec error_between(const FullState& est, const FullState& truth) {
   dx(kBaroOffset) = truth.baro_offset_m - est.baro_offset_m;
   dx.segment<2>(kWind) = truth.wind_ne_m_s - est.wind_ne_m_s;
   dx(kDragCoeff) = truth.drag_coeff_1_s - est.drag_coeff_1_s;
+  dx.segment<3>(kGnssError) = truth.gnss_error_ned_m - est.gnss_error_ned_m;
   return dx;
 }
 

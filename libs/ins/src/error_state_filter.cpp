@@ -14,10 +14,25 @@ double chi2_gate(int dof) {
 void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
                                const Eigen::Vector3d& accel_meas_m_s2, double dt_s,
                                const ProcessNoise& q) {
-  const StateMat f = error_dynamics(x, gyro_meas_rad_s, accel_meas_m_s2) * dt_s;
+  StateMat f = error_dynamics(x, gyro_meas_rad_s, accel_meas_m_s2) * dt_s;
   propagate_nominal(x, gyro_meas_rad_s, accel_meas_m_s2, dt_s);
+  const bool gnss_gm = q.gnss_error_tau_s > 0.0;
+  if (gnss_gm) {
+    // d(e)/dt = -e / tau + w: the error decays towards zero (nominal and error state alike).
+    const double a = dt_s / q.gnss_error_tau_s;
+    for (int i = 0; i < 3; ++i) f(kGnssError + i, kGnssError + i) = -a;
+    x.gnss_error_ned_m *= 1.0 - a + 0.5 * a * a;  // the transition phi's own diagonal
+  }
   const StateMat phi = StateMat::Identity() + f + 0.5 * f * f;
   p = phi * p * phi.transpose();
+  if (gnss_gm) {
+    // The driving noise that keeps the stationary 1-sigma: 2 sigma^2 / tau per second.
+    const double k = 2.0 * dt_s / q.gnss_error_tau_s;
+    const double sh = q.gnss_error_sigma_h_m, sv = q.gnss_error_sigma_v_m;
+    p(kGnssError, kGnssError) += k * sh * sh;
+    p(kGnssError + 1, kGnssError + 1) += k * sh * sh;
+    p(kGnssError + 2, kGnssError + 2) += k * sv * sv;
+  }
   // The noise densities are isotropic, so rotating them into NED changes nothing.
   const double qa = q.gyro_rad_s_sqrt_hz * q.gyro_rad_s_sqrt_hz * dt_s;
   const double qv = q.accel_m_s2_sqrt_hz * q.accel_m_s2_sqrt_hz * dt_s;

@@ -9,11 +9,35 @@ using Eigen::Matrix2d;
 using Eigen::Vector2d;
 using Eigen::Vector3d;
 
+bool gnss_error_modelled(const InsParams& params) {
+  return params.gnss_error_tau_s > 0.0 && params.gnss_error_sigma_m > 0.0;  // false for NaN
+}
+
+void initialise_gnss_error(ErrorStateFilter& kf, const InsParams& params, bool pos_equals_fix) {
+  if (!gnss_error_modelled(params)) return;
+  kf.x.gnss_error_ned_m.setZero();
+  kf.p.block<3, kStates>(kGnssError, 0).setZero();
+  kf.p.block<kStates, 3>(0, kGnssError).setZero();
+  const double sh = params.gnss_error_sigma_m, sv = sh * params.gnss_vdop_per_hdop;
+  const Vector3d var(sh * sh, sh * sh, sv * sv);
+  for (int i = 0; i < 3; ++i) {
+    kf.p(kGnssError + i, kGnssError + i) = var(i);
+    if (pos_equals_fix) {
+      kf.p(kPos + i, kPos + i) += var(i);
+      kf.p(kPos + i, kGnssError + i) = kf.p(kGnssError + i, kPos + i) = -var(i);
+    }
+  }
+}
+
 UpdateResult update_gnss_position(ErrorStateFilter& kf, const InsParams& params,
                                   const GnssPositionMeasurement& z, double lag_s) {
   const Vector3d meas = local_offset_ned(kf.x.nav, z.antenna.lat_rad, z.antenna.lon_rad,
                                          z.antenna.alt_m);
-  const Observation<3> op = observe_antenna_position(kf.x, kf.x.nav, params.lever_arm_m);
+  Observation<3> op = observe_antenna_position(kf.x, kf.x.nav, params.lever_arm_m);
+  if (gnss_error_modelled(params)) {
+    op.predicted += kf.x.gnss_error_ned_m;
+    op.h.block<3, 3>(0, kGnssError).setIdentity();
+  }
   const Vector3d innov = meas - (op.predicted - kf.x.nav.v_ned_m_s * lag_s);
   if (z.has_alt) {
     const Vector3d var(z.var_h_m2, z.var_h_m2, z.var_v_m2);

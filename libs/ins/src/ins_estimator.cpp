@@ -28,6 +28,8 @@ InsSite site_of(const insd::SiteInfo& site) {
   s.origin_lat_deg = site.origin_lat_deg;
   s.origin_lon_deg = site.origin_lon_deg;
   s.origin_alt_m = site.origin_alt_m;
+  s.gnss_error_tau_s = site.gnss_error_tau_s;
+  s.gnss_error_sigma_m = site.gnss_error_sigma_m;
   return s;
 }
 
@@ -163,6 +165,14 @@ void InsEstimator::output(insd::NavState& out) const {
     out.lat_deg = out.lon_deg = out.alt_m = out.alt_msl_m = kNaN;
     out.p_ned_m = kNaN3;
     out.pos_var_m2 = kNaN3;
+  }
+  // The local position: continuous, from the INS's own start point (local_position.hpp).
+  const LocalPosition& odom = filter_.local_position();
+  if (odom.started()) {
+    out.odom_ned_m = navmath::to_array(odom.ned_m());
+    out.odom_var_m2 = navmath::to_array(odom.var_m2());
+  } else {
+    out.odom_ned_m = out.odom_var_m2 = kNaN3;
   }
   double hat_m = kNaN, hat_var_m2 = kNaN;
   if (st.aligned && filter_.height_above_takeoff(hat_m, hat_var_m2)) {

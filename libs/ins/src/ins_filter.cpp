@@ -26,6 +26,7 @@ namespace {
 constexpr double kNsToS = 1e-9;
 constexpr double kMaxImuGap_s = 0.5;      // a longer gap is a restart of the stream, not a step
 constexpr double kKnownRecentGnss_s = 1.5;
+constexpr double kRestEntrySpeed_m_s = 0.05;  // well below any motion a rest could be mistaken in
 constexpr double kMinDragCoeff_1_s = 0.01;
 constexpr double kLearnDragSpeed_m_s = 2.0;  // over ground: k is learnt in motion only
 constexpr double kDragGateScale = 10.0;      // drag_fusion.hpp: the outage's only witness
@@ -49,6 +50,15 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   q_.accel_bias_m_s3_sqrt_hz = params_.accel_bias_walk_m_s3_sqrt_hz;
   q_.baro_offset_m_sqrt_s = params_.baro_offset_walk_m_sqrt_s;
   takeoff_ = TakeoffFrame{};
+  odom_ = LocalPosition(params_.odom_pull_time_s);
+  // The receiver's wander: the option, else the GNSS source's; unknown or zero = white (inert).
+  if (!std::isfinite(params_.gnss_error_tau_s)) params_.gnss_error_tau_s = site.gnss_error_tau_s;
+  if (!std::isfinite(params_.gnss_error_sigma_m)) params_.gnss_error_sigma_m = site.gnss_error_sigma_m;
+  if (gnss_error_modelled(params_)) {
+    q_.gnss_error_tau_s = params_.gnss_error_tau_s;
+    q_.gnss_error_sigma_h_m = params_.gnss_error_sigma_m;
+    q_.gnss_error_sigma_v_m = params_.gnss_error_sigma_m * params_.gnss_vdop_per_hdop;
+  }
   // Without drag fusion the wind and drag states keep zero covariance: inert.
   q_.wind_m_s2_sqrt_hz = params_.drag ? params_.wind_walk_m_s2_sqrt_hz : 0.0;
   q_.drag_coeff_1_s2_sqrt_hz =
@@ -131,6 +141,7 @@ void InsFilter::initialise_covariance() {
     p(kWind, kWind) = p(kWind + 1, kWind + 1) = params_.wind_init_m_s * params_.wind_init_m_s;
     p(kDragCoeff, kDragCoeff) = params_.drag_coeff_sigma_1_s * params_.drag_coeff_sigma_1_s;
   }
+  initialise_gnss_error(state_.kf, params_, false);
 }
 
 void InsFilter::align(const Eigen::Quaterniond& q_nb, bool heading_known, AlignedBy by,
@@ -307,6 +318,13 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
                             params_.rest_max_speed_m_s + 3.0 * speed_sd) {
     rest = false;
   }
+  // A rest begins only where the estimate is nearly still: a slow vehicle at a steady speed or
+  // acceleration (no vibration) is as quiet as one at rest, and a false zero-velocity update
+  // there drags the velocity down, and the displacement with it.
+  if (rest && !state_.at_rest && state_.aligned &&
+      state_.kf.x.nav.v_ned_m_s.head<2>().norm() > kRestEntrySpeed_m_s + 3.0 * speed_sd) {
+    rest = false;
+  }
   if (gnss_speed_recent(t_ns) && state_.last_gnss_speed_m_s > params_.rest_max_speed_m_s) {
     rest = false;
   }
@@ -337,7 +355,24 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   }
   if (params_.drag) apply_drag(t_ns, accel);
   check_numerics();
+  step_local_position(dt);
   return true;
+}
+
+void InsFilter::step_local_position(double dt_s) {
+  LocalPosition::Step s;
+  s.dt_s = dt_s;
+  s.velocity_known = velocity_known();
+  s.v_ned_m_s = state_.kf.x.nav.v_ned_m_s;
+  s.vel_var_m2_s2 = state_.kf.p.diagonal().segment<3>(kVel);
+  s.at_rest = state_.at_rest;
+  s.absolute_known = state_.position_known && state_.origin_set;
+  if (s.absolute_known) {
+    const NavSolution& n = state_.kf.x.nav;
+    s.abs_ned_m = wgs84::ned_from_geodetic(state_.origin, {n.lat_rad, n.lon_rad, n.alt_m});
+    s.abs_var_m2 = state_.kf.p.diagonal().segment<3>(kPos);
+  }
+  odom_.step(s);
 }
 
 void InsFilter::apply_rest_updates() {
@@ -502,6 +537,7 @@ void InsFilter::set_position(const wgs84::Geodetic& ant, double var_h_m2, double
   state_.kf.p.block<kStates, 3>(0, kPos).setZero();
   state_.kf.p(kPos, kPos) = state_.kf.p(kPos + 1, kPos + 1) = var_h_m2;
   state_.kf.p(kPos + 2, kPos + 2) = var_v_m2;
+  initialise_gnss_error(state_.kf, params_, true);  // the fix's wander is now the position's error
   if (state_.baro_offset_known) initialise_baro_offset(state_.kf, baro_h_m, baro_var_m2);
   state_.position_known = true;
   if (!state_.origin_set) {

@@ -62,6 +62,15 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "consecutive rejected fixes after which the position is reset to GNSS", .min = 1, .max = 100000},
     {.key = "gnss_timeout_s", .type = OptionType::kFloat, .default_toml = "1.0",
      .meaning = "no accepted fix for this long = dead reckoning (s)", .min = 0.1, .max = 60.0},
+    {.key = "gnss_error_tau_s", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "correlation time of the receiver's wandering position error, 0 = white (default: the source's)",
+     .min = 0.0, .max = 3600.0},
+    {.key = "gnss_error_sigma_m", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "1-sigma of the receiver's wandering horizontal error per axis (default: the source's)",
+     .min = 0.0, .max = 100.0},
+    {.key = "odom_pull_time_s", .type = OptionType::kFloat, .default_toml = "300.0",
+     .meaning = "time constant of the local position's pull towards the absolute one in motion (s)",
+     .min = 1.0, .max = 1e6},
     {.key = "zupt", .type = OptionType::kBool, .default_toml = "true",
      .meaning = "zero-velocity and zero-angular-rate updates at rest"},
     {.key = "zupt_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.02",
@@ -194,6 +203,9 @@ insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, In
   r.read("gnss_gate_scale", p.gnss_gate_scale);
   r.read("gnss_reset_after_rejections", p.gnss_reset_after_rejections);
   r.read("gnss_timeout_s", p.gnss_timeout_s);
+  r.read("gnss_error_tau_s", p.gnss_error_tau_s);
+  r.read("gnss_error_sigma_m", p.gnss_error_sigma_m);
+  r.read("odom_pull_time_s", p.odom_pull_time_s);
   r.read("zupt", p.zupt);
   r.read("zupt_noise_m_s", p.zupt_noise_m_s);
   r.read("zaru_noise_rad_s", p.zaru_noise_rad_s);

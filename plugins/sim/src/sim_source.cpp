@@ -170,6 +170,12 @@ SiteInfo SimSource::site_info() const {
   site.body_frame = BodyFrame::kFrd;
   // The robot drives on wheels; the multirotor flies in every body direction.
   site.vehicle = settings_.multirotor ? VehicleKind::kMultirotor : VehicleKind::kGround;
+  // The simulated receiver's wander is the GPS model's own Gauss-Markov process (gps_model.hpp);
+  // a correlation time of 0 (or no error) is a white receiver: left unknown (NaN).
+  if (settings_.gps.correlation_time_s > 0.0 && settings_.gps.horizontal_sigma_m > 0.0) {
+    site.gnss_error_tau_s = settings_.gps.correlation_time_s;
+    site.gnss_error_sigma_m = settings_.gps.horizontal_sigma_m;
+  }
   return site;
 }
 

@@ -42,6 +42,10 @@ struct DatasetInfo {
   std::string gnss_time_utc_start;  // as written
   std::int64_t gnss_utc_start_ns = 0;  // parsed (0 = not given)
   std::string metric;  // "broad", "navigation" (default from truth kind), or "" for no truth
+  // The receiver's wandering position error (SiteInfo::gnss_error_tau_s/sigma_m): NaN = not
+  // stated = white (NaveGo's drives).
+  double gnss_error_tau_s = kNaN;
+  double gnss_error_sigma_m = kNaN;
 
   bool has_origin() const { return origin_lat_deg == origin_lat_deg; }  // not NaN
 };

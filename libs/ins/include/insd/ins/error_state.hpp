@@ -1,7 +1,8 @@
 // The error model of the INS/GNSS filter: what the errors are, how they grow, and how the
 // filter's corrections are folded back into the nominal solution.
 //
-// Error state dx = [dtheta (3), dv (3), dp (3), dbg (3), dba (3), dbaro (1), dwind (2), dk (1)]:
+// Error state dx = [dtheta (3), dv (3), dp (3), dbg (3), dba (3), dbaro (1), dwind (2), dk (1),
+//                   dgnss (3)]:
 //   - dtheta: attitude error as a small rotation in NED, R_true = Exp(dtheta) * R_est;
 //   - dv: velocity error in NED (m/s), v_true = v_est + dv;
 //   - dp: position error as a NED offset (m) from the estimated point;
@@ -10,7 +11,11 @@
 //     random walk (the weather). Until a barometer is seen its row and column of P stay zero, so
 //     the 15 states above compute exactly what they would alone;
 //   - dwind: error of the wind (air mass velocity over ground) north and east (m/s);
-//   - dk: error of the rotor drag coefficient (1/s), k_true = k_est + dk.
+//   - dk: error of the rotor drag coefficient (1/s), k_true = k_est + dk;
+//   - dgnss: the GNSS receiver's slowly wandering position error, NED (m), a first-order
+//     Gauss-Markov process per axis (tau and sigma: the GNSS source's, gnss_updates.hpp): a fix
+//     reads antenna + this + white noise. With no tau/sigma (a white receiver, NaveGo's) its
+//     covariance stays zero and its dynamics unset, so it never moves and changes nothing else.
 // The wind and drag states serve the multirotor's rotor-drag model (drag_fusion.hpp); on any other
 // vehicle their covariance stays zero, so they never move and change nothing else.
 // States beyond the first 15 are appended, each with its named index; kStates is their count.
@@ -31,8 +36,9 @@ inline constexpr int kAccelBias = 12;
 inline constexpr int kBaroOffset = 15;
 inline constexpr int kWind = 16;       // north, east
 inline constexpr int kDragCoeff = 18;
+inline constexpr int kGnssError = 19;  // north, east, down
 // Every index above is named: a state appended later goes after the last one and moves kStates.
-inline constexpr int kStates = 19;
+inline constexpr int kStates = 22;
 
 using StateVec = Eigen::Matrix<double, kStates, 1>;
 using StateMat = Eigen::Matrix<double, kStates, kStates>;
@@ -44,6 +50,7 @@ struct FullState {
   double baro_offset_m = 0.0;  // barometric height - ellipsoidal height
   Eigen::Vector2d wind_ne_m_s = Eigen::Vector2d::Zero();  // air mass over ground, NED north/east
   double drag_coeff_1_s = 0.0;  // rotor drag: body-horizontal specific force per m/s of airspeed
+  Eigen::Vector3d gnss_error_ned_m = Eigen::Vector3d::Zero();  // the receiver's wander, NED
 };
 
 // Propagates the nominal state over dt with raw sensor readings (biases removed inside).

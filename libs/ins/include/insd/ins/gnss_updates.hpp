@@ -2,6 +2,11 @@
 // over ground, each compensated for the fix's age (`lag_s`: the fix describes the antenna at its
 // epoch, that long before the newest IMU sample) and gated by the filter's chi-square test.
 // One function per measurement model, so another aiding source is a file beside this one.
+//
+// The position model: fix = antenna + e + white noise, where e is the receiver's wandering error
+// (error_state.hpp kGnssError, a Gauss-Markov process) when the GNSS source gives its tau and
+// sigma; otherwise e is absent (white, as NaveGo's receiver) and the update is exactly the
+// 15-state one.
 #pragma once
 
 #include <Eigen/Core>
@@ -24,6 +29,15 @@ struct GnssVelocityMeasurement {
   bool has_down = false;   // a receiver that reports a vertical velocity (PUBX,00)
   double v_down_m_s = 0.0;
 };
+
+// Whether the receiver's wander is modelled: a positive correlation time and size (resolved from
+// the options and the site in InsFilter::configure).
+bool gnss_error_modelled(const InsParams& params);
+
+// The initial covariance of the wander states (sigma^2 per axis, vertical sigma x VDOP/HDOP), or
+// nothing when it is not modelled. `pos_equals_fix`: the position was just set to a fix, so its
+// error is minus the wander (and the white part, already in P): P(pos, e) = -sigma^2.
+void initialise_gnss_error(ErrorStateFilter& kf, const InsParams& params, bool pos_equals_fix);
 
 UpdateResult update_gnss_position(ErrorStateFilter& kf, const InsParams& params,
                                   const GnssPositionMeasurement& z, double lag_s);

@@ -30,6 +30,7 @@
 #include "insd/ins/ins_inputs.hpp"
 #include "insd/ins/ins_params.hpp"
 #include "insd/ins/ins_state.hpp"
+#include "insd/ins/local_position.hpp"
 #include "insd/ins/rest_detector.hpp"
 #include "insd/ins/stationary_alignment.hpp"
 #include "insd/navmath/wgs84.hpp"
@@ -84,6 +85,8 @@ class InsFilter {
     bool wait_speed = false;    // moving, but too slow for the in-motion alignment
   };
   AlignmentStatus alignment_status() const;
+  // The local position (local_position.hpp): NED from its start point, continuous across resets.
+  const LocalPosition& local_position() const { return odom_; }
 
   const InsState& state() const { return state_; }
   const InsParams& params() const { return params_; }
@@ -145,6 +148,7 @@ class InsFilter {
   void apply_gnss_verdicts(const GnssInput& fix, bool has_vel, const Eigen::Vector2d& v_ne,
                            bool position_accepted, bool velocity_accepted);
   void check_numerics();
+  void step_local_position(double dt_s);
   // Starts the offset state from a barometric height now (the first start also sets the
   // height above take-off's zero).
   void start_baro_offset(double h_now_m, double var_m2);
@@ -172,6 +176,8 @@ class InsFilter {
     double temperature_offset_k = 0.0;
   };
   TakeoffFrame takeoff_{};
+  // Not filter state either: the local position goes on through a reset or a failover.
+  LocalPosition odom_{};
 
   InsState state_{};
 };

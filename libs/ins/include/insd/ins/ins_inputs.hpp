@@ -20,6 +20,8 @@ struct InsSite {
   double origin_lat_deg = kUnknown;   // fixed navigation origin (WGS-84)
   double origin_lon_deg = kUnknown;
   double origin_alt_m = kUnknown;     // above the ellipsoid
+  double gnss_error_tau_s = kUnknown;   // the receiver's Gauss-Markov position error (SiteInfo)
+  double gnss_error_sigma_m = kUnknown;
 };
 
 // One GNSS fix. Non-finite values count as absent whatever the flags say.

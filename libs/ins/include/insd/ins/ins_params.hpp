@@ -50,6 +50,14 @@ struct InsParams {
   double gnss_gate_scale = 1.0;
   int gnss_reset_after_rejections = 25;
   double gnss_timeout_s = 1.0;
+  // The receiver's wandering position error (error_state.hpp kGnssError): a first-order
+  // Gauss-Markov process per axis, horizontal sigma, vertical sigma x gnss_vdop_per_hdop. NaN: the
+  // GNSS source's (SiteInfo), and where it says nothing, white (the states inert). tau 0: white.
+  double gnss_error_tau_s = kUnset;
+  double gnss_error_sigma_m = kUnset;
+  // The local position (local_position.hpp): the time constant of its pull towards the absolute
+  // one in motion (minutes: relative motion stays the INS's, the drift stays bounded).
+  double odom_pull_time_s = 300.0;
   // Rest: zero-velocity and zero-angular-rate updates.
   bool zupt = true;
   double zupt_noise_m_s = 0.02;

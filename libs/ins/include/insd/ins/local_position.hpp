@@ -1,0 +1,52 @@
+// The local position (ROS's `odom` beside the GNSS-tied `map`): NED axes from the point where the
+// INS first knew its velocity, continuous by construction. It integrates the INS's corrected
+// velocity, stands still at rest (where the zero-velocity updates hold the velocity at zero), and
+// in motion is pulled towards the absolute position with a time constant of minutes, so that it
+// cannot drift away forever while a GNSS correction, a reset of the absolute position or a
+// failover moves it only through that slow pull, never by a step.
+//
+// Its variance is relative to the start point: it grows with the velocity's (the velocity error
+// integrated as if fully correlated over the step, the conservative bound) and is pulled towards
+// the absolute position's with the same time constant. Plain values, no allocation: it runs on
+// the estimator thread. It is not filter state: it survives the filter's resets.
+#pragma once
+
+#include <Eigen/Core>
+
+namespace insd::ins {
+
+class LocalPosition {
+ public:
+  struct Step {
+    double dt_s = 0.0;
+    bool velocity_known = false;
+    Eigen::Vector3d v_ned_m_s = Eigen::Vector3d::Zero();
+    Eigen::Vector3d vel_var_m2_s2 = Eigen::Vector3d::Zero();
+    bool at_rest = false;
+    bool absolute_known = false;  // the absolute position below is valid
+    Eigen::Vector3d abs_ned_m = Eigen::Vector3d::Zero();  // from the navigation origin
+    Eigen::Vector3d abs_var_m2 = Eigen::Vector3d::Zero();
+  };
+
+  explicit LocalPosition(double pull_time_s = 300.0) : pull_time_s_(pull_time_s) {}
+  void set_pull_time(double pull_time_s) { pull_time_s_ = pull_time_s; }
+
+  void step(const Step& s);
+
+  bool started() const { return started_; }
+  const Eigen::Vector3d& ned_m() const { return ned_m_; }
+  const Eigen::Vector3d& var_m2() const { return var_m2_; }
+
+ private:
+  double pull_time_s_;
+  bool started_ = false;
+  // The absolute position's offset from the local one when it first became known: the pull's
+  // target is the absolute position minus it, so a local frame that started before the first fix
+  // (at rest) is not dragged to the origin.
+  bool anchored_ = false;
+  Eigen::Vector3d anchor_ned_m_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d ned_m_ = Eigen::Vector3d::Zero();
+  Eigen::Vector3d var_m2_ = Eigen::Vector3d::Zero();
+};
+
+}  // namespace insd::ins
