@@ -140,8 +140,8 @@ TEST(Recorder, UnknownValuesAreLeftEmpty) {
   const std::string row = nav.substr(nav.find('\n') + 1);
   EXPECT_EQ(row.substr(0, 14), "7,,,,1,0,0,0,,") << row;
   // The ABI 5 columns at the end: MSL height, height above take-off, its variance, wind N/E
-  // unknown (empty), no reset yet; then ABI 6's alignment: none, nothing waited for.
-  EXPECT_EQ(row.substr(row.size() - 14), ",,,,,,0,0,0x0\n") << row;
+  // unknown (empty), no reset yet; then ABI 6's alignment (none, nothing waited for) and local position.
+  EXPECT_EQ(row.substr(row.size() - 17), ",,,,,,0,0,0x0,,,\n") << row;
   EXPECT_FALSE(std::filesystem::exists(dir.path() / "imu0"));
 }
 
@@ -154,6 +154,7 @@ TEST(Recorder, Abi5FieldsAreTheLastColumnsWithTheirUnitsAndReadBackByName) {
   n.height_above_takeoff_var_m2 = 0.04;
   n.wind_ned_m_s = {3.5, -1.25, 0.0};
   n.reset_counter = 7;
+  n.odom_ned_m = {1.5, -0.25, 0.125};  // ABI 6: the local position, after the ABI 5 columns
   n.failover_reason = 2;
   n.validity = kNavAttitudeValid;  // so insd-eval's reader keeps the row
   n.alignment = static_cast<std::uint8_t>(AlignmentKind::kGravityAveraged);  // ABI 6
@@ -163,18 +164,19 @@ TEST(Recorder, Abi5FieldsAreTheLastColumnsWithTheirUnitsAndReadBackByName) {
   // The older columns keep their places (failover_reason was last), the new ones follow.
   const std::string tail =
       ",failover_reason [],alt_msl [m],height_above_takeoff [m],var_height_above_takeoff [m^2],wind_n [m s^-1],"
-      "wind_e [m s^-1],reset_counter [],alignment [],alignment_wait [hex]\n";
+      "wind_e [m s^-1],reset_counter [],alignment [],alignment_wait [hex],odom_x [m],odom_y [m],odom_z [m]\n";
   ASSERT_GE(header.size(), tail.size());
   EXPECT_EQ(header.substr(header.size() - tail.size()), tail) << header;
   const std::string row = nav.substr(header.size());
-  // validity, failover_reason, then ABI 5, then ABI 6's alignment
-  const std::string values = ",0x1,2,512.25,12.5,0.04,3.5,-1.25,7,2,0x1\n";
+  // validity, failover_reason, then ABI 5, then ABI 6's alignment and local position
+  const std::string values = ",0x1,2,512.25,12.5,0.04,3.5,-1.25,7,2,0x1,1.5,-0.25,0.125\n";
   ASSERT_GE(row.size(), values.size());
   EXPECT_EQ(row.substr(row.size() - values.size()), values) << row;
   // insd-eval's reader finds the height by its name.
   const eval::Recording rec = eval::read_recording(dir.path());
   ASSERT_EQ(rec.track.size(), 1u);
   EXPECT_DOUBLE_EQ(rec.track.samples()[0].height_above_takeoff_m, 12.5);
+  EXPECT_DOUBLE_EQ(rec.track.samples()[0].odom_ned_m[1], -0.25);
 }
 
 TEST(Recorder, ReplayingARecordingGivesTheSameSensorDataAndTruth) {

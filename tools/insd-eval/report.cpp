@@ -64,6 +64,14 @@ void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
     out << "height     above take-off RMSE " << num_or_na(s.height_above_takeoff_rmse_m, 3) << " m (max "
         << num_or_na(s.height_above_takeoff_max_m, 3) << "), " << s.height_scored
         << " samples (truth: height above its first sample)\n";
+    // The local position's displacements (displacement.hpp), where the recording has one.
+    const eval::DisplacementScores& d = ev.displacement;
+    if (std::isfinite(d.rest_drift_max_m)) {
+      out << "local      first to last rest: measured " << num_or_na(d.measured_m, 3) << " m of "
+          << num_or_na(d.true_m, 3) << " m, error " << num_or_na(d.error_m, 3) << " m; at rest moved "
+          << num(d.rest_drift_max_m, 3) << " m at most (absolute position " << num_or_na(d.rest_drift_absolute_max_m, 3)
+          << " m), " << d.rests << " rests\n";
+    }
   }
   if (!gnss.from.empty()) {
     const eval::GnssScores& g = gnss.scores;
@@ -105,7 +113,13 @@ void print_json(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
       << ", \"nees_position\": " << json_num(s.nees_position)
       << ", \"height_scored\": " << s.height_scored
       << ", \"height_above_takeoff_rmse_m\": " << json_num(s.height_above_takeoff_rmse_m)
-      << ", \"height_above_takeoff_max_m\": " << json_num(s.height_above_takeoff_max_m);
+      << ", \"height_above_takeoff_max_m\": " << json_num(s.height_above_takeoff_max_m)
+      << ", \"rests\": " << ev.displacement.rests
+      << ", \"displacement_true_m\": " << json_num(ev.displacement.true_m)
+      << ", \"displacement_measured_m\": " << json_num(ev.displacement.measured_m)
+      << ", \"displacement_error_m\": " << json_num(ev.displacement.error_m)
+      << ", \"rest_drift_max_m\": " << json_num(ev.displacement.rest_drift_max_m)
+      << ", \"rest_drift_absolute_max_m\": " << json_num(ev.displacement.rest_drift_absolute_max_m);
   if (!gnss.from.empty()) {
     const eval::GnssScores& g = gnss.scores;
     out << ", \"gnss_from\": \"" << gnss.from << "\", \"gnss_fixes\": " << g.fixes

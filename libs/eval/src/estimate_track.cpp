@@ -35,6 +35,7 @@ std::optional<EstimateSample> EstimateTrack::at(std::int64_t t_ns) const {
   out.lla = lerp(a.lla, b.lla, f);  // fine over one output period (metres apart)
   out.att_var_rad2 = lerp(a.att_var_rad2, b.att_var_rad2, f);
   out.pos_var_m2 = lerp(a.pos_var_m2, b.pos_var_m2, f);
+  out.odom_ned_m = lerp(a.odom_ned_m, b.odom_ned_m, f);
   out.height_above_takeoff_m = a.height_above_takeoff_m + (b.height_above_takeoff_m - a.height_above_takeoff_m) * f;
   return out;
 }

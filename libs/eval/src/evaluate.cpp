@@ -224,6 +224,7 @@ Evaluation evaluate(const std::vector<TruthSample>& truth, const asl::DatasetInf
   }
   s.nees_attitude = nees_att.mean();
   s.nees_position = nees_pos.mean();
+  ev.displacement = score_displacement(truth, estimate, options.time_offset_ns);
   ev.ok = true;
   return ev;
 }

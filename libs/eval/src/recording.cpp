@@ -20,7 +20,8 @@ Recording read_recording(const std::filesystem::path& folder) {
                                             asl::kNavLla + 2,   asl::kNavVarAtt,    asl::kNavVarAtt + 1,
                                             asl::kNavVarAtt + 2, asl::kNavVarP,     asl::kNavVarP + 1,
                                             asl::kNavVarP + 2,   asl::kNavValidity,
-                                            asl::kNavHeightAboveTakeoff};
+                                            asl::kNavHeightAboveTakeoff, asl::kNavOdom,
+                                            asl::kNavOdom + 1,   asl::kNavOdom + 2};
   std::vector<asl::ColumnRequest> req;
   for (const std::size_t i : kWanted) {
     // Only the quaternion is required: an attitude-only estimator leaves the rest empty.
@@ -42,6 +43,7 @@ Recording read_recording(const std::filesystem::path& folder) {
     // The estimator's own validity bits, where the recording has them: what it declares invalid
     // (an attitude before levelling, a position before the first fix) is not scored.
     s.height_above_takeoff_m = t.at(r, 20);
+    s.odom_ned_m = {t.at(r, 21), t.at(r, 22), t.at(r, 23)};
     const double validity = t.at(r, 19);
     if (std::isfinite(validity)) {
       const auto bits = static_cast<std::uint32_t>(validity);

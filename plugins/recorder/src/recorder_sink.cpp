@@ -192,6 +192,8 @@ void RecorderSink::write_nav(const NavState& n) {
   append_int(r, n.alignment);
   r += ',';
   append_hex(r, n.alignment_wait);
+  // ABI 6: the local position (empty until the estimator keeps one).
+  put3(r, n.odom_ned_m, true);
   r += '\n';
   nav_.commit();
 }

@@ -16,7 +16,7 @@ struct NavColumn {
 // After "#timestamp [ns]". The first 13 are fixed by the ASL/EuRoC convention plus WGS-84. New
 // columns go at the end (the ABI 5 ones after failover_reason), so a file written before them
 // keeps its columns in place; readers look columns up by name and take a missing one as empty.
-inline constexpr std::array<NavColumn, 46> kNavColumns{{
+inline constexpr std::array<NavColumn, 49> kNavColumns{{
     {"p_RS_R_x", "m"},        {"p_RS_R_y", "m"},        {"p_RS_R_z", "m"},
     {"q_RS_w", ""},           {"q_RS_x", ""},           {"q_RS_y", ""},           {"q_RS_z", ""},
     {"v_RS_R_x", "m s^-1"},   {"v_RS_R_y", "m s^-1"},   {"v_RS_R_z", "m s^-1"},
@@ -35,6 +35,8 @@ inline constexpr std::array<NavColumn, 46> kNavColumns{{
     {"wind_n", "m s^-1"},     {"wind_e", "m s^-1"},      {"reset_counter", ""},
     // ABI 6: how the estimator aligned (AlignmentKind), or why not yet (AlignmentWait bits).
     {"alignment", ""},        {"alignment_wait", "hex"},
+    // ABI 6: the local position (NavState::odom_ned_m), NED axes from its start point.
+    {"odom_x", "m"},          {"odom_y", "m"},           {"odom_z", "m"},
 }};
 
 // Indices into kNavColumns of the groups the reader needs.
@@ -44,5 +46,6 @@ inline constexpr std::size_t kNavP = 0, kNavQ = 3, kNavV = 7, kNavLla = 10, kNav
                              kNavValidity = 36, kNavAltMsl = 38, kNavHeightAboveTakeoff = 39,
                              kNavHeightAboveTakeoffVar = 40, kNavWind = 41, kNavResetCounter = 43;
 inline constexpr std::size_t kNavAlignment = 44, kNavAlignmentWait = 45;
+inline constexpr std::size_t kNavOdom = 46;
 
 }  // namespace insd::asl

@@ -20,6 +20,7 @@ struct EstimateSample {
   Vec3 att_var_rad2 = kNaN3;      // about N, E, D
   Vec3 pos_var_m2 = kNaN3;        // N, E, D
   double height_above_takeoff_m = kNaN;  // positive up; NaN where the estimator publishes none
+  Vec3 odom_ned_m = kNaN3;        // the local position (NED from its start point), NaN if none
 };
 
 class EstimateTrack {

@@ -27,6 +27,7 @@
 
 #include "insd/asl/asl_streams.hpp"
 #include "insd/asl/dataset_info.hpp"
+#include "insd/eval/displacement.hpp"
 #include "insd/eval/estimate_track.hpp"
 
 namespace insd::eval {
@@ -79,6 +80,7 @@ struct Evaluation {
   bool ok = false;
   std::string problem;  // why nothing was scored (frame mismatch, no overlap), when !ok
   Scores scores;
+  DisplacementScores displacement;  // on the local position (displacement.hpp)
   std::vector<ErrorPoint> series;
 };
 
