@@ -150,6 +150,25 @@ TEST(Supervisor, PublishedAttitudeIsContinuousAcrossTheSwitch) {
   EXPECT_LT(navmath::angle_between(navmath::to_eigen(after.q_nb), navmath::to_eigen(rig.fallback.state.q_nb)), 1e-9);
 }
 
+TEST(Supervisor, TheLocalPositionStaysThePrimarysAndContinuousThroughAFailover) {
+  Rig rig;
+  rig.fallback.state.odom_ned_m = kNaN3;  // the complementary keeps no local position
+  double x = 0.0;
+  const auto drive = [&x](NavState& s) {
+    x += 0.005;  // 0.5 m/s
+    s.odom_ned_m = {x, 0.0, 0.0};
+  };
+  NavState out = rig.run(50, drive);
+  EXPECT_DOUBLE_EQ(out.odom_ned_m[0], x);
+  rig.sup.force_failover();
+  out = rig.run(1, drive);
+  ASSERT_EQ(out.active, 1);
+  EXPECT_DOUBLE_EQ(out.odom_ned_m[0], x);  // not NaN, not back at a fallback's own
+  out = rig.run(static_cast<int>(rig.params.recovery_s * 100) + 10, drive);
+  EXPECT_EQ(out.active, 0);
+  EXPECT_DOUBLE_EQ(out.odom_ned_m[0], x);
+}
+
 TEST(Supervisor, PrimaryTakesOverAgainAfterTheRecoveryPeriod) {
   Rig rig;
   rig.run(10);

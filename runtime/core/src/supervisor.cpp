@@ -205,6 +205,13 @@ void Supervisor::output(NavState& out) {
 
   const NavState& chosen = active_ == 0 ? primary_state_ : fallback_state_;
   out = chosen;
+  // The local position never jumps at a switch: it is always the primary's, which keeps running
+  // beside the fallback and keeps its local position through a reinitialisation (the INS's,
+  // ins/local_position.hpp); a fallback without one (the complementary: no position) has none.
+  if (std::isfinite(primary_state_.odom_ned_m[0])) {
+    out.odom_ned_m = primary_state_.odom_ned_m;
+    out.odom_var_m2 = primary_state_.odom_var_m2;
+  }
   Eigen::Quaterniond q = navmath::to_eigen(chosen.q_nb);
   if (blend_left_s_ > 0.0) {
     const double w = blend_left_s_ / params_.blend_s;
