@@ -208,7 +208,21 @@ TEST(GnssWander, ModelledTheAbsolutePositionIsNoWorseThanWhite) {
   const double e_gm = horizontal_rmse_m(gm, 0.0), e_white = horizontal_rmse_m(white, 0.0);
   std::printf("static 600 s horizontal RMSE: Gauss-Markov %.3f m, white %.3f m, raw GPS %.3f m\n",
               e_gm, e_white, gm.gps_rmse_m);
-  EXPECT_LE(e_gm, e_white * 1.02);
+  EXPECT_LT(e_gm, e_white);
+}
+
+TEST(GnssWander, OnATourModelledIsBetterThanWhite) {
+  // The sim's looped default course (1.5 m/s, turns, slopes, stops) for 300 s. Against the raw
+  // GPS (printed) the figure depends on the white part the filter assumes (gnss_uere_m x HDOP =
+  // 6.6 m here, where the simulated receiver has none): not asserted.
+  const std::vector<SensorRecord> rec = simulate("", 300.0);
+  const SiteInfo site = site_of_sim("");
+  const SimRun gm = run(rec, site, "");
+  const SimRun white = run(rec, site, "gnss_error_tau_s = 0.0\n");
+  const double e_gm = horizontal_rmse_m(gm, 0.0), e_white = horizontal_rmse_m(white, 0.0);
+  std::printf("tour 300 s horizontal RMSE: Gauss-Markov %.3f m, white %.3f m, raw GPS %.3f m\n", e_gm,
+              e_white, gm.gps_rmse_m);
+  EXPECT_LT(e_gm, e_white);
 }
 
 TEST(GnssWander, AWhiteReceiverLeavesTheWanderStatesExactlyInert) {
