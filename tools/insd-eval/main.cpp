@@ -136,6 +136,7 @@ int run(const Args& args) {
     eval_tool::print_text(std::cout, info, ev, gnss, opt.time_offset_ns);
   }
   if (!ev.ok) {
+    if (!args.json) eval_tool::print_local(std::cout, ev.displacement);  // a static data set's drift
     std::cerr << "insd-eval: " << args.estimate << " not scored: " << ev.problem << "\n";
     return 2;
   }

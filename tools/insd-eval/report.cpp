@@ -44,6 +44,15 @@ std::string json_escape(const std::string& s) {
   return out;
 }
 
+void print_local(std::ostream& out, const eval::DisplacementScores& d) {
+  // The local position's displacements (displacement.hpp), where the recording has one.
+  if (!std::isfinite(d.rest_drift_max_m)) return;
+  out << "local      first to last rest: measured " << num_or_na(d.measured_m, 3) << " m of "
+      << num_or_na(d.true_m, 3) << " m, error " << num_or_na(d.error_m, 3) << " m; at rest moved "
+      << num(d.rest_drift_max_m, 3) << " m at most (absolute position " << num_or_na(d.rest_drift_absolute_max_m, 3)
+      << " m), " << d.rests << " rests\n";
+}
+
 void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Evaluation& ev,
                 const GnssReport& gnss, std::int64_t time_offset_ns) {
   const eval::Scores& s = ev.scores;
@@ -64,14 +73,7 @@ void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
     out << "height     above take-off RMSE " << num_or_na(s.height_above_takeoff_rmse_m, 3) << " m (max "
         << num_or_na(s.height_above_takeoff_max_m, 3) << "), " << s.height_scored
         << " samples (truth: height above its first sample)\n";
-    // The local position's displacements (displacement.hpp), where the recording has one.
-    const eval::DisplacementScores& d = ev.displacement;
-    if (std::isfinite(d.rest_drift_max_m)) {
-      out << "local      first to last rest: measured " << num_or_na(d.measured_m, 3) << " m of "
-          << num_or_na(d.true_m, 3) << " m, error " << num_or_na(d.error_m, 3) << " m; at rest moved "
-          << num(d.rest_drift_max_m, 3) << " m at most (absolute position " << num_or_na(d.rest_drift_absolute_max_m, 3)
-          << " m), " << d.rests << " rests\n";
-    }
+    print_local(out, ev.displacement);
   }
   if (!gnss.from.empty()) {
     const eval::GnssScores& g = gnss.scores;

@@ -20,5 +20,7 @@ void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
 void print_json(std::ostream& out, const asl::DatasetInfo& info, const eval::Evaluation& ev,
                 const GnssReport& gnss, std::int64_t time_offset_ns);
 std::string json_escape(const std::string& s);
+// The local position's line (nothing without one); print_text includes it.
+void print_local(std::ostream& out, const eval::DisplacementScores& d);
 
 }  // namespace insd::eval_tool

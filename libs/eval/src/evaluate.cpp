@@ -126,6 +126,8 @@ Evaluation evaluate(const std::vector<TruthSample>& truth, const asl::DatasetInf
     ev.problem = "the recording has no attitude estimate";
     return ev;
   }
+  // Also where nothing moves (a static data set scores nothing else): the drift at rest.
+  ev.displacement = score_displacement(truth, estimate, options.time_offset_ns);
   const bool navigation = ev.scores.metric == "navigation";
   const bool score_position = navigation && info.has_origin();
   const double takeoff_down_m = first_down_m(truth);
@@ -224,7 +226,6 @@ Evaluation evaluate(const std::vector<TruthSample>& truth, const asl::DatasetInf
   }
   s.nees_attitude = nees_att.mean();
   s.nees_position = nees_pos.mean();
-  ev.displacement = score_displacement(truth, estimate, options.time_offset_ns);
   ev.ok = true;
   return ev;
 }
