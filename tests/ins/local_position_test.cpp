@@ -266,6 +266,17 @@ TEST(LocalPosition, HoldsAtRestAndIsPulledSlowlyInMotion) {
   lp.step(s);
   EXPECT_NEAR(lp.ned_m().x(), 10.0 * 0.01 / 100.0, 1e-12);
   EXPECT_GT(lp.var_m2().x(), 0.0);
+  // Out of the estimator's rest (a noisy GNSS speed) but with a quiet IMU and a velocity of a
+  // correction's size: still. A quiet IMU at a steady 0.5 m/s: motion.
+  const Vector3d held = lp.ned_m();
+  s.abs_ned_m = held + Vector3d(5.0, 0.0, 0.0);  // the pull's target where it is: no pull
+  s.imu_quiet = true;
+  s.v_ned_m_s = Vector3d(0.0, 0.0, 0.02);
+  lp.step(s);
+  EXPECT_EQ(lp.ned_m(), held);
+  s.v_ned_m_s = Vector3d(0.5, 0.0, 0.0);
+  lp.step(s);
+  EXPECT_GT(lp.ned_m().x(), held.x() + 0.004);
 }
 
 }  // namespace

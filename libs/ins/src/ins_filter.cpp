@@ -366,6 +366,7 @@ void InsFilter::step_local_position(double dt_s) {
   s.v_ned_m_s = state_.kf.x.nav.v_ned_m_s;
   s.vel_var_m2_s2 = state_.kf.p.diagonal().segment<3>(kVel);
   s.at_rest = state_.at_rest;
+  s.imu_quiet = state_.rest.at_rest();
   s.absolute_known = state_.position_known && state_.origin_set;
   if (s.absolute_known) {
     const NavSolution& n = state_.kf.x.nav;

@@ -13,7 +13,8 @@ void LocalPosition::step(const Step& s) {
   }
   // At rest the vehicle does not move: whatever the filter's velocity still carries (a GNSS
   // correction's share) is not motion.
-  if (s.at_rest || !(s.dt_s > 0.0)) return;
+  const bool still = s.at_rest || (s.imu_quiet && s.v_ned_m_s.norm() < kStillSpeed_m_s);
+  if (still || !(s.dt_s > 0.0)) return;
   ned_m_ += s.v_ned_m_s * s.dt_s;
   const Eigen::Vector3d sd = var_m2_.cwiseSqrt() + s.vel_var_m2_s2.cwiseMax(0.0).cwiseSqrt() * s.dt_s;
   var_m2_ = sd.cwiseProduct(sd);

@@ -9,11 +9,19 @@
 // integrated as if fully correlated over the step, the conservative bound) and is pulled towards
 // the absolute position's with the same time constant. Plain values, no allocation: it runs on
 // the estimator thread. It is not filter state: it survives the filter's resets.
+//
+// "At rest" is the estimator's rest, or a quiet IMU with a velocity below kStillSpeed_m_s: the
+// estimator leaves its rest for a fix interval whenever one noisy GNSS speed exceeds its gate,
+// and without the zero-velocity updates the velocity then carries the receiver's corrections
+// (centimetres per second, mostly vertical), which are not motion. A vehicle moving as quietly
+// (steady speed, no vibration) has a velocity well above it.
 #pragma once
 
 #include <Eigen/Core>
 
 namespace insd::ins {
+
+inline constexpr double kStillSpeed_m_s = 0.05;
 
 class LocalPosition {
  public:
@@ -22,7 +30,8 @@ class LocalPosition {
     bool velocity_known = false;
     Eigen::Vector3d v_ned_m_s = Eigen::Vector3d::Zero();
     Eigen::Vector3d vel_var_m2_s2 = Eigen::Vector3d::Zero();
-    bool at_rest = false;
+    bool at_rest = false;    // the estimator's verdict (zero-velocity updates applied)
+    bool imu_quiet = false;  // the IMU's own rest detector, before the estimator's speed gates
     bool absolute_known = false;  // the absolute position below is valid
     Eigen::Vector3d abs_ned_m = Eigen::Vector3d::Zero();  // from the navigation origin
     Eigen::Vector3d abs_var_m2 = Eigen::Vector3d::Zero();
