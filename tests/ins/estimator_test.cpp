@@ -522,6 +522,7 @@ TEST(InsOptions, DefaultsMatchParams) {
   InsParams p{};
   // Scramble the struct first so that loading really has to put each value back.
   p.gyro_noise_rad_s_sqrt_hz = p.accel_noise_m_s2_sqrt_hz = p.gnss_uere_m = p.nhc_rate_hz = -1.0;
+  p.odom_pull_time_s = -1.0;
   p.zupt = p.nhc = p.course_heading = p.mag_heading = false;
   p.gnss_reset_after_rejections = -1;
   ASSERT_TRUE(load_ins_params(table, VehicleKind::kGround, p).is_ok());
@@ -544,7 +545,10 @@ TEST(InsOptions, DefaultsMatchParams) {
   INSD_EXPECT_SAME(nhc_rate_hz); INSD_EXPECT_SAME(mag_heading);
   INSD_EXPECT_SAME(mag_heading_noise_deg); INSD_EXPECT_SAME(mag_norm_tolerance);
   INSD_EXPECT_SAME(mag_dip_tolerance_deg); INSD_EXPECT_SAME(mag_rate_hz);
+  INSD_EXPECT_SAME(odom_pull_time_s);
 #undef INSD_EXPECT_SAME
+  // No default: the GNSS source's wander (NaN = white) unless an option says otherwise.
+  EXPECT_TRUE(std::isnan(p.gnss_error_tau_s) && std::isnan(p.gnss_error_sigma_m));
   EXPECT_EQ(p.lever_arm_m, d.lever_arm_m);
 }
 
