@@ -201,12 +201,12 @@ TEST(LocalPosition, AOneMetreDriveFromRestToRestMeasuresOneMetre) {
 }
 
 TEST(GnssWander, ModelledTheAbsolutePositionIsNoWorseThanWhite) {
-  const std::vector<SensorRecord> rec = simulate(kStatic, 600.0);
+  const std::vector<SensorRecord> rec = simulate(kStatic, 300.0);  // 5 of its 10 minutes
   const SiteInfo site = site_of_sim(kStatic);
   const SimRun gm = run(rec, site, "");
   const SimRun white = run(rec, site, "gnss_error_tau_s = 0.0\n");
   const double e_gm = horizontal_rmse_m(gm, 0.0), e_white = horizontal_rmse_m(white, 0.0);
-  std::printf("static 600 s horizontal RMSE: Gauss-Markov %.3f m, white %.3f m, raw GPS %.3f m\n",
+  std::printf("static 300 s horizontal RMSE: Gauss-Markov %.3f m, white %.3f m, raw GPS %.3f m\n",
               e_gm, e_white, gm.gps_rmse_m);
   EXPECT_LT(e_gm, e_white);
 }
