@@ -7,6 +7,7 @@ insd_add_library(insd_sim
           src/utc.cpp src/option_reader.cpp src/nmea_writer.cpp src/sim_source.cpp
           src/gnss_emitter.cpp src/flight_plan.cpp src/wind_model.cpp src/multirotor_truth.cpp
           src/rotor_effects.cpp src/baro_model.cpp src/multirotor_source.cpp
+          src/robot_effects.cpp
   LIBS insd_navmath insd_nmea Eigen3::Eigen)
 set_target_properties(insd_sim PROPERTIES CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
 insd_add_plugin(sim SOURCES src/sim_plugin.cpp LIBS insd_sim)
@@ -31,3 +32,6 @@ foreach(flight ${INSD_UAV_FLIGHTS})
   list(APPEND uav_flight_dirs ${dir}/dataset.toml)
 endforeach()
 add_custom_target(uav_flights DEPENDS ${uav_flight_dirs})
+
+# The seed-grade robot scenarios (seed/seed_scenarios.cmake): cmake --build build/release --target seed_scenarios
+include(seed/seed_scenarios.cmake)

@@ -1,6 +1,7 @@
 # Records one simulated UAV flight as an ASL data set (cmake -P, called by the uav_flights target):
 #   -DINSD=<bin/insd> -DPLUGINS=<lib/insd/plugins> -DCONFIG=<flights/NAME.toml> -DOUT=<folder>
 #   [-DEXEC_WRAPPER="qemu-aarch64 -L /"]  (an emulator to run a cross-built insd with)
+#   [-DVEHICLE=ground]  (the data set's vehicle; default multirotor; record_seed.cmake sets ground)
 # The flight config's recorder path is @OUT@; the recorder writes imu0/, mag0/, gnss0/nmea.log,
 # state_groundtruth_estimate0/ and dataset.toml, to which this adds what the recorder cannot know:
 # vehicle = "multirotor" (the replaying estimator's motion model) and the GNSS log's UTC start.
@@ -9,6 +10,9 @@ foreach(v INSD PLUGINS CONFIG OUT)
     message(FATAL_ERROR "record_flight.cmake: -D${v}=... is required")
   endif()
 endforeach()
+if(NOT DEFINED VEHICLE)
+  set(VEHICLE multirotor)
+endif()
 get_filename_component(name "${CONFIG}" NAME_WE)
 file(REMOVE_RECURSE "${OUT}")
 file(MAKE_DIRECTORY "${OUT}")
@@ -43,5 +47,5 @@ set(utc "${CMAKE_MATCH_1}${seconds}Z")
 string(SUBSTRING "${text}" 0 ${at} head)
 string(SUBSTRING "${text}" ${at} -1 tail)
 file(WRITE "${OUT}/dataset.toml"
-     "${head}vehicle = \"multirotor\"\ngnss_time_utc_start = \"${utc}\"\n${tail}")
+     "${head}vehicle = \"${VEHICLE}\"\ngnss_time_utc_start = \"${utc}\"\n${tail}")
 message(STATUS "${name}: ${OUT}")

@@ -71,31 +71,16 @@ Status SimSource::configure_multirotor(const OptionReader& o, double keep, Multi
   if (!plan.build(uav.segments, o.number("max_accel_m_s2"), o.number("ramp_s"), error)) {
     return Status::error("flight: " + error);
   }
-  const double deg = navmath::kDegToRad;
   uav.drag_1_s = o.number("drag_coefficient_1_s");
   uav.wind.mean_ned_m_s = o.vec3("wind_ned_m_s");
   uav.wind.gust_sigma_m_s = o.vec3("gust_sigma_m_s");
   uav.wind.gust_time_s = o.number("gust_time_s");
   uav.wind.ground_layer_m = o.number("wind_ground_layer_m");
   // Vibration and the motor field belong to the vehicle, not to the sensor: ideal_sensors keeps them.
-  uav.rotor.rotor_hz_hover = o.number("rotor_hz_hover");
-  uav.rotor.accel_sine_rms_m_s2 = o.vec3("vibration_accel_rms_m_s2");
-  uav.rotor.gyro_sine_rms_rad_s = o.vec3("vibration_gyro_rms_deg_s") * deg;
-  uav.rotor.accel_noise_m_s2 = o.number("vibration_accel_noise_m_s2");
-  uav.rotor.gyro_noise_rad_s = o.number("vibration_gyro_noise_deg_s") * deg;
-  uav.rotor.motor_field_uT = o.vec3("motor_field_uT");
+  uav.rotor = read_rotor_effects(o);
   uav.gps_white_m = keep * o.number("gps_white_noise_m");
   uav.gps_alt_white_m = keep * o.number("gps_alt_white_noise_m");
-  uav.gps_outages_s.clear();
-  if (const toml::node* n = o.node("gps_outages"); n != nullptr && n->is_array()) {
-    for (const toml::node& pair : *n->as_array()) {
-      const toml::array* a = pair.as_array();
-      if (a == nullptr || a->size() != 2) return Status::error("gps_outages: expected [[start_s, end_s], ...]");
-      const double start = as_number(a->get(0)), end = as_number(a->get(1));
-      if (!(end > start)) return Status::error("gps_outages: each window needs end_s > start_s");
-      uav.gps_outages_s.emplace_back(start, end);
-    }
-  }
+  if (Status st = parse_windows(o.node("gps_outages"), "gps_outages", uav.gps_outages_s); !st) return st;
   for (const Eigen::Vector3d& v : {uav.wind.mean_ned_m_s, uav.wind.gust_sigma_m_s, uav.rotor.accel_sine_rms_m_s2,
                                    uav.rotor.gyro_sine_rms_rad_s, uav.rotor.motor_field_uT}) {
     if (!v.allFinite()) return Status::error("a multirotor vector option needs 3 numbers");

@@ -11,6 +11,7 @@
 #include <toml++/toml.h>
 
 #include "insd/option_view.hpp"
+#include "insd/sim/robot_effects.hpp"
 #include "insd/status.hpp"
 
 namespace insd::sim {
@@ -24,6 +25,14 @@ class OptionReader : public Options {
 
 // A number from a node that holds an integer or a float (NaN otherwise).
 double as_number(const toml::node* n);
+
+// Reads the windows [[start_s, end_s], ...] of option `key` (empty when absent); robot_effects.cpp.
+Status parse_windows(const toml::node* node, const char* key, TimeWindows& out);
+
+// The `rotor_hz_hover` and `vibration_*` / `motor_field_uT` keys (both vehicles); robot_effects.cpp.
+RotorEffectParams read_rotor_effects(const OptionReader& o);
+// The robot's vibration, GNSS outages and magnet passes (robot_effects.hpp); robot_effects.cpp.
+Status configure_robot_effects(const OptionReader& o, RobotEffectSettings& out);
 
 // Calls parse(table, where) for each table of the array option `name` (where = "name[i]: ", for
 // messages); stops at the first error.

@@ -10,6 +10,7 @@
 
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
+#include "insd/sim/rotor_effects.hpp"
 #include "insd/sim/sim_options.hpp"
 #include "insd/sim/truth_model.hpp"
 #include "insd/sim/utc.hpp"
@@ -148,6 +149,8 @@ Status SimSource::configure(const PluginConfig& config) {
   s.multirotor = o.text("vehicle") == "multirotor";
   if (s.multirotor) {
     if (Status st = configure_multirotor(o, keep, s.uav, flight_); !st) return st;
+  } else if (Status st = configure_robot_effects(o, s.robot); !st) {
+    return st;
   }
 
   for (double v : {s.origin_lat_deg, s.origin_lon_deg, s.origin_alt_m, s.initial_heading_rad,
@@ -213,6 +216,10 @@ Status SimSource::run(SourceContext& ctx) {
   GpsModel gps(s.gps, origin, gps_rng);
   const Eigen::Matrix3d soft_iron_distortion = s.mag_soft_iron.inverse();
   NmeaRoundTrip nmea(ctx.source_id());
+  // The seed scenarios' additions (robot_effects.hpp); stream 5 as the multirotor's vibration.
+  const RobotEffectSettings& fx = s.robot;
+  std::mt19937_64 vibration_rng = stream(s.seed, 5);
+  RotorEffects motors(fx.motors, vibration_rng);
 
   const std::uint16_t id = ctx.source_id();
   const double imu_dt_s = 1.0 / s.imu_rate_hz, mag_dt_s = 1.0 / s.mag_rate_hz;
@@ -232,22 +239,33 @@ Status SimSource::run(SourceContext& ctx) {
       if (!push(SensorRecord::of(truth_record(t_ns, ts.q_nb, ts.p_ned_m, ts.v_ned_m_s, ts.moving, id)))) {
         return Status::ok();
       }
-      const ImuSample imu = imu_record(t_ns, clock.imu_index(), id, ts.gyro_rad_s, ts.accel_m_s2, imu_dt_s,
-                                       gyro, gyro_rng, accel, accel_rng);
+      Eigen::Vector3d vib_accel = Eigen::Vector3d::Zero(), vib_gyro = Eigen::Vector3d::Zero();
+      if (fx.vibrating) motors.vibration(1.0, imu_dt_s, vibration_rng, vib_accel, vib_gyro);
+      const ImuSample imu = imu_record(t_ns, clock.imu_index(), id, ts.gyro_rad_s + vib_gyro,
+                                       ts.accel_m_s2 + vib_accel, imu_dt_s, gyro, gyro_rng, accel, accel_rng);
       if (!push(SensorRecord::of(imu))) return Status::ok();
       clock.imu_done();
     }
     if (clock.mag_due(t)) {
-      const Eigen::Vector3d raw = soft_iron_distortion * ts.mag_uT + s.mag_hard_iron_uT;
+      Eigen::Vector3d field_b_uT = ts.mag_uT;
+      if (!fx.magnet_passes_s.empty()) {
+        field_b_uT += ts.q_nb.conjugate() * fx.magnet_ned_uT(static_cast<double>(t) * 1e-9);
+      }
+      const Eigen::Vector3d raw = soft_iron_distortion * field_b_uT + s.mag_hard_iron_uT;
       if (!push(SensorRecord::of(mag_record(t_ns, clock.mag_index(), id, raw, mag_dt_s, mag, mag_rng)))) {
         return Status::ok();
       }
       clock.mag_done();
     }
     if (clock.gps_due(t)) {
-      GnssFix f = gps.fix(ts.p_ned_m, ts.v_ned_m_s, clock.since_last_fix_s(t), gps_rng);
-      if (!push_fix(ctx, nmea, f, t, t_ns)) return Status::ok();
-      clock.gps_done(t, true);
+      const bool sent = !in_window(fx.gps_outages_s, static_cast<double>(t) * 1e-9);
+      if (sent) {
+        GnssFix f = gps.fix(ts.p_ned_m, ts.v_ned_m_s, clock.since_last_fix_s(t), gps_rng);
+        if (!push_fix(ctx, nmea, f, t, t_ns)) return Status::ok();
+      } else {
+        ctx.advance_watermark(t_ns);  // lockstep: nothing older than t is still to come from us
+      }
+      clock.gps_done(t, sent);
     }
   }
   return Status::ok();

@@ -6,6 +6,7 @@
 
 #include "insd/sim/baro_model.hpp"
 #include "insd/sim/flight_plan.hpp"
+#include "insd/sim/robot_effects.hpp"
 #include "insd/sim/rotor_effects.hpp"
 #include "insd/sim/wind_model.hpp"
 
@@ -17,18 +18,13 @@ struct MultirotorSettings {
   WindParams wind{};
   RotorEffectParams rotor{};
   double gps_white_m = 0.0, gps_alt_white_m = 0.0;
-  std::vector<std::pair<double, double>> gps_outages_s;  // [start, end) in simulated time
+  TimeWindows gps_outages_s;  // [start, end) in simulated time
   // The barometer (baro_model.hpp), sampled at IMU instants: the nearest whole divisor of the
   // IMU rate to baro_rate_hz (50 Hz: an MS5611 at OSR 4096 alternating pressure and temperature).
   BaroParams baro{};
   double baro_rate_hz = 50.0;
 
-  bool in_outage(double t_s) const {
-    for (const auto& [start, end] : gps_outages_s) {
-      if (t_s >= start && t_s < end) return true;
-    }
-    return false;
-  }
+  bool in_outage(double t_s) const { return in_window(gps_outages_s, t_s); }
 };
 
 }  // namespace insd::sim

@@ -28,8 +28,9 @@ inline constexpr OptionSpec kSegmentOptions[] = {
                 "yaw_rate * (duration - ramp_s)",
      .min = -180.0, .max = 180.0},
     {.key = "pitch_deg", .type = OptionType::kFloat, .default_toml = "",
-     .meaning = "slope: the grade's pitch (deg, + = climbing), ramped in and out within the segment",
-     .min = -45.0, .max = 45.0},
+     .meaning = "slope: the grade's pitch (deg, + = climbing), ramped in and out within the segment; "
+                "at speed 0 a tilt held at rest, up to +-90 (the robot on its rear end)",
+     .min = -90.0, .max = 90.0},
 };
 
 // ~63 s: rest for alignment, drive, turn right, climb and descend a hill, turn left, stop.
@@ -188,7 +189,8 @@ inline constexpr OptionSpec kSimOptions[] = {
     {.key = "geoid_separation_m", .type = OptionType::kFloat, .default_toml = "27.0",
      .meaning = "ellipsoid height minus MSL height (m) for the GGA altitude; ~EGM96 at Quito",
      .min = -120.0, .max = 120.0},
-    // --- vehicle choice; the keys below apply to the multirotor only (the robot ignores them)
+    // --- vehicle choice; the keys below apply to the multirotor only, except the vibration_*
+    // keys, rotor_hz_hover and gps_outages, which the robot uses too (robot_effects.hpp)
     {.key = "vehicle", .type = OptionType::kEnum, .default_toml = "\"robot\"",
      .meaning = "the simulated vehicle: \"robot\" (the seed's six-wheeled robot driving `course`) "
                 "or \"multirotor\" (a quadcopter flying `flight`, plugins/sim/README.md)",
@@ -249,6 +251,15 @@ inline constexpr OptionSpec kSimOptions[] = {
      .meaning = "multirotor: GNSS outages, [[start_s, end_s], ...] in simulated time: no fix is "
                 "sent inside a window (the receiver's error process runs on)",
      .min = 0.0, .max = 1e7},
+    // --- the robot only (robot_effects.hpp): its drive motors vibrate at ratio 1 from the
+    // vibration_* keys above, and magnets beside its path
+    {.key = "magnet_passes", .type = OptionType::kPairArray, .default_toml = "[]",
+     .meaning = "robot: magnet passes, [[start_s, end_s], ...]: the field of a magnet beside the "
+                "path rises and falls as sin^2 over each window, on top of the Earth's field",
+     .min = 0.0, .max = 1e7},
+    {.key = "magnet_field_ned_uT", .type = OptionType::kFloatArray, .default_toml = "[0.0, 0.0, 0.0]",
+     .meaning = "robot: the magnets' field at the sensor in the middle of a pass (uT, NED)",
+     .min = -1000.0, .max = 1000.0, .length = 3},
 };
 
 }  // namespace insd::sim

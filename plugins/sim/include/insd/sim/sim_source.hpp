@@ -24,6 +24,7 @@
 #include "insd/sim/flight_plan.hpp"
 #include "insd/sim/gps_model.hpp"
 #include "insd/sim/multirotor_settings.hpp"
+#include "insd/sim/robot_effects.hpp"
 #include "insd/sim/sensor_errors.hpp"
 
 namespace insd::sim {
@@ -47,6 +48,7 @@ struct SimSettings {
   Eigen::Vector3d mag_hard_iron_uT = Eigen::Vector3d::Zero();
   Eigen::Matrix3d mag_soft_iron = Eigen::Matrix3d::Identity();  // calibration matrix S
   GpsParams gps{};
+  RobotEffectSettings robot{};  // the robot's vibration, GNSS outages, magnet passes
   bool multirotor = false;  // vehicle = "multirotor": fly `flight` instead of driving `course`
   MultirotorSettings uav{};
 };
