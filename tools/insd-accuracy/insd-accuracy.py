@@ -18,7 +18,11 @@ redrawn within the turn-on repeatability the ekf assumes for a saved bias (the
 axis, a fixed pseudo-random draw per data set), as a second power-up of the same IMU would have them.
 
     insd-accuracy --build build/release [--data DIR] [--estimators ekf,complementary]
-                  [--only SUBSTRING] [--json OUT] [--keep] [--check FIGURES.toml]
+                  [--only SUBSTRING] [--json OUT] [--keep] [--check FIGURES.toml] [--seed DIR]
+
+--seed (default <build>/seed-data, written by the seed_scenarios target) adds the seed table when
+that folder exists: the ekf beside the official VQF on the seed-grade robot scenarios, the set
+tuned on and the held-out set apart (seed_table.py, copied beside this script).
 
 --check holds the table to the README's headline figures (tests/accuracy/headline.toml, run by
 `make test`): each listed figure must be within its bound, its bound within 15 % of the figure the
@@ -36,6 +40,8 @@ import subprocess
 import sys
 import tempfile
 import tomllib
+
+import insd_seed_table
 
 DEFAULT_DATA = "@INSD_SHARED_DATA_DIR@"
 DEFAULT_ESTIMATORS = "ekf,complementary"
@@ -204,6 +210,7 @@ def main():
     ap.add_argument("--json", default="", help="where to write the table as JSON")
     ap.add_argument("--keep", action="store_true", help="keep the recordings and logs")
     ap.add_argument("--check", default="", help="headline figures (TOML) the table must hold")
+    ap.add_argument("--seed", default="", help="seed-grade scenarios (default <build>/seed-data)")
     args = ap.parse_args()
 
     build = os.path.abspath(args.build)
@@ -371,9 +378,12 @@ def main():
     if skipped:
         print(f"\nskipped estimators (plugin not built): {', '.join(skipped)}")
 
+    seed = insd_seed_table.seed_section(args.seed or os.path.join(build, "seed-data"), build, work,
+                                        config_text, run_insd) if "ekf" in estimators else None
+
     with open(json_out, "w") as f:
         json.dump({"data": args.data, "estimators": estimators, "skipped_estimators": skipped, "rows": rows,
-                   "broad_mean": means, "published_broad": published}, f, indent=2)
+                   "broad_mean": means, "published_broad": published, "seed": seed}, f, indent=2)
     print(f"\nwritten: {json_out}")
     if args.keep:
         print(f"recordings and logs kept in {work}")
