@@ -27,6 +27,10 @@ constexpr double kNsToS = 1e-9;
 constexpr double kMaxImuGap_s = 0.5;      // a longer gap is a restart of the stream, not a step
 constexpr double kKnownRecentGnss_s = 1.5;
 constexpr double kRestEntrySpeed_m_s = 0.05;  // well below any motion a rest could be mistaken in
+// A turn in place is as quiet as rest and has no speed: rest also needs the mean rate, less the
+// bias and the Earth's rate, below this (2 deg/s, well above a learnt bias's residual), or the
+// zero-rate update learns the turn as gyro bias (the attitude cores' rest test has the same).
+constexpr double kRestMaxRate_rad_s = 0.035;
 constexpr double kMinDragCoeff_1_s = 0.01;
 constexpr double kLearnDragSpeed_m_s = 2.0;  // over ground: k is learnt in motion only
 constexpr double kDragGateScale = 10.0;      // drag_fusion.hpp: the outage's only witness
@@ -327,6 +331,12 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   }
   if (gnss_speed_recent(t_ns) && state_.last_gnss_speed_m_s > params_.rest_max_speed_m_s) {
     rest = false;
+  }
+  if (state_.aligned && rest) {
+    const Vector3d w_ie_b =
+        state_.kf.x.nav.q_nb.conjugate() * wgs84::earth_rate_ned(state_.kf.x.nav.lat_rad);
+    rest = (state_.rest.gyro_mean_rad_s() - state_.kf.x.gyro_bias_rad_s - w_ie_b).norm() <
+           kRestMaxRate_rad_s;
   }
   state_.at_rest = rest;
 
