@@ -34,6 +34,11 @@ inline const OptionSpec kOwnOptions[] = {
      .meaning = "gyro angle random walk (default 0.002)", .min = 1e-6, .max = 1.0},
     {.key = "gyro_bias_walk_rad_s2_rthz", .type = OT::kFloat, .default_toml = "2e-5",
      .meaning = "gyro bias random walk (quaternion model)", .min = 0.0, .max = 1.0},
+    {.key = "gyro_scale_sigma", .type = OT::kFloat, .default_toml = "",
+     .meaning = "gyro scale-factor error, 1 sigma (fraction; quaternion model): attitude variance "
+                "grows by its square per radian turned; default from the source's imu_model "
+                "(itg3200-adxl345 0.02, mpu9250 0.01: the datasheets' sensitivity tolerance as 3 "
+                "sigma), else 0 (a calibrated IMU)", .min = 0.0, .max = 0.5},
     {.key = "accel_noise_m_s2", .type = OT::kFloat, .default_toml = "",
      .meaning = "accelerometer noise incl. vibration (default 1.0 quaternion, 3.0 euler)", .min = 1e-4, .max = 100.0},
     {.key = "accel_dyn_gain", .type = OT::kFloat, .default_toml = "",

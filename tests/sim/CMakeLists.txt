@@ -1,7 +1,7 @@
 insd_add_test(test_sim
   SOURCES sim_run_test.cpp sim_kinematics_test.cpp sim_sensors_test.cpp sim_options_test.cpp
           sim_allocation_test.cpp counting_new.cpp
-          multirotor_truth_test.cpp multirotor_sensors_test.cpp baro_model_test.cpp
+          multirotor_truth_test.cpp multirotor_sensors_test.cpp baro_model_test.cpp robot_effects_test.cpp
   LIBS insd_sim insd_navmath ${CMAKE_DL_LIBS}
   TIMEOUT 300)
 if(TARGET test_sim)

@@ -1,3 +1,4 @@
+#include "insd/fixed_name.hpp"
 #include "insd/asl/dataset_info.hpp"
 
 #include <charconv>
@@ -129,6 +130,7 @@ DatasetInfo parse_dataset_info(std::string_view text, const std::filesystem::pat
     if (const auto kind = vehicle_kind_of(vehicle)) info.vehicle = *kind;
     else bad_choice(t, "vehicle", "\"generic\", \"multirotor\" or \"ground\"", source);
   }
+  info.imu_model = read_string(t, "imu_model", source);
 
   const std::string world = read_string(t, "world_frame", source);
   if (world == "NED" || world.empty()) info.world_frame = WorldFrame::kNed;
@@ -210,6 +212,7 @@ SiteInfo site_info_of(const DatasetInfo& info) {
   site.vehicle = info.vehicle;
   site.gnss_error_tau_s = info.gnss_error_tau_s;
   site.gnss_error_sigma_m = info.gnss_error_sigma_m;
+  copy_name(site.imu_model, info.imu_model);  // cut to the record's field, terminated
   return site;
 }
 

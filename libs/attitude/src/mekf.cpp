@@ -106,6 +106,13 @@ void Mekf::update_gyro(const Eigen::Vector3d& gyro_rad_s, double dt_s) {
   s_.P.bottomLeftCorner<3, 3>() = B_new.transpose();
   s_.P.topLeftCorner<3, 3>().diagonal().array() +=
       p_.gyro_noise_rad_s_rthz * p_.gyro_noise_rad_s_rthz * dt_s;
+  if (p_.gyro_scale_sigma > 0.0) {
+    // Scale-factor error about each body axis, turned into NED: R diag(s^2 |dtheta_i|) R^T.
+    const Mat3 r = s_.q_nb.toRotationMatrix();
+    const Eigen::Vector3d turned_rad = (s_.rate_rad_s * dt_s).cwiseAbs();
+    s_.P.topLeftCorner<3, 3>() +=
+        (p_.gyro_scale_sigma * p_.gyro_scale_sigma) * (r * turned_rad.asDiagonal() * r.transpose());
+  }
   s_.P.bottomRightCorner<3, 3>().diagonal().array() +=
       p_.bias_walk_rad_s2_rthz * p_.bias_walk_rad_s2_rthz * dt_s;
 }

@@ -2,7 +2,7 @@
 #   -DINSD=<bin/insd> -DPLUGINS=<lib/insd/plugins> -DSCENARIO_FILE=<seed/NAME.toml>
 #   -DTEMPLATE=<seed/seed_robot.toml.in> -DSEED=<n> -DOUT=<folder>
 # Composes the template and the scenario into <OUT>/../NAME.toml, then records it as
-# record_flight.cmake records a flight, with vehicle = "ground".
+# record_flight.cmake records a flight, with vehicle = "ground" and imu_model = "itg3200-adxl345".
 foreach(v INSD PLUGINS SCENARIO_FILE TEMPLATE SEED OUT)
   if(NOT DEFINED ${v})
     message(FATAL_ERROR "record_seed.cmake: -D${v}=... is required")
@@ -14,4 +14,5 @@ set(staged "${OUT}/../staging/${name}.toml")
 configure_file("${TEMPLATE}" "${staged}" @ONLY)
 set(CONFIG "${staged}")
 set(VEHICLE ground)
+set(IMU_MODEL itg3200-adxl345)  # the template's chips
 include("${CMAKE_CURRENT_LIST_DIR}/record_flight.cmake")

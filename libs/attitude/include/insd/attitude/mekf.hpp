@@ -29,6 +29,11 @@ struct MekfParams {
   double gravity_m_s2 = 9.81;
   double gyro_noise_rad_s_rthz = 0.002;   // angle random walk (rad/s/sqrt(Hz))
   double bias_walk_rad_s2_rthz = 2e-5;    // gyro bias random walk (rad/s^2/sqrt(Hz))
+  // Gyro scale-factor error (1 sigma, fraction): an angle error proportional to the rotation, which
+  // no white noise models. Its variance is let grow by gyro_scale_sigma^2 per radian turned about
+  // each body axis (an error correlated over about a radian of rotation), so right after a turn
+  // gravity and the field are weighted as the turn deserves; at rest only the noise's own rate adds.
+  double gyro_scale_sigma = 0.0;
   double accel_lpf_tau_s = 1.0;           // low-pass of the specific force in NED (0 = off): hand
                                           // or vehicle accelerations average out, gravity stays
   double accel_noise_m_s2 = 1.0;          // accelerometer noise incl. vibration, correlation (1 sigma)
