@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <string>
 
 #include "insd/asl/dataset_info.hpp"
 #include "temp_dir.hpp"
@@ -41,6 +42,14 @@ TEST(DatasetInfo, ACarDriveDeclaresItsVehicleAndTheSiteCarriesIt) {
   EXPECT_EQ(read_dataset_info(test::data_dir() / "broad" / "06_undisturbed_fast_rotation_A").vehicle,
             VehicleKind::kGeneric);
   EXPECT_EQ(parse_dataset_info("vehicle = \"multirotor\"\n", "x.toml").vehicle, VehicleKind::kMultirotor);
+}
+
+TEST(DatasetInfo, TheImuModelReachesTheSiteTruncatedToItsField) {
+  EXPECT_STREQ(site_info_of(parse_dataset_info("imu_model = \"itg3200-adxl345\"\n", "x.toml")).imu_model,
+               "itg3200-adxl345");
+  EXPECT_STREQ(site_info_of(parse_dataset_info("name = \"x\"\n", "x.toml")).imu_model, "");
+  const SiteInfo site = site_info_of(parse_dataset_info("imu_model = \"" + std::string(40, 'a') + "\"\n", "x.toml"));
+  EXPECT_EQ(std::string(site.imu_model), std::string(sizeof site.imu_model - 1, 'a'));
 }
 
 TEST(DatasetInfo, AnUnknownVehicleIsAnErrorNamingKeyAndLine) {
