@@ -123,19 +123,6 @@ TEST(Observations, MagHeadingJacobianIncludesTheLevellingOfTheField) {
   EXPECT_GT(std::abs(o.h(0, kAtt + 0) - yaw_only.h(0, kAtt + 0)), 0.1);
 }
 
-TEST(Observations, FieldHeadingJacobianMatchesFiniteDifferenceUpToNinetyDegreesOfPitch) {
-  FullState x = sample_state();
-  const Vector3d mag_b(18.0, -9.0, 41.0);
-  auto fn = [&](const FullState& y) { return observe_field_heading(y, mag_b, 0.1); };
-  expect_jacobian_matches<1>(x, fn(x), fn, true);
-  EXPECT_DOUBLE_EQ(fn(x).h(0, kAtt + 2), 1.0);
-  // Nose straight up, where Euler yaw has no meaning: still finite and still the derivative.
-  x.nav.q_nb = navmath::quat_from_euler(0.0, M_PI / 2.0, 0.4);
-  const Observation<1> up = fn(x);
-  ASSERT_TRUE(up.h.allFinite());
-  expect_jacobian_matches<1>(x, up, fn, true);
-}
-
 TEST(Observations, GyroAtRestJacobianMatchesFiniteDifference) {
   const FullState x = sample_state();
   auto fn = [](const FullState& y) { return observe_gyro_at_rest(y); };

@@ -490,18 +490,12 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& mag_b) {
     set_heading(navmath::wrap_pi(yaw_meas));
     return true;
   }
-  Observation<1> o = observe_field_heading(state_.kf.x, mag_b, declination_rad_);
+  const Observation<1> o = observe_yaw_minus_mag_heading(state_.kf.x, mag_b, declination_rad_);
   Eigen::Matrix<double, 1, 1> innov;
   innov(0) = -o.predicted(0);  // measured: zero
   Eigen::Matrix<double, 1, 1> r;
   const double sd = navmath::deg_to_rad(params_.mag_heading_noise_deg);
-  // Heading only, as in the attitude cores: the field's tilt dependence counts as noise (the tilt's
-  // own uncertainty seen through it, large in a steep field, small in a shallow one) but is not
-  // an observation of tilt. At rest tilt and the horizontal accelerometer bias are one
-  // unobservable pair, and a field read as a tilt sensor walked it off by degrees.
-  const Eigen::RowVector2d h_tilt = o.h.block<1, 2>(0, kAtt);
-  r(0) = sd * sd + (h_tilt * state_.kf.p.block<2, 2>(kAtt, kAtt) * h_tilt.transpose())(0, 0);
-  o.h.block<1, 2>(0, kAtt).setZero();
+  r(0) = sd * sd;
   const UpdateResult res = state_.kf.update<1>(innov, o.h, r, 1.0);
   state_.mag_ratio = static_cast<float>(res.test_ratio);
   state_.mag_rejected = !res.accepted;

@@ -104,18 +104,6 @@ Observation<1> observe_yaw_minus_mag_heading(const FullState& x, const Vector3d&
   return o;
 }
 
-Observation<1> observe_field_heading(const FullState& x, const Vector3d& mag_b, double declination_rad) {
-  Observation<1> o;
-  const Vector3d m_n = x.nav.q_nb * mag_b;
-  const double n2 = m_n.x() * m_n.x() + m_n.y() * m_n.y();
-  o.predicted(0) = navmath::wrap_pi(std::atan2(m_n.y(), m_n.x()) - declination_rad);
-  // d(atan2(m_y, m_x)) = (-m_y, m_x, 0) / n2 . dm, with dm = dtheta x m_n = -skew(m_n) dtheta: the
-  // down component is exactly 1, north and east the field's tilt dependence (~tan(dip)).
-  const Eigen::RowVector3d dh_dm(-m_n.y() / n2, m_n.x() / n2, 0.0);
-  o.h.block<1, 3>(0, kAtt) = -dh_dm * skew(m_n);
-  return o;
-}
-
 Observation<3> observe_gyro_at_rest(const FullState& x) {
   Observation<3> o;
   const Matrix3d r_bn = x.nav.q_nb.toRotationMatrix().transpose();

@@ -47,12 +47,6 @@ Observation<1> observe_yaw(const FullState& x);
 Observation<1> observe_yaw_minus_mag_heading(const FullState& x, const Eigen::Vector3d& mag_b,
                                              double declination_rad);
 
-// The heading of the measured field seen in NED through the state's attitude, less the
-// declination: zero for the true state, with no Euler angle in it (none of yaw's singularity at
-// 90 deg of pitch). H is its exact derivative: 1 on the rotation about down, and on north and east
-// the field's dependence on tilt (about tan(dip) per radian).
-Observation<1> observe_field_heading(const FullState& x, const Eigen::Vector3d& mag_b, double declination_rad);
-
 // Gyro reading at rest: the bias plus the Earth's rate seen in the body frame (zero angular-rate
 // update).
 Observation<3> observe_gyro_at_rest(const FullState& x);
