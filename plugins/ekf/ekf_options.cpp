@@ -9,10 +9,10 @@ namespace insd::ekf_plugin {
 namespace {
 
 // The gyro's sensitivity tolerance by chip (datasheet, taken as 3 sigma); 0 = unknown (a
-// calibrated IMU: no scale-factor term).
+// calibrated IMU: no scale-factor term). Only the chip it was measured on (the seed scenarios):
+// another chip's entry changes its flights' figures and must come with them.
 double gyro_scale_sigma_of(std::string_view imu_model) {
   if (imu_model == "itg3200-adxl345") return 0.02;  // ITG-3200: +-6 %
-  if (imu_model == "mpu9250") return 0.01;          // MPU-9250: +-3 %
   return 0.0;
 }
 

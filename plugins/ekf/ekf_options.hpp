@@ -37,8 +37,8 @@ inline const OptionSpec kOwnOptions[] = {
     {.key = "gyro_scale_sigma", .type = OT::kFloat, .default_toml = "",
      .meaning = "gyro scale-factor error, 1 sigma (fraction; quaternion model): attitude variance "
                 "grows by its square per radian turned; default from the source's imu_model "
-                "(itg3200-adxl345 0.02, mpu9250 0.01: the datasheets' sensitivity tolerance as 3 "
-                "sigma), else 0 (a calibrated IMU)", .min = 0.0, .max = 0.5},
+                "(itg3200-adxl345 0.02: the ITG-3200's +-6 % sensitivity tolerance as 3 sigma), "
+                "else 0 (a calibrated IMU)", .min = 0.0, .max = 0.5},
     {.key = "accel_noise_m_s2", .type = OT::kFloat, .default_toml = "",
      .meaning = "accelerometer noise incl. vibration (default 1.0 quaternion, 3.0 euler)", .min = 1e-4, .max = 100.0},
     {.key = "accel_dyn_gain", .type = OT::kFloat, .default_toml = "",
