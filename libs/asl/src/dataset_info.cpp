@@ -1,4 +1,3 @@
-#include "insd/fixed_name.hpp"
 #include "insd/asl/dataset_info.hpp"
 
 #include <charconv>
@@ -9,6 +8,7 @@
 
 #include <toml++/toml.h>
 
+#include "insd/fixed_name.hpp"
 #include "insd/navmath/angles.hpp"
 
 namespace insd::asl {
