@@ -12,7 +12,6 @@ insd_add_library(insd_ins
     src/stationary_alignment.cpp
     src/gravity_averager.cpp
     src/rest_detector.cpp
-    src/option_reader.cpp
     src/ins_options.cpp
     src/local_position.cpp
     src/ins_filter.cpp

@@ -4,9 +4,11 @@
 #include <cstdlib>
 #include <limits>
 #include <string>
+#include <vector>
 
 #include <gtest/gtest.h>
 
+#include "insd/config/validate.hpp"
 #include "insd/ins/ins_estimator.hpp"
 #include "insd/ins/ins_options.hpp"
 #include "insd/navmath/angles.hpp"
@@ -20,6 +22,13 @@ namespace wgs84 = navmath::wgs84;
 using Eigen::Vector3d;
 
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+// What the runtime's validation finds in `doc` against the INS's declared options.
+std::vector<config::Issue> validation_issues(const char* doc) {
+  std::vector<config::Issue> issues;
+  (void)config::validate(toml::parse(doc), ins_options(), "test.toml", "[estimator.ekf.ins]", issues);
+  return issues;
+}
 const Vector3d kField(22.0, 3.0, 40.0);  // NED, uT: declination atan2(3, 22) = 7.8 deg
 
 struct Feed {
@@ -359,10 +368,11 @@ TEST(InsOptions, TheVehicleDecidesTheGroundModelsAndAnOptionForcesThem) {
     EXPECT_EQ(p.nhc, c.nhc) << c.doc << " / " << to_string(c.vehicle);
     EXPECT_EQ(p.course_heading, c.course_heading) << c.doc << " / " << to_string(c.vehicle);
   }
-  InsParams p{};
-  const Status st = load_ins_params(toml::parse("nhc = \"yes\""), VehicleKind::kGround, p);
-  EXPECT_FALSE(st.is_ok());
-  EXPECT_NE(st.message().find("auto|on|off"), std::string::npos) << st.message();
+  // What the choices do not allow is the runtime's validation's to reject (the loader checks
+  // nothing again): against the declared table, the message names the choices.
+  const std::vector<config::Issue> issues = validation_issues("nhc = \"yes\"");
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_NE(issues[0].message.find("\"auto\", \"on\", \"off\""), std::string::npos) << issues[0].format();
 }
 
 TEST(InsEstimator, NonHolonomicConstraintCutsSidewaysDriftInAnOutage) {
@@ -552,26 +562,22 @@ TEST(InsOptions, DefaultsMatchParams) {
   EXPECT_EQ(p.lever_arm_m, d.lever_arm_m);
 }
 
-TEST(InsOptions, RejectsOutOfRangeValue) {
-  const toml::table t = toml::parse("gnss_uere_m = -3.0");
-  InsParams p{};
-  const Status st = load_ins_params(t, VehicleKind::kGround, p);
-  EXPECT_FALSE(st.is_ok());
-  EXPECT_NE(st.message().find("gnss_uere_m"), std::string::npos);
+// The declared ranges and types reject these when the runtime validates a config (the loader
+// re-checks nothing): each is one issue naming its key.
+TEST(InsOptions, TheDeclarationRejectsOutOfRangeValuesAndWrongTypes) {
+  for (const char* doc : {"gnss_uere_m = -3.0", "zupt = 1", "gnss_reset_after_rejections = 2.5",
+                          "lever_arm_m = [0.0, 0.0, 80.0]", "lever_arm_m = [0.0, 0.0]"}) {
+    const std::vector<config::Issue> issues = validation_issues(doc);
+    ASSERT_EQ(issues.size(), 1u) << doc;
+    const std::string key(doc, std::string(doc).find(' '));
+    EXPECT_EQ(issues[0].key.rfind(key, 0), 0u) << issues[0].format();
+  }
 }
 
-TEST(InsOptions, RejectsWrongTypesAndOutOfRangeArrayElements) {
-  for (const char* doc : {"zupt = 1", "gnss_reset_after_rejections = 2.5",
-                          "lever_arm_m = [0.0, 0.0, 80.0]", "lever_arm_m = [0.0, 0.0]"}) {
-    InsParams p{};
-    const Status st = load_ins_params(toml::parse(doc), VehicleKind::kGround, p);
-    EXPECT_FALSE(st.is_ok()) << doc;
-    const std::string key(doc, std::string(doc).find(' '));
-    EXPECT_NE(st.message().find(key), std::string::npos) << st.message();
-  }
+TEST(InsOptions, IntegersAreValidFloats) {
   InsParams p{};
   ASSERT_TRUE(load_ins_params(toml::parse("lever_arm_m = [0.5, -0.2, 1]"), VehicleKind::kGround, p).is_ok());
-  EXPECT_EQ(p.lever_arm_m, Vector3d(0.5, -0.2, 1.0));  // integers are valid floats
+  EXPECT_EQ(p.lever_arm_m, Vector3d(0.5, -0.2, 1.0));
 }
 
 }  // namespace

@@ -1,6 +1,9 @@
 #include "insd/ins/ins_options.hpp"
 
-#include "insd/ins/option_reader.hpp"
+#include <string>
+#include <vector>
+
+#include "insd/option_view.hpp"
 
 namespace insd::ins {
 
@@ -168,81 +171,81 @@ bool model_on(const std::string& choice, bool vehicle_allows) {
 }  // namespace
 
 insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, InsParams& p) {
-  OptionReader r(t, ins_options());
+  const insd::Options o(t, ins_options());
   // The motion models a vehicle allows: the option forces them, "auto" leaves it to the vehicle.
-  const bool ground = vehicle == insd::VehicleKind::kGround;
-  const bool multirotor = vehicle == insd::VehicleKind::kMultirotor;
-  std::string nhc = "auto", course_heading = "auto", drag = "auto";
-  r.read("nhc", nhc);
-  r.read("course_heading", course_heading);
-  r.read("drag", drag);
-  p.nhc = model_on(nhc, ground);
-  p.course_heading = model_on(course_heading, ground);
-  p.drag = model_on(drag, multirotor);
-  r.read("gyro_noise_rad_s_sqrt_hz", p.gyro_noise_rad_s_sqrt_hz);
-  r.read("accel_noise_m_s2_sqrt_hz", p.accel_noise_m_s2_sqrt_hz);
-  r.read("gyro_bias_walk_rad_s2_sqrt_hz", p.gyro_bias_walk_rad_s2_sqrt_hz);
-  r.read("accel_bias_walk_m_s3_sqrt_hz", p.accel_bias_walk_m_s3_sqrt_hz);
-  r.read("gyro_bias_init_rad_s", p.gyro_bias_init_rad_s);
-  r.read("accel_bias_init_m_s2", p.accel_bias_init_m_s2);
-  r.read("gyro_bias_seeded_rad_s", p.gyro_bias_seeded_rad_s);
-  r.read("accel_bias_seeded_m_s2", p.accel_bias_seeded_m_s2);
-  r.read("align_static_s", p.align_static_s);
-  r.read("align_speed_m_s", p.align_speed_m_s);
-  r.read("align_tilt_sigma_deg", p.align_tilt_sigma_deg);
-  r.read("align_heading_sigma_deg", p.align_heading_sigma_deg);
-  r.read("align_gravity_window_s", p.align_gravity_window_s);
-  r.read("align_gravity_rate_deg_s", p.align_gravity_rate_deg_s);
-  r.read("align_gravity_shift_m_s2", p.align_gravity_shift_m_s2);
-  r.read("align_course_sigma_deg", p.align_course_sigma_deg);
-  r.read("gnss_uere_m", p.gnss_uere_m);
-  r.read("gnss_vdop_per_hdop", p.gnss_vdop_per_hdop);
-  r.read("gnss_vel_noise_m_s", p.gnss_vel_noise_m_s);
-  r.read("gnss_latency_s", p.gnss_latency_s);
-  r.read("lever_arm_m", p.lever_arm_m);
-  r.read("gnss_gate_scale", p.gnss_gate_scale);
-  r.read("gnss_reset_after_rejections", p.gnss_reset_after_rejections);
-  r.read("gnss_timeout_s", p.gnss_timeout_s);
-  r.read("gnss_error_tau_s", p.gnss_error_tau_s);
-  r.read("gnss_error_sigma_m", p.gnss_error_sigma_m);
-  r.read("odom_pull_time_s", p.odom_pull_time_s);
-  r.read("zupt", p.zupt);
-  r.read("zupt_noise_m_s", p.zupt_noise_m_s);
-  r.read("zaru_noise_rad_s", p.zaru_noise_rad_s);
-  r.read("rest_window_s", p.rest_window_s);
-  r.read("rest_gyro_std_rad_s", p.rest_gyro_std_rad_s);
-  r.read("rest_accel_std_m_s2", p.rest_accel_std_m_s2);
-  r.read("rest_accel_shift_m_s2", p.rest_accel_shift_m_s2);
-  r.read("rest_max_speed_m_s", p.rest_max_speed_m_s);
-  r.read("nhc_noise_m_s", p.nhc_noise_m_s);
-  r.read("nhc_vertical_noise_m_s", p.nhc_vertical_noise_m_s);
-  r.read("nhc_rate_hz", p.nhc_rate_hz);
-  r.read("drag_coeff_1_s", p.drag_coeff_1_s);
-  r.read("drag_coeff_sigma_1_s", p.drag_coeff_sigma_1_s);
-  r.read("drag_coeff_walk_1_s2_sqrt_hz", p.drag_coeff_walk_1_s2_sqrt_hz);
-  r.read("wind_init_m_s", p.wind_init_m_s);
-  r.read("wind_walk_m_s2_sqrt_hz", p.wind_walk_m_s2_sqrt_hz);
-  r.read("drag_noise_m_s2", p.drag_noise_m_s2);
-  r.read("drag_rate_hz", p.drag_rate_hz);
-  r.read("drag_min_height_m", p.drag_min_height_m);
-  r.read("mag_heading", p.mag_heading);
-  r.read("mag_heading_noise_deg", p.mag_heading_noise_deg);
-  r.read("mag_norm_tolerance", p.mag_norm_tolerance);
-  r.read("mag_dip_tolerance_deg", p.mag_dip_tolerance_deg);
-  r.read("mag_rate_hz", p.mag_rate_hz);
-  r.read("declination_deg", p.declination_deg);
-  r.read("baro", p.baro);
-  r.read("baro_noise_m", p.baro_noise_m);
-  r.read("baro_rate_hz", p.baro_rate_hz);
-  r.read("baro_offset_walk_m_sqrt_s", p.baro_offset_walk_m_sqrt_s);
-  r.read("baro_wash_coef", p.baro_wash_coef);
-  r.read("baro_ground_effect_height_m", p.baro_ground_effect_height_m);
-  r.read("baro_ground_effect_m", p.baro_ground_effect_m);
-  r.read("baro_reset_after_rejections", p.baro_reset_after_rejections);
-  r.read("origin_lat_deg", p.origin_lat_deg);
-  r.read("origin_lon_deg", p.origin_lon_deg);
-  r.read("origin_alt_m", p.origin_alt_m);
-  return r.status();
+  p.nhc = model_on(o.text("nhc"), vehicle == insd::VehicleKind::kGround);
+  p.course_heading = model_on(o.text("course_heading"), vehicle == insd::VehicleKind::kGround);
+  p.drag = model_on(o.text("drag"), vehicle == insd::VehicleKind::kMultirotor);
+  p.gyro_noise_rad_s_sqrt_hz = o.number("gyro_noise_rad_s_sqrt_hz");
+  p.accel_noise_m_s2_sqrt_hz = o.number("accel_noise_m_s2_sqrt_hz");
+  p.gyro_bias_walk_rad_s2_sqrt_hz = o.number("gyro_bias_walk_rad_s2_sqrt_hz");
+  p.accel_bias_walk_m_s3_sqrt_hz = o.number("accel_bias_walk_m_s3_sqrt_hz");
+  p.gyro_bias_init_rad_s = o.number("gyro_bias_init_rad_s");
+  p.accel_bias_init_m_s2 = o.number("accel_bias_init_m_s2");
+  p.gyro_bias_seeded_rad_s = o.number("gyro_bias_seeded_rad_s");
+  p.accel_bias_seeded_m_s2 = o.number("accel_bias_seeded_m_s2");
+  p.align_static_s = o.number("align_static_s");
+  p.align_speed_m_s = o.number("align_speed_m_s");
+  p.align_tilt_sigma_deg = o.number("align_tilt_sigma_deg");
+  p.align_heading_sigma_deg = o.number("align_heading_sigma_deg");
+  p.align_gravity_window_s = o.number("align_gravity_window_s");
+  p.align_gravity_rate_deg_s = o.number("align_gravity_rate_deg_s");
+  p.align_gravity_shift_m_s2 = o.number("align_gravity_shift_m_s2");
+  p.align_course_sigma_deg = o.number("align_course_sigma_deg");
+  p.gnss_uere_m = o.number("gnss_uere_m");
+  p.gnss_vdop_per_hdop = o.number("gnss_vdop_per_hdop");
+  p.gnss_vel_noise_m_s = o.number("gnss_vel_noise_m_s");
+  p.gnss_latency_s = o.number("gnss_latency_s");
+  const std::vector<double> lever = o.numbers("lever_arm_m");  // length 3, declared
+  p.lever_arm_m = Eigen::Vector3d(lever.at(0), lever.at(1), lever.at(2));
+  p.gnss_gate_scale = o.number("gnss_gate_scale");
+  p.gnss_reset_after_rejections = static_cast<int>(o.integer("gnss_reset_after_rejections"));
+  p.gnss_timeout_s = o.number("gnss_timeout_s");
+  // NaN: the GNSS source's (SiteInfo), and where it says nothing, white.
+  p.gnss_error_tau_s = o.maybe_number("gnss_error_tau_s").value_or(InsParams::kUnset);
+  p.gnss_error_sigma_m = o.maybe_number("gnss_error_sigma_m").value_or(InsParams::kUnset);
+  p.odom_pull_time_s = o.number("odom_pull_time_s");
+  p.zupt = o.flag("zupt");
+  p.zupt_noise_m_s = o.number("zupt_noise_m_s");
+  p.zaru_noise_rad_s = o.number("zaru_noise_rad_s");
+  p.rest_window_s = o.number("rest_window_s");
+  p.rest_gyro_std_rad_s = o.number("rest_gyro_std_rad_s");
+  p.rest_accel_std_m_s2 = o.number("rest_accel_std_m_s2");
+  p.rest_accel_shift_m_s2 = o.number("rest_accel_shift_m_s2");
+  p.rest_max_speed_m_s = o.number("rest_max_speed_m_s");
+  p.nhc_noise_m_s = o.number("nhc_noise_m_s");
+  p.nhc_vertical_noise_m_s = o.number("nhc_vertical_noise_m_s");
+  p.nhc_rate_hz = o.number("nhc_rate_hz");
+  p.drag_coeff_1_s = o.number("drag_coeff_1_s");
+  p.drag_coeff_sigma_1_s = o.number("drag_coeff_sigma_1_s");
+  p.drag_coeff_walk_1_s2_sqrt_hz = o.number("drag_coeff_walk_1_s2_sqrt_hz");
+  p.wind_init_m_s = o.number("wind_init_m_s");
+  p.wind_walk_m_s2_sqrt_hz = o.number("wind_walk_m_s2_sqrt_hz");
+  p.drag_noise_m_s2 = o.number("drag_noise_m_s2");
+  p.drag_rate_hz = o.number("drag_rate_hz");
+  p.drag_min_height_m = o.number("drag_min_height_m");
+  p.mag_heading = o.flag("mag_heading");
+  p.mag_heading_noise_deg = o.number("mag_heading_noise_deg");
+  p.mag_norm_tolerance = o.number("mag_norm_tolerance");
+  p.mag_dip_tolerance_deg = o.number("mag_dip_tolerance_deg");
+  p.mag_rate_hz = o.number("mag_rate_hz");
+  p.declination_deg = o.maybe_number("declination_deg").value_or(InsParams::kUnset);  // the site's
+  p.baro = o.flag("baro");
+  p.baro_noise_m = o.number("baro_noise_m");
+  p.baro_rate_hz = o.number("baro_rate_hz");
+  p.baro_offset_walk_m_sqrt_s = o.number("baro_offset_walk_m_sqrt_s");
+  p.baro_wash_coef = o.number("baro_wash_coef");
+  p.baro_ground_effect_height_m = o.number("baro_ground_effect_height_m");
+  p.baro_ground_effect_m = o.number("baro_ground_effect_m");
+  p.baro_reset_after_rejections = static_cast<int>(o.integer("baro_reset_after_rejections"));
+  // NaN: the site's origin, else the first fix.
+  p.origin_lat_deg = o.maybe_number("origin_lat_deg").value_or(InsParams::kUnset);
+  p.origin_lon_deg = o.maybe_number("origin_lon_deg").value_or(InsParams::kUnset);
+  p.origin_alt_m = o.maybe_number("origin_alt_m").value_or(InsParams::kUnset);
+  return insd::Status::ok();
 }
+
+// The declared defaults: what a configured estimator gets from an empty table.
+InsParams::InsParams() { (void)load_ins_params(toml::table{}, insd::VehicleKind::kGround, *this); }
 
 }  // namespace insd::ins

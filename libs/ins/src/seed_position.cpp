@@ -5,8 +5,9 @@
 #include <string>
 
 #include "insd/ins/alignment.hpp"
-#include "insd/ins/option_reader.hpp"
+#include "insd/ins/ins_options.hpp"
 #include "insd/navmath/angles.hpp"
+#include "insd/option_view.hpp"
 #include "insd/navmath/rotation.hpp"
 
 namespace insd::ins {
@@ -46,20 +47,23 @@ constexpr OptionSpec kSeedOptions[] = {
 insd::OptionTable seed_options() { return insd::options_of(kSeedOptions); }
 
 insd::Status load_seed_params(const toml::table& t, SeedParams& p) {
-  OptionReader r(t, seed_options());
-  r.read("accel_highpass_hz", p.accel_highpass_hz);
-  r.read("velocity_highpass_hz", p.velocity_highpass_hz);
-  r.read("sign_deadband_m_s", p.sign_deadband_m_s);
-  r.read("tilt_gain", p.tilt_gain);
-  r.read("heading_gain", p.heading_gain);
-  r.read("align_speed_m_s", p.align_speed_m_s);
-  r.read("rest_window_s", p.rest_window_s);
-  r.read("rest_gyro_std_rad_s", p.rest_gyro_std_rad_s);
-  r.read("rest_accel_std_m_s2", p.rest_accel_std_m_s2);
-  r.read("declination_deg", p.declination_deg);
-  r.read("reanchor_on_fix", p.reanchor_on_fix);
-  return r.status();
+  const insd::Options o(t, seed_options());
+  p.accel_highpass_hz = o.number("accel_highpass_hz");
+  p.velocity_highpass_hz = o.number("velocity_highpass_hz");
+  p.sign_deadband_m_s = o.number("sign_deadband_m_s");
+  p.tilt_gain = o.number("tilt_gain");
+  p.heading_gain = o.number("heading_gain");
+  p.align_speed_m_s = o.number("align_speed_m_s");
+  p.rest_window_s = o.number("rest_window_s");
+  p.rest_gyro_std_rad_s = o.number("rest_gyro_std_rad_s");
+  p.rest_accel_std_m_s2 = o.number("rest_accel_std_m_s2");
+  p.declination_deg = o.maybe_number("declination_deg").value_or(kNaN);  // NaN: the site's
+  p.reanchor_on_fix = o.flag("reanchor_on_fix");
+  return insd::Status::ok();
 }
+
+// The declared defaults (kSeedOptions).
+SeedParams::SeedParams() { (void)load_seed_params(toml::table{}, *this); }
 
 insd::Status SeedPosition::configure(const insd::PluginConfig& config) {
   SeedParams p{};

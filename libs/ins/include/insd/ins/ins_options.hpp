@@ -1,5 +1,6 @@
 // The declared options of position_model = "ins" (key, type, range, default, meaning), the table
-// the runtime validates configs against, and their reading into InsParams.
+// the runtime validates configs against, and their reading into InsParams through the options
+// view (defaults from the declaration alone).
 #pragma once
 
 #include <toml++/toml.h>
@@ -14,9 +15,24 @@ namespace insd::ins {
 // The declared options of position_model = "ins".
 insd::OptionTable ins_options();
 
-// Reads the options present in `t` over the defaults in `p`; rejects values the declared ranges
-// do not allow (the runtime validates first, code-built configs may not). The vehicle decides the
-// motion models left at "auto" (nhc, course_heading): only a ground vehicle gets them.
+// Reads `t` through the options view (insd::Options): every value is the given one or the declared
+// default, so the defaults exist once, in ins_options.cpp's table. The runtime has validated the
+// table against that declaration (types, ranges, choices); nothing is checked again here (a
+// table built in code is the caller's to get right; a key of the wrong type throws OptionError).
+// The vehicle decides the motion models left at "auto" (nhc, course_heading: a ground vehicle;
+// drag: a multirotor).
 insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, InsParams& p);
+
+// The rest detector's options, declared once for every model that detects rest (ins, seed).
+inline constexpr insd::OptionSpec kRestWindowOption{
+    .key = "rest_window_s", .type = insd::OptionType::kFloat, .default_toml = "0.5",
+    .meaning = "averaging window of the rest detector (s)", .min = 0.05, .max = 10.0};
+inline constexpr insd::OptionSpec kRestGyroStdOption{
+    .key = "rest_gyro_std_rad_s", .type = insd::OptionType::kFloat, .default_toml = "0.02",
+    .meaning = "gyro spread below which the IMU looks at rest (rad/s)", .min = 1e-5, .max = 1.0};
+inline constexpr insd::OptionSpec kRestAccelStdOption{
+    .key = "rest_accel_std_m_s2", .type = insd::OptionType::kFloat, .default_toml = "0.15",
+    .meaning = "accelerometer spread below which the IMU looks at rest (m/s^2)", .min = 1e-4,
+    .max = 5.0};
 
 }  // namespace insd::ins

@@ -1,12 +1,14 @@
-// Parameters of the INS/GNSS filter: a plain struct with the defaults (the declared option table
-// the runtime validates configs against is in ins_options.hpp).
+// Parameters of the INS/GNSS filter: a plain struct whose values come from the declared option
+// table (ins_options.cpp, the one the runtime validates configs against): the defaults are written
+// there once, and InsParams() is that table's defaults (with its "auto" motion models resolved for
+// a ground vehicle, the car drives this core was built on; a configured estimator resolves them
+// for its site's vehicle, load_ins_params).
 //
 // The defaults are one set for every vehicle insd targets, taken from sensor physics rather than
 // tuned to a data set: noise densities of a consumer/industrial MEMS IMU (ADIS16405 class),
-// uncalibrated MEMS bias magnitudes (a few deg/s, half a m/s^2) as the initial uncertainty, a
-// civil single-frequency receiver (UERE ~5.5 m, VDOP ~2 HDOP, 0.05 m/s velocity, ~50 ms output
-// delay).
-// The test InsOptions.DefaultsMatchParams keeps the table and the struct from drifting apart.
+// uncalibrated MEMS bias magnitudes (a few deg/s, half a m/s^2) as the initial
+// uncertainty, a civil single-frequency receiver (UERE ~5.5 m, VDOP ~2 HDOP, 0.05 m/s velocity,
+// ~50 ms output delay).
 #pragma once
 
 #include <limits>
@@ -18,104 +20,106 @@ namespace insd::ins {
 struct InsParams {
   static constexpr double kUnset = std::numeric_limits<double>::quiet_NaN();
 
+  InsParams();  // the declared defaults (ins_options.cpp), auto models as for a ground vehicle
+
   // IMU noise (continuous white-noise densities) and bias behaviour.
-  double gyro_noise_rad_s_sqrt_hz = 6.0e-4;
-  double accel_noise_m_s2_sqrt_hz = 3.3e-3;
-  double gyro_bias_walk_rad_s2_sqrt_hz = 1.0e-5;
-  double accel_bias_walk_m_s3_sqrt_hz = 1.0e-4;
-  double gyro_bias_init_rad_s = 0.05;
-  double accel_bias_init_m_s2 = 0.5;
+  double gyro_noise_rad_s_sqrt_hz;
+  double accel_noise_m_s2_sqrt_hz;
+  double gyro_bias_walk_rad_s2_sqrt_hz;
+  double accel_bias_walk_m_s3_sqrt_hz;
+  double gyro_bias_init_rad_s;
+  double accel_bias_init_m_s2;
   // The same when the biases come from a state file an earlier run saved: what is left is the
   // sensor's turn-on to turn-on repeatability (a few tenths of a deg/s, a few mg for MEMS).
-  double gyro_bias_seeded_rad_s = 0.0035;
-  double accel_bias_seeded_m_s2 = 0.05;
+  double gyro_bias_seeded_rad_s;
+  double accel_bias_seeded_m_s2;
   // Alignment.
-  double align_static_s = 1.0;
-  double align_speed_m_s = 2.0;
-  double align_tilt_sigma_deg = 3.0;
-  double align_heading_sigma_deg = 5.0;
+  double align_static_s;
+  double align_speed_m_s;
+  double align_tilt_sigma_deg;
+  double align_heading_sigma_deg;
   // Gravity averaged through vibration (gravity_averager.hpp): one block, the largest mean rate
   // and block-to-block shift of a steady mean. And the largest course sigma (GNSS velocity noise
   // over speed) a ground vehicle's heading may start from below align_speed_m_s.
-  double align_gravity_window_s = 1.0;
-  double align_gravity_rate_deg_s = 5.0;
-  double align_gravity_shift_m_s2 = 0.1;
-  double align_course_sigma_deg = 10.0;
+  double align_gravity_window_s;
+  double align_gravity_rate_deg_s;
+  double align_gravity_shift_m_s2;
+  double align_course_sigma_deg;
   // GNSS.
-  double gnss_uere_m = 5.5;
-  double gnss_vdop_per_hdop = 2.0;
-  double gnss_vel_noise_m_s = 0.05;
-  double gnss_latency_s = 0.05;
-  Eigen::Vector3d lever_arm_m = Eigen::Vector3d::Zero();  // antenna from the IMU, body FRD
-  double gnss_gate_scale = 1.0;
-  int gnss_reset_after_rejections = 25;
-  double gnss_timeout_s = 1.0;
+  double gnss_uere_m;
+  double gnss_vdop_per_hdop;
+  double gnss_vel_noise_m_s;
+  double gnss_latency_s;
+  Eigen::Vector3d lever_arm_m;  // antenna from the IMU, body FRD
+  double gnss_gate_scale;
+  int gnss_reset_after_rejections;
+  double gnss_timeout_s;
   // The receiver's wandering position error (error_state.hpp kGnssError): a first-order
   // Gauss-Markov process per axis, horizontal sigma, vertical sigma x gnss_vdop_per_hdop. NaN: the
   // GNSS source's (SiteInfo), and where it says nothing, white (the states inert). tau 0: white.
-  double gnss_error_tau_s = kUnset;
-  double gnss_error_sigma_m = kUnset;
+  double gnss_error_tau_s;
+  double gnss_error_sigma_m;
   // The local position (local_position.hpp): the time constant of its pull towards the absolute
   // one in motion (minutes: relative motion stays the INS's, the drift stays bounded).
-  double odom_pull_time_s = 300.0;
+  double odom_pull_time_s;
   // Rest: zero-velocity and zero-angular-rate updates.
-  bool zupt = true;
-  double zupt_noise_m_s = 0.02;
-  double zaru_noise_rad_s = 0.001;
-  double rest_window_s = 0.5;
-  double rest_gyro_std_rad_s = 0.02;
-  double rest_accel_std_m_s2 = 0.15;
-  double rest_accel_shift_m_s2 = 0.05;
-  double rest_max_speed_m_s = 0.3;
+  bool zupt;
+  double zupt_noise_m_s;
+  double zaru_noise_rad_s;
+  double rest_window_s;
+  double rest_gyro_std_rad_s;
+  double rest_accel_std_m_s2;
+  double rest_accel_shift_m_s2;
+  double rest_max_speed_m_s;
   // Non-holonomic constraint and course-as-heading: ground vehicles only (the adapter resolves the
   // options' "auto" from the vehicle kind).
-  bool nhc = true;
-  bool course_heading = true;
-  double nhc_noise_m_s = 0.05;           // sideways
-  double nhc_vertical_noise_m_s = 0.05;  // vertical (road slope changes, suspension)
-  double nhc_rate_hz = 10.0;
+  bool nhc;
+  bool course_heading;
+  double nhc_noise_m_s;           // sideways
+  double nhc_vertical_noise_m_s;  // vertical (road slope changes, suspension)
+  double nhc_rate_hz;
   // Rotor drag and wind: multirotors only (the adapter resolves the option's "auto" from the
   // vehicle kind; drag_fusion.hpp). Physics, not tuning: k of small multirotors is 0.1-0.5 1/s;
   // the wind walks at gust rates (gusts of 1-1.5 m/s over a few seconds); what the model misses
   // is a tenth of a m/s^2 class.
-  bool drag = false;
-  double drag_coeff_1_s = 0.25;        // the coefficient's prior (or, with sigma 0, its value)
-  double drag_coeff_sigma_1_s = 0.15;  // its prior 1-sigma: learnt while GNSS holds the velocity
-  double drag_coeff_walk_1_s2_sqrt_hz = 1.0e-4;
-  double wind_init_m_s = 5.0;          // 1-sigma of the unknown wind, per axis
-  double wind_walk_m_s2_sqrt_hz = 0.1;
-  double drag_noise_m_s2 = 0.1;        // what the model misses, 1-sigma per axis
-  double drag_rate_hz = 10.0;          // updates per second (the accelerometer's window)
-  double drag_min_height_m = 2.0;      // above the last rest: no drag in ground effect / on the ground
+  bool drag;
+  double drag_coeff_1_s;        // the coefficient's prior (or, with sigma 0, its value)
+  double drag_coeff_sigma_1_s;  // its prior 1-sigma: learnt while GNSS holds the velocity
+  double drag_coeff_walk_1_s2_sqrt_hz;
+  double wind_init_m_s;          // 1-sigma of the unknown wind, per axis
+  double wind_walk_m_s2_sqrt_hz;
+  double drag_noise_m_s2;        // what the model misses, 1-sigma per axis
+  double drag_rate_hz;          // updates per second (the accelerometer's window)
+  double drag_min_height_m;      // above the last rest: no drag in ground effect / on the ground
   // Magnetometer heading.
-  bool mag_heading = true;
-  double mag_heading_noise_deg = 2.0;
-  double mag_norm_tolerance = 0.15;
-  double mag_dip_tolerance_deg = 5.0;
-  double mag_rate_hz = 10.0;
-  double declination_deg = kUnset;  // NaN: from the site
+  bool mag_heading;
+  double mag_heading_noise_deg;
+  double mag_norm_tolerance;
+  double mag_dip_tolerance_deg;
+  double mag_rate_hz;
+  double declination_deg;  // NaN: from the site
   // Barometer (baro_updates.hpp): fused when a source sends BaroSample records. MS5611/BMP388
   // class: ~1.5 Pa (0.13 m) per sample; the averaged update's sigma covers turbulence and the
   // airframe's pressure field at low speed; the weather moves the offset ~1 hPa/h (8 m/h) at
   // most, as a random walk 0.02 m/sqrt(s) (1.2 m in an hour; GNSS re-ties it meanwhile).
-  bool baro = true;
-  double baro_noise_m = 0.3;
-  double baro_rate_hz = 10.0;
-  double baro_offset_walk_m_sqrt_s = 0.02;
+  bool baro;
+  double baro_noise_m;
+  double baro_rate_hz;
+  double baro_offset_walk_m_sqrt_s;
   // Rotor wash: a static-pressure error up to this fraction of the dynamic pressure (PX4's
   // EKF2_PCOEF_*: |coef| <= ~0.1); the update is de-weighted by it at the estimated speed.
-  double baro_wash_coef = 0.1;
+  double baro_wash_coef;
   // Ground effect: below baro_ground_effect_height_m above take-off the rotor wash trapped under
   // the vehicle raises the static pressure, and the height reads low by up to
   // baro_ground_effect_m: a reading up to that much low is taken as no news there (a dead zone).
   // At rest the barometer is not fused (the zero-velocity updates hold the height).
-  double baro_ground_effect_height_m = 2.0;
-  double baro_ground_effect_m = 1.5;
-  int baro_reset_after_rejections = 50;
+  double baro_ground_effect_height_m;
+  double baro_ground_effect_m;
+  int baro_reset_after_rejections;
   // Fixed navigation origin (NaN: the site's, else the first fix).
-  double origin_lat_deg = kUnset;
-  double origin_lon_deg = kUnset;
-  double origin_alt_m = kUnset;
+  double origin_lat_deg;
+  double origin_lon_deg;
+  double origin_alt_m;
 };
 
 }  // namespace insd::ins

@@ -36,17 +36,18 @@
 namespace insd::ins {
 
 struct SeedParams {
-  double accel_highpass_hz = 0.05;
-  double velocity_highpass_hz = 0.05;
-  double sign_deadband_m_s = 0.02;
-  double tilt_gain = 0.02;     // 1/s: pull of roll/pitch towards the accelerometer
-  double heading_gain = 0.05;  // 1/s: pull of heading towards the magnetometer
-  double align_speed_m_s = 2.0;
-  double rest_window_s = 0.5;
-  double rest_gyro_std_rad_s = 0.02;
-  double rest_accel_std_m_s2 = 0.15;
-  double declination_deg = kNaN;  // NaN: the site's
-  bool reanchor_on_fix = false;
+  SeedParams();  // the declared defaults (seed_position.cpp's kSeedOptions): written once, there
+  double accel_highpass_hz;
+  double velocity_highpass_hz;
+  double sign_deadband_m_s;
+  double tilt_gain;     // 1/s: pull of roll/pitch towards the accelerometer
+  double heading_gain;  // 1/s: pull of heading towards the magnetometer
+  double align_speed_m_s;
+  double rest_window_s;
+  double rest_gyro_std_rad_s;
+  double rest_accel_std_m_s2;
+  double declination_deg;  // NaN: the site's
+  bool reanchor_on_fix;
 };
 
 insd::OptionTable seed_options();
