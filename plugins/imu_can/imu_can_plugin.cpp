@@ -8,6 +8,7 @@
 #include "insd/imu_io/candump.hpp"
 #include "insd/imu_io/mbed_assembler.hpp"
 #include "insd/imu_io/socketcan.hpp"
+#include "insd/fixed_name.hpp"
 #include "insd/plugin.hpp"
 
 namespace insd::imu_io {
@@ -25,6 +26,13 @@ class ImuCanSource final : public Source {
   }
 
   bool as_fast_as_possible() const override { return config_.replay && config_.replay_speed <= 0.0; }
+
+  // The configured IMU chip, so that the estimators' noise defaults are its datasheet's.
+  SiteInfo site_info() const override {
+    SiteInfo site;
+    copy_name(site.imu_model, config_.imu_model);
+    return site;
+  }
 
   Status run(SourceContext& ctx) override {
     MbedFrameAssembler assembler;

@@ -6,6 +6,7 @@
 #include "insd/imu_io/i2c_acquisition.hpp"
 #include "insd/imu_io/i2c_config.hpp"
 #include "insd/imu_io/linux_i2c.hpp"
+#include "insd/fixed_name.hpp"
 #include "insd/plugin.hpp"
 
 namespace insd::imu_io {
@@ -16,6 +17,13 @@ class ImuI2cSource final : public Source {
   Status configure(const PluginConfig& config) override {
     name_ = std::string(config.instance_name);
     return parse_i2c_source_config(config.options, config_);
+  }
+
+  // The configured IMU chip, so that the estimators' noise defaults are its datasheet's.
+  SiteInfo site_info() const override {
+    SiteInfo site;
+    copy_name(site.imu_model, config_.imu_model);
+    return site;
   }
 
   Status run(SourceContext& ctx) override {

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <set>
 
+#include "insd/config/validate.hpp"
 #include "insd/imu_io/can_config.hpp"
 
 namespace insd::test {
@@ -28,7 +29,28 @@ replay_speed = 2.5)"), c));
 log_file = "a.log"
 replay_speed = "max")"), c));
   EXPECT_LE(c.replay_speed, 0.0);
-  EXPECT_FALSE(imu_io::parse_can_source_config(toml::parse(R"(replay_speed = "fast")"), c));
+  // A keyword other than "max" is the runtime's validation's to reject (the reader checks
+  // nothing again): against the declared table it is one issue on replay_speed.
+  std::vector<config::Issue> issues;
+  (void)config::validate(toml::parse(R"(replay_speed = "fast")"), options_of(imu_io::kCanSourceOptions),
+                         "test.toml", "[source.0]", issues);
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_EQ(issues[0].key, "replay_speed") << issues[0].format();
+}
+
+TEST(CanConfig, TheMbedBoardsImuChipIsTheSitesImuModel) {
+  imu_io::CanSourceConfig c;
+  ASSERT_TRUE(imu_io::parse_can_source_config(toml::parse(R"(imu_model = "mpu9250")"), c));
+  EXPECT_EQ(c.imu_model, "mpu9250");
+  ASSERT_TRUE(imu_io::parse_can_source_config(toml::table{}, c));
+  EXPECT_EQ(c.imu_model, "") << "no chip configured: unknown";
+  // The declared choices are the noise presets' names.
+  std::vector<config::Issue> issues;
+  (void)config::validate(toml::parse(R"(imu_model = "l3gd20")"), options_of(imu_io::kCanSourceOptions),
+                         "test.toml", "[source.0]", issues);
+  ASSERT_EQ(issues.size(), 1u);
+  EXPECT_NE(issues[0].message.find("\"mpu9250\""), std::string::npos) << issues[0].format();
+  EXPECT_NE(issues[0].message.find("\"itg3200-adxl345\""), std::string::npos) << issues[0].format();
 }
 
 TEST(CanConfig, ShippedPiConfigUsesOnlyDeclaredKeysAndParses) {

@@ -43,6 +43,23 @@ TEST(I2cConfig, TranslatesDevicesRolesAndTiming) {
   EXPECT_EQ(c.timing.stale_after_ticks, 10u);  // 0.05 s at 200 Hz
 }
 
+TEST(I2cConfig, NamesTheImuModelOfItsGyroAndAccelerometerChips) {
+  struct Case {
+    const char* devices;
+    const char* imu_model;
+  };
+  for (const Case& k : {Case{R"([{chip = "mpu9250", address = 0x68}, {chip = "ak8963", address = 0x0c}])", "mpu9250"},
+                        Case{R"([{chip = "itg3200", address = 0x68}, {chip = "adxl345", address = 0x53},
+                                {chip = "lsm303dlm_mag", address = 0x1e}])", "itg3200-adxl345"},
+                        // A pair no datasheet preset describes: unknown (the estimator's declared noise).
+                        Case{R"([{chip = "itg3200", address = 0x68}, {chip = "mpu9250", address = 0x69, role = "accel"}])", ""}}) {
+    I2cSourceConfig c;
+    const Status s = parse_i2c_source_config(parse(std::string("devices = ") + k.devices), c);
+    ASSERT_TRUE(s) << s.message();
+    EXPECT_EQ(c.imu_model, k.imu_model) << k.devices;
+  }
+}
+
 TEST(I2cConfig, TranslatesTheOptionalBarometer) {
   const auto t = parse(R"(
     rate_hz = 200.0

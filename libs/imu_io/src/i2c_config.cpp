@@ -3,7 +3,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
+#include <string_view>
+#include <vector>
+
+#include "insd/imu_noise_presets.hpp"
+#include "insd/option_view.hpp"
 
 namespace insd::imu_io {
 namespace {
@@ -16,35 +22,46 @@ std::uint8_t roles_of(std::string_view role, std::uint8_t chip_roles) {
   return chip_roles;  // "all"
 }
 
+// The preset name (imu_noise_presets.hpp) of the chips that supply the gyro and the accelerometer:
+// one chip's own name (mpu9250), the seed's pair (itg3200-adxl345), else "" (unknown).
+std::string imu_model_of(const std::vector<DeviceSpec>& devices) {
+  std::string gyro, accel;
+  for (const DeviceSpec& d : devices) {
+    if (d.roles & kRoleGyro) gyro = d.chip;
+    if (d.roles & kRoleAccel) accel = d.chip;
+  }
+  const std::string name = gyro == accel ? gyro : gyro + "-" + accel;
+  return imu_noise_preset(name) ? name : std::string();
+}
+
 }  // namespace
 
 Status parse_i2c_source_config(const toml::table& options, I2cSourceConfig& out) {
+  // Every value the given one or the declared default; the runtime validated types and ranges.
+  const Options o(options, kI2cSourceOptions);
   out = {};
-  out.bus = options["bus"].value_or(std::string("/dev/i2c-1"));
-  out.mode = options["transfer"].value_or(std::string("smbus")) == "rdwr" ? I2cMode::kRdwr : I2cMode::kSmbus;
-  const double rate_hz = options["rate_hz"].value_or(100.0);
+  out.bus = o.text("bus");
+  out.mode = o.text("transfer") == "rdwr" ? I2cMode::kRdwr : I2cMode::kSmbus;
+  const double rate_hz = o.number("rate_hz");
   out.timing.rate_hz = rate_hz;
-  out.timing.max_retries = static_cast<int>(options["max_retries"].value_or(std::int64_t{3}));
-  out.timing.retry_backoff_ns = std::llround(options["retry_backoff_us"].value_or(100.0) * 1e3);
-  out.timing.stale_after_ticks = static_cast<std::uint32_t>(std::max(1.0, std::ceil(options["stale_after_s"].value_or(0.1) * rate_hz)));
-  out.timing.reprobe_ticks = static_cast<std::uint32_t>(std::max(1.0, std::ceil(options["reprobe_interval_s"].value_or(1.0) * rate_hz)));
-  out.stats_interval_s = options["stats_interval_s"].value_or(10.0);
+  out.timing.max_retries = static_cast<int>(o.integer("max_retries"));
+  out.timing.retry_backoff_ns = std::llround(o.number("retry_backoff_us") * 1e3);
+  out.timing.stale_after_ticks = static_cast<std::uint32_t>(std::max(1.0, std::ceil(o.number("stale_after_s") * rate_hz)));
+  out.timing.reprobe_ticks = static_cast<std::uint32_t>(std::max(1.0, std::ceil(o.number("reprobe_interval_s") * rate_hz)));
+  out.stats_interval_s = o.number("stats_interval_s");
 
-  const toml::array* devices = options["devices"].as_array();
-  if (!devices || devices->empty()) return Status::error("imu_i2c: `devices` must list at least one chip");
+  const std::vector<Options> devices = o.has("devices") ? o.tables("devices") : std::vector<Options>{};
+  if (devices.empty()) return Status::error("imu_i2c: `devices` must list at least one chip");
   std::uint8_t covered = 0;
   bool have_mpu9250 = false;
-  for (std::size_t i = 0; i < devices->size(); ++i) {
-    const toml::table* t = (*devices)[i].as_table();
+  for (std::size_t i = 0; i < devices.size(); ++i) {
+    const Options& t = devices[i];
     const std::string at = fmt::format("imu_i2c: devices[{}]", i);
-    if (!t) return Status::error(at + " is not a table");
     DeviceSpec d;
-    d.chip = (*t)["chip"].value_or(std::string());
-    const auto chip = make_chip(d.chip);
+    d.chip = t.text("chip");
+    const auto chip = make_chip(d.chip);  // one of the declared choices: each has its driver
     if (!chip) return Status::error(fmt::format("{}: unknown chip '{}' (known: {})", at, d.chip, kChipChoices));
-    const auto address = (*t)["address"].value<std::int64_t>();
-    if (!address || *address < 0x03 || *address > 0x77) return Status::error(at + ": `address` must be a 7-bit address 0x03..0x77");
-    const std::string role = (*t)["role"].value_or(std::string("all"));
+    const std::string role = t.text("role");
     d.roles = roles_of(role, chip->roles());
     if ((d.roles & chip->roles()) != d.roles)
       return Status::error(fmt::format("{}: a {} cannot be the {} (it measures {}{}{})", at, d.chip, role,
@@ -55,42 +72,37 @@ Status parse_i2c_source_config(const toml::table& options, I2cSourceConfig& out)
     if (d.chip == "mpu9250") have_mpu9250 = true;
     if (d.chip == "ak8963" && !have_mpu9250)
       return Status::error(at + ": the ak8963 sits behind the mpu9250's I2C bypass: list the mpu9250 first");
-    d.settings.address = static_cast<std::uint8_t>(*address);
+    d.settings.address = static_cast<std::uint8_t>(t.integer("address"));
+    // Declared with no default: each falls back to what the chip driver or the source decides.
     const bool is_mag = d.roles == kRoleMag;
-    d.settings.rate_hz = (*t)["rate_hz"].value_or(is_mag ? 0.0 : rate_hz);
-    d.settings.lpf_hz = (*t)["lpf_hz"].value_or(0.0);
-    d.settings.gyro_range_dps = (*t)["gyro_range_dps"].value_or(0.0);
-    d.settings.accel_range_g = (*t)["accel_range_g"].value_or(0.0);
-    d.settings.mag_range_uT = (*t)["mag_range_uT"].value_or(0.0);
-    if (const toml::array* axes = (*t)["axes"].as_array()) {
-      if (axes->size() != 3) return Status::error(at + ": `axes` needs three names");
-      std::array<std::string_view, 3> names{};
-      for (std::size_t k = 0; k < 3; ++k) {
-        const auto* s = (*axes)[k].as_string();
-        if (!s) return Status::error(at + ": `axes` entries are strings like \"-y\"");
-        names[k] = s->get();
-      }
-      std::string error;
-      if (!AxisMap::parse(names, d.axes, error)) return Status::error(at + ": " + error);
-    }
+    d.settings.rate_hz = t.maybe_number("rate_hz").value_or(is_mag ? 0.0 : rate_hz);
+    d.settings.lpf_hz = t.maybe_number("lpf_hz").value_or(0.0);
+    d.settings.gyro_range_dps = t.maybe_number("gyro_range_dps").value_or(0.0);
+    d.settings.accel_range_g = t.maybe_number("accel_range_g").value_or(0.0);
+    d.settings.mag_range_uT = t.maybe_number("mag_range_uT").value_or(0.0);
+    const std::vector<std::string> axes = t.texts("axes");  // length 3, declared
+    const std::array<std::string_view, 3> names{axes.at(0), axes.at(1), axes.at(2)};
+    std::string error;
+    if (!AxisMap::parse(names, d.axes, error)) return Status::error(at + ": " + error);
     out.devices.push_back(std::move(d));
   }
-  if (const toml::table* b = options["baro"].as_table()) {
+  // An optional table (declared with no default): present or not.
+  if (const toml::node* node = o.node("baro"); node != nullptr && node->as_table() != nullptr) {
+    const Options b(*node->as_table(), kI2cBaroOptions);
     BaroSpec baro;
-    baro.chip = (*b)["chip"].value_or(std::string());
+    baro.chip = b.text("chip");
     if (!make_baro_chip(baro.chip))
       return Status::error(fmt::format("imu_i2c: baro: unknown chip '{}' (known: {})", baro.chip, kBaroChipChoices));
-    const auto address = (*b)["address"].value<std::int64_t>();
-    if (!address || *address < 0x03 || *address > 0x77) return Status::error("imu_i2c: baro: `address` must be a 7-bit address 0x03..0x77");
-    baro.settings.address = static_cast<std::uint8_t>(*address);
+    baro.settings.address = static_cast<std::uint8_t>(b.integer("address"));
     for (const DeviceSpec& d : out.devices)
       if (d.settings.address == baro.settings.address)
-        return Status::error(fmt::format("imu_i2c: baro: address 0x{:02x} is already the {}'s", *address, d.chip));
-    baro.settings.rate_hz = std::min((*b)["rate_hz"].value_or(25.0), rate_hz);
+        return Status::error(fmt::format("imu_i2c: baro: address 0x{:02x} is already the {}'s", static_cast<unsigned>(baro.settings.address), d.chip));
+    baro.settings.rate_hz = std::min(b.number("rate_hz"), rate_hz);
     out.baro = std::move(baro);
   }
   if (!(covered & kRoleGyro)) return Status::error("imu_i2c: no device supplies the gyro");
   if (!(covered & kRoleAccel)) return Status::error("imu_i2c: no device supplies the accelerometer");
+  out.imu_model = imu_model_of(out.devices);
   return Status::ok();
 }
 

@@ -10,6 +10,7 @@
 #include "insd/asl/nav_csv.hpp"
 #include "insd/fixed_name.hpp"
 #include "insd/navmath/angles.hpp"
+#include "insd/option_view.hpp"
 #include "insd/recorder/nmea_writer.hpp"
 #include "insd/recorder/number_format.hpp"
 
@@ -44,11 +45,13 @@ void append_name(std::string& r, std::string_view name) {
 }  // namespace
 
 Status RecorderSink::configure(const PluginConfig& config) {
-  const std::optional<std::string> path = config.options["path"].value<std::string>();
+  // Every value the given one or the declared default (kRecorderOptions); the runtime validated them.
+  const Options o(config.options, kRecorderOptions);
+  const std::optional<std::string> path = o.has("path") ? std::optional{o.text("path")} : std::nullopt;
   if (!path || path->empty()) return Status::error("option 'path' (the output folder) is required");
   path_ = *path;
-  raw_ = config.options["raw"].value_or(true);
-  config_copy_ = config.options["config_copy"].value_or(std::string(config.config_path));
+  raw_ = o.flag("raw");
+  config_copy_ = o.maybe_text("config_copy").value_or(std::string(config.config_path));  // default: this run's
   site_ = config.site;
   return Status::ok();
 }
@@ -318,6 +321,8 @@ void RecorderSink::write_dataset_toml() {
   out << "# Recorded by insd's recorder sink: replay it with the \"replay\" source, score it with insd-eval.\n";
   out << "name = \"" << path_.filename().string() << "\"\n";
   out << "body_frame = \"" << asl::to_string(site_.body_frame) << "\"\n";
+  // The IMU chip the source named: a replay's estimators take its noise preset again.
+  if (!name_view(site_.imu_model).empty()) out << "imu_model = \"" << name_view(site_.imu_model) << "\"\n";
   out << "world_frame = \"NED\"          # truth q is body -> NED, position NED metres from [origin]\n";
   if (truth_count_ > 0) out << "truth = \"" << (truth_has_position_ ? "navigation" : "orientation") << "\"\n";
   if (imu_count_ > 1 && imu_last_ns_ > imu_first_ns_) {

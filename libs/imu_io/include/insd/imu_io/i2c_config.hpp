@@ -16,17 +16,23 @@
 
 namespace insd::imu_io {
 
+// What the options say (no defaults of its own: they are kI2cSourceOptions' below).
 struct I2cSourceConfig {
-  std::string bus = "/dev/i2c-1";
+  std::string bus;
   I2cMode mode = I2cMode::kSmbus;
   SamplerTiming timing;
   std::vector<DeviceSpec> devices;
   std::optional<BaroSpec> baro;
-  double stats_interval_s = 10.0;
+  double stats_interval_s = 0.0;
+  // The IMU chip as SiteInfo::imu_model names it (a noise preset: imu_noise_presets.hpp), from
+  // the chips that supply the gyro and the accelerometer; "" when no preset fits them.
+  std::string imu_model;
 };
 
-// Reads a validated options table (defaults may be missing: they are applied here too) and checks
-// what a per-key range cannot: roles covered exactly once, roles the chip has, bypass order.
+// Reads a validated options table through the options view (defaults from the declaration below,
+// filled in for hand-built tables too; types and ranges are not checked again) and checks what a
+// per-key range cannot: roles covered exactly once, roles the chip has, bypass order, a
+// barometer on a free address.
 Status parse_i2c_source_config(const toml::table& options, I2cSourceConfig& out);
 
 inline constexpr OptionSpec kI2cDeviceOptions[] = {
