@@ -46,3 +46,13 @@ if(TARGET insd_sim)
     target_include_directories(test_ins_local_position PRIVATE ${CMAKE_SOURCE_DIR}/tests/sim)
   endif()
 endif()
+
+# The IMU noise presets: from each source's site (sim, imu_i2c, imu_can, replay) into the INS.
+if(TARGET insd_sim AND TARGET insd_imu_io)
+  insd_add_test(test_ins_imu_presets SOURCES imu_noise_preset_test.cpp
+                LIBS insd_ins insd_sim insd_imu_io insd_asl insd_config TIMEOUT 60)
+  if(TARGET test_ins_imu_presets)
+    target_include_directories(test_ins_imu_presets PRIVATE ${CMAKE_SOURCE_DIR}/tests/sim)
+    target_compile_definitions(test_ins_imu_presets PRIVATE INSD_SIM_UAV_CONFIG="${CMAKE_SOURCE_DIR}/config/sim-uav.toml")
+  endif()
+endif()

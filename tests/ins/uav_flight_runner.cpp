@@ -28,11 +28,13 @@ UavFlight fly_uav(const std::string& overrides) {
 UavRun run_ins(const UavFlight& flight, VehicleKind vehicle, const std::string& ins_options) {
   UavRun run;
   const toml::table options = toml::parse(ins_options);
-  InsParams p{};
-  const Status st = load_ins_params(options, vehicle, p);
-  EXPECT_TRUE(st.is_ok()) << st.message();
+  // As the service configures it: the flight's site (the simulated chip's noise preset) with the
+  // vehicle under test.
   SiteInfo site = flight.site;
   site.vehicle = vehicle;
+  InsParams p{};
+  const Status st = load_ins_params(options, site, p);
+  EXPECT_TRUE(st.is_ok()) << st.message();
   InsEstimator ins;
   ins.configure(p, site);
   std::int64_t last_fix_ns = 0;

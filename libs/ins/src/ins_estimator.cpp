@@ -76,7 +76,7 @@ InsHandover handover_of(const insd::NavState& from) {
 
 insd::Status InsEstimator::configure(const insd::PluginConfig& config) {
   InsParams p{};
-  insd::Status st = load_ins_params(config.options, config.site.vehicle, p);
+  insd::Status st = load_ins_params(config.options, config.site, p);
   if (!st) return st;
   configure(p, config.site);
   return insd::Status::ok();

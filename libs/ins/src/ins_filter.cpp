@@ -48,8 +48,9 @@ std::int64_t period_ns(double rate_hz) { return static_cast<std::int64_t>(1e9 / 
 void InsFilter::configure(const InsParams& params, const InsSite& site) {
   params_ = params;
   site_ = site;
-  q_.gyro_rad_s_sqrt_hz = params_.gyro_noise_rad_s_sqrt_hz;
-  q_.accel_m_s2_sqrt_hz = params_.accel_noise_m_s2_sqrt_hz;
+  // The chip's noise and the vehicle's vibration, independent: root-sum-square.
+  q_.gyro_rad_s_sqrt_hz = std::hypot(params_.gyro_noise_rad_s_sqrt_hz, params_.gyro_vibration_rad_s_sqrt_hz);
+  q_.accel_m_s2_sqrt_hz = std::hypot(params_.accel_noise_m_s2_sqrt_hz, params_.accel_vibration_m_s2_sqrt_hz);
   q_.gyro_bias_rad_s2_sqrt_hz = params_.gyro_bias_walk_rad_s2_sqrt_hz;
   q_.accel_bias_m_s3_sqrt_hz = params_.accel_bias_walk_m_s3_sqrt_hz;
   q_.baro_offset_m_sqrt_s = params_.baro_offset_walk_m_sqrt_s;

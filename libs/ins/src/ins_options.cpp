@@ -1,8 +1,11 @@
 #include "insd/ins/ins_options.hpp"
 
+#include <optional>
 #include <string>
 #include <vector>
 
+#include "insd/fixed_name.hpp"
+#include "insd/imu_noise_presets.hpp"
 #include "insd/option_view.hpp"
 
 namespace insd::ins {
@@ -13,14 +16,31 @@ using insd::OptionSpec;
 using insd::OptionType;
 
 constexpr OptionSpec kInsOptions[] = {
-    {.key = "gyro_noise_rad_s_sqrt_hz", .type = OptionType::kFloat, .default_toml = "6.0e-4",
-     .meaning = "gyro angle random walk (white-noise density)", .min = 1e-7, .max = 1.0},
-    {.key = "accel_noise_m_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "3.3e-3",
-     .meaning = "accelerometer velocity random walk (white-noise density)", .min = 1e-7, .max = 10.0},
-    {.key = "gyro_bias_walk_rad_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "1.0e-5",
-     .meaning = "gyro bias random walk density", .min = 0.0, .max = 1.0},
-    {.key = "accel_bias_walk_m_s3_sqrt_hz", .type = OptionType::kFloat, .default_toml = "1.0e-4",
-     .meaning = "accelerometer bias random walk density", .min = 0.0, .max = 1.0},
+    // The IMU's noise is the chip's (interfaces/insd/imu_noise_presets.hpp): explicit option >
+    // the imu_model's preset > the declared default, the ADIS16405's row.
+    {.key = "imu_model", .type = OptionType::kEnum, .default_toml = "",
+     .meaning = "the IMU chip whose datasheet noise is the default of the four noise options below "
+                "(default: the source's, else the ADIS16405's values)", .choices = insd::kImuModelChoices},
+    {.key = "gyro_noise_rad_s_sqrt_hz", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "gyro angle random walk (white-noise density; default: imu_model's, ADIS16405 6.0e-4)",
+     .min = 1e-7, .max = 1.0},
+    {.key = "accel_noise_m_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "accelerometer velocity random walk (white-noise density; default: imu_model's, "
+                "ADIS16405 3.3e-3)", .min = 1e-7, .max = 10.0},
+    {.key = "gyro_bias_walk_rad_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "gyro bias random walk density (default: imu_model's, ADIS16405 1.0e-5)", .min = 0.0, .max = 1.0},
+    {.key = "accel_bias_walk_m_s3_sqrt_hz", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "accelerometer bias random walk density (default: imu_model's, ADIS16405 1.0e-4)",
+     .min = 0.0, .max = 1.0},
+    // The vehicle's vibration, not the chip's noise: added root-sum-square to it in the prediction.
+    {.key = "vibration_gyro_rad_s_sqrt_hz", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "rotor vibration on the gyro as a white-noise density (default: 1.5e-3 for vehicle = "
+                "\"multirotor\", PX4 EKF2_GYR_NOISE 0.015 rad/s at its 100 Hz step; 0 otherwise)",
+     .min = 0.0, .max = 1.0},
+    {.key = "vibration_accel_m_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "rotor vibration on the accelerometer as a white-noise density (default: 0.035 for "
+                "\"multirotor\", PX4 EKF2_ACC_NOISE 0.35 m/s^2 at 100 Hz; 0 otherwise); in flight the "
+                "drag window's measured scatter is used when larger", .min = 0.0, .max = 10.0},
     {.key = "gyro_bias_init_rad_s", .type = OptionType::kFloat, .default_toml = "0.05",
      .meaning = "1-sigma of the gyro bias before any estimate (uncalibrated MEMS)", .min = 1e-6, .max = 1.0},
     {.key = "accel_bias_init_m_s2", .type = OptionType::kFloat, .default_toml = "0.5",
@@ -170,16 +190,34 @@ bool model_on(const std::string& choice, bool vehicle_allows) {
 
 }  // namespace
 
-insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, InsParams& p) {
+insd::Status load_ins_params(const toml::table& t, const insd::SiteInfo& site, InsParams& p) {
   const insd::Options o(t, ins_options());
+  const insd::VehicleKind vehicle = site.vehicle;
   // The motion models a vehicle allows: the option forces them, "auto" leaves it to the vehicle.
   p.nhc = model_on(o.text("nhc"), vehicle == insd::VehicleKind::kGround);
   p.course_heading = model_on(o.text("course_heading"), vehicle == insd::VehicleKind::kGround);
   p.drag = model_on(o.text("drag"), vehicle == insd::VehicleKind::kMultirotor);
-  p.gyro_noise_rad_s_sqrt_hz = o.number("gyro_noise_rad_s_sqrt_hz");
-  p.accel_noise_m_s2_sqrt_hz = o.number("accel_noise_m_s2_sqrt_hz");
-  p.gyro_bias_walk_rad_s2_sqrt_hz = o.number("gyro_bias_walk_rad_s2_sqrt_hz");
-  p.accel_bias_walk_m_s3_sqrt_hz = o.number("accel_bias_walk_m_s3_sqrt_hz");
+  // The IMU chip: the option's, else the source's; its datasheet noise under what is explicit.
+  const std::optional<std::string> option_model = o.maybe_text("imu_model");
+  const std::string model = option_model.value_or(std::string(insd::name_view(site.imu_model)));
+  const std::optional<insd::ImuNoisePreset> preset =
+      model.empty() ? insd::default_imu_noise_preset() : insd::imu_noise_preset(model);
+  if (!preset) {
+    return insd::Status::error("imu_model \"" + model + "\" (from the source's site) is not an IMU with a "
+                               "noise preset: one of " + insd::kImuModelChoices);
+  }
+  p.imu_model = preset->name;
+  p.gyro_noise_rad_s_sqrt_hz = o.maybe_number("gyro_noise_rad_s_sqrt_hz").value_or(preset->gyro_noise_rad_s_sqrt_hz);
+  p.accel_noise_m_s2_sqrt_hz = o.maybe_number("accel_noise_m_s2_sqrt_hz").value_or(preset->accel_noise_m_s2_sqrt_hz);
+  p.gyro_bias_walk_rad_s2_sqrt_hz =
+      o.maybe_number("gyro_bias_walk_rad_s2_sqrt_hz").value_or(preset->gyro_bias_walk_rad_s2_sqrt_hz);
+  p.accel_bias_walk_m_s3_sqrt_hz =
+      o.maybe_number("accel_bias_walk_m_s3_sqrt_hz").value_or(preset->accel_bias_walk_m_s3_sqrt_hz);
+  // The vehicle's vibration (PX4 EKF2's multirotor defaults as densities at its 10 ms step:
+  // sigma sqrt(dt)); none on other vehicles.
+  const bool rotors = vehicle == insd::VehicleKind::kMultirotor;
+  p.gyro_vibration_rad_s_sqrt_hz = o.maybe_number("vibration_gyro_rad_s_sqrt_hz").value_or(rotors ? 1.5e-3 : 0.0);
+  p.accel_vibration_m_s2_sqrt_hz = o.maybe_number("vibration_accel_m_s2_sqrt_hz").value_or(rotors ? 0.035 : 0.0);
   p.gyro_bias_init_rad_s = o.number("gyro_bias_init_rad_s");
   p.accel_bias_init_m_s2 = o.number("accel_bias_init_m_s2");
   p.gyro_bias_seeded_rad_s = o.number("gyro_bias_seeded_rad_s");
@@ -243,6 +281,12 @@ insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, In
   p.origin_lon_deg = o.maybe_number("origin_lon_deg").value_or(InsParams::kUnset);
   p.origin_alt_m = o.maybe_number("origin_alt_m").value_or(InsParams::kUnset);
   return insd::Status::ok();
+}
+
+insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, InsParams& p) {
+  insd::SiteInfo site;  // no chip named: the declared noise
+  site.vehicle = vehicle;
+  return load_ins_params(t, site, p);
 }
 
 // The declared defaults: what a configured estimator gets from an empty table.

@@ -5,9 +5,11 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
 #include <random>
 #include <string>
 
+#include "insd/fixed_name.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "insd/sim/rotor_effects.hpp"
@@ -113,17 +115,26 @@ Status SimSource::configure(const PluginConfig& config) {
   const bool ideal = o.flag("ideal_sensors");
   const double keep = ideal ? 0.0 : 1.0;
   const double deg = navmath::kDegToRad;
-  s.gyro.noise_std = keep * o.number("gyro_noise_density_deg_s_rthz") * deg * std::sqrt(s.imu_rate_hz);
+  const double ug = 1e-6 * kStandardGravity_m_s2, mg = 1e-3 * kStandardGravity_m_s2;
+  // The chip imitated: its datasheet noise unless an option gives another (explicit > preset).
+  s.imu_model = o.maybe_text("imu_model").value_or(o.text("vehicle") == "multirotor" ? "mpu9250" : "itg3200-adxl345");
+  const ImuNoisePreset chip = imu_noise_preset(s.imu_model).value();  // a declared choice: in the table
+  const auto given = [&](const char* key, double unit) -> std::optional<double> {
+    if (const std::optional<double> v = o.maybe_number(key)) return *v * unit;
+    return std::nullopt;
+  };
+  s.gyro.noise_std = keep * given("gyro_noise_density_deg_s_rthz", deg).value_or(chip.gyro_noise_rad_s_sqrt_hz) *
+                     std::sqrt(s.imu_rate_hz);
   s.gyro.bias_sigma = keep * o.number("gyro_bias_sigma_deg_s") * deg;
-  s.gyro.bias_rw = keep * o.number("gyro_bias_rw_deg_s_rts") * deg;
+  s.gyro.bias_rw = keep * given("gyro_bias_rw_deg_s_rts", deg).value_or(chip.gyro_bias_walk_rad_s2_sqrt_hz);
   s.gyro.scale_sigma = keep * o.number("gyro_scale_sigma");
   s.gyro.lsb = keep * o.number("gyro_lsb_deg_s") * deg;
   s.gyro.range = o.number("gyro_range_deg_s") * deg;
 
-  const double ug = 1e-6 * kStandardGravity_m_s2, mg = 1e-3 * kStandardGravity_m_s2;
-  s.accel.noise_std = keep * o.number("accel_noise_density_ug_rthz") * ug * std::sqrt(s.imu_rate_hz);
+  s.accel.noise_std = keep * given("accel_noise_density_ug_rthz", ug).value_or(chip.accel_noise_m_s2_sqrt_hz) *
+                      std::sqrt(s.imu_rate_hz);
   s.accel.bias_sigma = keep * o.number("accel_bias_sigma_mg") * mg;
-  s.accel.bias_rw = keep * o.number("accel_bias_rw_ug_rts") * ug;
+  s.accel.bias_rw = keep * given("accel_bias_rw_ug_rts", ug).value_or(chip.accel_bias_walk_m_s3_sqrt_hz);
   s.accel.scale_sigma = keep * o.number("accel_scale_sigma");
   s.accel.lsb = keep * o.number("accel_lsb_mg") * mg;
   s.accel.range = o.number("accel_range_g") * kStandardGravity_m_s2;
@@ -179,6 +190,7 @@ SiteInfo SimSource::site_info() const {
     site.gnss_error_tau_s = settings_.gps.correlation_time_s;
     site.gnss_error_sigma_m = settings_.gps.horizontal_sigma_m;
   }
+  copy_name(site.imu_model, settings_.imu_model);  // the estimators' noise preset
   return site;
 }
 

@@ -3,7 +3,7 @@
 // Keys (all optional except that a malformed value is an error naming the file and key):
 //   name, body_frame = "FRD" | "FLU" | "sensor", world_frame = "NED" | "ENU",
 //   vehicle = "generic" | "multirotor" | "ground" (what carried the sensors; default generic),
-//   imu_model = "itg3200-adxl345" | ... (SiteInfo::imu_model: the IMU chip, for noise presets),
+//   imu_model = a chip's noise preset (interfaces/insd/imu_noise_presets.hpp; absent = unknown),
 //   truth = "orientation" | "navigation" | "none", imu_rate_hz, magnetic_field_uT = [x, y, z]
 //   (in world_frame), magnetic_declination_deg, magnetic_dip_deg,
 //   gnss_time_utc_start = "YYYY-MM-DDTHH:MM:SS[.fff]Z" (UTC of t = 0),
@@ -29,7 +29,7 @@ struct DatasetInfo {
   std::string name;
   BodyFrame body_frame = BodyFrame::kFrd;
   VehicleKind vehicle = VehicleKind::kGeneric;
-  std::string imu_model;  // as written (empty = unknown)
+  std::string imu_model;  // the IMU chip, "" = unknown (the estimators check the name)
   WorldFrame world_frame = WorldFrame::kNed;
   TruthKind truth = TruthKind::kNone;
   double imu_rate_hz = kNaN;

@@ -19,8 +19,13 @@ insd::OptionTable ins_options();
 // default, so the defaults exist once, in ins_options.cpp's table. The runtime has validated the
 // table against that declaration (types, ranges, choices); nothing is checked again here (a
 // table built in code is the caller's to get right; a key of the wrong type throws OptionError).
-// The vehicle decides the motion models left at "auto" (nhc, course_heading: a ground vehicle;
-// drag: a multirotor).
+// The site decides what is left to it: the vehicle the motion models at "auto" (nhc,
+// course_heading: a ground vehicle; drag: a multirotor) and the rotor vibration (a multirotor's);
+// the IMU chip (imu_model, unless the option names one) the noise options not given
+// (imu_noise_presets.hpp; none named: the ADIS16405's, the declared default). A chip with no
+// preset is an error naming the valid ones.
+insd::Status load_ins_params(const toml::table& t, const insd::SiteInfo& site, InsParams& p);
+// The same for a site that names no chip.
 insd::Status load_ins_params(const toml::table& t, insd::VehicleKind vehicle, InsParams& p);
 
 // The rest detector's options, declared once for every model that detects rest (ins, seed).

@@ -12,6 +12,7 @@
 #pragma once
 
 #include <limits>
+#include <string_view>
 
 #include <Eigen/Core>
 
@@ -33,6 +34,13 @@ struct InsParams {
   // sensor's turn-on to turn-on repeatability (a few tenths of a deg/s, a few mg for MEMS).
   double gyro_bias_seeded_rad_s;
   double accel_bias_seeded_m_s2;
+  // The chip the four noise values above are the datasheet's of (a preset's name,
+  // interfaces/insd/imu_noise_presets.hpp; static storage).
+  std::string_view imu_model;
+  // The vehicle's vibration on the IMU (a multirotor's rotors), as white-noise densities added
+  // root-sum-square to the chip's in the prediction; 0 on other vehicles.
+  double gyro_vibration_rad_s_sqrt_hz;
+  double accel_vibration_m_s2_sqrt_hz;
   // Alignment.
   double align_static_s;
   double align_speed_m_s;

@@ -10,6 +10,7 @@
 
 #include <iterator>
 
+#include "insd/imu_noise_presets.hpp"
 #include "insd/options.hpp"
 #include "insd/sim/multirotor_options.hpp"
 
@@ -109,17 +110,26 @@ inline constexpr OptionSpec kSimOptions[] = {
     {.key = "gps_first_fix_s", .type = OptionType::kFloat, .default_toml = "0.0",
      .meaning = "simulated time of the first GPS fix (s): a cold receiver needs ~35 s",
      .min = 0.0, .max = 3600.0},
+    // --- the IMU chip imitated: its datasheet noise (interfaces/insd/imu_noise_presets.hpp, the
+    // rows the estimators take too) is the default of the four noise keys below
+    {.key = "imu_model", .type = OptionType::kEnum, .default_toml = "",
+     .meaning = "the IMU chip the simulated sensors imitate, told to the estimators as the site's "
+                "imu_model; its datasheet noise is the default of the gyro/accel noise density and "
+                "bias random walk (default: itg3200-adxl345 for vehicle = \"robot\", the seed's board; "
+                "mpu9250 for \"multirotor\")",
+     .choices = kImuModelChoices},
     // --- gyro: ITG-3200 (InvenSense PS-ITG-3200A-00, rev 1.4, electrical characteristics)
-    {.key = "gyro_noise_density_deg_s_rthz", .type = OptionType::kFloat, .default_toml = "0.03",
-     .meaning = "gyro white noise density (deg/s/sqrt(Hz)); ITG-3200 rate noise spectral density "
-                "0.03, total RMS 0.38 deg/s at 100 Hz",
+    {.key = "gyro_noise_density_deg_s_rthz", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "gyro white noise density (deg/s/sqrt(Hz)); default: imu_model's (ITG-3200 rate "
+                "noise spectral density 0.03, total RMS 0.38 deg/s at 100 Hz; MPU-9250 0.01)",
      .min = 0.0, .max = 10.0},
     {.key = "gyro_bias_sigma_deg_s", .type = OptionType::kFloat, .default_toml = "0.5",
      .meaning = "gyro turn-on bias, 1-sigma per axis (deg/s); ITG-3200 raw zero-rate output is "
                 "+-40 deg/s, the default is the residual after at-rest calibration",
      .min = 0.0, .max = 50.0},
-    {.key = "gyro_bias_rw_deg_s_rts", .type = OptionType::kFloat, .default_toml = "0.002",
-     .meaning = "gyro bias random walk (deg/s/sqrt(s)); not in the datasheet, typical of its class",
+    {.key = "gyro_bias_rw_deg_s_rts", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "gyro bias random walk (deg/s/sqrt(s)); default: imu_model's (not in the MEMS "
+                "datasheets: 0.002, typical of their class)",
      .min = 0.0, .max = 1.0},
     {.key = "gyro_scale_sigma", .type = OptionType::kFloat, .default_toml = "0.02",
      .meaning = "gyro scale-factor error, 1-sigma (fraction); ITG-3200 initial sensitivity "
@@ -131,16 +141,17 @@ inline constexpr OptionSpec kSimOptions[] = {
     {.key = "gyro_range_deg_s", .type = OptionType::kFloat, .default_toml = "2000.0",
      .meaning = "gyro full scale (+-deg/s); ITG-3200: +-2000", .min = 1.0, .max = 10000.0},
     // --- accelerometer: ADXL345 (Analog Devices ADXL345 datasheet rev. E, Table 1)
-    {.key = "accel_noise_density_ug_rthz", .type = OptionType::kFloat, .default_toml = "290.0",
-     .meaning = "accelerometer white noise density (ug/sqrt(Hz)); ADXL345: 0.75 LSB rms (x, y; "
-                "1.1 LSB z) of 3.9 mg at 100 Hz output rate",
+    {.key = "accel_noise_density_ug_rthz", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "accelerometer white noise density (ug/sqrt(Hz)); default: imu_model's (ADXL345: "
+                "290, from 0.75 LSB rms (x, y; 1.1 LSB z) of 3.9 mg at 100 Hz output rate; MPU-9250 300)",
      .min = 0.0, .max = 100000.0},
     {.key = "accel_bias_sigma_mg", .type = OptionType::kFloat, .default_toml = "10.0",
      .meaning = "accelerometer turn-on bias, 1-sigma per axis (mg); ADXL345 raw 0 g offset is "
                 "+-40 mg (x, y) and +-80 mg (z), the default is the residual after calibration",
      .min = 0.0, .max = 500.0},
-    {.key = "accel_bias_rw_ug_rts", .type = OptionType::kFloat, .default_toml = "20.0",
-     .meaning = "accelerometer bias random walk (ug/sqrt(s)); not in the datasheet", .min = 0.0,
+    {.key = "accel_bias_rw_ug_rts", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "accelerometer bias random walk (ug/sqrt(s)); default: imu_model's (not in the "
+                "datasheets: 20 for the ADXL345, 30 for the MPU-9250 class)", .min = 0.0,
      .max = 10000.0},
     {.key = "accel_scale_sigma", .type = OptionType::kFloat, .default_toml = "0.01",
      .meaning = "accelerometer scale-factor error, 1-sigma (fraction); ADXL345 raw gain spread "

@@ -15,6 +15,7 @@
 #pragma once
 
 #include <cstdint>
+#include <string>
 #include <vector>
 
 #include <Eigen/Core>
@@ -51,6 +52,7 @@ struct SimSettings {
   RobotEffectSettings robot{};  // the robot's vibration, GNSS outages, magnet passes
   bool multirotor = false;  // vehicle = "multirotor": fly `flight` instead of driving `course`
   MultirotorSettings uav{};
+  std::string imu_model;    // the chip the IMU imitates (a noise preset's name), told in the site
 };
 
 class OptionReader;
