@@ -6,6 +6,9 @@
 
 #include <spdlog/spdlog.h>
 
+#include "insd/dds/sink_options.hpp"
+#include "insd/option_view.hpp"
+
 namespace insd::dds {
 namespace {
 
@@ -13,51 +16,35 @@ std::string format_error(std::string_view what, dds_return_t rc) {
   return std::string(what) + ": " + dds_strretcode(rc);
 }
 
-Status read_qos(const toml::table& qos_table, SinkSettings& s) {
-  for (const auto& [key, node] : qos_table) {
-    const auto id = topic_by_key(key.str());
-    if (!id) return Status::error("dds: qos." + std::string(key.str()) + ": no such topic");
-    const toml::table* t = node.as_table();
-    if (t == nullptr) return Status::error("dds: qos." + std::string(key.str()) + " must be a table");
-    QosSettings& q = s.qos[static_cast<std::size_t>(*id)];
-    if (const auto rel = (*t)["reliability"].value<std::string>()) {
-      if (*rel == "reliable") {
-        q.reliable = true;
-      } else if (*rel == "best_effort") {
-        q.reliable = false;
-      } else {
-        return Status::error("dds: qos." + std::string(key.str()) + ".reliability must be reliable or best_effort, not " + *rel);
-      }
-    }
-    if (const auto history = (*t)["history"].value<std::string>()) {
-      if (*history != "keep_last" && *history != "keep_all") {
-        return Status::error("dds: qos." + std::string(key.str()) + ".history must be keep_last or keep_all, not " + *history);
-      }
-      q.keep_all = *history == "keep_all";
-    }
-    if (const auto depth = (*t)["depth"].value<std::int64_t>()) {
-      if (*depth < 1 || *depth > 10000) return Status::error("dds: qos." + std::string(key.str()) + ".depth must be 1..10000");
-      q.depth = static_cast<std::int32_t>(*depth);
-    }
+// [sink.qos.<topic>]: what is given overrides ROS 2's profile for the topic (each key is
+// declared with no default: absent = the profile's). The runtime validated the topics and values.
+void read_qos(const Options& qos, SinkSettings& s) {
+  for (const TopicInfo& info : topic_catalogue()) {
+    const toml::node* node = qos.node(info.key);
+    if (node == nullptr || node->as_table() == nullptr) continue;
+    const Options t(*node->as_table(), kQosTopicOptions);
+    QosSettings& q = s.qos[static_cast<std::size_t>(info.id)];
+    if (const auto rel = t.maybe_text("reliability")) q.reliable = *rel == "reliable";
+    if (const auto history = t.maybe_text("history")) q.keep_all = *history == "keep_all";
+    if (const auto depth = t.maybe_integer("depth")) q.depth = static_cast<std::int32_t>(*depth);
   }
-  return Status::ok();
 }
 
 // [sink.security]: the files of this node's identity, resolved and checked now, so a missing or
 // unreadable one is a configuration error naming it rather than a failure at start.
-Status read_security(const toml::table& t, const std::filesystem::path& config_dir, SinkSettings& s) {
-  if (!t["enabled"].value_or(true)) return Status::ok();
-  std::filesystem::path dir(t["dir"].value_or<std::string>(""));
+Status read_security(const Options& t, const std::filesystem::path& config_dir, SinkSettings& s) {
+  if (!t.flag("enabled")) return Status::ok();
+  std::filesystem::path dir(t.text("dir"));
   if (dir.is_relative()) dir = config_dir / dir;
-  SecurityFiles f = security_files_in(dir.string(), t["identity"].value_or<std::string>("insd"));
-  const std::pair<std::string*, const char*> keys[] = {
-      {&f.identity_ca, "identity_ca"},    {&f.identity_certificate, "certificate"}, {&f.private_key, "private_key"},
-      {&f.permissions_ca, "permissions_ca"}, {&f.governance, "governance"},        {&f.permissions, "permissions"},
-      {&f.plugin_dir, "plugin_dir"},
-  };
-  for (const auto& [path, key] : keys) {
-    if (const auto v = t[key].value<std::string>()) *path = *v;
-  }
+  // The identity's own files default to <identity>_cert.pem, ...; the shared ones are declared.
+  SecurityFiles f = security_files_in(dir.string(), t.text("identity"));
+  f.identity_ca = t.text("identity_ca");  // relative to dir (resolve_security_files)
+  f.permissions_ca = t.text("permissions_ca");
+  f.governance = t.text("governance");
+  f.plugin_dir = t.text("plugin_dir");
+  if (const auto v = t.maybe_text("certificate")) f.identity_certificate = *v;
+  if (const auto v = t.maybe_text("private_key")) f.private_key = *v;
+  if (const auto v = t.maybe_text("permissions")) f.permissions = *v;
   if (Status st = resolve_security_files(f, dir.string()); !st) return st;
   s.security = std::move(f);
   return Status::ok();
@@ -68,39 +55,34 @@ Status read_security(const toml::table& t, const std::filesystem::path& config_d
 DdsSink::~DdsSink() { stop(); }
 
 Status DdsSink::configure(const PluginConfig& config) {
-  const toml::table& o = config.options;
+  // Every value the given one or the declared default (sink_options.hpp); the runtime validated
+  // types, ranges and the QoS topics. What remains is what a declaration cannot say.
+  const Options o(config.options, kSinkOptions);
   SinkSettings s;
-  const std::int64_t domain = o["domain"].value_or<std::int64_t>(0);
-  if (domain < 0 || domain > 232) return Status::error("dds: domain must be 0..232");
-  s.domain = static_cast<int>(domain);
+  s.domain = static_cast<int>(o.integer("domain"));
 
-  const auto ns = normalise_namespace(o["namespace"].value_or<std::string>("insd"));
+  const auto ns = normalise_namespace(o.text("namespace"));
   if (!ns) return Status::error("dds: namespace is not a valid ROS 2 name (letters, digits, '_', '/')");
   s.ns = *ns;
 
-  if (const toml::array* topics = o["topics"].as_array()) {
-    for (const auto& t : *topics) {
-      const auto key = t.value<std::string>();
-      const auto id = key ? topic_by_key(*key) : std::nullopt;
-      if (!id) {
-        std::string known;
-        for (const TopicInfo& info : topic_catalogue()) known += std::string(known.empty() ? "" : ", ") + info.key;
-        return Status::error("dds: unknown topic '" + key.value_or("?") + "' (known: " + known + ")");
-      }
-      s.enabled[static_cast<std::size_t>(*id)] = true;
+  for (const std::string& key : o.texts("topics")) {
+    const auto id = topic_by_key(key);
+    if (!id) {
+      std::string known;
+      for (const TopicInfo& info : topic_catalogue()) known += std::string(known.empty() ? "" : ", ") + info.key;
+      return Status::error("dds: unknown topic '" + key + "' (known: " + known + ")");
     }
-  } else {
-    s.enabled.fill(true);
+    s.enabled[static_cast<std::size_t>(*id)] = true;
   }
 
-  const double max_blocking_ms = o["max_blocking_ms"].value_or(5.0);
+  const double max_blocking_ms = o.number("max_blocking_ms");
   for (const TopicInfo& info : topic_catalogue()) {
     QosSettings q = default_qos(info.profile);
     q.max_blocking_ns = static_cast<std::int64_t>(max_blocking_ms * 1e6);
     s.qos[static_cast<std::size_t>(info.id)] = q;
   }
-  if (const toml::table* qos = o["qos"].as_table()) {
-    if (Status st = read_qos(*qos, s); !st) return st;
+  if (const toml::node* qos = o.node("qos"); qos != nullptr && qos->as_table() != nullptr) {
+    read_qos(Options(*qos->as_table(), kQosOptions), s);
   }
 
   // Relative paths in this table are relative to the config file.
@@ -108,7 +90,7 @@ Status DdsSink::configure(const PluginConfig& config) {
   const std::filesystem::path config_dir =
       config.config_path.empty() ? std::filesystem::current_path(ec)
                                  : std::filesystem::absolute(std::filesystem::path(config.config_path), ec).parent_path();
-  const std::string cyclone = o["cyclone_config"].value_or<std::string>("");
+  const std::string cyclone = o.text("cyclone_config");
   if (!cyclone.empty()) {
     std::filesystem::path p(cyclone);
     if (p.is_relative()) p = config_dir / p;
@@ -117,14 +99,13 @@ Status DdsSink::configure(const PluginConfig& config) {
     }
     s.cyclone_config = std::filesystem::absolute(p, ec).string();
   }
-  if (const toml::table* security = o["security"].as_table()) {
-    if (Status st = read_security(*security, config_dir, s); !st) return st;
+  if (const toml::node* security = o.node("security"); security != nullptr && security->as_table() != nullptr) {
+    if (Status st = read_security(Options(*security->as_table(), kSecurityOptions), config_dir, s); !st) return st;
   }
-  s.frame_id = o["frame_id"].value_or<std::string>("base_link");
-  s.world_frame_id = o["world_frame_id"].value_or<std::string>("odom");
+  s.frame_id = o.text("frame_id");
+  s.world_frame_id = o.text("world_frame_id");
   if (s.frame_id.empty() || s.world_frame_id.empty()) return Status::error("dds: frame ids must not be empty");
-  s.gnss_uere_m = o["gnss_uere_m"].value_or(4.0);
-  if (!(s.gnss_uere_m > 0.0)) return Status::error("dds: gnss_uere_m must be positive");
+  s.gnss_uere_m = o.number("gnss_uere_m");
   settings_ = std::move(s);
   return Status::ok();
 }
