@@ -5,6 +5,7 @@
 
 #include "insd/dds/ros_frames.hpp"
 #include "insd/fixed_name.hpp"
+#include "insd/local_position.hpp"
 #include "insd/navmath/rotation.hpp"
 
 namespace insd::dds {
@@ -140,9 +141,10 @@ bool fill_odom(const NavState& nav, const Utc& stamp, const std::string& world_f
   double* pose_cov = out.pose.covariance;
   put_quat(enu_flu_attitude(nav.q_nb), out.pose.pose.orientation);
   put_block(enu_cov_from_ned(diag_or(nav.att_var_rad2, kUnknownVariance)), pose_cov, 6, 3, 3);
-  if ((nav.validity & kNavPositionValid) != 0 && finite3(nav.p_ned_m)) {
-    put_vector(enu_from_ned(nav.p_ned_m), out.pose.pose.position);
-    put_block(enu_cov_from_ned(diag_or(nav.pos_var_m2, kUnknownVariance)), pose_cov, 6, 0, 0);
+  // The continuous local position: odom_ned_m when finite, else p_ned_m (insd/local_position.hpp).
+  if (const LocalPosition local = local_position(nav); local.valid) {
+    put_vector(enu_from_ned(local.p_ned_m), out.pose.pose.position);
+    put_block(enu_cov_from_ned(diag_or(local.var_m2, kUnknownVariance)), pose_cov, 6, 0, 0);
   } else {
     put_block(Eigen::Matrix3d::Identity() * kUnknownVariance, pose_cov, 6, 0, 0);
   }

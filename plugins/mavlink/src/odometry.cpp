@@ -7,6 +7,7 @@
 
 #include <Eigen/Geometry>
 
+#include "insd/local_position.hpp"
 #include "insd/navmath/rotation.hpp"
 
 namespace insd::mavlink_sink {
@@ -28,8 +29,9 @@ bool publishable(const NavState& nav) {
 std::int8_t quality_percent(const NavState& nav) {
   if (!publishable(nav) || (nav.health & kHealthNumericalFault) != 0) return -1;
   // ArduPilot fuses x, y, z and q as one pose once quality >= VISO_QUAL_MIN (default 0): a message
-  // without a position (NaN) must say "failed", or EKF3 would take the NaN.
-  if ((nav.validity & (kNavPositionValid | kNavVelocityValid)) != (kNavPositionValid | kNavVelocityValid)) return -1;
+  // without a position (NaN) must say "failed", or EKF3 would take the NaN. The position is the
+  // one odometry_payload sends (local_position: odom_ned_m, else p_ned_m).
+  if (!local_position(nav).valid || (nav.validity & kNavVelocityValid) == 0) return -1;
   int q = 100;
   if ((nav.health & kHealthGnssRejected) != 0) q -= 20;
   if ((nav.health & (kHealthMagRejected | kHealthMagDisturbed)) != 0) q -= 10;
@@ -50,15 +52,18 @@ OdometryPayload odometry_payload(const NavState& nav) {
   OdometryPayload p;
   const Eigen::Quaterniond q_nb = navmath::to_eigen(nav.q_nb).normalized();
   const Eigen::Matrix3d r_nb = q_nb.toRotationMatrix();
-  const bool pos_ok = (nav.validity & kNavPositionValid) != 0 && finite(nav.p_ned_m);
+  // The continuous local position: odom_ned_m when finite, else p_ned_m (insd/local_position.hpp
+  // states the rule once for every odometry output).
+  const LocalPosition local = local_position(nav);
+  const bool pos_ok = local.valid;
   const bool vel_ok = (nav.validity & kNavVelocityValid) != 0 && finite(nav.v_ned_m_s);
 
   p.put(kOdometry.offset_of("time_usec"), static_cast<std::uint64_t>(nav.t_ns < 0 ? 0 : nav.t_ns / 1000));
   p.put(kOdometry.offset_of("frame_id"), mavlink::kMavFrameLocalFrd);
   p.put(kOdometry.offset_of("child_frame_id"), mavlink::kMavFrameBodyFrd);
-  p.put(kOdometry.offset_of("x"), pos_ok ? f32(nav.p_ned_m[0]) : kNaNf);
-  p.put(kOdometry.offset_of("y"), pos_ok ? f32(nav.p_ned_m[1]) : kNaNf);
-  p.put(kOdometry.offset_of("z"), pos_ok ? f32(nav.p_ned_m[2]) : kNaNf);
+  p.put(kOdometry.offset_of("x"), pos_ok ? f32(local.p_ned_m[0]) : kNaNf);
+  p.put(kOdometry.offset_of("y"), pos_ok ? f32(local.p_ned_m[1]) : kNaNf);
+  p.put(kOdometry.offset_of("z"), pos_ok ? f32(local.p_ned_m[2]) : kNaNf);
   p.put(kOdometry.offset_of("q"), std::array{f32(q_nb.w()), f32(q_nb.x()), f32(q_nb.y()), f32(q_nb.z())});
   const Eigen::Vector3d v_body = r_nb.transpose() * navmath::to_eigen(nav.v_ned_m_s);
   p.put(kOdometry.offset_of("vx"), vel_ok ? f32(v_body.x()) : kNaNf);
@@ -71,9 +76,9 @@ OdometryPayload odometry_payload(const NavState& nav) {
   // Upper triangles, row-major: element (r, c) with r <= c sits at r*6 - r*(r-1)/2 + (c - r).
   auto at = [](int r, int c) { return static_cast<std::size_t>(r * 6 - r * (r - 1) / 2 + (c - r)); };
   std::array<float, 21> pose{};
-  if (pos_ok && finite(nav.pos_var_m2) && finite(nav.att_var_rad2)) {
+  if (pos_ok && finite(local.var_m2) && finite(nav.att_var_rad2)) {
     for (int i = 0; i < 3; ++i) {
-      pose[at(i, i)] = f32(nav.pos_var_m2[i]);
+      pose[at(i, i)] = f32(local.var_m2[i]);
       pose[at(i + 3, i + 3)] = f32(nav.att_var_rad2[i]);
     }
   } else {

@@ -6,6 +6,7 @@
 
 #include <Eigen/Geometry>
 
+#include "insd/local_position.hpp"
 #include "insd/navmath/rotation.hpp"
 
 namespace insd::px4 {
@@ -52,9 +53,11 @@ void fill_vehicle_odometry(const NavState& nav, std::uint64_t timestamp_us, std:
   // arbitrary one, which is what PX4 calls FRD (EKF2 then estimates the yaw offset itself).
   out.pose_frame = (nav.validity & kNavHeadingValid) != 0 ? kPoseFrameNed : kPoseFrameFrd;
 
-  const bool position = (nav.validity & kNavPositionValid) != 0;
-  put3(nav.p_ned_m, position, out.position);
-  put3(nav.pos_var_m2, position, out.position_variance);
+  // Position in insd's continuous local frame: odom_ned_m when finite, else p_ned_m
+  // (insd/local_position.hpp states the rule once for every odometry output).
+  const LocalPosition local = local_position(nav);
+  put3(local.p_ned_m, local.valid, out.position);
+  put3(local.var_m2, local.valid, out.position_variance);
 
   const bool q_ok = attitude && std::isfinite(nav.q_nb[0]) && std::isfinite(nav.q_nb[1]) &&
                     std::isfinite(nav.q_nb[2]) && std::isfinite(nav.q_nb[3]);

@@ -4,10 +4,11 @@
 // accepts them: it drops every ODOMETRY whose frame_id is not MAV_FRAME_LOCAL_FRD or whose
 // child_frame_id is not MAV_FRAME_BODY_FRD, rotates (vx, vy, vz) by q into its earth frame, and
 // hands x, y, z and q to AP_VisualOdom as the external-navigation pose EKF3 fuses in NED. So:
-//   - frame_id = MAV_FRAME_LOCAL_FRD with its axes on north, east, down: insd's p_ned_m (from
-//     insd's origin) and q_nb (body FRD -> NED); a local FRD frame whose forward is north is NED;
+//   - frame_id = MAV_FRAME_LOCAL_FRD with its axes on north, east, down: insd's local position
+//     (odom_ned_m, else p_ned_m: insd/local_position.hpp) and q_nb (body FRD -> NED); a local FRD
+//     frame whose forward is north is NED;
 //   - child_frame_id = MAV_FRAME_BODY_FRD: the velocity is R_nb^T v_ned, the body FRD rates;
-//   - pose_covariance: the diagonal of N, E, D (pos_var_m2) and of roll, pitch, yaw (att_var_rad2,
+//   - pose_covariance: the diagonal of N, E, D (that position's variance) and of roll, pitch, yaw (att_var_rad2,
 //     error angles about N, E, D); ArduPilot takes sqrt(c[0] + c[6] + c[11]) and
 //     sqrt(c[15] + c[18] + c[20]) as the position and angle errors. NaN first when unknown.
 //   - velocity_covariance: the NED velocity variances rotated into the body frame (a full 3x3
