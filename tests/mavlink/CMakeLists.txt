@@ -21,7 +21,7 @@ add_custom_command(
   COMMENT "npm ci: node-mavlink for tests/mavlink")
 add_custom_target(mavlink_npm DEPENDS ${npm_dir}/node_modules/.package-lock.json)
 
-insd_add_test(test_mavlink SOURCES encoder_test.cpp sink_test.cpp node_decoder.cpp
+insd_add_test(test_mavlink SOURCES encoder_test.cpp gps_input_test.cpp sink_test.cpp node_decoder.cpp
               LIBS insd_mavlink insd_mavlink_sink insd_navmath TIMEOUT 120)
 if(TARGET test_mavlink)
   target_compile_definitions(test_mavlink PRIVATE INSD_NODE="${INSD_NODE}"

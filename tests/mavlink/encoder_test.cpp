@@ -18,14 +18,6 @@ namespace {
 using namespace insd::mavlink;
 using mavlink_sink::odometry_payload;
 
-std::vector<std::uint8_t> frame_of(std::span<const std::uint8_t> frame) { return {frame.begin(), frame.end()}; }
-
-template <const auto& Def>
-std::vector<std::uint8_t> encoded(const Payload<Def>& p, std::uint8_t seq = 0) {
-  std::array<std::uint8_t, kMaxFrameLength> out{};
-  const std::size_t n = encode(p, Address{1, kMavCompIdVisualInertialOdometry}, seq, out);
-  return frame_of(std::span<const std::uint8_t>(out.data(), n));
-}
 
 TEST(X25Crc, CheckValueOfMcrf4xx) {
   X25Crc crc;
@@ -36,6 +28,7 @@ TEST(X25Crc, CheckValueOfMcrf4xx) {
 TEST(MessageDef, CrcExtraComputedFromTheXmlFieldLists) {
   EXPECT_EQ(kHeartbeat.crc_extra(), 50);
   EXPECT_EQ(kOdometry.crc_extra(), 91);  // reset_counter, estimator_type, quality (extensions) left out
+  EXPECT_EQ(kGpsInput.crc_extra(), 151);  // yaw (extension) left out
 }
 
 TEST(MessageDef, BaseFieldsBySizeThenExtensionsInXmlOrder) {
@@ -53,6 +46,14 @@ TEST(MessageDef, BaseFieldsBySizeThenExtensionsInXmlOrder) {
   EXPECT_EQ(kOdometry.offset_of("reset_counter"), 230u);
   EXPECT_EQ(kOdometry.offset_of("quality"), 232u);
   EXPECT_EQ(kOdometry.max_payload_length(), 233u);
+  EXPECT_EQ(kGpsInput.offset_of("time_week_ms"), 8u);
+  EXPECT_EQ(kGpsInput.offset_of("vert_accuracy"), 52u);
+  EXPECT_EQ(kGpsInput.offset_of("ignore_flags"), 56u);  // uint16 in XML order: before time_week
+  EXPECT_EQ(kGpsInput.offset_of("time_week"), 58u);
+  EXPECT_EQ(kGpsInput.offset_of("gps_id"), 60u);
+  EXPECT_EQ(kGpsInput.offset_of("satellites_visible"), 62u);
+  EXPECT_EQ(kGpsInput.offset_of("yaw"), 63u);
+  EXPECT_EQ(kGpsInput.max_payload_length(), 65u);
 }
 
 TEST(Frame, HeaderLayout) {

@@ -1,7 +1,14 @@
-// NavStates for the MAVLink tests: a valid INS/GNSS estimate in a given attitude and motion.
+// NavStates for the MAVLink tests: a valid INS/GNSS estimate in a given attitude and motion; and
+// a payload as one frame's bytes.
 #pragma once
 
+#include <array>
 #include <cstring>
+#include <span>
+#include <vector>
+
+#include "insd/mavlink/frame.hpp"
+#include "insd/mavlink/messages.hpp"
 
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
@@ -27,6 +34,13 @@ inline NavState valid_nav(std::int64_t t_ns, double roll_deg, double pitch_deg, 
   n.reset_counter = 7;
   std::strncpy(n.estimator, "ekf", sizeof(n.estimator) - 1);
   return n;
+}
+
+template <const auto& Def>
+std::vector<std::uint8_t> encoded(const mavlink::Payload<Def>& p, std::uint8_t seq = 0) {
+  std::array<std::uint8_t, mavlink::kMaxFrameLength> out{};
+  const std::size_t n = mavlink::encode(p, mavlink::Address{1, mavlink::kMavCompIdVisualInertialOdometry}, seq, out);
+  return {out.begin(), out.begin() + static_cast<std::ptrdiff_t>(n)};
 }
 
 }  // namespace insd::mavlink_test

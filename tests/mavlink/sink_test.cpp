@@ -89,34 +89,88 @@ void check_stream(const DecodeResult& r, std::size_t odometry_expected) {
     EXPECT_EQ(static_cast<int>(r.packets[i].number("seq")), (static_cast<int>(r.packets[i - 1].number("seq")) + 1) % 256);
 }
 
-TEST(MavlinkSink, UdpOnLoopbackAt30Hz) {
-  const int rx = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
-  ASSERT_GE(rx, 0);
-  sockaddr_in addr{};
-  addr.sin_family = AF_INET;
-  addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
-  ASSERT_EQ(bind(rx, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
-  socklen_t len = sizeof(addr);
-  ASSERT_EQ(getsockname(rx, reinterpret_cast<sockaddr*>(&addr), &len), 0);
+// A UDP socket on the loopback standing in for the flight controller (or mavlink-router).
+struct UdpReceiver {
+  int fd = socket(AF_INET, SOCK_DGRAM | SOCK_NONBLOCK, 0);
+  std::uint16_t port = 0;
+  UdpReceiver() {
+    EXPECT_GE(fd, 0);
+    sockaddr_in addr{};
+    addr.sin_family = AF_INET;
+    addr.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    EXPECT_EQ(bind(fd, reinterpret_cast<sockaddr*>(&addr), sizeof(addr)), 0);
+    socklen_t len = sizeof(addr);
+    EXPECT_EQ(getsockname(fd, reinterpret_cast<sockaddr*>(&addr), &len), 0);
+    port = ntohs(addr.sin_port);
+  }
+  ~UdpReceiver() { close(fd); }
+  std::vector<std::uint8_t> received() const {
+    std::vector<std::uint8_t> bytes;
+    std::uint8_t datagram[512];
+    for (ssize_t n; (n = recv(fd, datagram, sizeof(datagram), 0)) > 0;) bytes.insert(bytes.end(), datagram, datagram + n);
+    return bytes;
+  }
+  std::string options() const { return "transport = \"udp\"\nhost = \"127.0.0.1\"\nport = " + std::to_string(port) + "\n"; }
+};
 
+TEST(MavlinkSink, UdpOnLoopbackAt30Hz) {
+  UdpReceiver rx;
   MavlinkSink sink;
-  ASSERT_TRUE(configure(sink, "transport = \"udp\"\nhost = \"127.0.0.1\"\nport = " + std::to_string(ntohs(addr.sin_port)) +
-                                  "\nrate_hz = 30.0\n"));
+  ASSERT_TRUE(configure(sink, rx.options() + "rate_hz = 30.0\n"));
+  EXPECT_EQ(sink.wanted_kinds(), kind_bit(RecordKind::kNav));  // no GNSS records unless GPS_INPUT is on
   ASSERT_TRUE(sink.start());
   feed_one_second(sink, 0);
   sink.flush();
-  std::vector<std::uint8_t> bytes;
-  std::uint8_t datagram[512];
-  for (ssize_t n; (n = recv(rx, datagram, sizeof(datagram), 0)) > 0;) bytes.insert(bytes.end(), datagram, datagram + n);
-  const DecodeResult r = decode_with_node(bytes);
+  const DecodeResult r = decode_with_node(rx.received());
   check_stream(r, 30);  // 100 estimates over 0.99 s at 30 Hz (the initialising one not sent)
+  EXPECT_TRUE(r.named("GPS_INPUT").empty()) << "GPS_INPUT is off by default";
   const auto odometry = r.named("ODOMETRY");
   ASSERT_FALSE(odometry.empty());
   EXPECT_EQ(odometry.front().number("time_usec"), 10'000);  // the first valid estimate, t = 10 ms
   EXPECT_EQ(odometry.back().number("x"), 98.0);
   EXPECT_EQ(sink.counters().outages, 0u);
   sink.stop();
-  close(rx);
+}
+
+TEST(MavlinkSink, GpsInputWhenTurnedOnWithTheReceiversGeometry) {
+  UdpReceiver rx;
+  MavlinkSink sink;
+  ASSERT_TRUE(configure(sink, rx.options() + "rate_hz = 30.0\ngps_input = true\ngps_input_rate_hz = 5.0\ngps_id = 1\n"));
+  EXPECT_NE(sink.wanted_kinds() & kind_bit(RecordKind::kGnss), 0u);
+  ASSERT_TRUE(sink.start());
+  OutputRecord fix;
+  fix.kind = RecordKind::kGnss;
+  fix.gnss = GnssFix{};
+  fix.gnss.hdop = 0.8f;
+  fix.gnss.satellites = 14;
+  sink.consume(fix);
+  for (int i = 0; i < 100; ++i) {
+    OutputRecord r;
+    r.kind = RecordKind::kNav;
+    r.nav = valid_nav(i * 10'000'000LL, 0.0, 0.0, 0.0, {4.0, 0.0, 0.0}, {0.04 * i, 0.0, 0.0});
+    r.nav.lat_deg = 47.0;
+    r.nav.lon_deg = 8.0 + 1e-7 * i;
+    r.nav.alt_msl_m = 400.0;
+    sink.consume(r);
+  }
+  const DecodeResult r = decode_with_node(rx.received());
+  check_stream(r, 30);
+  const auto gps = r.named("GPS_INPUT");
+  // 5 Hz on the estimate's clock (dds::RateGate: slots 200 ms apart, each open a quarter period
+  // early): t = 0, 150, 350, 550, 750, 950 ms of the 0.99 s fed.
+  ASSERT_EQ(gps.size(), 6u);
+  for (const Decoded& d : gps) {
+    EXPECT_EQ(d.number("gps_id"), 1);
+    EXPECT_EQ(d.number("fix_type"), 3);
+    EXPECT_EQ(d.number("lat"), 470000000);
+    EXPECT_NEAR(d.number("alt"), 400.0, 1e-4);
+    EXPECT_NEAR(d.number("hdop"), 0.8, 1e-6);
+    EXPECT_EQ(d.number("satellites_visible"), 14);
+  }
+  for (std::size_t i = 2; i < gps.size(); ++i)
+    EXPECT_EQ(gps[i].number("lon") - gps[i - 1].number("lon"), 20) << "200 ms apart on the estimate's clock";
+  EXPECT_EQ(sink.gps_inputs_sent(), 6u);
+  sink.stop();
 }
 
 TEST(MavlinkSink, SerialThroughAPty) {

@@ -6,6 +6,7 @@
 #include <spdlog/spdlog.h>
 
 #include "insd/core/clock.hpp"
+#include "insd/mavlink_sink/gps_input.hpp"
 #include "insd/mavlink_sink/odometry.hpp"
 #include "serial_port.hpp"
 
@@ -13,6 +14,7 @@ namespace insd::mavlink_sink {
 namespace {
 
 constexpr std::int64_t kHeartbeatPeriodNs = 1'000'000'000;  // MAVLink's 1 Hz heartbeat
+constexpr std::int64_t kFixCurrentNs = 2'000'000'000;       // a GNSS fix's geometry is news for 2 s
 
 }  // namespace
 
@@ -28,6 +30,9 @@ Status MavlinkSink::configure(const PluginConfig& config) {
   address_.system_id = static_cast<std::uint8_t>(o["system_id"].value_or(std::int64_t{1}));
   address_.component_id = static_cast<std::uint8_t>(o["component_id"].value_or(std::int64_t{197}));
   period_ns_ = static_cast<std::int64_t>(1e9 / o["rate_hz"].value_or(30.0));
+  gps_input_ = o["gps_input"].value_or(false);
+  gps_input_gate_.set_rate(o["gps_input_rate_hz"].value_or(5.0));
+  gps_id_ = static_cast<std::uint8_t>(o["gps_id"].value_or(std::int64_t{0}));
   if (settings_.transport == Transport::kSerial && settings_.serial_device.empty())
     return Status::error("transport = \"serial\" needs `device` (e.g. \"/dev/ttyAMA0\")");
   if (settings_.transport == Transport::kSerial && !gps_nmea::baud_constant(static_cast<int>(settings_.baud)))
@@ -42,8 +47,9 @@ Status MavlinkSink::start() {
   // Opening happens on the first frame, through the same path as every retry: a flight controller
   // not yet plugged in is an outage to wait out, not a reason to stop insd.
   link_ = std::make_unique<Link>(settings_);
-  spdlog::info("mavlink: ODOMETRY at {:.0f} Hz and HEARTBEAT at 1 Hz to {} as system {} component {}",
-               1e9 / static_cast<double>(period_ns_), link_->describe(), address_.system_id, address_.component_id);
+  spdlog::info("mavlink: ODOMETRY at {:.0f} Hz{} and HEARTBEAT at 1 Hz to {} as system {} component {}",
+               1e9 / static_cast<double>(period_ns_), gps_input_ ? ", GPS_INPUT" : "", link_->describe(),
+               address_.system_id, address_.component_id);
   return Status::ok();
 }
 
@@ -70,6 +76,7 @@ void MavlinkSink::on_nav(const NavState& nav) {
   const std::int64_t now_ns = core::monotonic_ns();
   heartbeat_if_due(now_ns);
   if (!publishable(nav)) return;
+  gps_input_if_due(nav, now_ns);
   // Decimate on the estimate's own clock, keeping the phase (30 Hz of a 100 Hz estimator is
   // 33/33/34 ms apart on average); after a gap, start again instead of catching up.
   if (have_odometry_time_ && nav.t_ns < next_odometry_ns_) return;
@@ -81,8 +88,24 @@ void MavlinkSink::on_nav(const NavState& nav) {
   send(std::span<const std::uint8_t>(buffer_.data(), n), now_ns);
 }
 
+void MavlinkSink::gps_input_if_due(const NavState& nav, std::int64_t now_ns) {
+  if (!gps_input_ || !gps_input_gate_.admit(nav.t_ns)) return;
+  // The receiver's geometry only while it is current: in an outage insd dead reckons, and an old
+  // HDOP would tell ArduPilot's GPS checks otherwise.
+  const bool fix_current = have_fix_ && nav.t_ns - last_fix_.t_ns <= kFixCurrentNs;
+  const std::size_t n =
+      mavlink::encode(gps_input_payload(nav, fix_current ? &last_fix_ : nullptr, gps_id_), address_, sequence_, buffer_);
+  ++gps_input_offered_;
+  send(std::span<const std::uint8_t>(buffer_.data(), n), now_ns);
+}
+
 void MavlinkSink::consume(const OutputRecord& record) {
-  if (record.kind == RecordKind::kNav) on_nav(record.nav);
+  if (record.kind == RecordKind::kNav) {
+    on_nav(record.nav);
+  } else if (record.kind == RecordKind::kGnss) {
+    last_fix_ = record.gnss;
+    have_fix_ = true;
+  }
 }
 
 void MavlinkSink::flush() { heartbeat_if_due(core::monotonic_ns()); }
@@ -90,9 +113,9 @@ void MavlinkSink::flush() { heartbeat_if_due(core::monotonic_ns()); }
 void MavlinkSink::stop() {
   if (!link_) return;
   const LinkCounters& c = link_->counters();
-  spdlog::info("mavlink: {} ODOMETRY and {} HEARTBEAT offered, {} frames sent, {} dropped while the link was "
+  spdlog::info("mavlink: {} ODOMETRY, {} HEARTBEAT and {} GPS_INPUT offered, {} frames sent, {} dropped while the link was "
                "down, {} dropped on a full buffer, {} outage(s)",
-               odometry_offered_, heartbeats_offered_, c.frames_sent, c.frames_dropped_down, c.frames_dropped_busy,
+               odometry_offered_, heartbeats_offered_, gps_input_offered_, c.frames_sent, c.frames_dropped_down, c.frames_dropped_busy,
                c.outages);
   link_.reset();
 }
