@@ -32,3 +32,19 @@ endif()
 
 # Per-sample cost of the output on the sink thread (Google Benchmark; not run by ctest).
 insd_add_bench(bench_mavlink SOURCES sink_bench.cpp LIBS insd_mavlink insd_mavlink_sink insd_navmath)
+
+# The service in real time with its MAVLink links broken under it (spawns insd: not in cross-test).
+insd_add_test(test_mavlink_service SOURCES broken_link_service_test.cpp node_decoder.cpp
+              LIBS insd_dds_sink TIMEOUT 60 LABELS spawns)
+if(TARGET test_mavlink_service)
+  target_compile_definitions(test_mavlink_service PRIVATE INSD_NODE="${INSD_NODE}"
+                             INSD_MAVLINK_NODE_MODULES="${npm_dir}/node_modules"
+                             INSD_MAVLINK_DECODER="${CMAKE_CURRENT_SOURCE_DIR}/decode.js"
+                             INSD_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}" INSD_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
+  add_dependencies(test_mavlink_service mavlink_npm)
+  foreach(needed insd insd_plugin_sim insd_plugin_complementary insd_plugin_mavlink insd_plugin_recorder)
+    if(TARGET ${needed})
+      add_dependencies(test_mavlink_service ${needed})
+    endif()
+  endforeach()
+endif()

@@ -19,6 +19,7 @@
 #include "insd/mavlink_sink/mavlink_sink.hpp"
 #include "nav_fixture.hpp"
 #include "node_decoder.hpp"
+#include "pty.hpp"
 
 namespace insd::mavlink_test {
 namespace {
@@ -41,35 +42,6 @@ void feed_one_second(MavlinkSink& sink, std::int64_t t0_ns) {
     sink.consume(r);
   }
 }
-
-std::vector<std::uint8_t> drain(int fd) {
-  std::vector<std::uint8_t> all;
-  std::uint8_t buf[4096];
-  for (;;) {
-    const ssize_t n = read(fd, buf, sizeof(buf));
-    if (n <= 0) break;
-    all.insert(all.end(), buf, buf + n);
-  }
-  return all;
-}
-
-struct Pty {
-  int master = -1;
-  std::string slave;
-  Pty() {
-    master = posix_openpt(O_RDWR | O_NOCTTY);
-    EXPECT_GE(master, 0);
-    EXPECT_EQ(grantpt(master), 0);
-    EXPECT_EQ(unlockpt(master), 0);
-    slave = ptsname(master);
-    fcntl(master, F_SETFL, fcntl(master, F_GETFL) | O_NONBLOCK);
-  }
-  ~Pty() { close_master(); }
-  void close_master() {
-    if (master >= 0) ::close(master);
-    master = -1;
-  }
-};
 
 void check_stream(const DecodeResult& r, std::size_t odometry_expected) {
   EXPECT_EQ(r.summary.number("crc_errors"), 0);
@@ -179,7 +151,7 @@ TEST(MavlinkSink, SerialThroughAPty) {
   ASSERT_TRUE(configure(sink, "transport = \"serial\"\ndevice = \"" + pty.slave + "\"\nbaud = 115200\nrate_hz = 10.0\n"));
   ASSERT_TRUE(sink.start());
   feed_one_second(sink, 0);
-  const DecodeResult r = decode_with_node(drain(pty.master));
+  const DecodeResult r = decode_with_node(pty.drain());
   check_stream(r, 10);
   EXPECT_EQ(sink.counters().frames_sent, sink.odometry_sent() + sink.heartbeats_sent());
   sink.stop();
@@ -205,7 +177,7 @@ TEST(MavlinkSink, MissingOrClosedLinkReportedOnceAndRetried) {
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   feed_one_second(sink, 1'000'000'000);
   EXPECT_EQ(sink.counters().recoveries, 1u);
-  const DecodeResult up = decode_with_node(drain(pty->master));
+  const DecodeResult up = decode_with_node(pty->drain());
   EXPECT_EQ(up.summary.number("crc_errors"), 0);
   EXPECT_GE(up.named("ODOMETRY").size(), 49u);
 
@@ -219,7 +191,7 @@ TEST(MavlinkSink, MissingOrClosedLinkReportedOnceAndRetried) {
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   feed_one_second(sink, 3'000'000'000);
   EXPECT_EQ(sink.counters().recoveries, 2u);
-  EXPECT_GE(decode_with_node(drain(pty2->master)).named("ODOMETRY").size(), 49u);
+  EXPECT_GE(decode_with_node(pty2->drain()).named("ODOMETRY").size(), 49u);
   sink.stop();
   std::filesystem::remove_all(dir);
 }
