@@ -15,11 +15,12 @@ target_compile_definitions(test_dds_security PRIVATE ${dds_security_test_defs})
 add_dependencies(test_dds_security insd-echo secure_peer)
 
 # With the service itself (skips itself when insd is not built); spawns insd, so cross-test skips it.
-insd_add_test(test_dds_security_insd SOURCES insd_network_input_test.cpp LIBS insd_dds_sink TIMEOUT 240
+insd_add_test(test_dds_security_insd SOURCES insd_network_input_test.cpp LIBS insd_dds_sink insd_mavlink TIMEOUT 240
   LABELS spawns)
 target_compile_definitions(test_dds_security_insd PRIVATE ${dds_security_test_defs})
 add_dependencies(test_dds_security_insd insd-echo)
-foreach(needed insd insd_plugin_sim insd_plugin_complementary insd_plugin_dds)
+foreach(needed insd insd_plugin_sim insd_plugin_complementary insd_plugin_dds insd_plugin_px4_dds
+       insd_plugin_ardupilot_dds insd_plugin_mavlink)
   if(TARGET ${needed})
     add_dependencies(test_dds_security_insd ${needed})
   endif()
