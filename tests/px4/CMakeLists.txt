@@ -57,3 +57,9 @@ endforeach()
 
 # bench_px4's fastdds_reader case runs the subscriber.
 add_dependencies(bench_px4 px4-fastdds-echo)
+
+# Sample-to-subscriber latency of px4_dds (to px4-fastdds-echo) beside ddsperf's, in one run
+# (a bench binary that prints its figures; ddsperf from cyclonedds-tools).
+insd_add_bench(bench_px4_latency SOURCES latency_bench.cpp LIBS insd_px4_sink GTest::gtest)
+target_compile_definitions(bench_px4_latency PRIVATE ${px4_test_defs})
+add_dependencies(bench_px4_latency px4-fastdds-echo)

@@ -9,7 +9,11 @@
 //        <velocity x3> <angular_velocity x3> <position_variance x3> <orientation_variance x3>
 //        <velocity_variance x3> <reset_counter> <quality>
 //   agp <timestamp> <timestamp_sample> <id> <source> <lat> <lon> <alt> <eph> <epv> <lat_lon_reset_counter>
-// Usage: px4-fastdds-echo --domain N [--namespace NS]; stops on SIGINT/SIGTERM.
+// With --receipt 1 (bench_px4_latency), instead of those lines, per sample taken:
+//   recv odom|agp <CLOCK_REALTIME ns when the listener took it> <timestamp_sample>
+// Usage: px4-fastdds-echo --domain N [--namespace NS] [--receipt 1]; stops on SIGINT/SIGTERM.
+#include <time.h>
+
 #include <csignal>
 #include <cstdio>
 #include <cstdlib>
@@ -43,6 +47,13 @@ volatile std::sig_atomic_t g_stop = 0;
 void on_signal(int) { g_stop = 1; }
 
 std::mutex g_out;
+bool g_receipt = false;
+
+long long realtime_ns() {
+  timespec ts{};
+  clock_gettime(CLOCK_REALTIME, &ts);
+  return static_cast<long long>(ts.tv_sec) * 1'000'000'000LL + ts.tv_nsec;
+}
 
 template <std::size_t N>
 void put(const std::array<float, N>& a) {
@@ -74,14 +85,19 @@ void print(const px4::AuxGlobalPosition_& m) {
 template <typename Msg>
 class Printer final : public DataReaderListener {
  public:
-  explicit Printer(std::string topic) : topic_(std::move(topic)) {}
+  Printer(std::string topic, const char* kind) : topic_(std::move(topic)), kind_(kind) {}
   void on_data_available(DataReader* reader) override {
     Msg msg;
     SampleInfo info;
     while (reader->take_next_sample(&msg, &info) == ReturnCode_t::RETCODE_OK) {
       if (!info.valid_data) continue;
+      const long long taken_ns = realtime_ns();
       const std::lock_guard<std::mutex> lock(g_out);
-      print(msg);
+      if (g_receipt) {
+        std::printf("recv %s %lld %llu\n", kind_, taken_ns, static_cast<unsigned long long>(msg.timestamp_sample()));
+      } else {
+        print(msg);
+      }
       std::fflush(stdout);
     }
   }
@@ -94,6 +110,7 @@ class Printer final : public DataReaderListener {
 
  private:
   std::string topic_;
+  const char* kind_;
 };
 
 }  // namespace
@@ -111,6 +128,7 @@ int main(int argc, char** argv) {
   for (int i = 1; i + 1 < argc; i += 2) {
     if (std::strcmp(argv[i], "--domain") == 0) domain = std::atoi(argv[i + 1]);
     if (std::strcmp(argv[i], "--namespace") == 0) ns = argv[i + 1];
+    if (std::strcmp(argv[i], "--receipt") == 0) g_receipt = std::atoi(argv[i + 1]) != 0;
   }
   std::signal(SIGINT, on_signal);
   std::signal(SIGTERM, on_signal);
@@ -150,8 +168,8 @@ int main(int argc, char** argv) {
   rqos.durability().kind = VOLATILE_DURABILITY_QOS;
   rqos.history().kind = KEEP_LAST_HISTORY_QOS;
   rqos.history().depth = 100;  // PX4 asks for twice its uORB queue; the test reads every sample
-  Printer<px4::VehicleOdometry_> odom_printer(odom_name);
-  Printer<px4::AuxGlobalPosition_> agp_printer(agp_name);
+  Printer<px4::VehicleOdometry_> odom_printer(odom_name, "odom");
+  Printer<px4::AuxGlobalPosition_> agp_printer(agp_name, "agp");
   DataReader* odom_reader = subscriber->create_datareader(odom_topic, rqos, &odom_printer);
   DataReader* agp_reader = subscriber->create_datareader(agp_topic, rqos, &agp_printer);
   if (odom_reader == nullptr || agp_reader == nullptr) {
