@@ -96,12 +96,13 @@ TEST(GpsInput, UnknownPartsAreIgnoredNeverNaN) {
                                           kGpsInputIgnoreVdop);
   EXPECT_EQ(d.number("fix_type"), 2);  // 2D without the altitude
   EXPECT_EQ(d.number("satellites_visible"), 0);
-  for (const char* field : {"alt", "vn", "hdop", "vdop", "speed_accuracy", "vert_accuracy"})
-    EXPECT_EQ(d.number(field), 0.0) << field;
+  for (const char* field : {"alt", "vn", "speed_accuracy", "vert_accuracy"}) EXPECT_EQ(d.number(field), 0.0) << field;
+  EXPECT_EQ(d.number("hdop"), 65535.0);  // common.xml's "unknown", for a receiver that reads no flags
+  EXPECT_EQ(d.number("vdop"), 65535.0);
 
   nav.validity &= ~static_cast<std::uint32_t>(kNavPositionValid);  // no position: no fix
   d = decoded_one(gps_input_payload(nav, nullptr, 0));
-  EXPECT_EQ(d.number("fix_type"), 0);
+  EXPECT_EQ(d.number("fix_type"), 1);  // NO_FIX; 0 is ArduPilot's NO_GPS
   EXPECT_EQ(d.number("lat"), 0);
   EXPECT_NE(static_cast<int>(d.number("ignore_flags")) & kGpsInputIgnoreHorizontalAccuracy, 0);
 }

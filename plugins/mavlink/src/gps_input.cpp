@@ -10,6 +10,7 @@ using mavlink::kGpsInput;
 
 constexpr std::int64_t kUnixToGpsEpochNs = 315'964'800'000'000'000;  // 1980-01-06 in Unix time
 constexpr std::int64_t kWeekNs = 604'800'000'000'000;
+constexpr double kUnknownDop = 65535.0;  // UINT16_MAX: common.xml's "unknown" for hdop and vdop
 
 bool finite(double x) { return std::isfinite(x); }
 // sqrt of the larger variance, NaN when either is not a variance.
@@ -41,7 +42,9 @@ GpsInputPayload gps_input_payload(const NavState& nav, const GnssFix* fix, std::
   const GpsTime t = gps_time(nav.utc_ns);
   p.put(kGpsInput.offset_of("time_week_ms"), t.week_ms);
   p.put(kGpsInput.offset_of("time_week"), t.week);
-  p.put(kGpsInput.offset_of("fix_type"), static_cast<std::uint8_t>(position ? (altitude ? 3 : 2) : 0));
+  // 1 (not 0) without a position: ArduPilot's AP_GPS_MAV takes fix_type as its GPS_Status, where 0
+  // is NO_GPS (no receiver) and 1 NO_FIX.
+  p.put(kGpsInput.offset_of("fix_type"), static_cast<std::uint8_t>(position ? (altitude ? 3 : 2) : 1));
   if (position) {
     p.put(kGpsInput.offset_of("lat"), static_cast<std::int32_t>(std::lround(nav.lat_deg * 1e7)));
     p.put(kGpsInput.offset_of("lon"), static_cast<std::int32_t>(std::lround(nav.lon_deg * 1e7)));
@@ -68,8 +71,14 @@ GpsInputPayload gps_input_payload(const NavState& nav, const GnssFix* fix, std::
 
   const double hdop = fix != nullptr ? static_cast<double>(fix->hdop) : kNaN;
   const double vdop = fix != nullptr ? static_cast<double>(fix->vdop) : kNaN;
-  put_or_ignore(kGpsInput.offset_of("hdop"), hdop, mavlink::kGpsInputIgnoreHdop);
-  put_or_ignore(kGpsInput.offset_of("vdop"), vdop, mavlink::kGpsInputIgnoreVdop);
+  // An unknown DOP is flagged and also UINT16_MAX, as common.xml asks, for a receiver that reads
+  // no flags.
+  auto put_dop = [&](std::size_t offset, double dop, std::uint16_t flag) {
+    p.put(offset, static_cast<float>(finite(dop) ? dop : kUnknownDop));
+    if (!finite(dop)) ignore |= flag;
+  };
+  put_dop(kGpsInput.offset_of("hdop"), hdop, mavlink::kGpsInputIgnoreHdop);
+  put_dop(kGpsInput.offset_of("vdop"), vdop, mavlink::kGpsInputIgnoreVdop);
   p.put(kGpsInput.offset_of("satellites_visible"), std::uint8_t{fix != nullptr ? fix->satellites : std::uint8_t{0}});
   p.put(kGpsInput.offset_of("ignore_flags"), ignore);
 

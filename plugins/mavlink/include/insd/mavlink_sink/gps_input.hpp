@@ -6,11 +6,13 @@
 //     speed_accuracy sqrt(max of the velocity variances), from the estimator's covariance of the
 //     GNSS-tied position (p_ned_m's: a GPS position is global, not the local track);
 //   - hdop, vdop, satellites_visible: the receiver's own geometry (the latest GnssFix the sink
-//     was given; ArduPilot's GPS checks need them), ignored while none is known;
-//   - fix_type 3 (2 without an MSL altitude) with a valid position, else 0 (no fix);
+//     was given; ArduPilot's GPS checks need them), ignored (and UINT16_MAX) while none is known;
+//   - fix_type 3 (2 without an MSL altitude) with a valid position, else 1 (no fix; 0 would tell
+//     ArduPilot there is no GPS at all);
 //   - time_week / time_week_ms: GPS time of the estimate's UTC (utc_ns + the 18 s GPS-UTC leap
-//     seconds); yaw (extension) in cdeg from north, 36000 for north, 0 when the heading is not
-//     referenced;
+//     seconds; ArduPilot corrects the link's jitter with it once fix_type >= 3); yaw (extension)
+//     in cdeg from north, 36000 for north, 0 when the heading is not referenced (ArduPilot fuses
+//     it only as GPS yaw, EK3_SRCn_YAW = 2 or 3);
 //   - ignore_flags: every part that is NaN or unknown, so ArduPilot never takes a NaN.
 #pragma once
 
