@@ -22,16 +22,11 @@
 #include "insd/nmea/fix_assembler.hpp"
 #include "insd/nmea/mtk.hpp"
 #include "insd/plugin.hpp"
+#include "insd/time.hpp"
 #include "test_data.hpp"
 
 namespace insd::nmea {
 namespace {
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return ts.tv_sec * 1'000'000'000LL + ts.tv_nsec;
-}
 
 class FakeContext final : public SourceContext {
  public:

@@ -18,16 +18,11 @@
 #include <vector>
 
 #include "insd/config/service_config.hpp"
+#include "insd/time.hpp"
 
 using namespace insd;
 
 namespace {
-
-std::int64_t mono_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 // Collects what the runtime forwards (on the sink thread; read after the service stopped).
 class CaptureSink final : public Sink {
@@ -171,7 +166,7 @@ TEST(Service, OverrunsAreCountedAndSkippedNeverBursted) {
   core::ServiceHooks hooks;
   hooks.on_cycle = [](std::uint64_t published) {
     const std::size_t i = n.fetch_add(1);
-    if (i < starts.size()) starts[i] = mono_ns();
+    if (i < starts.size()) starts[i] = monotonic_ns();
     outputs = published;  // the estimator's output() calls so far: it sleeps in every 20th
   };
   const RunResult r = run_service(with_plugins(R"(

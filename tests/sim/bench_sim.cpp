@@ -18,7 +18,7 @@ class NullContext final : public insd::SourceContext {
   bool stop_requested() const override { return false; }
   bool lockstep() const override { return true; }
   std::uint16_t source_id() const override { return 0; }
-  std::int64_t now_ns() const override { return insd::sim::testing::monotonic_ns(); }
+  std::int64_t now_ns() const override { return insd::monotonic_ns(); }
   std::size_t pushed = 0;
 };
 

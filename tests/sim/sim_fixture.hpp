@@ -13,14 +13,9 @@
 
 #include "insd/plugin.hpp"
 #include "insd/sim/sim_source.hpp"
+#include "insd/time.hpp"
 
 namespace insd::sim::testing {
-
-inline std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 class CollectingContext : public SourceContext {
  public:

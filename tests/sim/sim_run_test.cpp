@@ -102,9 +102,9 @@ TEST(SimSource, RealTimeRunPacesRecordsOnTheMonotonicClock) {
   SimSource sim;
   ASSERT_TRUE(configure(sim, "speed = 1.0\nduration_s = 0.5\n").is_ok());
   CollectingContext ctx(false);
-  const std::int64_t start = testing::monotonic_ns();
+  const std::int64_t start = insd::monotonic_ns();
   ASSERT_TRUE(sim.run(ctx).is_ok());
-  const double elapsed_s = static_cast<double>(testing::monotonic_ns() - start) * 1e-9;
+  const double elapsed_s = static_cast<double>(insd::monotonic_ns() - start) * 1e-9;
   EXPECT_EQ(ctx.count<RecordKind::kImu>(), 50u);
   EXPECT_GE(elapsed_s, 0.45);  // paced, not dumped at once
   EXPECT_LT(elapsed_s, 5.0);   // generous: the machine is shared

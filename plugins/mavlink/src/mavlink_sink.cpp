@@ -5,9 +5,9 @@
 
 #include <spdlog/spdlog.h>
 
-#include "insd/core/clock.hpp"
 #include "insd/mavlink_sink/gps_input.hpp"
 #include "insd/mavlink_sink/odometry.hpp"
+#include "insd/time.hpp"
 #include "serial_port.hpp"
 
 namespace insd::mavlink_sink {
@@ -73,7 +73,7 @@ void MavlinkSink::heartbeat_if_due(std::int64_t now_ns) {
 
 void MavlinkSink::on_nav(const NavState& nav) {
   mav_state_ = system_status(nav);
-  const std::int64_t now_ns = core::monotonic_ns();
+  const std::int64_t now_ns = insd::monotonic_ns();
   heartbeat_if_due(now_ns);
   if (!publishable(nav)) return;
   gps_input_if_due(nav, now_ns);
@@ -108,7 +108,7 @@ void MavlinkSink::consume(const OutputRecord& record) {
   }
 }
 
-void MavlinkSink::flush() { heartbeat_if_due(core::monotonic_ns()); }
+void MavlinkSink::flush() { heartbeat_if_due(insd::monotonic_ns()); }
 
 void MavlinkSink::stop() {
   if (!link_) return;

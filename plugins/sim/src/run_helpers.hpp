@@ -1,9 +1,6 @@
 // Small helpers both vehicles' run loops share. Private to the sim plugin.
 #pragma once
 
-#include <time.h>
-
-#include <cerrno>
 #include <cmath>
 #include <cstdint>
 #include <random>
@@ -25,14 +22,6 @@ inline std::mt19937_64 stream(std::uint64_t seed, std::uint64_t which) {
 // Time of the k-th sample of a stream at rate_hz from t0_ns, without accumulated rounding.
 inline std::int64_t sample_time_ns(std::int64_t t0_ns, std::uint64_t k, double rate_hz) {
   return t0_ns + std::llround(static_cast<double>(k) * 1e9 / rate_hz);
-}
-
-inline void sleep_until(std::int64_t t_ns) {
-  timespec ts{};
-  ts.tv_sec = static_cast<time_t>(t_ns / 1'000'000'000);
-  ts.tv_nsec = static_cast<long>(t_ns % 1'000'000'000);
-  while (clock_nanosleep(CLOCK_MONOTONIC, TIMER_ABSTIME, &ts, nullptr) == EINTR) {
-  }
 }
 
 inline Vec3 to_arr(const Eigen::Vector3d& v) { return {v.x(), v.y(), v.z()}; }

@@ -16,6 +16,7 @@
 #include "insd/navmath/rotation.hpp"
 #include "insd/plugin.hpp"
 #include "insd/sim/sim_source.hpp"
+#include "insd/time.hpp"
 #include "run_helpers.hpp"
 
 namespace insd::sim {
@@ -40,7 +41,7 @@ class SampleClock {
     if (t >= end_ns_) return false;
     if (!s_.max_speed) {
       const double release = static_cast<double>(t) / s_.speed;
-      sleep_until(base_ns_ + std::llround(release));
+      sleep_until_monotonic_ns(base_ns_ + std::llround(release));
       if (ctx.stop_requested()) return false;
     }
     return true;

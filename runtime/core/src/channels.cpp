@@ -1,6 +1,6 @@
 #include "insd/core/channels.hpp"
 
-#include "insd/core/clock.hpp"
+#include "insd/time.hpp"
 
 namespace insd::core {
 

@@ -1,31 +1,17 @@
 #include "insd/core/estimator_stage.hpp"
 
-#include <time.h>
-
 #include <algorithm>
-#include <cstring>
 #include <limits>
 
-#include "insd/core/clock.hpp"
+#include "insd/fixed_name.hpp"
+#include "insd/time.hpp"
 
 namespace insd::core {
 namespace {
 
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 
-template <std::size_t N>
-void copy_name(char (&dst)[N], const char* src) {
-  const std::size_t n = src ? std::min<std::size_t>(std::strlen(src), N - 1) : 0;
-  std::memcpy(dst, src, n);
-  dst[n] = '\0';
-}
-
-std::int64_t realtime_minus_monotonic_ns() {
-  timespec rt{}, mono{};
-  clock_gettime(CLOCK_REALTIME, &rt);
-  clock_gettime(CLOCK_MONOTONIC, &mono);
-  return (static_cast<std::int64_t>(rt.tv_sec) - mono.tv_sec) * 1'000'000'000 + (rt.tv_nsec - mono.tv_nsec);
-}
+std::int64_t realtime_minus_monotonic_ns() { return realtime_ns() - monotonic_ns(); }
 
 }  // namespace
 
@@ -208,7 +194,7 @@ void EstimatorStage::compose_diagnostics(std::int64_t now_ns, const DeadlineStat
 void EstimatorStage::compose_source(std::size_t i, std::int64_t now_ns, double interval_s, bool final) {
   const SourceChannel& s = *sources_[i];
   StreamStats& st = diag_.sources[i];
-  copy_name(st.name, s.name().c_str());
+  copy_name(st.name, s.name());
   // The outcomes first, the offers last: offered is counted before each outcome, so a reading
   // taken while the source runs never shows more outcomes than offers.
   st.dropped = s.ring.dropped();
@@ -230,7 +216,7 @@ void EstimatorStage::compose_source(std::size_t i, std::int64_t now_ns, double i
 void EstimatorStage::compose_sink(std::size_t i, bool final) {
   const SinkChannel& s = *sinks_[i];
   StreamStats& st = diag_.sinks[i];
-  copy_name(st.name, s.name.c_str());
+  copy_name(st.name, s.name);
   st.dropped = s.dropped() + s.abandoned.load(std::memory_order_relaxed);
   const std::uint64_t pushed = s.ring.pushed();
   st.consumed = s.ring.popped();

@@ -12,10 +12,10 @@
 
 #include "insd/alignment_text.hpp"
 #include "insd/core/accounting.hpp"
-#include "insd/core/clock.hpp"
 #include "insd/core/realtime.hpp"
 #include "insd/loader/file_safety.hpp"
 #include "insd/navmath/angles.hpp"
+#include "insd/time.hpp"
 
 namespace insd::core {
 namespace {

@@ -5,8 +5,8 @@
 
 #include <spdlog/spdlog.h>
 
-#include "insd/core/clock.hpp"
 #include "insd/core/realtime.hpp"
+#include "insd/time.hpp"
 
 namespace insd::core {
 namespace {

@@ -1,6 +1,5 @@
 #include "insd/core/state_keeper.hpp"
 
-#include <time.h>
 #include <unistd.h>
 
 #include <algorithm>
@@ -10,23 +9,14 @@
 
 #include <spdlog/spdlog.h>
 
+#include "insd/fixed_name.hpp"
+#include "insd/time.hpp"
+
 namespace insd::core {
 namespace {
 
 // Option keys that say which physical device a source reads.
 constexpr const char* kDeviceKeys[] = {"bus", "address", "device", "interface", "chip", "can_id", "dataset", "path"};
-
-std::int64_t realtime_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_REALTIME, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
-
-void copy_name(char (&dst)[kEstimatorNameLen], const char* src) {
-  const std::size_t n = src ? std::min<std::size_t>(std::strlen(src), kEstimatorNameLen - 1) : 0;
-  std::memcpy(dst, src, n);
-  std::memset(dst + n, 0, kEstimatorNameLen - n);
-}
 
 }  // namespace
 

@@ -1,23 +1,16 @@
 #include "insd/core/supervisor.hpp"
 
-#include <time.h>
-
 #include <algorithm>
 #include <cmath>
-#include <cstring>
 #include <limits>
 
+#include "insd/fixed_name.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
+#include "insd/time.hpp"
 
 namespace insd::core {
 namespace {
-
-std::int64_t monotonic_ns() {
-  timespec ts{};
-  clock_gettime(CLOCK_MONOTONIC, &ts);
-  return static_cast<std::int64_t>(ts.tv_sec) * 1'000'000'000 + ts.tv_nsec;
-}
 
 bool finite_attitude(const NavState& s) {
   for (double v : s.q_nb)
@@ -25,12 +18,6 @@ bool finite_attitude(const NavState& s) {
   for (double v : s.euler_rad)
     if (!std::isfinite(v)) return false;
   return true;
-}
-
-void copy_name(char (&dst)[kEstimatorNameLen], const char* src) {
-  const std::size_t n = src ? std::min<std::size_t>(std::strlen(src), kEstimatorNameLen - 1) : 0;
-  std::memcpy(dst, src, n);
-  dst[n] = '\0';
 }
 
 }  // namespace
