@@ -3,7 +3,10 @@
 //
 // The thin I/O shell around libs/nmea: open the port (termios raw 8N1), poll() it, cut the bytes
 // into sentences (LineFramer, stamped with CLOCK_MONOTONIC when their first byte arrived), assemble
-// one GnssFix per receiver epoch (FixAssembler) and push it. A port that disappears (USB receiver
+// one GnssFix per receiver epoch (FixAssembler) and push it. A fix is stamped when the first byte
+// of its epoch arrived, which is after the epoch it describes: its latency_ns is the `latency_ms`
+// option (the receiver's output delay), from which the runtime derives UTC and the INS the age
+// of the measurement. A port that disappears (USB receiver
 // unplugged, EIO/HUP) is closed and reopened with exponential backoff; that is said once when it
 // goes and once when it is back, never per attempt. Optionally sets a MediaTek receiver up (update
 // rate, sentence selection, baud) and reports each PMTK001 acknowledgement. All of this runs on
@@ -67,6 +70,14 @@ constexpr OptionSpec kOptions[] = {
      .meaning = "correlation time of the receiver's position error, 0 = white", .min = 0.0, .max = 3600.0},
     {.key = "error_sigma_m", .type = OptionType::kFloat, .default_toml = "1.5",
      .meaning = "1-sigma of the receiver's wandering horizontal position error per axis", .min = 0.0, .max = 100.0},
+    // A receiver computes its epoch's solution, then sends it: the first sentence leaves some tens
+    // of milliseconds after the epoch (the solution's computation, then the UART). 50 ms is the
+    // figure insd's INS has assumed for NMEA receivers (its gnss_latency_s); a PPS line compared
+    // with the first byte's stamp measures it for one receiver.
+    {.key = "latency_ms", .type = OptionType::kFloat, .default_toml = "50.0",
+     .meaning = "the receiver's delay from its fix epoch to the first byte of the epoch's sentences "
+                "(GnssFix::latency_ns: UTC and the measurement's age)",
+     .min = 0.0, .max = 1000.0},
 };
 
 constexpr std::int64_t kNsPerMs = 1'000'000;
@@ -94,6 +105,7 @@ class GpsNmeaSource final : public Source {
     reopen_min_ns_ = ms_to_ns(o.number("reopen_min_ms"));
     reopen_max_ns_ = std::max(reopen_min_ns_, ms_to_ns(o.number("reopen_max_ms")));
     ack_timeout_ns_ = ms_to_ns(o.number("mtk_ack_timeout_ms"));
+    latency_ns_ = ms_to_ns(o.number("latency_ms"));
     mtk_baud_ = static_cast<int>(o.integer("mtk_baud"));
     if (o.number("error_tau_s") > 0.0 && o.number("error_sigma_m") > 0.0) {
       site_.gnss_error_tau_s = o.number("error_tau_s");
@@ -122,7 +134,10 @@ class GpsNmeaSource final : public Source {
     std::uint64_t reported_malformed = 0;
     std::array<char, 1024> buf{};
 
-    auto push = [&](const GnssFix& f) { ctx.push(SensorRecord::of(f)); };
+    auto push = [&](GnssFix f) {
+      f.latency_ns = latency_ns_;
+      ctx.push(SensorRecord::of(f));
+    };
     auto on_line = [&](std::string_view line, std::int64_t t_first_ns) {
       if (line.rfind("$PMTK001,", 0) == 0) on_ack(setup, line);
       if (auto f = assembler.feed(line, t_first_ns)) push(*f);
@@ -247,6 +262,7 @@ class GpsNmeaSource final : public Source {
   std::int64_t reopen_min_ns_ = 250 * kNsPerMs;
   std::int64_t reopen_max_ns_ = 5000 * kNsPerMs;
   std::int64_t ack_timeout_ns_ = 1000 * kNsPerMs;
+  std::int64_t latency_ns_ = 50 * kNsPerMs;
   nmea::MtkSetup mtk_plan_;
 };
 

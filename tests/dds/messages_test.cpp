@@ -140,6 +140,21 @@ TEST(UtcClock, SwitchesToGnssOffsetOnceTheEstimateCarriesGnssTime) {
   EXPECT_EQ(after.utc_ns, 6'000);
 }
 
+// The runtime owns UTC (core/utc_mapping.hpp): an estimate stamped from the wall clock (no GNSS
+// time yet) gives the raw samples its offset too, not one the sink reads again.
+TEST(UtcClock, TakesTheEstimatesWallClockOffsetAsWell) {
+  UtcClock c;
+  c.refresh_realtime();
+  NavState nav;
+  nav.t_ns = 1'000;
+  nav.utc_ns = 9'000;
+  c.observe(nav);
+  const Utc at = c.at(1'500);
+  EXPECT_EQ(at.source, UtcSource::kRealtime);
+  EXPECT_EQ(at.utc_ns, 9'500);
+  EXPECT_FALSE(c.gnss_known());
+}
+
 TEST(InsdMessages, NavStateKeepsValidityTimeUtcAndItsSource) {
   NavState nav;
   nav.t_ns = 42;

@@ -10,6 +10,7 @@
 
 #include "insd/ins/ins_estimator.hpp"
 #include "insd/navmath/angles.hpp"
+#include "synthetic.hpp"
 
 namespace insd::ins {
 namespace {
@@ -63,7 +64,9 @@ TEST(InsFilter, AResetKeepsTheConfiguredOriginAndForgetsWhatWasLearnt) {
   EXPECT_EQ(f.state().t_imu_ns, 200 * kTick_ns);        // the IMU's timing carries on
 }
 
-TEST(InsEstimator, TheUtcMappingSurvivesAFailover) {
+// UTC is the runtime's (core/utc_mapping.hpp): the INS publishes none of its own, so no two
+// owners can disagree by the receiver's latency.
+TEST(InsEstimator, LeavesUtcToTheRuntime) {
   InsEstimator est;
   est.configure(InsParams{}, SiteInfo{});
   ImuSample imu;
@@ -78,12 +81,55 @@ TEST(InsEstimator, TheUtcMappingSurvivesAFailover) {
   fix.utc_ns = 1'700'000'000'000'000'000;
   fix.flags = kGnssHasUtcDate;
   est.on_gnss(fix);
-  est.reinitialise(NavState{});
+  NavState out;
+  out.utc_ns = 123;
+  out.validity = kNavUtcFromGnss;
+  est.output(out);
+  EXPECT_EQ(out.utc_ns, 0);
+  EXPECT_EQ(out.validity & kNavUtcFromGnss, 0u);
+}
+
+// A fix says how old it is on arrival (GnssFix::latency_ns, its source's); only a fix that does
+// not say is aged by the configured gnss_latency_s. 30 s north at 10 m/s, fixes at 5 Hz received
+// 50 ms after their epoch.
+NavState drive_north(double option_latency_s, std::int64_t declared_latency_ns) {
+  InsParams p;
+  p.gnss_latency_s = option_latency_s;
+  InsEstimator est;
+  est.configure(p, SiteInfo{});
+  const testing::Trajectory traj = [](double t) {
+    testing::Kinematics k;
+    k.p_ned_m = {10.0 * t, 0.0, 0.0};
+    k.v_ned_m_s = {10.0, 0.0, 0.0};
+    return k;
+  };
+  for (int i = 0; i < 3000; ++i) {
+    const double t = i / 100.0;
+    if (i % 20 == 0) {
+      GnssFix fix = testing::fix_at(traj, t - 0.05);
+      fix.t_ns = testing::to_ns(t);
+      fix.latency_ns = declared_latency_ns;
+      est.on_gnss(fix);
+    }
+    est.on_imu(testing::imu_at(traj, t));
+  }
   NavState out;
   est.output(out);
-  EXPECT_TRUE(out.validity & kNavUtcFromGnss);
-  const auto latency_ns = static_cast<std::int64_t>(est.params().gnss_latency_s * 1e9);
-  EXPECT_EQ(out.utc_ns, fix.utc_ns + latency_ns);  // the fix's epoch was latency before t_ns
+  return out;
+}
+
+double north_offset_m(const NavState& a, const NavState& b) {
+  return navmath::deg_to_rad(a.lat_deg - b.lat_deg) * 6'378'137.0;
+}
+
+TEST(InsEstimator, AgesAFixByItsDeclaredLatencyElseByTheOption) {
+  const NavState by_option = drive_north(0.05, -1);
+  const NavState declared = drive_north(0.3, 50'000'000);  // the option does not apply
+  const NavState wrong_option = drive_north(0.3, -1);      // 0.25 s too old: 2.5 m ahead
+  ASSERT_TRUE(by_option.validity & kNavPositionValid);
+  EXPECT_NEAR(north_offset_m(declared, by_option), 0.0, 1e-6);
+  EXPECT_NEAR(declared.v_ned_m_s[0], by_option.v_ned_m_s[0], 1e-6);
+  EXPECT_GT(std::fabs(north_offset_m(wrong_option, by_option)), 1.0);
 }
 
 }  // namespace

@@ -204,8 +204,19 @@ TEST(GpsNmeaPlugin, ReadsAPseudoTerminalAtRealRateAndStampsFixesAtTheirFirstByte
     EXPECT_EQ(fixes[i].lat_deg, expected[i].lat_deg);
     EXPECT_EQ(fixes[i].lon_deg, expected[i].lon_deg);
     EXPECT_EQ(fixes[i].speed_m_s, expected[i].speed_m_s);
+    EXPECT_EQ(fixes[i].latency_ns, 50'000'000) << "latency_ms's default: the epoch before the first byte";
   }
   EXPECT_EQ(run.ctx.malformed_.load(), 0u);
+}
+
+TEST(GpsNmeaPlugin, DeclaresTheConfiguredReceiverLatencyOnEveryFix) {
+  Pty pty;
+  const auto lines = capture("navego_synthetic_adis16405", 1.0);
+  Running run(toml::table{{"device", pty.name}, {"baud", 57600}, {"latency_ms", 82.5}});
+  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  play(pty.master, lines);
+  ASSERT_TRUE(wait_for(run.ctx, 4, 2.0));
+  for (const GnssFix& f : run.ctx.fixes()) EXPECT_EQ(f.latency_ns, 82'500'000);
 }
 
 TEST(GpsNmeaPlugin, CountsGarbageAndBadChecksumsAsMalformed) {

@@ -26,10 +26,12 @@ class CaptureSink final : public Sink {
     if (r.kind == RecordKind::kNav) nav.push_back(r.nav);
     else if (r.kind == RecordKind::kDiagnostics) diag.push_back(r.diag);
     else if (r.kind == RecordKind::kImu) imu.push_back(r.imu);
+    else if (r.kind == RecordKind::kGnss) gnss.push_back(r.gnss);
   }
   std::vector<NavState> nav;
   std::vector<Diagnostics> diag;
   std::vector<ImuSample> imu;
+  std::vector<GnssFix> gnss;
 };
 
 struct RunResult {
@@ -38,6 +40,7 @@ struct RunResult {
   std::vector<NavState> nav;
   std::vector<Diagnostics> diag;
   std::vector<ImuSample> imu;
+  std::vector<GnssFix> gnss;
   Diagnostics accounting{};  // Service::final_accounting()
   const StreamStats& source(int i) const { return diag.back().sources[i]; }
 };
@@ -84,6 +87,7 @@ inline RunResult run_service(const std::string& toml, double duration_s = 0.0,
   out.nav = capture->nav;
   out.diag = capture->diag;
   out.imu = capture->imu;
+  out.gnss = capture->gnss;
   out.accounting = service.final_accounting();
   return out;
 }

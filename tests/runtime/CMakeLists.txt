@@ -39,3 +39,11 @@ insd_add_test(test_reset_counter SOURCES reset_counter_test.cpp LIBS insd_runtim
 insd_add_test(test_realtime_alloc SOURCES realtime_alloc_test.cpp LIBS insd_runtime TIMEOUT 300)
 target_compile_definitions(test_realtime_alloc PRIVATE TEST_PLUGIN_DIR="${test_plugin_dir}")
 add_dependencies(test_realtime_alloc test_imu_source test_gyro_estimator)
+
+# The published UTC: its one mapping, and through the service against the simulator's truth and a
+# replayed receiver's declared latency (real sim, replay, ekf and complementary plugins, lockstep).
+insd_add_test(test_utc_service SOURCES utc_mapping_test.cpp utc_service_test.cpp LIBS insd_runtime insd_sim
+  TIMEOUT 300)
+# The in-process harness of tests/reliability (its plugin folder is not used here).
+target_compile_definitions(test_utc_service PRIVATE RELIABILITY_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/reliability/plugins")
+add_dependencies(test_utc_service insd_plugin_sim insd_plugin_replay insd_plugin_ekf insd_plugin_complementary)

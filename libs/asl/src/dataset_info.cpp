@@ -173,6 +173,13 @@ DatasetInfo parse_dataset_info(std::string_view text, const std::filesystem::pat
   if (!info.gnss_time_utc_start.empty()) {
     info.gnss_utc_start_ns = parse_utc_iso8601(info.gnss_time_utc_start, source);
   }
+  if (double latency_s = 0.0; read_number<double>(t, "gnss_latency_s", latency_s, source)) {
+    if (!(latency_s >= 0.0 && latency_s <= 10.0)) {
+      throw_data_error(source, t.get("gnss_latency_s")->source().begin.line,
+                       key_error("gnss_latency_s", "seconds within [0, 10]"));
+    }
+    info.gnss_latency_ns = std::llround(latency_s * 1e9);
+  }
   if (const toml::node* n = t.get("evaluation")) {
     if (const toml::table* e = n->as_table()) info.metric = read_string(*e, "metric", source);
   }

@@ -36,6 +36,7 @@ InsSite site_of(const insd::SiteInfo& site) {
 GnssInput gnss_input_of(const insd::GnssFix& fix) {
   GnssInput in;
   in.t_ns = fix.t_ns;
+  in.latency_ns = fix.latency_ns;
   // The fix type is the authority on whether there is a position: an RMC/GNS-only receiver, or a
   // source that fills GnssFix directly (the simulator), leaves the GGA quality at 0.
   in.has_position = fix.fix_type != FixType::kNone;
@@ -109,11 +110,6 @@ void InsEstimator::on_gnss(const insd::GnssFix& fix) {
   } else if (std::isfinite(fix.alt_msl_m)) {
     geoid_separation_m_ = 0.0;
   }
-  if (fix.utc_ns != 0 && (fix.flags & kGnssHasUtcDate) != 0) {
-    utc_minus_mono_ns_ = fix.utc_ns - (fix.t_ns - static_cast<std::int64_t>(
-                                                      filter_.params().gnss_latency_s * 1e9));
-    have_utc_ = true;
-  }
 }
 
 void InsEstimator::on_baro(const insd::BaroSample& b) {
@@ -125,7 +121,7 @@ void InsEstimator::on_baro(const insd::BaroSample& b) {
 void InsEstimator::output(insd::NavState& out) const {
   const InsState& st = filter_.state();
   out.t_ns = st.t_imu_ns;
-  out.utc_ns = have_utc_ ? st.t_imu_ns + utc_minus_mono_ns_ : 0;
+  out.utc_ns = 0;  // the runtime's (core/utc_mapping.hpp): one UTC for every estimator
   const FullState& x = st.kf.x;
   const Eigen::Quaterniond q = filter_.attitude();
   out.q_nb = navmath::to_array(q);
@@ -193,7 +189,6 @@ void InsEstimator::output(insd::NavState& out) const {
   } else {
     out.origin_lat_deg = out.origin_lon_deg = out.origin_alt_m = kNaN;
   }
-  if (have_utc_) out.validity |= kNavUtcFromGnss;
   if (!st.aligned || !st.heading_known) out.health |= kHealthInitialising;
   if (st.at_rest) out.health |= kHealthAtRest;
   if (st.gnss_rejected) out.health |= kHealthGnssRejected;

@@ -558,9 +558,12 @@ void InsFilter::set_position(const wgs84::Geodetic& ant, double var_h_m2, double
   }
 }
 
-double InsFilter::fix_lag_s(std::int64_t fix_t_ns) const {
-  return std::clamp(
-      static_cast<double>(state_.t_imu_ns - fix_t_ns) * kNsToS + params_.gnss_latency_s, 0.0, 1.0);
+// From the fix's epoch to now: its age on arrival (the source's latency when it knows it, the
+// configured gnss_latency_s otherwise) plus the IMU time since it arrived.
+double InsFilter::fix_lag_s(const GnssInput& fix) const {
+  const double latency_s =
+      fix.latency_ns >= 0 ? static_cast<double>(fix.latency_ns) * kNsToS : params_.gnss_latency_s;
+  return std::clamp(static_cast<double>(state_.t_imu_ns - fix.t_ns) * kNsToS + latency_s, 0.0, 1.0);
 }
 
 bool InsFilter::try_in_motion_alignment(const GnssInput& fix, const Vector2d& v_ne) {
@@ -572,7 +575,7 @@ bool InsFilter::try_in_motion_alignment(const GnssInput& fix, const Vector2d& v_
     return false;
   }
   // Velocity now: the fix's velocity moved on by the acceleration over the reception delay.
-  const double lag = fix_lag_s(fix.t_ns);
+  const double lag = fix_lag_s(fix);
   const double v_down = has_vertical_velocity(fix) ? fix.vel_down_m_s : 0.0;
   state_.kf.x.nav.v_ned_m_s = Vector3d(v_ne.x(), v_ne.y(), v_down) + sol.accel_ned_m_s2 * lag;
   align(navmath::quat_from_euler(sol.level.roll_rad, sol.level.pitch_rad, sol.yaw_rad), true,
@@ -639,7 +642,7 @@ bool InsFilter::on_gnss(const GnssInput& fix) {
   }
 
   // The fix describes the antenna at its epoch, `lag` before the newest IMU sample.
-  const double lag = fix_lag_s(fix.t_ns);
+  const double lag = fix_lag_s(fix);
   const UpdateResult rp = update_gnss_position(
       state_.kf, params_, {ant, has_alt, s.h_m * s.h_m, s.v_m * s.v_m + alt.geoid_var_m2}, lag);
   state_.pos_ratio = static_cast<float>(rp.test_ratio);

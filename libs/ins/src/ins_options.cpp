@@ -76,7 +76,7 @@ constexpr OptionSpec kInsOptions[] = {
     {.key = "gnss_vel_noise_m_s", .type = OptionType::kFloat, .default_toml = "0.05",
      .meaning = "1-sigma of the GNSS horizontal velocity per axis (m/s)", .min = 0.001, .max = 10.0},
     {.key = "gnss_latency_s", .type = OptionType::kFloat, .default_toml = "0.05",
-     .meaning = "delay from the fix's epoch to its reception (s)", .min = 0.0, .max = 1.0},
+     .meaning = "delay from a fix's epoch to its reception (s), for sources that do not state it (GnssFix::latency_ns)", .min = 0.0, .max = 1.0},
     {.key = "lever_arm_m", .type = OptionType::kFloatArray, .default_toml = "[0.0, 0.0, 0.0]",
      .meaning = "GNSS antenna position from the IMU, body FRD (m)", .min = -50.0, .max = 50.0, .length = 3},
     {.key = "gnss_gate_scale", .type = OptionType::kFloat, .default_toml = "1.0",

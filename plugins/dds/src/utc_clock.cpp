@@ -12,14 +12,13 @@ void UtcClock::refresh_realtime() {
 }
 
 void UtcClock::observe(const NavState& nav) {
-  if ((nav.validity & kNavUtcFromGnss) != 0 && nav.utc_ns != 0) {
-    gnss_offset_ns_ = nav.utc_ns - nav.t_ns;
-    gnss_known_ = true;
-  }
+  if (nav.utc_ns == 0) return;
+  estimate_offset_ns_ = nav.utc_ns - nav.t_ns;
+  estimate_source_ = (nav.validity & kNavUtcFromGnss) != 0 ? UtcSource::kGnss : UtcSource::kRealtime;
 }
 
 Utc UtcClock::at(std::int64_t t_mono_ns) const {
-  if (gnss_known_) return {t_mono_ns + gnss_offset_ns_, UtcSource::kGnss};
+  if (estimate_source_ != UtcSource::kUnknown) return {t_mono_ns + estimate_offset_ns_, estimate_source_};
   if (realtime_known_) return {t_mono_ns + realtime_offset_ns_, UtcSource::kRealtime};
   return {};
 }

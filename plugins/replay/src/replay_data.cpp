@@ -117,6 +117,8 @@ ReplayData ReplayData::load(const ReplayOptions& o, const asl::DatasetInfo& info
     asl::GnssFixReadStats gst;
     d.gnss_ = asl::read_gnss_fixes(o.path, source_id, &gst);
     d.malformed_ += gst.malformed;
+    // The receiver's latency as the data set declares it (-1: it does not say).
+    for (GnssFix& f : d.gnss_) f.latency_ns = info.gnss_latency_ns;
     d.nmea_framing_ = gst.framing;
     std::erase_if(d.gnss_, [&](const GnssFix& f) {
       return std::any_of(o.gnss_outages_s.begin(), o.gnss_outages_s.end(), [&](const auto& w) {

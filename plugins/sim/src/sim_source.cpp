@@ -206,12 +206,13 @@ std::int64_t SimSource::end_time_ns() const {
 bool SimSource::push_fix(SourceContext& ctx, NmeaRoundTrip& nmea, GnssFix& f, std::int64_t t,
                          std::int64_t t_ns) const {
   f.t_ns = t_ns;
-  f.utc_ns = settings_.start_utc_ns + t;
+  f.utc_ns = true_utc_ns(settings_.start_utc_ns, t);
   f.source_id = ctx.source_id();
   if (settings_.gps_via_nmea && !nmea.pass(f, settings_.gps.geoid_separation_m, t_ns)) {
     ctx.count_malformed();  // our own sentences refused: a bug, counted, never pushed
     return true;
   }
+  f.latency_ns = 0;  // stamped at its epoch: no receiver delay (set after the NMEA round trip)
   return ctx.push(SensorRecord::of(f)) || !ctx.lockstep();
 }
 

@@ -11,8 +11,6 @@ namespace {
 
 constexpr std::int64_t kNever = std::numeric_limits<std::int64_t>::max();
 
-std::int64_t realtime_minus_monotonic_ns() { return realtime_ns() - monotonic_ns(); }
-
 }  // namespace
 
 EstimatorStage::EstimatorStage(std::span<SourceChannel* const> sources,
@@ -62,10 +60,7 @@ void EstimatorStage::feed(const SensorRecord& r) {
       scratch_.mag = r.mag;
       break;
     case RecordKind::kGnss:
-      if (r.gnss.utc_ns != 0 && (r.gnss.flags & kGnssHasUtcDate)) {
-        utc_offset_ns_ = r.gnss.utc_ns - r.gnss.t_ns;
-        utc_from_gnss_ = true;
-      }
+      utc_.observe(r.gnss);
       if (supervisor_) supervisor_->on_gnss(r.gnss);
       scratch_.gnss = r.gnss;
       break;
@@ -131,14 +126,7 @@ void EstimatorStage::publish(std::int64_t now_ns, const DeadlineStats& deadline)
     NavState& nav = scratch_.nav;
     supervisor_->output(nav);
     count_resets(nav);
-    if (utc_from_gnss_) {
-      nav.utc_ns = nav.t_ns + utc_offset_ns_;
-      nav.validity |= kNavUtcFromGnss;
-    } else if (!params_.lockstep) {
-      nav.utc_ns = nav.t_ns + realtime_minus_monotonic_ns();
-    } else {
-      nav.utc_ns = 0;
-    }
+    utc_.stamp(nav, !params_.lockstep);
     last_nav_ = nav;
     forward(scratch_);
     ++published_;

@@ -7,6 +7,7 @@
 //   truth = "orientation" | "navigation" | "none", imu_rate_hz, magnetic_field_uT = [x, y, z]
 //   (in world_frame), magnetic_declination_deg, magnetic_dip_deg,
 //   gnss_time_utc_start = "YYYY-MM-DDTHH:MM:SS[.fff]Z" (UTC of t = 0),
+//   gnss_latency_s (from each fix's epoch to its reception time in gnss0/nmea.log, >= 0),
 //   [origin] lat_deg, lon_deg, alt_m; [evaluation] metric = "broad" | "navigation".
 #pragma once
 
@@ -43,6 +44,7 @@ struct DatasetInfo {
   double origin_alt_m = kNaN;
   std::string gnss_time_utc_start;  // as written
   std::int64_t gnss_utc_start_ns = 0;  // parsed (0 = not given)
+  std::int64_t gnss_latency_ns = -1;   // gnss_latency_s (-1 = not given: unknown)
   std::string metric;  // "broad", "navigation" (default from truth kind), or "" for no truth
   // The receiver's wandering position error (SiteInfo::gnss_error_tau_s/sigma_m): NaN = not
   // stated = white (NaveGo's drives).

@@ -48,8 +48,6 @@ class InsEstimator final : public insd::Estimator {
  private:
   InsFilter filter_{};
   std::uint64_t dropped_ = 0;
-  bool have_utc_ = false;
-  std::int64_t utc_minus_mono_ns_ = 0;
   double geoid_separation_m_ = std::numeric_limits<double>::quiet_NaN();  // latest fix's HAE - MSL
 };
 

@@ -139,9 +139,9 @@ class InsFilter {
   navmath::wgs84::Geodetic antenna_of(const GnssInput& fix, const FixAltitude& alt) const;
   void initialise_position(const GnssInput& fix);
   void set_position(const navmath::wgs84::Geodetic& antenna, double var_h_m2, double var_v_m2);
-  // How long before the newest IMU sample a fix of epoch fix_t_ns describes the antenna: the
-  // IMU's lead plus the receiver's output delay, within [0, 1] s.
-  double fix_lag_s(std::int64_t fix_t_ns) const;
+  // How long before the newest IMU sample the fix describes the antenna: the IMU's lead plus the
+  // receiver's output delay (the fix's latency_ns, else gnss_latency_s), within [0, 1] s.
+  double fix_lag_s(const GnssInput& fix) const;
   bool try_in_motion_alignment(const GnssInput& fix, const Eigen::Vector2d& v_ne);
   // The rejection policy: the health flag from both verdicts, a reset to the fix after a run of
   // rejected positions (gnss_rejection_policy.hpp).

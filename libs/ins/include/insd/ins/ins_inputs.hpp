@@ -26,7 +26,8 @@ struct InsSite {
 
 // One GNSS fix. Non-finite values count as absent whatever the flags say.
 struct GnssInput {
-  std::int64_t t_ns = 0;       // the fix's epoch on the IMU's clock (CLOCK_MONOTONIC)
+  std::int64_t t_ns = 0;       // when the fix arrived, on the IMU's clock (CLOCK_MONOTONIC)
+  std::int64_t latency_ns = -1;  // its epoch was this long before t_ns (-1: unknown, gnss_latency_s)
   bool has_position = false;   // the receiver says it has a fix (2-D or 3-D)
   bool is_3d = false;          // its altitude is usable
   double lat_deg = kUnknown;   // WGS-84

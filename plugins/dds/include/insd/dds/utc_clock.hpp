@@ -1,9 +1,10 @@
 // Maps a record's monotonic acquisition time to UTC for the stamps other machines read.
 //
-// Before the estimator knows GNSS time, UTC is CLOCK_REALTIME at acquisition: the offset
-// realtime - monotonic, sampled now, added to the record's t_ns (the offset moves only when NTP
-// steps or slews the clock). Once a NavState carries UTC from GNSS (kNavUtcFromGnss), its
-// utc_ns - t_ns offset is used for every record, raw samples included, and the stamp says so.
+// UTC has one owner, the runtime (core/utc_mapping.hpp), which stamps every NavState: once a
+// NavState carries UTC, its utc_ns - t_ns offset is used for every record, raw samples included,
+// and the stamp says where it came from (GNSS time under kNavUtcFromGnss, else the wall clock).
+// Only before the first such estimate does the sink read the wall clock itself: the offset
+// realtime - monotonic, sampled now, added to the record's t_ns.
 #pragma once
 
 #include <cstdint>
@@ -24,16 +25,16 @@ class UtcClock {
  public:
   // Re-reads CLOCK_REALTIME - CLOCK_MONOTONIC (two vDSO calls).
   void refresh_realtime();
-  // Learns the GNSS offset from an estimate that carries GNSS UTC.
+  // Takes the runtime's UTC mapping from an estimate that carries UTC.
   void observe(const NavState& nav);
   Utc at(std::int64_t t_mono_ns) const;
-  bool gnss_known() const { return gnss_known_; }
+  bool gnss_known() const { return estimate_source_ == UtcSource::kGnss; }
 
  private:
   std::int64_t realtime_offset_ns_ = 0;
   bool realtime_known_ = false;
-  std::int64_t gnss_offset_ns_ = 0;
-  bool gnss_known_ = false;
+  std::int64_t estimate_offset_ns_ = 0;               // utc_ns - t_ns of the latest estimate
+  UtcSource estimate_source_ = UtcSource::kUnknown;  // kUnknown: none seen yet
 };
 
 // Monotonic and realtime clocks, in ns (insd/time.hpp, under the names the DDS tools use).

@@ -6,7 +6,7 @@
 //   receiver's bytes would (bytes before a sentence's '$' skipped and counted); each fix keeps the reception time of its epoch's first sentence. The whole log is
 //   assembled up front so the fixes can be merged in time order (the assembler hands an epoch out
 //   only when the next one starts, after later IMU samples). Fixes in a gnss_outages window are
-//   dropped.
+//   dropped. Each fix's latency_ns is dataset.toml's gnss_latency_s (-1 when it says none).
 // - Barometer: baro0/data.csv, "#timestamp [ns],pressure [Pa],temperature [degC]" (the
 //   recorder's form), as BaroSample records; a row with an empty (unknown) temperature keeps NaN.
 // - Truth: always q body -> NED (BROAD's sensor -> ENU converted), position in NED metres from the

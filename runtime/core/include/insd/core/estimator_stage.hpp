@@ -5,7 +5,8 @@
 // across sources (ties by source index: deterministic), applies each source's calibration,
 // feeds the supervisor's estimators and forwards the raw record to every sink that wants it.
 // publish(now): one NavState for the cycle and, once a diagnostics period, a Diagnostics record.
-// The stage owns the published NavState.reset_counter (see count_resets()).
+// The stage owns the published NavState.reset_counter (see count_resets()) and its utc_ns (one
+// mapping from every GNSS fix's epoch, utc_mapping.hpp: estimators leave utc_ns alone).
 //
 // Real-time: no allocation, no locks, no logging; every loop is bounded (a drain takes at most
 // the rings' capacity, so a producer that never stops cannot hold the cycle).
@@ -27,6 +28,7 @@
 #include "insd/core/guarded_estimator.hpp"
 #include "insd/core/stream_health.hpp"
 #include "insd/core/supervisor.hpp"
+#include "insd/core/utc_mapping.hpp"
 
 namespace insd::core {
 
@@ -93,8 +95,7 @@ class EstimatorStage {
   std::int64_t next_diag_ns_ = 0;
   std::int64_t last_diag_ns_ = 0;
   bool have_imu_ = false;
-  std::int64_t utc_offset_ns_ = 0;  // UTC - t_ns, from the latest GNSS fix with a date
-  bool utc_from_gnss_ = false;
+  UtcMapping utc_;  // the published UTC, from the latest GNSS fix with a date
   std::uint64_t published_ = 0;
   std::uint8_t reset_counter_ = 0;     // published; wraps at 256
   std::uint32_t seen_resets_ = 0;      // supervisor_->published_resets() at the previous output
