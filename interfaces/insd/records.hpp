@@ -157,7 +157,7 @@ enum class AlignmentKind : std::uint8_t {
   kGravityAveraged,  // gravity averaged through vibration (not a clean rest), magnetometer heading
   kGnssVelocity,     // in motion: GNSS velocity and course against the INS (fast enough)
   kGnssCourse,       // a ground vehicle: its GNSS course at low speed, with the sigma the speed allows
-  kHandover,         // seeded from another estimator's state (failover, warm start)
+  kHandover,         // started from another estimator's state (failover, warm start)
   kAttitudeOnly,     // attitude estimators: gravity and magnetometer, no position to align
 };
 

@@ -1,6 +1,6 @@
 // A small generator of IMU/magnetometer samples for the attitude tests: a body following a
 // scripted attitude (hold, or turn at a constant rate about a body axis), with white noise and
-// constant biases. Deterministic (fixed seed), so thresholds in the tests are reproducible.
+// constant biases. Deterministic (fixed random seed), so thresholds in the tests are reproducible.
 //
 // Conventions as in records.hpp: q_nb body -> NED, specific force f_b = R_nb^T (0, 0, -g) at rest,
 // field m_b = R_nb^T m_ned.
@@ -27,7 +27,7 @@ struct SensorModel {
   Eigen::Vector3d gyro_scale_error = Eigen::Vector3d::Zero();  // per axis: 0.02 reads 2 % high
   Eigen::Vector3d field_ned_uT{20.0, 0.0, 45.0};  // horizontal to magnetic north, dip ~66 deg
   double gravity_m_s2 = 9.81;
-  std::uint32_t seed = 7;
+  std::uint32_t random_seed = 7;
 };
 
 // The seed paper's chips (datasheet figures): ITG-3200 gyro (0.38 deg/s rms total noise at a 100 Hz
@@ -47,7 +47,7 @@ inline SensorModel seed_chips() {
 class SyntheticImu {
  public:
   SyntheticImu(const SensorModel& model, const Eigen::Quaterniond& q0_nb)
-      : m_(model), q_nb_(q0_nb.normalized()), rng_(model.seed) {}
+      : m_(model), q_nb_(q0_nb.normalized()), rng_(model.random_seed) {}
 
   // Next sample pair while the body turns at body rate omega_b (zero to hold still).
   void step(const Eigen::Vector3d& omega_b_rad_s, ImuSample& imu, MagSample& mag) {

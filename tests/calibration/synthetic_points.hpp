@@ -26,8 +26,8 @@ struct Distortion {
 // for -90..90).
 inline Points distorted_points(const Distortion& d, double field_uT, std::size_t n, double noise_uT,
                                double min_el_deg = -90.0, double max_el_deg = 90.0,
-                               unsigned seed = 7) {
-  std::mt19937 rng(seed);
+                               unsigned random_seed = 7) {
+  std::mt19937 rng(random_seed);
   std::uniform_real_distribution<double> az(0.0, 2.0 * std::numbers::pi);
   const double zmin = std::sin(min_el_deg * std::numbers::pi / 180.0);
   const double zmax = std::sin(max_el_deg * std::numbers::pi / 180.0);

@@ -214,7 +214,7 @@ inline std::int64_t mono_now_ns() { return monotonic_now_ns(); }
 inline std::string service_config_text(const std::string& ns) {
   std::ostringstream out;
   out << "[runtime]\nrate_hz = 100\npriority = 1\nlock_memory = false\n\n"
-      << "[[source]]\nplugin = \"sim\"\nspeed = 1.0\nseed = 1\n\n"
+      << "[[source]]\nplugin = \"sim\"\nspeed = 1.0\nrandom_seed = 1\n\n"
       << "[estimator]\nprimary = \"complementary\"\n\n"
       << "[[sink]]\nplugin = \"dds\"\ndomain = " << test_domain() << "\nnamespace = \"" << ns << "\"\n"
       << "cyclone_config = \"" << loopback_config() << "\"\n";

@@ -140,8 +140,8 @@ struct Outcome {
   double primary_error_at_failover_deg = 0.0;   // what a copy of its current heading would give
   double primary_error_window_ago_deg = 0.0;    // the primary 2.25 s before the failover
   double fallback_error_before_deg = 0.0;       // the fallback's own heading, just before
-  double fallback_error_after_deg = 0.0;        // just after the seed
-  double tilt_change_at_seed_deg = 0.0;         // the fallback's roll/pitch across the seed
+  double fallback_error_after_deg = 0.0;        // just after the handover
+  double tilt_change_at_handover_deg = 0.0;         // the fallback's roll/pitch across the handover
   std::vector<double> fallback_error_deg;       // every cycle of the kWatch_s after the failover
   int switches = 0;
   bool stayed_on_fallback = true;
@@ -200,7 +200,7 @@ Outcome fly(double drift_deg_s, double drift_for_s) {
     if (!forced && cycle_end >= failover_ns) {
       forced = true;
       o.fallback_error_after_deg = heading_error_deg(fb.q_nb, truth);
-      o.tilt_change_at_seed_deg = tilt_change_deg(before.q_nb, fb.q_nb);
+      o.tilt_change_at_handover_deg = tilt_change_deg(before.q_nb, fb.q_nb);
     }
     if (forced) {
       o.fallback_error_deg.push_back(heading_error_deg(fb.q_nb, truth));
@@ -225,18 +225,18 @@ TEST(UavHandover, TheFallbackTakesThePrimarysHeadingOfBeforeTheWindowAndHoldsIt)
   const Outcome o = fly(0.0, 0.0);
   const double worst = worst_abs(o.fallback_error_deg);
   std::printf("failover at %.0f s: heading error (estimate - truth) of the primary %.2f deg now, %.2f deg "
-              "2.25 s before; the fallback's own %.2f deg; seeded %.2f deg; worst over the %.0f s after "
+              "2.25 s before; the fallback's own %.2f deg; handed over %.2f deg; worst over the %.0f s after "
               "%.2f deg (issue 17 asks < 2 deg: the primary's own heading is off by more than that on "
-              "this flight as shipped); tilt change at the seed %.3f deg\n",
+              "this flight as shipped); tilt change at the handover %.3f deg\n",
               kFailover_s, o.primary_error_at_failover_deg, o.primary_error_window_ago_deg,
-              o.fallback_error_before_deg, o.fallback_error_after_deg, kWatch_s, worst, o.tilt_change_at_seed_deg);
+              o.fallback_error_before_deg, o.fallback_error_after_deg, kWatch_s, worst, o.tilt_change_at_handover_deg);
   EXPECT_EQ(o.switches, 1);
   EXPECT_TRUE(o.stayed_on_fallback);
   ASSERT_GT(std::abs(o.fallback_error_before_deg - o.primary_error_window_ago_deg), 3.0)
-      << "the two estimators agree on this flight: the seed would not show";
+      << "the two estimators agree on this flight: the handover would not show";
   EXPECT_NEAR(o.fallback_error_after_deg, o.primary_error_window_ago_deg, 0.5);  // the primary's heading
-  EXPECT_LT(o.tilt_change_at_seed_deg, 0.05);                                    // the fallback's tilt
-  // Held for the whole watch: within 1.5 deg of where the seed put it.
+  EXPECT_LT(o.tilt_change_at_handover_deg, 0.05);                                    // the fallback's tilt
+  // Held for the whole watch: within 1.5 deg of where the handover put it.
   EXPECT_LT(worst, std::abs(o.fallback_error_after_deg) + 1.5);
 }
 
@@ -248,7 +248,7 @@ TEST(UavHandover, APrimaryDriftingInsideTheWindowDoesNotHandOverItsDrift) {
   const Outcome steady = fly(0.0, 0.0);
   const Outcome drifting = fly(4.0, 1.8);
   std::printf("drifting primary: heading error %.2f deg at the failover (%.2f without the drift); the "
-              "fallback seeded %.2f deg (%.2f without)\n",
+              "fallback handed over %.2f deg (%.2f without)\n",
               drifting.primary_error_at_failover_deg, steady.primary_error_at_failover_deg,
               drifting.fallback_error_after_deg, steady.fallback_error_after_deg);
   ASSERT_NEAR(drifting.primary_error_at_failover_deg - steady.primary_error_at_failover_deg, 7.2, 0.1);

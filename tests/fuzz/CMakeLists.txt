@@ -3,14 +3,14 @@
 # One source per target, fuzz_<name>.cpp, defines LLVMFuzzerTestOneInput. It is built twice:
 #   - always, with the project's compiler (GCC in make test), linked to fuzz_driver.cpp: a plain
 #     main that runs every file of the corpora once. ctest runs it as fuzz_<name>_corpus, so the
-#     hand-written edge cases, the regression inputs of fixed bugs and the seeds from the real data
+#     hand-written edge cases, the regression inputs of fixed bugs and the heads of the real data
 #     replay under GCC's ASan+UBSan too;
 #   - when clang++ is there, in a nested clang build (build/.../fuzz-clang, only the libraries the
 #     targets need) with -fsanitize=fuzzer,address,undefined. ctest runs each for a bounded time
 #     as fuzz_<name>: a crash, a hang (-timeout), a sanitizer report or unbounded memory
 #     (-rss_limit_mb) fails it. README.md here says how to run them longer.
-# The corpora: corpus/<name>/ (committed, small) plus seeds/<name>/, cut at test time from the
-# real files in INSD_SHARED_DATA_DIR (seed_corpora.cmake) so no large data is committed.
+# The corpora: corpus/<name>/ (committed, small) plus data-corpus/<name>/, cut at test time from
+# the real files in INSD_SHARED_DATA_DIR (data_corpus.cmake) so no large data is committed.
 if(INSD_CONCURRENCY_ONLY)
   return()
 endif()
@@ -85,19 +85,19 @@ if(INSD_FUZZ_ENGINE STREQUAL "libfuzzer")
   return()
 endif()
 
-# ---- the outer build: drivers, seeds, ctest entries ----
+# ---- the outer build: drivers, the data corpus, ctest entries ----
 
-set(seed_dir ${CMAKE_CURRENT_BINARY_DIR}/seeds)
-add_test(NAME fuzz_seed_corpora COMMAND ${CMAKE_COMMAND} -DDATA_DIR=${INSD_SHARED_DATA_DIR}
-         -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT_DIR=${seed_dir}
-         -P ${CMAKE_CURRENT_SOURCE_DIR}/seed_corpora.cmake)
-set_tests_properties(fuzz_seed_corpora PROPERTIES FIXTURES_SETUP fuzz_seeds LABELS fuzz TIMEOUT 60)
+set(data_corpus_dir ${CMAKE_CURRENT_BINARY_DIR}/data-corpus)
+add_test(NAME fuzz_data_corpus COMMAND ${CMAKE_COMMAND} -DDATA_DIR=${INSD_SHARED_DATA_DIR}
+         -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -DOUT_DIR=${data_corpus_dir}
+         -P ${CMAKE_CURRENT_SOURCE_DIR}/data_corpus.cmake)
+set_tests_properties(fuzz_data_corpus PROPERTIES FIXTURES_SETUP fuzz_data_corpus LABELS fuzz TIMEOUT 60)
 
 foreach(name ${INSD_FUZZ_TARGETS})
   fuzz_target(fuzz_${name}_driver ${name} DRIVER)
   add_test(NAME fuzz_${name}_corpus COMMAND fuzz_${name}_driver
-           ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${seed_dir}/${name})
-  set_tests_properties(fuzz_${name}_corpus PROPERTIES FIXTURES_REQUIRED fuzz_seeds
+           ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${data_corpus_dir}/${name})
+  set_tests_properties(fuzz_${name}_corpus PROPERTIES FIXTURES_REQUIRED fuzz_data_corpus
                        LABELS fuzz TIMEOUT 120)
 endforeach()
 
@@ -170,8 +170,8 @@ foreach(name ${INSD_FUZZ_TARGETS})
   endif()
   # New inputs go to the first folder (work/, in the build tree); the others are only read.
   add_test(NAME fuzz_${name} COMMAND ${fuzz_build}/bin/fuzz_${name} ${args}
-           ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${seed_dir}/${name})
+           ${work} ${CMAKE_CURRENT_SOURCE_DIR}/corpus/${name} ${data_corpus_dir}/${name})
   math(EXPR timeout "${INSD_FUZZ_SECONDS} + 120")
-  set_tests_properties(fuzz_${name} PROPERTIES FIXTURES_REQUIRED fuzz_seeds
+  set_tests_properties(fuzz_${name} PROPERTIES FIXTURES_REQUIRED fuzz_data_corpus
                        LABELS fuzz TIMEOUT ${timeout})
 endforeach()

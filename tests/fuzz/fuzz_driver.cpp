@@ -1,7 +1,7 @@
 // The plain driver of a fuzz target, for compilers without libFuzzer (GCC): every file named on
 // the command line, or found under a folder named there, goes once through the same
 // LLVMFuzzerTestOneInput the fuzzer calls. Under the sanitizer build this replays the corpora
-// (hand-written edge cases, regression inputs of fixed bugs, seeds from the real data) as a
+// (hand-written edge cases, regression inputs of fixed bugs, the heads of the real data) as a
 // regression test; a crash or sanitizer report fails it like any test.
 #include <cstddef>
 #include <cstdint>

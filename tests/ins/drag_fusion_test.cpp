@@ -27,7 +27,7 @@ using testing::UavRun;
 // then a forward leg at 6 m/s with a 20 s outage inside it.
 constexpr const char* kOutageFlight = R"(
 duration_s = 150.0
-seed = 21
+random_seed = 21
 wind_ned_m_s = [2.1, 2.1, 0.0]
 flight = [
   { kind = "hover", duration_s = 5.0 },
@@ -48,7 +48,7 @@ gps_outages = [[96.0, 116.0]]
 // The same wind, an outage over a sideways and a backwards leg (the nose points elsewhere).
 constexpr const char* kSidewaysFlight = R"(
 duration_s = 140.0
-seed = 22
+random_seed = 22
 wind_ned_m_s = [-2.1, 2.1, 0.0]
 flight = [
   { kind = "hover", duration_s = 5.0 },

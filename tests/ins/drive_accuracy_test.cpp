@@ -33,7 +33,7 @@ constexpr double kYawDeg = 0.068;         // 0.062
 constexpr double kOutageMeanM = 1.96;     // 1.78
 constexpr double kOutageMaxM = 3.03;      // 2.74
 constexpr double kOutageRunHorizontalM = 0.76;  // 0.694
-// Warm start: the same drive again, seeded with the biases the cold run ended with (what the
+// Warm start: the same drive again, warm-started with the biases the cold run ended with (what the
 // state file carries into a restart). Like NaveGo's run it then starts from known biases, and its
 // attitude beats NaveGo's 1.01 / 0.28 deg; the vertical stays pitch-limited (no GNSS vertical
 // velocity in NMEA): 0.704 m.
@@ -55,14 +55,14 @@ struct Result {
 
 template <typename Est>
 Result run_one(const DriveData& data, const std::vector<Outage>& outages,
-               const LearntBiases* seed = nullptr, LearntBiases* learnt = nullptr,
+               const LearntBiases* warm = nullptr, LearntBiases* learnt = nullptr,
                double vel_down_sigma_m_s = 0.0) {
   Est est;
   const toml::table none;
   const PluginConfig cfg{none, "test", "", asl::site_info_of(data.info)};
   EXPECT_TRUE(est.configure(cfg).is_ok());
   if constexpr (std::is_same_v<Est, InsEstimator>) {
-    if (seed != nullptr) est.seed_biases(seed->gyro_rad_s, seed->accel_m_s2);
+    if (warm != nullptr) est.warm_start_biases(warm->gyro_rad_s, warm->accel_m_s2);
   }
   const DriveRun run = run_drive_with_vertical_velocity(est, data, outages, vel_down_sigma_m_s);
   if (learnt != nullptr) *learnt = final_biases(run);

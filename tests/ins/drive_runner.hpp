@@ -43,7 +43,7 @@ DriveRun run_drive(Estimator& estimator, const DriveData& data, const std::vecto
 
 // A what-if, for comparing with filters that were given more than the drive's NMEA carries: every
 // fix also gets a vertical velocity, the truth's at the fix's epoch plus white noise of
-// `sigma_m_s` (fixed seed), as a receiver sending PUBX,00 would give it.
+// `sigma_m_s` (fixed random seed), as a receiver sending PUBX,00 would give it.
 DriveRun run_drive_with_vertical_velocity(Estimator& estimator, const DriveData& data,
                                           const std::vector<Outage>& outages, double sigma_m_s);
 

@@ -541,7 +541,7 @@ TEST(InsOptions, DefaultsMatchParams) {
   INSD_EXPECT_SAME(gyro_noise_rad_s_sqrt_hz); INSD_EXPECT_SAME(accel_noise_m_s2_sqrt_hz);
   INSD_EXPECT_SAME(gyro_bias_walk_rad_s2_sqrt_hz); INSD_EXPECT_SAME(accel_bias_walk_m_s3_sqrt_hz);
   INSD_EXPECT_SAME(gyro_bias_init_rad_s); INSD_EXPECT_SAME(accel_bias_init_m_s2);
-  INSD_EXPECT_SAME(gyro_bias_seeded_rad_s); INSD_EXPECT_SAME(accel_bias_seeded_m_s2);
+  INSD_EXPECT_SAME(gyro_bias_warm_rad_s); INSD_EXPECT_SAME(accel_bias_warm_m_s2);
   INSD_EXPECT_SAME(align_static_s); INSD_EXPECT_SAME(align_speed_m_s);
   INSD_EXPECT_SAME(align_tilt_sigma_deg); INSD_EXPECT_SAME(align_heading_sigma_deg);
   INSD_EXPECT_SAME(gnss_uere_m); INSD_EXPECT_SAME(gnss_vdop_per_hdop);

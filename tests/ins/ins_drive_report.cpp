@@ -42,7 +42,7 @@ DriveRun report(const char* model, const DriveData& data, const std::vector<Outa
     return {};
   }
   if constexpr (std::is_same_v<Est, InsEstimator>) {
-    if (warm != nullptr) est.seed_biases(warm->gyro_rad_s, warm->accel_m_s2);
+    if (warm != nullptr) est.warm_start_biases(warm->gyro_rad_s, warm->accel_m_s2);
   }
   const DriveRun run = run_drive_with_vertical_velocity(est, data, outages, what_if_vel_down_sigma_m_s);
   if (const char* dump = std::getenv("INS_DUMP"); dump != nullptr && outages.empty()) {

@@ -63,7 +63,7 @@ struct Fig12 {
 
 // Runs both position models on the Fig. 12 motion, with white sensor noise of the ADIS16405
 // class, the vibration of the robot's six motors while it moves (0.3 m/s^2, 0.02 rad/s: without
-// it a simulated smooth motion is as quiet as rest), fixed seeds (deterministic), and one GNSS
+// it a simulated smooth motion is as quiet as rest), fixed random seeds (deterministic), and one GNSS
 // fix at the start as in the paper.
 Fig12 run_fig12() {
   std::mt19937 rng(12);

@@ -32,7 +32,7 @@ TEST(Px4Service, GnssOutageSeenThroughFastDds) {
   {
     std::ofstream cfg(cfg_path);
     cfg << "[runtime]\nrate_hz = 100\npriority = 1\nlock_memory = false\n\n"
-        << "[[source]]\nplugin = \"sim\"\nvehicle = \"multirotor\"\nspeed = 10.0\nduration_s = 80.0\nseed = 3\n"
+        << "[[source]]\nplugin = \"sim\"\nvehicle = \"multirotor\"\nspeed = 10.0\nduration_s = 80.0\nrandom_seed = 3\n"
         << "origin_alt_m = 548.0\ngeoid_separation_m = 48.0\ngps_outages = [[50.0, 65.0]]\n\n"
         << "[estimator]\nprimary = \"ekf\"\nfallback = \"complementary\"\nvehicle = \"multirotor\"\n\n"
         << "[[sink]]\nplugin = \"px4_dds\"\ndomain = " << dds::test::test_domain() << "\nnamespace = \"" << ns

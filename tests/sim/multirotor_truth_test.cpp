@@ -248,10 +248,10 @@ TEST(MultirotorTruth, MotionIsSmoothWithoutJumps) {
   EXPECT_LT(worst_daccel, 0.05);
 }
 
-TEST(MultirotorSource, SameSeedGivesBitIdenticalRecordsAndAnotherSeedDoesNot) {
-  const std::vector<SensorRecord> a = testing::run_uav("duration_s = 30.0\nseed = 5\n");
-  const std::vector<SensorRecord> b = testing::run_uav("duration_s = 30.0\nseed = 5\n");
-  const std::vector<SensorRecord> c = testing::run_uav("duration_s = 30.0\nseed = 6\n");
+TEST(MultirotorSource, SameRandomSeedGivesBitIdenticalRecordsAndAnotherDoesNot) {
+  const std::vector<SensorRecord> a = testing::run_uav("duration_s = 30.0\nrandom_seed = 5\n");
+  const std::vector<SensorRecord> b = testing::run_uav("duration_s = 30.0\nrandom_seed = 5\n");
+  const std::vector<SensorRecord> c = testing::run_uav("duration_s = 30.0\nrandom_seed = 6\n");
   ASSERT_EQ(a.size(), b.size());
   ASSERT_GT(a.size(), 15000u);
   std::size_t imu_differs_c = 0;

@@ -32,9 +32,9 @@ bool same_bytes(const SensorRecord& a, const SensorRecord& b) {
   }
 }
 
-TEST(SimSource, SameSeedGivesBitIdenticalRecords) {
-  const std::vector<SensorRecord> a = run_max("duration_s = 20.0\nseed = 42\n");
-  const std::vector<SensorRecord> b = run_max("duration_s = 20.0\nseed = 42\n");
+TEST(SimSource, SameRandomSeedGivesBitIdenticalRecords) {
+  const std::vector<SensorRecord> a = run_max("duration_s = 20.0\nrandom_seed = 42\n");
+  const std::vector<SensorRecord> b = run_max("duration_s = 20.0\nrandom_seed = 42\n");
   ASSERT_EQ(a.size(), b.size());
   ASSERT_GT(a.size(), 4000u);
   for (std::size_t i = 0; i < a.size(); ++i) {
@@ -42,9 +42,9 @@ TEST(SimSource, SameSeedGivesBitIdenticalRecords) {
   }
 }
 
-TEST(SimSource, DifferentSeedsGiveDifferentNoise) {
-  const std::vector<SensorRecord> a = run_max("duration_s = 1.0\nseed = 1\n");
-  const std::vector<SensorRecord> b = run_max("duration_s = 1.0\nseed = 2\n");
+TEST(SimSource, DifferentRandomSeedsGiveDifferentNoise) {
+  const std::vector<SensorRecord> a = run_max("duration_s = 1.0\nrandom_seed = 1\n");
+  const std::vector<SensorRecord> b = run_max("duration_s = 1.0\nrandom_seed = 2\n");
   ASSERT_EQ(a.size(), b.size());
   std::size_t differing_imu = 0;
   for (std::size_t i = 0; i < a.size(); ++i) {

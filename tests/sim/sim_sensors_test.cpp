@@ -64,12 +64,12 @@ TEST(SimSensors, ImuWhiteNoiseMatchesTheConfiguredDensities) {
   }
 }
 
-TEST(SimSensors, TurnOnBiasSpreadMatchesItsSigmaAcrossSeeds) {
+TEST(SimSensors, TurnOnBiasSpreadMatchesItsSigmaAcrossRandomSeeds) {
   std::vector<double> bias;
-  for (int seed = 1; seed <= 300; ++seed) {
+  for (int random_seed = 1; random_seed <= 300; ++random_seed) {
     const std::vector<SensorRecord> recs = testing::run_max(
         std::string(testing::kNoErrors) + testing::kRestCourse + "duration_s = 0.01\nmag_enabled = false\n"
-        "gps_enabled = false\ngyro_bias_sigma_deg_s = 0.5\nseed = " + std::to_string(seed) + "\n");
+        "gps_enabled = false\ngyro_bias_sigma_deg_s = 0.5\nrandom_seed = " + std::to_string(random_seed) + "\n");
     for (const SensorRecord& r : recs) {
       if (r.kind != RecordKind::kImu) continue;
       const Eigen::Vector3d earth = navmath::wgs84::earth_rate_ned(kLat);

@@ -3,7 +3,7 @@
 // and the service runs cold, as without one.
 //
 // In-process, real plugins (sim, ekf, complementary) in lockstep, so every run is deterministic:
-// the same seed gives the same gyro bias in every run, as the same IMU would.
+// the same random_seed gives the same gyro bias in every run, as the same IMU would.
 #include <gtest/gtest.h>
 
 #include <sys/stat.h>
@@ -88,7 +88,7 @@ std::string config_text(const RunSetup& s) {
   std::ostringstream t;
   t << "[runtime]\nlock_memory = false\nstate_file = \"" << s.state_file << "\"\n"
     << "[[source]]\nplugin = \"sim\"\nname = \"" << s.source_name << "\"\nspeed = \"max\"\n"
-    << "duration_s = " << s.duration_s << "\nseed = 7\ngps_enabled = false\n"
+    << "duration_s = " << s.duration_s << "\nrandom_seed = 7\ngps_enabled = false\n"
     << "gyro_bias_sigma_deg_s = 1.0\n"
     << "[estimator]\nprimary = \"" << s.primary << "\"\nfallback = \"" << s.fallback << "\"\n";
   if (s.primary == "ekf") t << "[estimator.ekf]\nposition_model = \"none\"\n";

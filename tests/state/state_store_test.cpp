@@ -35,7 +35,7 @@ EstimatorState learnt(double bx) {
 
 StateFile sample_file() {
   StateFile f;
-  f.source = "sim/imu seed=1";
+  f.source = "sim/imu random_seed=1";
   f.saved_utc_ns = 1'700'000'000'000'000'000;
   f.estimators.push_back({"ekf", "1.0", learnt(0.01)});
   f.estimators.push_back({"complementary", "1.0", learnt(0.02)});

@@ -42,7 +42,7 @@ class LiveInsd {
     recording_ = (dir_ / "rec").string();
     const std::string config = (dir_ / "sim-web.toml").string();
     std::ofstream(config) << "[runtime]\nrate_hz = 100\ndiagnostics_period_s = 1.0\n"
-                             "[[source]]\nplugin = \"sim\"\nname = \"sim\"\nspeed = 1.0\nseed = 1\n"
+                             "[[source]]\nplugin = \"sim\"\nname = \"sim\"\nspeed = 1.0\nrandom_seed = 1\n"
                              "course = [\n  { kind = \"stop\", duration_s = 1.5 },\n"
                              "  { kind = \"straight\", duration_s = 6.0, speed_m_s = 2.0 },\n"
                              "  { kind = \"turn\", duration_s = 8.0, yaw_rate_deg_s = 20.0 },\n]\n"

@@ -14,7 +14,7 @@ a restart of the same IMU would load it. The second run is another power-up, not
 drives' simulated biases are constant, so replaying the same file would hand the filter the very
 biases it saved (nearly its truth). The warm run replays a copy of the drive whose IMU biases are
 redrawn within the turn-on repeatability the ekf assumes for a saved bias (the
-`gyro_bias_seeded_rad_s` and `accel_bias_seeded_m_s2` defaults of `insd --describe ekf`, 1 sigma per
+`gyro_bias_warm_rad_s` and `accel_bias_warm_m_s2` defaults of `insd --describe ekf`, 1 sigma per
 axis, a fixed pseudo-random draw per data set), as a second power-up of the same IMU would have them.
 
     insd-accuracy --build build/release [--data DIR] [--estimators ekf,complementary]
@@ -106,7 +106,7 @@ def describe_default(insd, plugin, key):
 
 def second_power_up(folder, out_dir, gyro_sigma_rad_s, accel_sigma_m_s2):
     """A copy of a drive as a second power-up of the same IMU: every IMU sample gets one constant
-    bias change per axis, drawn within the turn-on repeatability (seeded by the data set's name, so
+    bias change per axis, drawn within the turn-on repeatability (its random seed is the data set's name, so
     the table is reproducible). The other streams and the truth are the same files (links)."""
     rng = random.Random(os.path.basename(folder))
     d_gyro = [rng.gauss(0.0, gyro_sigma_rad_s) for _ in range(3)]
@@ -268,8 +268,8 @@ def main():
             power_up = None
             if variant == "warm":
                 if repeatability is None:
-                    repeatability = (describe_default(insd, "ekf", "gyro_bias_seeded_rad_s"),
-                                     describe_default(insd, "ekf", "accel_bias_seeded_m_s2"))
+                    repeatability = (describe_default(insd, "ekf", "gyro_bias_warm_rad_s"),
+                                     describe_default(insd, "ekf", "accel_bias_warm_m_s2"))
                 os.remove(replayed)  # the link to the drive: the same IMU, powered up again
                 d_gyro, d_accel = second_power_up(folder, replayed, *repeatability)
                 power_up = {"gyro_bias_change_rad_s": d_gyro, "accel_bias_change_m_s2": d_accel}

@@ -123,9 +123,9 @@ void InsFilter::initialise_covariance() {
   // by the horizontal bias over g: dtheta_N = b_E / g, dtheta_E = -b_N / g (b in NED). Tilt and
   // accelerometer bias therefore start correlated, and whatever is learnt of one corrects the other;
   // align_tilt_sigma_deg is the leveling's error beyond that (noise, GNSS-derived acceleration).
-  const bool seeded = state_.biases_seeded;
-  const double ba0 = seeded ? params_.accel_bias_seeded_m_s2 : params_.accel_bias_init_m_s2;
-  const double bg0 = seeded ? params_.gyro_bias_seeded_rad_s : params_.gyro_bias_init_rad_s;
+  const bool warm = state_.biases_warm;
+  const double ba0 = warm ? params_.accel_bias_warm_m_s2 : params_.accel_bias_init_m_s2;
+  const double bg0 = warm ? params_.gyro_bias_warm_rad_s : params_.gyro_bias_init_rad_s;
   const double g = earth_terms(state_.kf.x.nav).g_n.z();
   const Matrix3d r_nb = state_.kf.x.nav.q_nb.toRotationMatrix();
   Matrix3d tilt_per_bias = Matrix3d::Zero();

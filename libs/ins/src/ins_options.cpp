@@ -45,9 +45,14 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "1-sigma of the gyro bias before any estimate (uncalibrated MEMS)", .min = 1e-6, .max = 1.0},
     {.key = "accel_bias_init_m_s2", .type = OptionType::kFloat, .default_toml = "0.5",
      .meaning = "1-sigma of the accelerometer bias before any estimate", .min = 1e-5, .max = 5.0},
-    {.key = "gyro_bias_seeded_rad_s", .type = OptionType::kFloat, .default_toml = "0.0035",
+    {.key = "gyro_bias_warm_rad_s", .type = OptionType::kFloat, .default_toml = "0.0035",
      .meaning = "1-sigma of the gyro bias when it starts from a saved state (turn-on repeatability)", .min = 1e-6, .max = 1.0},
-    {.key = "accel_bias_seeded_m_s2", .type = OptionType::kFloat, .default_toml = "0.05",
+    // Renamed from *_seeded_* ("seed" names the paper): refused naming the new key.
+    {.key = "gyro_bias_seeded_rad_s", .type = OptionType::kEnum, .default_toml = "",
+     .meaning = "renamed gyro_bias_warm_rad_s (refused)", .choices = "renamed gyro_bias_warm_rad_s"},
+    {.key = "accel_bias_seeded_m_s2", .type = OptionType::kEnum, .default_toml = "",
+     .meaning = "renamed accel_bias_warm_m_s2 (refused)", .choices = "renamed accel_bias_warm_m_s2"},
+    {.key = "accel_bias_warm_m_s2", .type = OptionType::kFloat, .default_toml = "0.05",
      .meaning = "1-sigma of the accelerometer bias when it starts from a saved state", .min = 1e-5, .max = 5.0},
     {.key = "align_static_s", .type = OptionType::kFloat, .default_toml = "1.0",
      .meaning = "rest needed for a static alignment (s)", .min = 0.05, .max = 600.0},
@@ -220,8 +225,8 @@ insd::Status load_ins_params(const toml::table& t, const insd::SiteInfo& site, I
   p.accel_vibration_m_s2_sqrt_hz = o.maybe_number("vibration_accel_m_s2_sqrt_hz").value_or(rotors ? 0.035 : 0.0);
   p.gyro_bias_init_rad_s = o.number("gyro_bias_init_rad_s");
   p.accel_bias_init_m_s2 = o.number("accel_bias_init_m_s2");
-  p.gyro_bias_seeded_rad_s = o.number("gyro_bias_seeded_rad_s");
-  p.accel_bias_seeded_m_s2 = o.number("accel_bias_seeded_m_s2");
+  p.gyro_bias_warm_rad_s = o.number("gyro_bias_warm_rad_s");
+  p.accel_bias_warm_m_s2 = o.number("accel_bias_warm_m_s2");
   p.align_static_s = o.number("align_static_s");
   p.align_speed_m_s = o.number("align_speed_m_s");
   p.align_tilt_sigma_deg = o.number("align_tilt_sigma_deg");

@@ -101,7 +101,7 @@ bool AttitudeWithPosition::import_state(const EstimatorState& saved) {
   if (position_ == PositionModel::kIns) {
     const Eigen::Vector3d accel_bias = (saved.valid & kStateAccelBias) ? navmath::to_eigen(saved.accel_bias_m_s2)
                                                                        : Eigen::Vector3d::Zero();
-    ins_.seed_biases(navmath::to_eigen(saved.gyro_bias_rad_s), accel_bias);
+    ins_.warm_start_biases(navmath::to_eigen(saved.gyro_bias_rad_s), accel_bias);
   }
   saved_ = saved;
   imported_ = true;

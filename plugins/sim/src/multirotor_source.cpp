@@ -96,10 +96,10 @@ Status SimSource::run_multirotor(SourceContext& ctx) {
   MultirotorTruth truth(&flight_, origin, s.initial_heading_rad, u.drag_1_s, s.field_ned_uT);
 
   // Streams 1-4 as the robot's; the multirotor's own effects have their own.
-  std::mt19937_64 gyro_rng = stream(s.seed, 1), accel_rng = stream(s.seed, 2),
-                  mag_rng = stream(s.seed, 3), gps_rng = stream(s.seed, 4),
-                  vibration_rng = stream(s.seed, 5), wind_rng = stream(s.seed, 6),
-                  gps_white_rng = stream(s.seed, 7), baro_rng = stream(s.seed, 8);
+  std::mt19937_64 gyro_rng = stream(s.random_seed, 1), accel_rng = stream(s.random_seed, 2),
+                  mag_rng = stream(s.random_seed, 3), gps_rng = stream(s.random_seed, 4),
+                  vibration_rng = stream(s.random_seed, 5), wind_rng = stream(s.random_seed, 6),
+                  gps_white_rng = stream(s.random_seed, 7), baro_rng = stream(s.random_seed, 8);
   TriadErrorModel gyro(s.gyro, gyro_rng), accel(s.accel, accel_rng), mag(s.mag, mag_rng);
   GpsModel gps(s.gps, origin, gps_rng);
   RotorEffects rotors(u.rotor, vibration_rng);

@@ -13,8 +13,8 @@ namespace insd::sim {
 
 // An independent, reproducible random stream per sensor, so changing one sensor's rate or
 // options leaves the others' noise unchanged.
-inline std::mt19937_64 stream(std::uint64_t seed, std::uint64_t which) {
-  std::seed_seq seq{static_cast<std::uint32_t>(seed), static_cast<std::uint32_t>(seed >> 32),
+inline std::mt19937_64 stream(std::uint64_t random_seed, std::uint64_t which) {
+  std::seed_seq seq{static_cast<std::uint32_t>(random_seed), static_cast<std::uint32_t>(random_seed >> 32),
                     static_cast<std::uint32_t>(which)};
   return std::mt19937_64(seq);
 }

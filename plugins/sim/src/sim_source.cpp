@@ -76,7 +76,8 @@ Status SimSource::configure(const PluginConfig& config) {
   }
   s.duration_s = o.number("duration_s");
   if (!(s.duration_s >= 0.0)) return Status::error("duration_s: expected a number >= 0");
-  s.seed = static_cast<std::uint64_t>(o.integer("seed"));
+  if (o.node("seed") != nullptr) return Status::error("option 'seed' is now 'random_seed'");
+  s.random_seed = static_cast<std::uint64_t>(o.integer("random_seed"));
 
   if (Status st = parse_course(o.node("course"), s.segments); !st) return st;
   s.max_accel_m_s2 = o.number("max_accel_m_s2");
@@ -223,8 +224,8 @@ Status SimSource::run(SourceContext& ctx) {
                                         navmath::deg_to_rad(s.origin_lon_deg), s.origin_alt_m};
   TruthModel truth(&course_, origin, s.initial_heading_rad, s.field_ned_uT);
 
-  std::mt19937_64 gyro_rng = stream(s.seed, 1), accel_rng = stream(s.seed, 2),
-                  mag_rng = stream(s.seed, 3), gps_rng = stream(s.seed, 4);
+  std::mt19937_64 gyro_rng = stream(s.random_seed, 1), accel_rng = stream(s.random_seed, 2),
+                  mag_rng = stream(s.random_seed, 3), gps_rng = stream(s.random_seed, 4);
   TriadErrorModel gyro(s.gyro, gyro_rng), accel(s.accel, accel_rng), mag(s.mag, mag_rng);
   GpsModel gps(s.gps, origin, gps_rng);
   const Eigen::Matrix3d soft_iron_distortion = s.mag_soft_iron.inverse();

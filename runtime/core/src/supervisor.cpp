@@ -138,21 +138,21 @@ void Supervisor::keep_handover(const NavState& p, const NavState& f) {
 
 // At a failover: the fallback's own estimate, turned to the primary's heading of before the
 // window and given its gyro biases. Without such a slot (a failover in the first seconds) the
-// fallback goes on unseeded. The slots are spent: the next failover needs a healthy primary again.
-void Supervisor::seed_fallback() {
+// fallback goes on from its own state. The slots are spent: the next failover needs a healthy primary again.
+void Supervisor::hand_over_to_fallback() {
   const std::int64_t now_ns = fallback_state_.t_ns;
   const auto window_ns = static_cast<std::int64_t>(params_.disagreement_s * 1e9);
   const Handover* best = nullptr;
   for (const Handover& h : handover_)
     if (h.valid && now_ns - h.t_ns >= window_ns && (best == nullptr || h.t_ns > best->t_ns)) best = &h;
   if (best != nullptr) {
-    NavState seed = fallback_state_;
+    NavState handover = fallback_state_;
     const Eigen::Quaterniond turn(Eigen::AngleAxisd(best->heading_offset_rad, Eigen::Vector3d::UnitZ()));
     const Eigen::Quaterniond q = (turn * navmath::to_eigen(fallback_state_.q_nb)).normalized();
-    seed.q_nb = navmath::to_array(q);
-    seed.euler_rad = navmath::to_array(navmath::euler_from_quat(q));
-    seed.gyro_bias_rad_s = best->gyro_bias_rad_s;
-    fallback_->reinitialise(seed);
+    handover.q_nb = navmath::to_array(q);
+    handover.euler_rad = navmath::to_array(navmath::euler_from_quat(q));
+    handover.gyro_bias_rad_s = best->gyro_bias_rad_s;
+    fallback_->reinitialise(handover);
     fallback_->output(fallback_state_);
   }
   for (Handover& h : handover_) h.valid = false;
@@ -174,7 +174,7 @@ void Supervisor::output(NavState& out) {
   if (fallback_) {
     if (active_ == 0 && verdict == FailoverReason::kNone) keep_handover(primary_state_, fallback_state_);
     if (active_ == 0 && verdict != FailoverReason::kNone) {
-      seed_fallback();
+      hand_over_to_fallback();
       switch_to(1, verdict, fallback_state_);
       primary_->reinitialise(fallback_state_);
       primary_->output(primary_state_);

@@ -31,8 +31,8 @@ class InsEstimator final : public insd::Estimator {
   void reinitialise(const insd::NavState& from) override;
 
   // Start from biases learnt in an earlier run (state persistence), before the first sample.
-  void seed_biases(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& accel_m_s2) {
-    filter_.seed_biases(gyro_rad_s, accel_m_s2);
+  void warm_start_biases(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& accel_m_s2) {
+    filter_.warm_start_biases(gyro_rad_s, accel_m_s2);
   }
 
   // Introspection for tests and tools.

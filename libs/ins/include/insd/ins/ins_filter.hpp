@@ -57,11 +57,11 @@ class InsFilter {
   void reinitialise(const InsHandover& from);
 
   // Start from biases learnt in an earlier run (state persistence), before the first sample; the
-  // alignment then gives them the seeded (repeatability) sigmas instead of the cold ones.
-  void seed_biases(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& accel_m_s2) {
+  // alignment then gives them the warm (repeatability) sigmas instead of the cold ones.
+  void warm_start_biases(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& accel_m_s2) {
     state_.kf.x.gyro_bias_rad_s = gyro_rad_s;
     state_.kf.x.accel_bias_m_s2 = accel_m_s2;
-    state_.biases_seeded = true;
+    state_.biases_warm = true;
   }
 
   // The attitude to publish: the filter's once aligned, before that the accelerometer's current

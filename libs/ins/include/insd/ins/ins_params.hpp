@@ -32,8 +32,8 @@ struct InsParams {
   double accel_bias_init_m_s2;
   // The same when the biases come from a state file an earlier run saved: what is left is the
   // sensor's turn-on to turn-on repeatability (a few tenths of a deg/s, a few mg for MEMS).
-  double gyro_bias_seeded_rad_s;
-  double accel_bias_seeded_m_s2;
+  double gyro_bias_warm_rad_s;
+  double accel_bias_warm_m_s2;
   // The chip the four noise values above are the datasheet's of (a preset's name,
   // interfaces/insd/imu_noise_presets.hpp; static storage).
   std::string_view imu_model;

@@ -26,7 +26,7 @@ struct InsState {
   ErrorStateFilter kf{};
   RestDetector rest{};
 
-  bool biases_seeded = false;  // the biases came from an earlier run (seeded sigmas)
+  bool biases_warm = false;  // the biases came from an earlier run (warm start: the warm sigmas)
   bool aligned = false;
   bool heading_known = false;
   bool position_known = false;

@@ -7,7 +7,7 @@
 // sample. For a noise density d (unit/sqrt(Hz)) sampled at f Hz the per-sample std is
 // d * sqrt(f) (the usual discrete equivalent, as in Kalibr and gnss-ins-sim).
 //
-// Everything is drawn from the caller's generator in a fixed order, so a seed reproduces a run
+// Everything is drawn from the caller's generator in a fixed order, so a random_seed reproduces a run
 // bit for bit. No allocation after construction.
 #pragma once
 

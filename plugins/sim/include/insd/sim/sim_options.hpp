@@ -56,8 +56,14 @@ inline constexpr OptionSpec kSimOptions[] = {
      .meaning = "simulated time after which the source finishes; 0 = forever in real time, 300 s "
                 "at speed \"max\" (a lockstep run must end)",
      .min = 0.0, .max = 1e7},
-    {.key = "seed", .type = OptionType::kInteger, .default_toml = "1",
-     .meaning = "random seed: the same seed gives bit-identical records", .min = 0.0},
+    {.key = "random_seed", .type = OptionType::kInteger, .default_toml = "1",
+     .meaning = "random seed of every sensor's noise: the same random_seed gives bit-identical records",
+     .min = 0.0},
+    // Renamed random_seed ("seed" names the paper): declared, with the new name as its only
+    // "choice", so that validation refuses a config that still says seed = N naming random_seed
+    // (as an unknown key it would be offered "speed").
+    {.key = "seed", .type = OptionType::kEnum, .default_toml = "",
+     .meaning = "renamed random_seed (refused)", .choices = "renamed random_seed"},
     {.key = "ideal_sensors", .type = OptionType::kBool, .default_toml = "false",
      .meaning = "no noise, bias, scale-factor or quantisation error on any sensor (the "
                 "magnetometer's hard/soft-iron distortion stays: it belongs to the vehicle)"},

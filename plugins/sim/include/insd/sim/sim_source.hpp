@@ -10,7 +10,7 @@
 // CLOCK_MONOTONIC and stamped start + simulated time (= release time at speed 1); at "max" they
 // are pushed as fast as the runtime takes them, stamped 1 s + simulated time, and the source says
 // as_fast_as_possible() so the runtime runs in lockstep.
-// All models are rebuilt at the start of run() from `seed`, so every run of the same config
+// All models are rebuilt at the start of run() from `random_seed`, so every run of the same config
 // produces the same records; nothing allocates per sample.
 #pragma once
 
@@ -34,7 +34,7 @@ struct SimSettings {
   bool max_speed = false;
   double speed = 1.0;
   double duration_s = 0.0;          // as configured (0 = see end_time_ns())
-  std::uint64_t seed = 1;
+  std::uint64_t random_seed = 1;
   std::vector<Segment> segments;
   double max_accel_m_s2 = 0.5, ramp_s = 1.0;
   double origin_lat_deg = 0.0, origin_lon_deg = 0.0, origin_alt_m = 0.0;

@@ -16,7 +16,7 @@
 // estimate and lets it decay to zero over `blend_s`), so the attitude an autopilot sees is
 // continuous. Times are the estimates' own validity times, so lockstep runs are deterministic.
 //
-// Seeding the fallback at a failover: the fallback takes over with the primary's heading and gyro
+// Handing over to the fallback at a failover: the fallback takes over with the primary's heading and gyro
 // biases as they were before the disagreement window (a few fixed slots of the two estimates,
 // kept every cycle the primary is healthy and published; the newest one older than
 // `disagreement_s` is used), so a primary that was failing slowly inside the window hands over
@@ -90,7 +90,7 @@ class Supervisor {
  private:
   void switch_to(std::uint8_t which, FailoverReason why, const NavState& from_state);
   void keep_handover(const NavState& primary, const NavState& fallback);
-  void seed_fallback();
+  void hand_over_to_fallback();
 
   // The primary's heading (as an offset from the fallback's) and gyro biases, as they were.
   struct Handover {

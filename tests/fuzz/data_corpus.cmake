@@ -1,17 +1,17 @@
-# Seeds every fuzz target's corpus from the real files, at test time (cmake -P):
-#   cmake -DDATA_DIR=<shared data> -DSOURCE_DIR=<repo> -DOUT_DIR=<build>/tests/fuzz/seeds -P seed_corpora.cmake
+# Adds to every fuzz target's corpus the heads of the real files, at test time (cmake -P):
+#   cmake -DDATA_DIR=<shared data> -DSOURCE_DIR=<repo> -DOUT_DIR=<build>/tests/fuzz/data-corpus -P data_corpus.cmake
 # Large files are cut to their first kHeadBytes at a line end: a fuzzer learns the format from a
 # few dozen lines, and its mutations are cheaper on short inputs. The data stay read-only.
 cmake_minimum_required(VERSION 3.25)
 foreach(v DATA_DIR SOURCE_DIR OUT_DIR)
   if(NOT DEFINED ${v})
-    message(FATAL_ERROR "seed_corpora.cmake: -D${v}=... is required")
+    message(FATAL_ERROR "data_corpus.cmake: -D${v}=... is required")
   endif()
 endforeach()
 set(kHeadBytes 6000)
 
-# seed(<target> <file> <name>): copies the head of <file> to OUT_DIR/<target>/<name>.
-function(seed target file name)
+# add_head(<target> <file> <name>): copies the head of <file> to OUT_DIR/<target>/<name>.
+function(add_head target file name)
   file(MAKE_DIRECTORY ${OUT_DIR}/${target})
   file(SIZE ${file} size)
   if(size LESS_EQUAL kHeadBytes)
@@ -36,37 +36,37 @@ endfunction()
 
 file(MAKE_DIRECTORY ${OUT_DIR})
 if(NOT IS_DIRECTORY ${DATA_DIR})
-  message(WARNING "seed_corpora: no data folder ${DATA_DIR}; only the committed corpora run")
+  message(WARNING "data_corpus: no data folder ${DATA_DIR}; only the committed corpora run")
 else()
   file(GLOB_RECURSE csvs ${DATA_DIR}/data.csv)
   foreach(f ${csvs})
     flat_name(${f} n)
-    seed(asl_csv ${f} ${n})
+    add_head(asl_csv ${f} ${n})
   endforeach()
   file(GLOB_RECURSE logs ${DATA_DIR}/nmea.log)
   foreach(f ${logs})
     flat_name(${f} n)
-    seed(nmea_log ${f} ${n})
-    seed(nmea ${f} ${n})
+    add_head(nmea_log ${f} ${n})
+    add_head(nmea ${f} ${n})
   endforeach()
   file(GLOB_RECURSE datasets ${DATA_DIR}/dataset.toml)
   foreach(f ${datasets})
     flat_name(${f} n)
-    seed(dataset ${f} ${n})
-    seed(config ${f} ${n})  # TOML all the same
+    add_head(dataset ${f} ${n})
+    add_head(config ${f} ${n})  # TOML all the same
   endforeach()
   file(GLOB_RECURSE nmea_files ${DATA_DIR}/nmea/*.txt ${DATA_DIR}/nmea/*.log)
   foreach(f ${nmea_files})
     flat_name(${f} n)
-    seed(nmea ${f} ${n})
+    add_head(nmea ${f} ${n})
   endforeach()
 endif()
 
-# The shipped configurations are the config target's best seeds.
+# The shipped configurations are the config target's best inputs.
 file(GLOB configs ${SOURCE_DIR}/config/*.toml)
 foreach(f ${configs})
   get_filename_component(n ${f} NAME)
-  seed(config ${f} shipped_${n})
+  add_head(config ${f} shipped_${n})
 endforeach()
 
 # Every target gets a folder, even with no data, so the drivers always have something to read.
