@@ -47,3 +47,7 @@ insd_add_test(test_utc_service SOURCES utc_mapping_test.cpp utc_service_test.cpp
 # The in-process harness of tests/reliability (its plugin folder is not used here).
 target_compile_definitions(test_utc_service PRIVATE RELIABILITY_PLUGIN_DIR="${CMAKE_BINARY_DIR}/tests/reliability/plugins")
 add_dependencies(test_utc_service insd_plugin_sim insd_plugin_replay insd_plugin_ekf insd_plugin_complementary)
+
+# Renamed keys ("seed" names the paper) are refused naming their new names (real sim and ekf).
+insd_add_test(test_renamed_keys SOURCES renamed_keys_test.cpp LIBS insd_runtime TIMEOUT 60)
+add_dependencies(test_renamed_keys insd_plugin_sim insd_plugin_ekf)
