@@ -43,7 +43,7 @@ struct SimRun {
 
 // The seed robot's receiver; its magnetometer calibrated (the heading is not what is tested here).
 constexpr const char* kGps =
-    "gps_pos_noise_m = 1.5\ngps_pos_corr_time_s = 60.0\nseed = 7\n"
+    "gps_pos_noise_m = 1.5\ngps_pos_corr_time_s = 60.0\nrandom_seed = 7\n"
     "mag_hard_iron_uT = [0.0, 0.0, 0.0]\nmag_soft_iron = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]\n";
 
 std::vector<SensorRecord> simulate(const std::string& course, double duration_s) {

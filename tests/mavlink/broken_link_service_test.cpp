@@ -71,7 +71,7 @@ TEST(MavlinkService, DeadlinesKeptWhileTheLinksAreBrokenAndTheOutageReportedOnce
   {
     std::ofstream cfg(config);
     cfg << "[runtime]\nrate_hz = 100\npriority = 1\nlock_memory = false\n\n"
-        << "[[source]]\nplugin = \"sim\"\nspeed = 1.0\nseed = 1\n\n"
+        << "[[source]]\nplugin = \"sim\"\nspeed = 1.0\nrandom_seed = 1\n\n"
         << "[estimator]\nprimary = \"complementary\"\n\n"
         << "[[sink]]\nplugin = \"mavlink\"\ntransport = \"serial\"\ndevice = \"" << device.string()
         << "\"\nbaud = 115200\nrate_hz = 30.0\ngps_input = true\nretry_min_s = 0.2\nretry_max_s = 0.4\n\n"
