@@ -232,7 +232,7 @@ Status SimSource::run(SourceContext& ctx) {
   NmeaRoundTrip nmea(ctx.source_id());
   // The seed scenarios' additions (robot_effects.hpp); stream 5 as the multirotor's vibration.
   const RobotEffectSettings& fx = s.robot;
-  std::mt19937_64 vibration_rng = stream(s.seed, 5);
+  std::mt19937_64 vibration_rng = stream(s.random_seed, 5);
   RotorEffects motors(fx.motors, vibration_rng);
 
   const std::uint16_t id = ctx.source_id();
