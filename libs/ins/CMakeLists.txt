@@ -14,6 +14,7 @@ insd_add_library(insd_ins
     src/rest_detector.cpp
     src/ins_options.cpp
     src/local_position.cpp
+    src/motor_field_compensation.cpp
     src/ins_filter.cpp
     src/ins_estimator.cpp
     src/seed_position.cpp

@@ -28,14 +28,18 @@ insd_add_test(test_ins_alignment SOURCES alignment_test.cpp LIBS insd_ins_synthe
 insd_add_test(test_ins_seed SOURCES seed_test.cpp LIBS insd_ins_synthetic TIMEOUT 60)
 insd_add_test(test_ins_drive_accuracy SOURCES drive_accuracy_test.cpp LIBS insd_ins_drive LABELS accuracy TIMEOUT 300)
 
-# Rotor-drag fusion on the simulated multirotor (the sim's static core flies it in process).
-if(TARGET insd_sim)
-  insd_add_test(test_ins_drag SOURCES drag_fusion_test.cpp uav_flight_runner.cpp
-                LIBS insd_ins insd_sim insd_navmath TIMEOUT 300)
-  if(TARGET test_ins_drag)
-    target_include_directories(test_ins_drag PRIVATE ${CMAKE_SOURCE_DIR}/tests/sim ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_definitions(test_ins_drag PRIVATE INSD_SIM_UAV_CONFIG="${CMAKE_SOURCE_DIR}/config/sim-uav.toml")
+# Tests that fly the simulated multirotor through the INS in process (the sim's static core):
+# rotor-drag fusion, and the motor field at the magnetometer (motor_field_compensation.hpp).
+function(insd_add_uav_ins_test name source)
+  insd_add_test(${name} SOURCES ${source} uav_flight_runner.cpp LIBS insd_ins insd_sim insd_navmath TIMEOUT 300)
+  if(TARGET ${name})
+    target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/sim ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(${name} PRIVATE INSD_SIM_UAV_CONFIG="${CMAKE_SOURCE_DIR}/config/sim-uav.toml")
   endif()
+endfunction()
+if(TARGET insd_sim)
+  insd_add_uav_ins_test(test_ins_drag drag_fusion_test.cpp)
+  insd_add_uav_ins_test(test_ins_motor_field motor_field_test.cpp)
 endif()
 
 # The local position and the GNSS wander states on the simulated seed robot (plugins/sim in process).

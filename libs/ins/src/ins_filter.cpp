@@ -78,6 +78,9 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   } else {
     declination_rad_ = 0.0;
   }
+  motor_field_.configure({.prior_uT = params_.motor_field_prior_uT, .walk_uT_sqrt_s = params_.motor_field_walk_uT_sqrt_s});
+  motor_field_.set_site_reference(site.field_ned_uT);
+  t_motor_field_ns_ = 0;
   rest_thresholds_.window_s = params_.rest_window_s;
   rest_thresholds_.gyro_std_rad_s = params_.rest_gyro_std_rad_s;
   rest_thresholds_.accel_std_m_s2 = params_.rest_accel_std_m_s2;
@@ -461,8 +464,25 @@ void InsFilter::check_numerics() {
 // ------------------------------------------------------------------------------------------------
 // Magnetometer
 
-bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& mag_b) {
-  if (!finite3(mag_b) || mag_b.norm() < 1e-3) return false;
+Vector3d InsFilter::remove_motor_field(std::int64_t t_ns, const Vector3d& mag_b) {
+  const double dt_s =
+      t_motor_field_ns_ != 0 ? std::clamp(static_cast<double>(t_ns - t_motor_field_ns_) * kNsToS, 0.0, kMaxImuGap_s)
+                             : 0.0;
+  t_motor_field_ns_ = t_ns;
+  motor_field_.observe_thrust(dt_s, state_.accel, state_.at_rest, earth_terms(state_.kf.x.nav).g_n.z());
+  const Eigen::Quaterniond& q = state_.kf.x.nav.q_nb;
+  if (state_.aligned && state_.at_rest) motor_field_.observe_reference(q, mag_b);
+  // Learnt from the field's norm and dip in the INS's tilt (motor_field_compensation.hpp).
+  if (state_.aligned && !state_.at_rest) {
+    const StateMat& p = state_.kf.p;
+    motor_field_.learn(dt_s, q, mag_b, std::max(p(kAtt, kAtt), p(kAtt + 1, kAtt + 1)));
+  }
+  return motor_field_.compensate(mag_b);
+}
+
+bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
+  if (!finite3(raw_mag_b) || raw_mag_b.norm() < 1e-3) return false;
+  const Vector3d mag_b = params_.motor_field ? remove_motor_field(t_ns, raw_mag_b) : raw_mag_b;
   // A short running mean for the static alignment's heading.
   state_.mag_mean_b = state_.mag_seen ? (0.9 * state_.mag_mean_b + 0.1 * mag_b).eval() : mag_b;
   state_.mag_seen = true;
@@ -497,6 +517,8 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& mag_b) {
   Eigen::Matrix<double, 1, 1> r;
   const double sd = navmath::deg_to_rad(params_.mag_heading_noise_deg);
   r(0) = sd * sd;
+  // Until the motor field is learnt, a reading that moves with thrust says less about heading.
+  if (params_.motor_field) r(0) += motor_field_.heading_var_rad2(state_.kf.x.nav.q_nb);
   const UpdateResult res = state_.kf.update<1>(innov, o.h, r, 1.0);
   state_.mag_ratio = static_cast<float>(res.test_ratio);
   state_.mag_rejected = !res.accepted;

@@ -155,6 +155,15 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "rate of magnetometer heading updates (Hz)", .min = 0.1, .max = 1000.0},
     {.key = "declination_deg", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "magnetic declination, true = magnetic + this (default: the site's)", .min = -180.0, .max = 180.0},
+    {.key = "motor_field", .type = OptionType::kEnum, .default_toml = "\"off\"",
+     .meaning = "learn and remove the motor currents' field (a body vector times the thrust ratio, from the "
+                "body-z specific force); auto = on for vehicle = \"multirotor\" only. Off by default until its "
+                "learning survives the INS's tilt transient after take-off (tests/ins/motor_field_test.cpp)",
+     .choices = "auto|on|off"},
+    {.key = "motor_field_prior_uT", .type = OptionType::kFloat, .default_toml = "10.0",
+     .meaning = "1-sigma of each motor-field coefficient before learning (uT per unit thrust ratio)", .min = 0.01, .max = 1000.0},
+    {.key = "motor_field_walk_uT_sqrt_s", .type = OptionType::kFloat, .default_toml = "0.03",
+     .meaning = "random walk of the motor-field coefficients (uT/sqrt(s))", .min = 0.0, .max = 10.0},
     {.key = "baro", .type = OptionType::kBool, .default_toml = "true",
      .meaning = "fuse barometer records (pressure altitude + an offset state) when a source sends them"},
     {.key = "baro_noise_m", .type = OptionType::kFloat, .default_toml = "0.3",
@@ -202,6 +211,7 @@ insd::Status load_ins_params(const toml::table& t, const insd::SiteInfo& site, I
   p.nhc = model_on(o.text("nhc"), vehicle == insd::VehicleKind::kGround);
   p.course_heading = model_on(o.text("course_heading"), vehicle == insd::VehicleKind::kGround);
   p.drag = model_on(o.text("drag"), vehicle == insd::VehicleKind::kMultirotor);
+  p.motor_field = model_on(o.text("motor_field"), vehicle == insd::VehicleKind::kMultirotor);
   // The IMU chip: the option's, else the source's; its datasheet noise under what is explicit.
   const std::optional<std::string> option_model = o.maybe_text("imu_model");
   const std::string model = option_model.value_or(std::string(insd::name_view(site.imu_model)));
@@ -273,6 +283,8 @@ insd::Status load_ins_params(const toml::table& t, const insd::SiteInfo& site, I
   p.mag_dip_tolerance_deg = o.number("mag_dip_tolerance_deg");
   p.mag_rate_hz = o.number("mag_rate_hz");
   p.declination_deg = o.maybe_number("declination_deg").value_or(InsParams::kUnset);  // the site's
+  p.motor_field_prior_uT = o.number("motor_field_prior_uT");
+  p.motor_field_walk_uT_sqrt_s = o.number("motor_field_walk_uT_sqrt_s");
   p.baro = o.flag("baro");
   p.baro_noise_m = o.number("baro_noise_m");
   p.baro_rate_hz = o.number("baro_rate_hz");

@@ -36,7 +36,14 @@ void AttitudeWithPosition::on_imu(const ImuSample& s) {
 
 void AttitudeWithPosition::on_mag(const MagSample& s) {
   if (Estimator* p = position_core()) p->on_mag(s);
-  attitude_->on_mag(s);
+  if (position_ != PositionModel::kIns) {
+    attitude_->on_mag(s);
+    return;
+  }
+  // The attitude part reads the field the INS has just learnt the motors' part of, without it.
+  MagSample compensated = s;
+  compensated.mag_uT = navmath::to_array(ins_.core().without_motor_field(navmath::to_eigen(s.mag_uT)));
+  attitude_->on_mag(compensated);
 }
 
 void AttitudeWithPosition::on_gnss(const GnssFix& fix) {

@@ -31,6 +31,7 @@
 #include "insd/ins/ins_params.hpp"
 #include "insd/ins/ins_state.hpp"
 #include "insd/ins/local_position.hpp"
+#include "insd/ins/motor_field_compensation.hpp"
 #include "insd/ins/rest_detector.hpp"
 #include "insd/ins/stationary_alignment.hpp"
 #include "insd/navmath/wgs84.hpp"
@@ -87,6 +88,12 @@ class InsFilter {
   AlignmentStatus alignment_status() const;
   // The local position (local_position.hpp): NED from its start point, continuous across resets.
   const LocalPosition& local_position() const { return odom_; }
+  // The motor currents' field (multirotor): what has been learnt, and a magnetometer sample
+  // (FRD body, uT) without it at the current thrust, for the other cores beside this one.
+  const MotorFieldCompensation& motor_field() const { return motor_field_; }
+  Eigen::Vector3d without_motor_field(const Eigen::Vector3d& mag_uT) const {
+    return params_.motor_field ? motor_field_.compensate(mag_uT) : mag_uT;
+  }
 
   const InsState& state() const { return state_; }
   const InsParams& params() const { return params_; }
@@ -149,6 +156,8 @@ class InsFilter {
                            bool position_accepted, bool velocity_accepted);
   void check_numerics();
   void step_local_position(double dt_s);
+  // Learns the motor field from a raw magnetometer sample and returns the sample without it.
+  Eigen::Vector3d remove_motor_field(std::int64_t t_ns, const Eigen::Vector3d& mag_uT);
   // Starts the offset state from a barometric height now (the first start also sets the
   // height above take-off's zero).
   void start_baro_offset(double h_now_m, double var_m2);
@@ -178,6 +187,10 @@ class InsFilter {
   TakeoffFrame takeoff_{};
   // Not filter state either: the local position goes on through a reset or a failover.
   LocalPosition odom_{};
+
+  // The motor field is the vehicle's, not the estimate's: it survives a reset and a failover.
+  MotorFieldCompensation motor_field_{};
+  std::int64_t t_motor_field_ns_ = 0;
 
   InsState state_{};
 };

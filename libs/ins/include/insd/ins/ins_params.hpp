@@ -106,6 +106,11 @@ struct InsParams {
   double mag_dip_tolerance_deg;
   double mag_rate_hz;
   double declination_deg;  // NaN: from the site
+  // The motor currents' field (motor_field_compensation.hpp): multirotors only (the adapter
+  // resolves the option's "auto" from the vehicle kind). A few uT at hover on small quads.
+  bool motor_field;
+  double motor_field_prior_uT;         // 1-sigma of each coefficient before learning
+  double motor_field_walk_uT_sqrt_s;   // its random walk
   // Barometer (baro_updates.hpp): fused when a source sends BaroSample records. MS5611/BMP388
   // class: ~1.5 Pa (0.13 m) per sample; the averaged update's sigma covers turbulence and the
   // airframe's pressure field at low speed; the weather moves the offset ~1 hPa/h (8 m/h) at
