@@ -29,7 +29,8 @@ constexpr double kG = 9.80665;
 const Vector3d kFieldNed(21.4, 1.2, 43.3);
 
 // Hover-like flight: yaw sweeping, tilt of a few degrees, thrust between 0.8 and 1.3, every
-// reading the reference through the true attitude plus c r plus white noise.
+// reading the reference through the true attitude plus c r plus white noise. The first
+// MotorFieldParams::settle_s (30 s) of it teach nothing.
 struct Synthetic {
   Vector3d c_uT;
   double noise_uT = 0.4;
@@ -67,10 +68,10 @@ TEST(MotorFieldCompensation, LearnsTheBodyVectorPerUnitThrust) {
 // one that turns the heading): it stays unknown and the magnetometer's heading stays de-weighted.
 TEST(MotorFieldCompensation, WithoutYawTheHeadingPartStaysUnknown) {
   const Synthetic s{.c_uT = Vector3d(3.0, -2.0, 5.0)};
-  const MotorFieldCompensation m = learnt_on(s, 60.0, 0.0);
+  const MotorFieldCompensation m = learnt_on(s, 90.0, 0.0);
   EXPECT_NEAR(m.coefficient_uT().z(), s.c_uT.z(), 0.2);  // down: seen at any heading
   EXPECT_NEAR(m.coefficient_uT().x(), s.c_uT.x(), 0.2);  // along the field (heading north)
-  const MotorFieldCompensation yawing = learnt_on(s, 60.0, 90.0);
+  const MotorFieldCompensation yawing = learnt_on(s, 90.0, 90.0);
   EXPECT_GT(m.heading_var_rad2(Quaterniond::Identity()), 4.0 * yawing.heading_var_rad2(Quaterniond::Identity()));
 }
 
@@ -89,8 +90,9 @@ TEST(MotorFieldCompensation, UnlearntItDeWeightsTheHeadingInTheAirOnly) {
 }
 
 TEST(MotorFieldCompensation, AFieldTheMotorsCannotMakeIsNotLearnt) {
-  MotorFieldCompensation m = learnt_on({.c_uT = Vector3d(1.0, 1.0, 1.0)}, 30.0, 60.0);
+  MotorFieldCompensation m = learnt_on({.c_uT = Vector3d(1.0, 1.0, 1.0)}, 60.0, 60.0);
   const Vector3d before = m.coefficient_uT();
+  ASSERT_GT(before.norm(), 0.5);  // it has been learning
   // A 60 uT disturbance (a car beside the landing spot) while hovering level at north.
   m.observe_thrust(0.01, Vector3d(0.0, 0.0, -kG), false, kG);
   const Vector3d mag = kFieldNed + Vector3d(60.0, 0.0, 0.0) + before * m.thrust_ratio();
@@ -98,8 +100,68 @@ TEST(MotorFieldCompensation, AFieldTheMotorsCannotMakeIsNotLearnt) {
   EXPECT_EQ(m.coefficient_uT(), before);
 }
 
-// Off unless asked for (its learning does not yet survive the INS's tilt transient after take-off:
-// the flights below); "auto" turns it on for a multirotor only, "on" for anything.
+// Nothing is learnt until the motors have run for settle_s without a stop (the INS's tilt after
+// take-off is degrees off while its covariance says less); a landing starts the clock again.
+TEST(MotorFieldCompensation, NothingIsLearntUntilTheMotorsHaveRunForTheSettleTime) {
+  MotorFieldCompensation m;
+  const MotorFieldParams p{};
+  m.configure(p);
+  m.set_site_reference(kFieldNed);
+  const Vector3d c(3.0, -2.0, 5.0);
+  const double dt = 0.01;
+  auto fly = [&](double seconds) {
+    int learnt = 0;
+    for (int i = 0; i < static_cast<int>(seconds / dt); ++i) {
+      m.observe_thrust(dt, Vector3d(0.0, 0.0, -kG), false, kG);
+      learnt += m.learn(dt, Quaterniond::Identity(), kFieldNed + c * m.thrust_ratio(), 1e-6) ? 1 : 0;
+    }
+    return learnt;
+  };
+  EXPECT_EQ(fly(p.settle_s - 1.0), 0);
+  EXPECT_EQ(m.coefficient_uT(), Vector3d::Zero());
+  EXPECT_GT(fly(2.0), 0);
+  EXPECT_FALSE(m.coefficient_uT().isZero());
+  m.observe_thrust(dt, Vector3d(0.0, 0.0, -kG), true, kG);  // landed: motors stopped
+  EXPECT_FALSE(m.settled());
+  EXPECT_EQ(fly(p.settle_s - 1.0), 0);
+}
+
+// However large the residual, one sample moves the coefficient by at most max_rate_uT_s x dt.
+TEST(MotorFieldCompensation, OneSampleTeachesAtMostTheCappedRate) {
+  MotorFieldCompensation m;
+  const MotorFieldParams p{};
+  m.configure(p);
+  m.set_site_reference(kFieldNed);
+  const double dt = 0.01;
+  for (int i = 0; i < static_cast<int>((p.settle_s + 1.0) / dt); ++i) m.observe_thrust(dt, Vector3d(0.0, 0.0, -kG), false, kG);
+  ASSERT_TRUE(m.settled());
+  // 8 uT down at hover: well inside the unlearnt prior's gate, far beyond one sample's cap.
+  ASSERT_TRUE(m.learn(dt, Quaterniond::Identity(), kFieldNed + Vector3d(0.0, 0.0, 8.0), 1e-6));
+  EXPECT_LE(m.coefficient_uT().norm(), p.max_rate_uT_s * dt * (1.0 + 1e-9));
+  EXPECT_GT(m.coefficient_uT().norm(), 0.5 * p.max_rate_uT_s * dt);
+}
+
+// The rest reference's norm and dip come from the magnetometer against the accelerometer, not
+// from the INS's tilt: a 3 deg tilt error at rest (a still-settling alignment) leaves them alone.
+TEST(MotorFieldCompensation, TheRestReferenceIsLevelledByTheAccelerometer) {
+  MotorFieldCompensation m;
+  m.configure({});
+  const Quaterniond q_true = navmath::quat_from_euler(deg_to_rad(2.0), deg_to_rad(-1.5), deg_to_rad(70.0));
+  const Quaterniond q_ins = q_true * navmath::quat_from_euler(deg_to_rad(3.0), deg_to_rad(-2.0), 0.0);
+  const Vector3d accel_b = q_true.conjugate() * Vector3d(0.0, 0.0, -kG);  // at rest: up
+  for (int i = 0; i < 100; ++i) m.observe_reference(q_ins, q_true.conjugate() * kFieldNed, accel_b);
+  ASSERT_TRUE(m.reference_known());
+  const Vector3d ref = m.reference_ned_uT();
+  EXPECT_NEAR(ref.head<2>().norm(), kFieldNed.head<2>().norm(), 1e-9);
+  EXPECT_NEAR(ref.z(), kFieldNed.z(), 1e-9);
+  // Its horizontal direction is the INS's (what the heading gate needs), within the tilt's effect.
+  EXPECT_LT(rad_to_deg(std::acos(ref.head<2>().normalized().dot(kFieldNed.head<2>().normalized()))), 6.0);
+}
+
+// Off unless asked for: with it on, the in-process flights' magnetic heading, though compensated,
+// is worse than the GNSS-and-gyro heading the dip gate leaves without it, and the drag tests'
+// outages end worse (8.7 -> 9.6 m, sideways 5.4 -> 8.9 m). "auto" turns it on for a multirotor
+// only, "on" for anything.
 TEST(MotorFieldCompensation, OffByDefaultAutoForAMultirotorOnly) {
   InsParams p{};
   ASSERT_TRUE(load_ins_params(toml::table{}, VehicleKind::kMultirotor, p).is_ok());
@@ -173,10 +235,11 @@ TEST(MotorFieldOnAFlight, TheLearntCoefficientIsNearTheSimulatedOneAndTheHeading
               "without the compensation %.2f deg (worst %.2f)\n",
               with.coeff_uT.x(), with.coeff_uT.y(), with.coeff_uT.z(), with.rms_deg, with.worst_deg,
               without.rms_deg, without.worst_deg);
-  // Measured: within 2.4 uT, heading RMSE 2.8 deg. (Without the compensation the dip gate rejects
-  // every reading in flight: the INS flies on GNSS and gyro alone, 1.2 deg on this flight.)
-  EXPECT_LT((with.coeff_uT - Vector3d(5.0, -4.0, 8.0)).norm(), 2.5);
-  EXPECT_LT(with.rms_deg, 3.5);
+  // Measured: within 1.0 uT ([5.55, -3.27, 7.61]), heading RMSE 2.7 deg (worst 6.7, in the take-off
+  // transient before any learning). Without the compensation the dip gate rejects every reading
+  // in flight: the INS flies on GNSS and gyro alone, 1.2 deg on this flight.
+  EXPECT_LT((with.coeff_uT - Vector3d(5.0, -4.0, 8.0)).norm(), 1.5);
+  EXPECT_LT(with.rms_deg, 3.2);
 }
 
 TEST(MotorFieldOnAFlight, WithNoMotorFieldLittleIsLearntAndTheHeadingStaysBounded) {
@@ -185,11 +248,11 @@ TEST(MotorFieldOnAFlight, WithNoMotorFieldLittleIsLearntAndTheHeadingStaysBounde
   const HeadingRun without = heading_errors(f, "motor_field = \"off\"");
   std::printf("no motor field: learnt [%.2f, %.2f, %.2f] uT; heading RMSE %.2f deg, without %.2f deg\n",
               with.coeff_uT.x(), with.coeff_uT.y(), with.coeff_uT.z(), with.rms_deg, without.rms_deg);
-  // Measured: 2.5 uT learnt from nothing (the INS's tilt is off by 3-5 deg for 15 s after this
-  // flight's take-off while its covariance says 0.7 deg, and norm and dip read through it), heading
-  // RMSE 2.1 deg against 0.8 deg without: the known limit of learning through the INS's tilt.
-  EXPECT_LT(with.coeff_uT.norm(), 3.0);
-  EXPECT_LT(with.rms_deg, 2.5);
+  // Measured: 0.50 uT learnt from nothing, heading RMSE 1.11 deg against 0.83 deg without. (Before
+  // the settle time and the accelerometer-levelled rest reference: 2.5 uT and 2.1 deg; the INS's
+  // tilt is 1.8 deg off at rest before take-off and 3-5 deg off for 15 s after it.)
+  EXPECT_LT(with.coeff_uT.norm(), 1.0);
+  EXPECT_LT(with.rms_deg, 1.4);
 }
 
 }  // namespace

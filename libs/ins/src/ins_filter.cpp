@@ -471,7 +471,7 @@ Vector3d InsFilter::remove_motor_field(std::int64_t t_ns, const Vector3d& mag_b)
   t_motor_field_ns_ = t_ns;
   motor_field_.observe_thrust(dt_s, state_.accel, state_.at_rest, earth_terms(state_.kf.x.nav).g_n.z());
   const Eigen::Quaterniond& q = state_.kf.x.nav.q_nb;
-  if (state_.aligned && state_.at_rest) motor_field_.observe_reference(q, mag_b);
+  if (state_.aligned && state_.at_rest) motor_field_.observe_reference(q, mag_b, state_.accel);
   // Learnt from the field's norm and dip in the INS's tilt (motor_field_compensation.hpp).
   if (state_.aligned && !state_.at_rest) {
     const StateMat& p = state_.kf.p;

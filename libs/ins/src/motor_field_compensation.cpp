@@ -12,6 +12,9 @@ namespace {
 // landing, refreshes it), and is trusted after this many.
 constexpr int kRestMeanSamples = 500;
 constexpr int kRestTrustedSamples = 50;
+// Below this thrust ratio the motors are idle or stopped: no field to learn, and the settling
+// clock starts again.
+constexpr double kMinThrustRatio = 0.05;
 
 }  // namespace
 
@@ -26,6 +29,7 @@ void MotorFieldCompensation::reset() {
   thrust_ratio_ = 0.0;
   have_thrust_ = false;
   at_rest_ = true;
+  running_s_ = 0.0;
   rest_ref_ned_uT_.setZero();
   rest_samples_ = 0;
   have_rest_ref_ = false;
@@ -44,13 +48,23 @@ void MotorFieldCompensation::observe_thrust(double dt_s, const Eigen::Vector3d& 
   }
   const double a = std::min(1.0, dt_s / (p_.thrust_tau_s + dt_s));
   thrust_ratio_ += a * (r - thrust_ratio_);
+  running_s_ = thrust_ratio() >= kMinThrustRatio ? running_s_ + dt_s : 0.0;
 }
 
-void MotorFieldCompensation::observe_reference(const Eigen::Quaterniond& q_nb, const Eigen::Vector3d& mag_b_uT) {
+void MotorFieldCompensation::observe_reference(const Eigen::Quaterniond& q_nb, const Eigen::Vector3d& mag_b_uT,
+                                               const Eigen::Vector3d& accel_b_m_s2) {
+  const double f_m_s2 = accel_b_m_s2.norm();
   const Eigen::Vector3d m_ned = q_nb * mag_b_uT;
-  if (!m_ned.allFinite()) return;
+  if (!m_ned.allFinite() || !std::isfinite(f_m_s2) || f_m_s2 < 1.0) return;
+  const Eigen::Vector3d down_b = -accel_b_m_s2 / f_m_s2;  // at rest: the specific force points up
+  const double down_uT = mag_b_uT.dot(down_b);
+  const double horizontal_uT = (mag_b_uT - down_uT * down_b).norm();
+  const double north_uT = m_ned.head<2>().norm();
+  if (north_uT < 1e-3) return;
+  const Eigen::Vector3d sample_ned(m_ned.x() / north_uT * horizontal_uT, m_ned.y() / north_uT * horizontal_uT,
+                                   down_uT);
   rest_samples_ = std::min(rest_samples_ + 1, kRestMeanSamples);
-  rest_ref_ned_uT_ += (m_ned - rest_ref_ned_uT_) / static_cast<double>(rest_samples_);
+  rest_ref_ned_uT_ += (sample_ned - rest_ref_ned_uT_) / static_cast<double>(rest_samples_);
   have_rest_ref_ = rest_samples_ >= kRestTrustedSamples;
 }
 
@@ -63,7 +77,7 @@ bool MotorFieldCompensation::learn(double dt_s, const Eigen::Quaterniond& q_nb, 
                                    double tilt_var_rad2) {
   if (dt_s > 0.0) p_uT2_.diagonal().array() += p_.walk_uT_sqrt_s * p_.walk_uT_sqrt_s * dt_s;
   const double r = thrust_ratio();
-  if (!reference_known() || r < 0.05 || !mag_b_uT.allFinite()) return false;
+  if (!reference_known() || r < kMinThrustRatio || !settled() || !mag_b_uT.allFinite()) return false;
   const double max_tilt_rad = p_.max_tilt_sigma_deg * std::numbers::pi / 180.0;
   if (!(tilt_var_rad2 <= max_tilt_rad * max_tilt_rad)) return false;
   const Eigen::Vector3d ref_ned = reference_ned_uT();
@@ -92,8 +106,17 @@ bool MotorFieldCompensation::learn(double dt_s, const Eigen::Quaterniond& q_nb, 
   if (y.dot(s_gate.inverse() * y) > p_.gate_chi2) return false;
   const Eigen::Matrix2d s_inv = (hph + Eigen::Matrix2d::Identity() * (sample_var * correlated)).inverse();
   const Eigen::Matrix<double, 3, 2> k = p_uT2_ * h.transpose() * s_inv;
-  coeff_uT_ += k * y;
-  p_uT2_ = (Eigen::Matrix3d::Identity() - k * h) * p_uT2_;
+  // Capped: what one sample teaches is bounded whatever its residual. The gain is scaled, not
+  // the step clipped, and the covariance follows the scaled gain (Joseph form), so a capped
+  // sample also claims less: the heading gate keeps de-weighting what was not taken.
+  const Eigen::Vector3d step_uT = k * y;
+  const double max_step_uT = p_.max_rate_uT_s * std::max(dt_s, 0.0);
+  const double scale = step_uT.norm() > max_step_uT ? max_step_uT / step_uT.norm() : 1.0;
+  const Eigen::Matrix<double, 3, 2> k_taken = scale * k;
+  coeff_uT_ += k_taken * y;
+  const Eigen::Matrix3d i_kh = Eigen::Matrix3d::Identity() - k_taken * h;
+  p_uT2_ = i_kh * p_uT2_ * i_kh.transpose() +
+           k_taken * (Eigen::Matrix2d::Identity() * (sample_var * correlated)) * k_taken.transpose();
   p_uT2_ = 0.5 * (p_uT2_ + p_uT2_.transpose()).eval();
   return true;
 }

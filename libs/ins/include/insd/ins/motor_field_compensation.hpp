@@ -23,12 +23,19 @@
 // is the variance the coefficient's remaining uncertainty puts on the magnetic heading at the
 // current thrust (zero on the ground, large at take-off before learning, small once learnt).
 //
-// Limit (why the INS option defaults to off): norm and dip are read through the INS's tilt, and
-// on the in-process multirotor flights that tilt is 3-5 deg off for ~15 s after take-off while
-// its covariance says 0.7 deg; the learner then takes 1-2.5 uT that is not there (a heading error
-// of 2-6 deg on a flight with no motor field). Through the service on the recorded UAV flights it
-// brings the heading from 3.3-6.4 deg RMSE to 0.9-2.5 deg (tests/ins/motor_field_test.cpp, the
-// report of branch motor).
+// Trusting the tilt: norm and dip are read through the INS's tilt, and on the simulated
+// multirotor flights that tilt is 3-5 deg off for ~15 s after take-off while its covariance says
+// 0.7 deg; learning then took 1.5-2.5 uT that was not there. So learning waits until the motors
+// have run for settle_s without a stop, and one sample moves the coefficient by at most
+// max_rate_uT_s x dt (a tilt error that outlasts the wait, a disturbance inside the gate). The rest
+// reference's norm and dip come from the magnetometer against the accelerometer, not the INS.
+// With these, a flight with no motor field learns 0.5 uT (was 2.5 uT).
+//
+// Limit (why the INS option still defaults to off): on the in-process flights the compensated
+// magnetic heading is worse than the GNSS-and-gyro heading the dip gate leaves without it (the
+// yaw spin comes before settle_s, so the across-field part is learnt late), and the drag tests'
+// 20 s outages end 9.6 m (was 8.7 m) and 8.9 m (was 5.4 m) off. Through the service on the
+// recorded UAV flights it brings the heading from 3.3-3.5 deg RMSE to 0.95-1.9 deg.
 //
 // Plain values, fixed size, no allocation: it runs on the estimator thread.
 #pragma once
@@ -50,6 +57,13 @@ struct MotorFieldParams {
   // Norm and dip are read through the tilt: no learning while the INS's own tilt sigma is above
   // this (the take-off transient, a fresh alignment), when the tilt, not the motors, is the news.
   double max_tilt_sigma_deg = 0.5;
+  // The INS's covariance does not see all of it: after take-off the tilt is several degrees off
+  // for ~15 s while its sigma says 0.7 deg. So nothing is learnt until the motors have run this
+  // long without a stop (a landing starts the clock again).
+  double settle_s = 30.0;
+  // One sample may move the coefficient by at most this rate: a tilt error that outlives the
+  // settling, or a disturbance inside the gate, teaches at most this much per second.
+  double max_rate_uT_s = 0.2;
   double thrust_tau_s = 0.1;       // low-pass of the specific force (rotor vibration out)
   double gate_chi2 = 25.0;         // a residual beyond this (2 dof) is a disturbance: not learnt
 };
@@ -64,8 +78,13 @@ class MotorFieldCompensation {
   void observe_thrust(double dt_s, const Eigen::Vector3d& accel_b_m_s2, bool at_rest, double g_m_s2);
   double thrust_ratio() const { return at_rest_ ? 0.0 : thrust_ratio_; }
 
-  // At rest (motors stopped): the field as the INS's attitude puts it in NED, the reference.
-  void observe_reference(const Eigen::Quaterniond& q_nb, const Eigen::Vector3d& mag_b_uT);
+  // At rest (motors stopped): the reference field. Its vertical component and horizontal
+  // magnitude come from the magnetometer against the accelerometer (at rest the specific force
+  // is gravity's reaction, exactly, whatever the INS's tilt: a still-settling tilt of 1-3 deg
+  // put a 1-2 uT error into the reference, which flight then learnt as a motor field); only the
+  // horizontal direction (the magnetic north the heading gate needs) is the INS's.
+  void observe_reference(const Eigen::Quaterniond& q_nb, const Eigen::Vector3d& mag_b_uT,
+                         const Eigen::Vector3d& accel_b_m_s2);
   // The site's field (NED), used until a rest has given one. Non-finite: none.
   void set_site_reference(const Eigen::Vector3d& field_ned_uT);
   bool reference_known() const { return have_rest_ref_ || have_site_ref_; }
@@ -80,6 +99,9 @@ class MotorFieldCompensation {
   // Variance (rad^2) the coefficient's uncertainty puts on the magnetic heading now.
   double heading_var_rad2(const Eigen::Quaterniond& q_nb) const;
 
+  // The motors have run for settle_s: what norm and dip say now is not the take-off's tilt error.
+  bool settled() const { return running_s_ >= p_.settle_s; }
+
   const Eigen::Vector3d& coefficient_uT() const { return coeff_uT_; }
   Eigen::Vector3d coefficient_var_uT2() const { return p_uT2_.diagonal(); }
 
@@ -90,6 +112,7 @@ class MotorFieldCompensation {
   double thrust_ratio_ = 0.0;
   bool have_thrust_ = false;
   bool at_rest_ = true;
+  double running_s_ = 0.0;  // how long the motors have run without a stop
   Eigen::Vector3d rest_ref_ned_uT_ = Eigen::Vector3d::Zero();
   int rest_samples_ = 0;
   bool have_rest_ref_ = false;
