@@ -2,7 +2,6 @@
 #   -DINSD=<bin/insd> -DPLUGINS=<lib/insd/plugins> -DCONFIG=<flights/NAME.toml> -DOUT=<folder>
 #   [-DEXEC_WRAPPER="qemu-aarch64 -L /"]  (an emulator to run a cross-built insd with)
 #   [-DVEHICLE=ground]  (the data set's vehicle; default multirotor; record_seed.cmake sets ground)
-#   [-DIMU_MODEL=itg3200-adxl345]  (the data set's imu_model, for the estimators' noise presets)
 # The flight config's recorder path is @OUT@; the recorder writes imu0/, mag0/, gnss0/nmea.log,
 # state_groundtruth_estimate0/ and dataset.toml, to which this adds what the recorder cannot know:
 # vehicle = "multirotor" (the replaying estimator's motion model) and the GNSS log's UTC start.
@@ -46,9 +45,6 @@ if(seconds LESS 10)
 endif()
 set(utc "${CMAKE_MATCH_1}${seconds}Z")
 string(SUBSTRING "${text}" 0 ${at} head)
-if(DEFINED IMU_MODEL)
-  string(APPEND head "imu_model = \"${IMU_MODEL}\"\n")
-endif()
 string(SUBSTRING "${text}" ${at} -1 tail)
 file(WRITE "${OUT}/dataset.toml"
      "${head}vehicle = \"${VEHICLE}\"\ngnss_time_utc_start = \"${utc}\"\n${tail}")

@@ -14,5 +14,4 @@ set(staged "${OUT}/../staging/${name}.toml")
 configure_file("${TEMPLATE}" "${staged}" @ONLY)
 set(CONFIG "${staged}")
 set(VEHICLE ground)
-set(IMU_MODEL itg3200-adxl345)  # the template's chips
 include("${CMAKE_CURRENT_LIST_DIR}/record_flight.cmake")
