@@ -82,11 +82,16 @@ TEST(Px4FromTheEstimator, AGnssOutageGrowsTheVariancesPx4ReceivesAndRecovers) {
   EXPECT_GT(agp.eph, eph_at_loss);
   EXPECT_EQ(odom.quality, 25) << "dead reckoning";
   EXPECT_FALSE(std::isnan(odom.position[0])) << "still a position, with its variance";
+  const float eph_at_return = agp.eph;
 
+  // GNSS back: the absolute position (aux global position) recovers at once. VehicleOdometry
+  // carries the local position (interfaces/insd/local_position.hpp), which by design takes no
+  // step at a fix and so keeps its outage-grown variance, as a visual odometry's would.
   feed(est, 60.0, 65.0, true);
   est.output(n);
   fill_vehicle_odometry(n, 0, 0, odom);
-  EXPECT_LT(odom.position_variance[0] + odom.position_variance[1], prev);
+  ASSERT_TRUE(fill_aux_global_position(n, 0, 0, 1, agp));
+  EXPECT_LT(agp.eph, 0.5f * eph_at_return);
   EXPECT_GT(odom.quality, 25);
 }
 
