@@ -196,8 +196,8 @@ TEST(LocalPosition, AOneMetreDriveFromRestToRestMeasuresOneMetre) {
   EXPECT_NEAR(local, truth, 0.05);
   // The vector's error includes the heading's (about 2.5 deg here: 0.045 m sideways per metre),
   // which the attitude work of the seed issue (item 3) owns; the issue's 0.05 m is met once
-  // that is.
-  EXPECT_LT(local_err, 0.10);
+  // that is. Held 15 % above what is achieved (0.073 m), so a regression shows before the goal.
+  EXPECT_LT(local_err, 0.085);
 }
 
 TEST(GnssWander, ModelledTheAbsolutePositionIsNoWorseThanWhite) {
