@@ -105,21 +105,27 @@ struct Discovery {
   Discovery(const Discovery&) = delete;
   Discovery& operator=(const Discovery&) = delete;
 
+  // Takes every new discovery sample: a read of a fixed batch would return the same first 32
+  // samples on every call and never reach the later ones.
   void poll() {
     for (const dds_entity_t reader : {publications, subscriptions}) {
-      void* samples[32] = {};
-      dds_sample_info_t infos[32];
-      const dds_return_t n = dds_read(reader, samples, infos, 32, 32);
-      for (dds_return_t i = 0; i < n; ++i) {
-        if (!infos[i].valid_data) continue;
-        const auto* ep = static_cast<const dds_builtintopic_endpoint_t*>(samples[i]);
-        if (reader == publications) {
-          publisher_of[ep->topic_name] = ep->participant_key;
-        } else {
-          subscribed.emplace_back(ep->participant_key, ep->topic_name);
+      for (int batch = 0; batch < 64; ++batch) {
+        void* samples[32] = {};  // null: Cyclone loans the samples
+        dds_sample_info_t infos[32];
+        const dds_return_t n = dds_take(reader, samples, infos, 32, 32);
+        if (n <= 0) break;
+        for (dds_return_t i = 0; i < n; ++i) {
+          if (infos[i].valid_data) record(reader, *static_cast<const dds_builtintopic_endpoint_t*>(samples[i]));
         }
+        dds_return_loan(reader, samples, n);
       }
-      if (n > 0) dds_return_loan(reader, samples, n);
+    }
+  }
+  void record(dds_entity_t reader, const dds_builtintopic_endpoint_t& ep) {
+    if (reader == publications) {
+      publisher_of[ep.topic_name] = ep.participant_key;
+    } else {
+      subscribed.emplace_back(ep.participant_key, ep.topic_name);
     }
   }
   std::vector<std::string> topics_subscribed_by(const dds_guid_t& who) const {
@@ -144,7 +150,9 @@ bool wait_until_subscriber_seen(Discovery& discovery, Child& echo, const std::st
       return s.second == nav_topic && discovery.publisher_of.count(nav_topic) != 0 &&
              std::memcmp(s.first.v, discovery.publisher_of[nav_topic].v, sizeof s.first.v) != 0;
     });
-    if (echo_seen && echo.poll()) break;
+    // The subscriber is polled on its own: its exit status is read whether or not it was seen.
+    const bool echo_done = echo.poll();
+    if (echo_seen && echo_done) break;
     std::this_thread::sleep_for(50ms);
   }
   std::this_thread::sleep_for(1s);
@@ -177,8 +185,15 @@ TEST(InsdNetworkInput, RunningInsdHasNoReadersWhileItsSubscriberIsSeen) {
   service->interrupt_and_wait();
   std::remove(config.c_str());
   ASSERT_EQ(discovery.publisher_of.count(nav_topic), 1u) << "insd's publication was never discovered";
-  EXPECT_TRUE(echo_seen) << "the subscriber's reader was never discovered, so the check below would prove nothing";
-  EXPECT_TRUE(echo->succeeded());
+  echo->wait_for(5s);
+  const auto lines_of = [](const Child& c) {
+    std::string all;
+    for (const auto& l : said(c)) all += "  " + l + "\n";
+    return all;
+  };
+  EXPECT_TRUE(echo_seen) << "the subscriber's reader was never discovered, so the check below would prove nothing;\n"
+                         << "the subscriber said:\n" << lines_of(*echo) << "insd said:\n" << lines_of(*service);
+  EXPECT_TRUE(echo->succeeded()) << "the subscriber said:\n" << lines_of(*echo);
   const auto insd_reads = discovery.topics_subscribed_by(discovery.publisher_of[nav_topic]);
   EXPECT_TRUE(insd_reads.empty()) << "insd subscribes to " << insd_reads.size() << " topic(s), the first "
                                   << (insd_reads.empty() ? "" : insd_reads.front());
