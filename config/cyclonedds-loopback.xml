@@ -17,6 +17,9 @@
       <ParticipantIndex>auto</ParticipantIndex>
       <!-- Each participant takes its own port pair; discovery probes indices 0..MaxAuto. -->
       <MaxAutoParticipantIndex>20</MaxAutoParticipantIndex>
+      <!-- Announce every 5 s instead of Cyclone's 30 s: a participant whose first unicast SPDP was
+           lost (a busy receiver) is found within seconds; 21 small packets per 5 s on loopback. -->
+      <SPDPInterval>5 s</SPDPInterval>
       <Peers>
         <Peer address="127.0.0.1" />
       </Peers>

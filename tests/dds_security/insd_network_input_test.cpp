@@ -138,11 +138,11 @@ struct Discovery {
 };
 
 // Polls discovery until the subscriber `echo` (on insd's nav_state) is seen as a reader of a
-// participant other than insd's and has its samples, or 30 s pass; then a second more, so every
-// endpoint insd has is announced. Returns whether the subscriber was seen: the positive control
+// participant other than insd's and has its samples, or 60 s pass (a loaded CI machine); then a
+// second more, so every endpoint insd has is announced. Returns whether the subscriber was seen: the positive control
 // that readers are discovered at all.
 bool wait_until_subscriber_seen(Discovery& discovery, Child& echo, const std::string& nav_topic) {
-  const auto end = std::chrono::steady_clock::now() + 30s;
+  const auto end = std::chrono::steady_clock::now() + 60s;
   bool echo_seen = false;
   while (std::chrono::steady_clock::now() < end) {
     discovery.poll();
@@ -177,9 +177,9 @@ TEST(InsdNetworkInput, RunningInsdHasNoReadersWhileItsSubscriberIsSeen) {
   const std::string ns = unique_namespace("noreader");
   const std::string config = write_config("plain", ns, "");
   Discovery discovery;
-  auto service = spawn_process({insd_binary(), "--config", config, "--duration", "40"}, true);
+  auto service = spawn_process({insd_binary(), "--config", config, "--duration", "70"}, true);
   // A subscriber on insd's topics: the positive control that readers are seen at all.
-  auto echo = spawn_echo({"--namespace", ns, "--topic", "nav_state", "--count", "3", "--timeout", "30"});
+  auto echo = spawn_echo({"--namespace", ns, "--topic", "nav_state", "--count", "3", "--timeout", "60"});
   const std::string nav_topic = "rt/" + ns + "/nav_state";
   const bool echo_seen = wait_until_subscriber_seen(discovery, *echo, nav_topic);
   service->interrupt_and_wait();
