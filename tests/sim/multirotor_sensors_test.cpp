@@ -150,5 +150,28 @@ TEST(MultirotorGnss, SendsNoFixInsideAnOutageWindow) {
   EXPECT_EQ(after, 50u + 45u);   // 20-30 s and 31-40 s
 }
 
+// The barometer's options reach its model: none at rate 0 (a recording without baro0/ samples),
+// the configured rate otherwise, and with noise, weather, wash and ground effect off the pressure
+// on the ground before take-off is one constant.
+TEST(MultirotorBaro, TheOptionsSetTheRateAndTheErrors) {
+  auto baro = [](const std::string& overrides) {
+    std::vector<double> p_pa;
+    for (const SensorRecord& r : testing::run_uav("duration_s = 4.0\n" + overrides)) {
+      if (r.kind == RecordKind::kBaro) p_pa.push_back(r.baro.pressure_pa);
+    }
+    return p_pa;
+  };
+  EXPECT_TRUE(baro("baro_rate_hz = 0.0\n").empty());
+  const std::vector<double> noisy = baro("baro_rate_hz = 10.0\n");
+  ASSERT_EQ(noisy.size(), 40u);  // 4 s at 10 Hz
+  EXPECT_NE(noisy.front(), noisy.back());
+  const std::vector<double> quiet = baro(
+      "baro_rate_hz = 10.0\nbaro_noise_pa = 0.0\nbaro_weather_sigma_pa_h = 0.0\n"
+      "baro_wash_coef = [0.0, 0.0, 0.0]\nbaro_ground_pa = 0.0\n");
+  ASSERT_EQ(quiet.size(), 40u);
+  for (double p : quiet) EXPECT_EQ(p, quiet.front());
+  EXPECT_NEAR(quiet.front(), noisy.front(), 5.0);  // the same atmosphere, within a few sigma of noise
+}
+
 }  // namespace
 }  // namespace insd::sim

@@ -80,9 +80,15 @@ Status SimSource::configure_multirotor(const OptionReader& o, double keep, Multi
   uav.rotor = read_rotor_effects(o);
   uav.gps_white_m = keep * o.number("gps_white_noise_m");
   uav.gps_alt_white_m = keep * o.number("gps_alt_white_noise_m");
+  uav.baro_rate_hz = o.number("baro_rate_hz");
+  uav.baro.noise_pa = o.number("baro_noise_pa");
+  uav.baro.weather_sigma_pa_h = o.number("baro_weather_sigma_pa_h");
+  uav.baro.wash_coef = o.vec3("baro_wash_coef");
+  uav.baro.ground_pa = o.number("baro_ground_pa");
   if (Status st = parse_windows(o.node("gps_outages"), "gps_outages", uav.gps_outages_s); !st) return st;
   for (const Eigen::Vector3d& v : {uav.wind.mean_ned_m_s, uav.wind.gust_sigma_m_s, uav.rotor.accel_sine_rms_m_s2,
-                                   uav.rotor.gyro_sine_rms_rad_s, uav.rotor.motor_field_uT}) {
+                                   uav.rotor.gyro_sine_rms_rad_s, uav.rotor.motor_field_uT,
+                                   uav.baro.wash_coef}) {
     if (!v.allFinite()) return Status::error("a multirotor vector option needs 3 numbers");
   }
   return Status::ok();

@@ -264,6 +264,26 @@ inline constexpr OptionSpec kSimOptions[] = {
      .min = 0.0, .max = 100.0},
     {.key = "gps_alt_white_noise_m", .type = OptionType::kFloat, .default_toml = "0.0",
      .meaning = "multirotor: white vertical position noise per fix (m)", .min = 0.0, .max = 100.0},
+    // The barometer (baro_model.hpp); the defaults are BaroParams' (the recorded flights' barometer).
+    {.key = "baro_rate_hz", .type = OptionType::kFloat, .default_toml = "50.0",
+     .meaning = "multirotor: barometer rate (Hz, the nearest whole divisor of the IMU rate); 0 = "
+                "no barometer (no baro0/ in a recording)",
+     .min = 0.0, .max = 1000.0},
+    {.key = "baro_noise_pa", .type = OptionType::kFloat, .default_toml = "1.5",
+     .meaning = "multirotor: barometer white noise per sample (Pa); MS5611 at OSR 4096 ~1.2",
+     .min = 0.0, .max = 1000.0},
+    {.key = "baro_weather_sigma_pa_h", .type = OptionType::kFloat, .default_toml = "100.0",
+     .meaning = "multirotor: 1-sigma of the weather's pressure trend (Pa/h; 100 = 1 hPa/h, a front "
+                "passing), a Gauss-Markov rate of correlation time 1 h",
+     .min = 0.0, .max = 10000.0},
+    {.key = "baro_wash_coef", .type = OptionType::kFloatArray, .default_toml = "[-0.08, -0.08, 0.0]",
+     .meaning = "multirotor: rotor wash static-pressure error per body axis, times 1/2 rho v_air^2 "
+                "(- = the altitude reads high when flying fast); |coef| up to ~0.1",
+     .min = -1.0, .max = 1.0, .length = 3},
+    {.key = "baro_ground_pa", .type = OptionType::kFloat, .default_toml = "12.0",
+     .meaning = "multirotor: ground effect on the ground at full thrust (Pa), decaying over 1 m of "
+                "height: the altitude reads low at take-off and landing",
+     .min = 0.0, .max = 1000.0},
     {.key = "gps_outages", .type = OptionType::kPairArray, .default_toml = "[]",
      .meaning = "multirotor: GNSS outages, [[start_s, end_s], ...] in simulated time: no fix is "
                 "sent inside a window (the receiver's error process runs on)",
