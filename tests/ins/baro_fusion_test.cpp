@@ -117,6 +117,7 @@ struct Trace {
   double max_vertical_error_in_outage_m = 0.0;
   double vertical_error_at_outage_end_m = 0.0;
   double max_hat_error_m = 0.0;         // height above take-off, once the barometer is in
+  double hat_rmse_m = 0.0;              // the same, RMSE over every output that has one
   double max_hat_error_near_ground_m = 0.0;  // the same, below 2 m with the motors on
   double max_raw_baro_error_near_ground_m = 0.0;
   double max_hat_step_m = 0.0;          // largest change between two outputs
@@ -144,6 +145,8 @@ class Flight {
     sim::BaroModel baro(bp, rng);
     Trace tr;
     double prev_hat = std::nan("");
+    double hat_sum2_m2 = 0.0;
+    int hat_n = 0;
     const int imu_per_baro = static_cast<int>(std::lround(kBaroDt_s / kImuDt_s));
     const int imu_per_gnss = static_cast<int>(std::lround(kGnssDt_s / kImuDt_s));
     const int n = static_cast<int>(duration_s_ / kImuDt_s);
@@ -201,6 +204,8 @@ class Flight {
         if (std::isnan(tr.hat_at_first_output_m)) tr.hat_at_first_output_m = out.height_above_takeoff_m;
         const double e = std::abs(out.height_above_takeoff_m - up);
         tr.max_hat_error_m = std::max(tr.max_hat_error_m, e);
+        hat_sum2_m2 += e * e;
+        ++hat_n;
         if (motors && up < 2.0) tr.max_hat_error_near_ground_m = std::max(tr.max_hat_error_near_ground_m, e);
         if (std::isfinite(prev_hat)) tr.max_hat_step_m = std::max(tr.max_hat_step_m, std::abs(out.height_above_takeoff_m - prev_hat));
         prev_hat = out.height_above_takeoff_m;
@@ -208,6 +213,7 @@ class Flight {
         EXPECT_TRUE(std::isfinite(out.height_above_takeoff_var_m2));
       }
     }
+    if (hat_n > 0) tr.hat_rmse_m = std::sqrt(hat_sum2_m2 / hat_n);
     return tr;
   }
 
@@ -239,10 +245,13 @@ TEST(BaroFusion, CarriesTheVerticalThroughA30sGnssOutage) {
   // Without the barometer the bias step runs away as t^2/2 (0.05 x 30^2 / 2 = 22 m at the end).
   EXPECT_GT(without.vertical_error_at_outage_end_m, 5.0);
   // With it the vertical holds: the offset was learnt against GNSS before the outage, and the
-  // weather drifts 0.8 Pa (7 cm) over the 30 s.
-  EXPECT_LT(with.max_vertical_error_in_outage_m, 1.0);
-  EXPECT_LT(with.vertical_error_at_outage_end_m, 1.0);
-  EXPECT_LT(with.max_hat_error_m, 0.5);
+  // weather drifts 0.8 Pa (7 cm) over the 30 s. Bounds 10-15 % above what is achieved (0.29 m
+  // worst and 0.26 m at the end in the outage; height above take-off 0.37 m worst, 0.165 m RMSE
+  // over the 100 s), so that a regression shows.
+  EXPECT_LT(with.max_vertical_error_in_outage_m, 0.33);
+  EXPECT_LT(with.vertical_error_at_outage_end_m, 0.30);
+  EXPECT_LT(with.max_hat_error_m, 0.42);
+  EXPECT_LT(with.hat_rmse_m, 0.19);
 }
 
 TEST(BaroFusion, GroundEffectAtTakeOffAndLandingDoesNotPullTheHeight) {
@@ -253,8 +262,8 @@ TEST(BaroFusion, GroundEffectAtTakeOffAndLandingDoesNotPullTheHeight) {
   // The barometer alone reads a metre low near the ground with the motors on...
   EXPECT_GT(tr.max_raw_baro_error_near_ground_m, 1.0);
   // ...and the height above take-off does not follow it there, nor anywhere else.
-  EXPECT_LT(tr.max_hat_error_near_ground_m, 0.5);
-  EXPECT_LT(tr.max_hat_error_m, 0.5);
+  EXPECT_LT(tr.max_hat_error_near_ground_m, 0.49);  // achieved 0.43
+  EXPECT_LT(tr.max_hat_error_m, 0.5);               // achieved 0.45
   // Fused as any other reading (no dead zone), the same barometer pulls the height most of the way.
   InsParams no_dead_zone = multirotor();
   no_dead_zone.baro_ground_effect_m = 0.0;
@@ -271,7 +280,7 @@ TEST(BaroFusion, HeightAboveTakeOffIsTheBarometersOwnFrameNotTheGnssAltitude) {
   r.day = {.qnh_offset_pa = 2000.0, .temperature_offset_c = 25.0, .drift_pa_s = 0.0, .ground_pa = 0.0};
   const Trace tr = Flight(survey, 90.0, r).fly();
   EXPECT_NEAR(tr.hat_at_first_output_m, 0.0, 0.1);  // zero at the first alignment point
-  EXPECT_LT(tr.max_hat_error_m, 0.35);              // neither the 4 m jump nor the day's scale
+  EXPECT_LT(tr.max_hat_error_m, 0.29);              // neither the 4 m jump nor the day's scale (0.25)
   EXPECT_LT(tr.max_hat_step_m, 0.05);               // continuous (at most 4 cm per 10 ms output)
 }
 

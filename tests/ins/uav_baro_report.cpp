@@ -78,6 +78,35 @@ void report_raw_gnss(const DriveData& data) {
               std::sqrt(sum_v / dn), n);
 }
 
+// SERIES=STEP_S: every STEP_S seconds, the vertical error (estimate - truth, m, down) and the
+// height above take-off's (estimate - truth, m, up), to see where an error builds up.
+void print_series(const DriveData& data, const DriveRun& run) {
+  const char* step_env = std::getenv("SERIES");
+  if (step_env == nullptr || data.truth.empty() || run.nav.empty()) return;
+  const double step_s = std::atof(step_env);
+  if (!(step_s > 0.0)) return;
+  namespace wgs84 = insd::navmath::wgs84;
+  const wgs84::Geodetic origin{insd::navmath::deg_to_rad(data.info.origin_lat_deg),
+                               insd::navmath::deg_to_rad(data.info.origin_lon_deg), data.info.origin_alt_m};
+  const double down0 = data.truth.front().p_ned_m[2];
+  const std::int64_t t0 = data.truth.front().t_ns;
+  std::size_t j = 0;
+  double next_s = 0.0;
+  std::printf("    t_s   up_m  vert_err_m  hat_err_m\n");
+  for (const insd::NavState& n : run.nav) {
+    const double t_s = static_cast<double>(n.t_ns - t0) * 1e-9;
+    if (t_s < next_s) continue;
+    next_s += step_s;
+    while (j < data.truth.size() && data.truth[j].t_ns < n.t_ns) ++j;
+    if (j >= data.truth.size()) break;
+    const auto& tp = data.truth[j].p_ned_m;
+    const Eigen::Vector3d p = wgs84::ned_from_geodetic(
+        origin, {insd::navmath::deg_to_rad(n.lat_deg), insd::navmath::deg_to_rad(n.lon_deg), n.alt_m});
+    std::printf("  %6.1f %6.2f  %9.3f  %9.3f\n", t_s, down0 - tp[2], p.z() - tp[2],
+                n.height_above_takeoff_m - (down0 - tp[2]));
+  }
+}
+
 void report(const char* label, const DriveData& data) {
   InsEstimator est;
   // INS_OPTIONS: [estimator.ekf.ins] keys as TOML, for trying a parameter set.
@@ -92,6 +121,7 @@ void report(const char* label, const DriveData& data) {
   const insd::eval::Evaluation ev = score(data, run);
   const auto& s = ev.scores;
   const HatScore h = score_hat(data, run);
+  print_series(data, run);
   std::printf("  %-8s horiz %.3f m  vert %.3f m (max %.2f)  vel %.3f m/s  height above take-off %.3f m "
               "(max %.2f, %zu samples)\n",
               label, s.horizontal_rmse_m, s.vertical_rmse_m, s.vertical_max_m, s.velocity_rmse_m_s,
