@@ -34,12 +34,14 @@ function(insd_add_uav_ins_test name source)
   insd_add_test(${name} SOURCES ${source} uav_flight_runner.cpp LIBS insd_ins insd_sim insd_navmath TIMEOUT 300)
   if(TARGET ${name})
     target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/sim ${CMAKE_CURRENT_SOURCE_DIR})
-    target_compile_definitions(${name} PRIVATE INSD_SIM_UAV_CONFIG="${CMAKE_SOURCE_DIR}/config/sim-uav.toml")
+    target_compile_definitions(${name} PRIVATE INSD_SIM_UAV_CONFIG="${CMAKE_SOURCE_DIR}/config/sim-uav.toml"
+                                                 INSD_SIM_FLIGHTS_DIR="${CMAKE_SOURCE_DIR}/plugins/sim/flights")
   endif()
 endfunction()
 if(TARGET insd_sim)
   insd_add_uav_ins_test(test_ins_drag drag_fusion_test.cpp)
   insd_add_uav_ins_test(test_ins_motor_field motor_field_test.cpp)
+  insd_add_uav_ins_test(test_ins_uav_flights uav_flight_accuracy_test.cpp)
 endif()
 
 # The local position and the GNSS wander states on the simulated seed robot (plugins/sim in process).

@@ -2,11 +2,13 @@
 
 #include <algorithm>
 #include <cmath>
+#include <sstream>
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
 #include "insd/ins/ins_estimator.hpp"
+#include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "multirotor_fixture.hpp"
 
@@ -23,6 +25,24 @@ UavFlight fly_uav(const std::string& overrides) {
   EXPECT_TRUE(r.is_ok()) << r.message();
   f.records = std::move(ctx.records);
   return f;
+}
+
+UavFlight fly_uav_file(const std::string& path) {
+  const toml::table file = toml::parse_file(path);
+  const toml::table* source = file["source"][0].as_table();
+  EXPECT_NE(source, nullptr) << path << " has no [[source]]";
+  if (source == nullptr) return {};
+  // One key per line, as fly_uav() reads its overrides; the service-only keys stay config's.
+  std::string overrides;
+  for (auto&& [key, value] : *source) {
+    if (key == "plugin" || key == "name" || key == "speed" || key == "ring_capacity") continue;
+    toml::table one;
+    one.insert(key, value);
+    std::ostringstream line;
+    line << toml::toml_formatter(one, toml::format_flags::none);
+    overrides += line.str() + "\n";
+  }
+  return fly_uav(overrides);
 }
 
 UavRun run_ins(const UavFlight& flight, VehicleKind vehicle, const std::string& ins_options) {
@@ -60,7 +80,9 @@ UavRun run_ins(const UavFlight& flight, VehicleKind vehicle, const std::string& 
         s.p_true_ned_m = navmath::to_eigen(r.truth.p_ned_m);
         s.v_est_ned_m_s = navmath::to_eigen(nav.v_ned_m_s);
         s.v_true_ned_m_s = navmath::to_eigen(r.truth.v_ned_m_s);
-        s.r_nb_true = navmath::to_eigen(r.truth.q_nb).toRotationMatrix();
+        s.q_nb_true = navmath::to_eigen(r.truth.q_nb);
+        s.q_nb_est = navmath::to_eigen(nav.q_nb);
+        s.r_nb_true = s.q_nb_true.toRotationMatrix();
         s.wind_est_ned_m_s = navmath::to_eigen(nav.wind_ned_m_s);
         s.dead_reckoning = (nav.health & kHealthDeadReckoning) != 0;
         run.samples.push_back(s);
@@ -91,6 +113,18 @@ double horizontal_rmse_m(const UavRun& run, std::int64_t from_ns, std::int64_t t
     ++n;
   }
   return n > 0 ? std::sqrt(sum / n) : std::nan("");
+}
+
+UavScores score_run(const UavRun& run) {
+  double h = 0.0, v = 0.0, a = 0.0;
+  for (const UavSample& s : run.samples) {
+    h += (s.p_est_ned_m - s.p_true_ned_m).head<2>().squaredNorm();
+    v += (s.v_est_ned_m_s - s.v_true_ned_m_s).squaredNorm();
+    const double angle_rad = Eigen::AngleAxisd(s.q_nb_true.conjugate() * s.q_nb_est).angle();
+    a += angle_rad * angle_rad;
+  }
+  const double n = static_cast<double>(std::max<std::size_t>(run.samples.size(), 1));
+  return {std::sqrt(h / n), std::sqrt(v / n), navmath::rad_to_deg(std::sqrt(a / n))};
 }
 
 }  // namespace insd::ins::testing

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include <Eigen/Core>
+#include <Eigen/Geometry>
 
 #include "insd/ins/ins_params.hpp"
 #include "insd/plugin.hpp"
@@ -23,6 +24,9 @@ struct UavFlight {
 
 // `overrides`: TOML lines replacing keys of config/sim-uav.toml's [[source]] table.
 UavFlight fly_uav(const std::string& overrides);
+// A whole flight file's sim source (plugins/sim/flights/uav_*.toml: its [[source]] table replaces
+// config/sim-uav.toml's keys), flown in process.
+UavFlight fly_uav_file(const std::string& path);
 
 // The INS's output beside the truth at every truth sample once the position is valid.
 struct UavSample {
@@ -30,6 +34,7 @@ struct UavSample {
   Eigen::Vector3d p_est_ned_m, p_true_ned_m;
   Eigen::Vector3d v_est_ned_m_s, v_true_ned_m_s;
   Eigen::Matrix3d r_nb_true;
+  Eigen::Quaterniond q_nb_est, q_nb_true;
   Eigen::Vector3d wind_est_ned_m_s;
   bool dead_reckoning = false;
 };
@@ -48,5 +53,12 @@ UavRun run_ins(const UavFlight& flight, VehicleKind vehicle, const std::string& 
 double outage_end_error_m(const UavRun& run);
 // Horizontal RMSE over [from_ns, to_ns).
 double horizontal_rmse_m(const UavRun& run, std::int64_t from_ns, std::int64_t to_ns);
+
+// Over the whole run, as insd-eval scores a flight: horizontal, 3-D velocity and total attitude
+// (the rotation angle between estimate and truth) RMSE.
+struct UavScores {
+  double horizontal_m = 0.0, velocity_m_s = 0.0, attitude_deg = 0.0;
+};
+UavScores score_run(const UavRun& run);
 
 }  // namespace insd::ins::testing

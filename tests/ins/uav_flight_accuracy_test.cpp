@@ -1,0 +1,55 @@
+// The simulated UAV flights insd-accuracy scores (plugins/sim/flights/uav_*.toml, tuned on), flown
+// through the INS in process with the service's multirotor defaults and held to what this build
+// achieves: horizontal, velocity and attitude RMSE over the flight and the survey's 20 s outage
+// end, each bound about 15 % above the figure measured when it was set (so a regression of that
+// size fails). In process, not through the NMEA parser and the recorder: the figures are close to
+// but not the same as `insd-accuracy --data build/release/uav-data`'s.
+#include <cstdio>
+#include <string>
+
+#include <gtest/gtest.h>
+
+#include "uav_flight_runner.hpp"
+
+namespace insd::ins {
+namespace {
+
+using testing::UavRun;
+using testing::UavScores;
+
+struct Bounds {
+  double horizontal_m, velocity_m_s, attitude_deg, outage_end_m;  // outage_end_m < 0: no outage
+};
+
+void fly_and_check(const char* file, const Bounds& b) {
+  const std::string path = std::string(INSD_SIM_FLIGHTS_DIR) + "/" + file;
+  const testing::UavFlight flight = testing::fly_uav_file(path);
+  ASSERT_FALSE(flight.records.empty()) << path;
+  const UavRun run = testing::run_ins(flight, VehicleKind::kMultirotor, "");
+  ASSERT_GT(run.samples.size(), 10'000u);  // the truth at 100 Hz over minutes of flight
+  const UavScores s = testing::score_run(run);
+  const double end_m = testing::outage_end_error_m(run);
+  std::printf("%s: horizontal %.2f m, velocity %.3f m/s, attitude %.2f deg, outage end %.2f m "
+              "(outage %.1f s)\n",
+              file, s.horizontal_m, s.velocity_m_s, s.attitude_deg, end_m,
+              static_cast<double>(run.outage_end_ns - run.outage_start_ns) * 1e-9);
+  EXPECT_LT(s.horizontal_m, b.horizontal_m);
+  EXPECT_LT(s.velocity_m_s, b.velocity_m_s);
+  EXPECT_LT(s.attitude_deg, b.attitude_deg);
+  if (b.outage_end_m >= 0.0) {
+    EXPECT_GT(run.outage_end_ns - run.outage_start_ns, 19'000'000'000);  // the flight's 20 s gap
+    EXPECT_LT(end_m, b.outage_end_m);
+  }
+}
+
+// Measured when set: 5.05 m, 0.560 m/s, 3.33 deg, outage end 27.9 m. The issue asks for the raw
+// GPS's 1.85 m, 0.15 m/s, 1 deg and 3 m: the bounds hold what is achieved, not the goal. Most of
+// the outage end is the gusts (27.9 m falls to 6.5 m with gust_sigma_m_s = 0), the rest the
+// heading (the motor field, off by default).
+TEST(UavFlightAccuracy, SurveyWithItsOutage) { fly_and_check("uav_survey.toml", {5.8, 0.64, 3.8, 32.0}); }
+
+// Measured when set: 0.80 m, 0.507 m/s, 2.77 deg (no outage).
+TEST(UavFlightAccuracy, FigureEights) { fly_and_check("uav_figure8.toml", {0.92, 0.58, 3.2, -1.0}); }
+
+}  // namespace
+}  // namespace insd::ins
