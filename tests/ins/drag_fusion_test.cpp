@@ -145,9 +145,10 @@ TEST(DragFusion, AutoIsOnForTheMultirotorOnly) {
 }
 
 // The issue's case: a 20 s outage in a 3 m/s wind (gusts of 1 m/s, as config/sim-uav.toml). The
-// issue asks for 3 m; this build ends it 8.7 m off against 29 m for the INS alone (the same filter,
-// drag off): what is held is 10 m and a factor of 2.5. What is left is the gusts: the drag sees
-// the airspeed, and a gust the wind state has not followed reads as ground speed.
+// issue asks for 3 m; this build ends it 7.2 m off against 37.9 m for the INS alone (the same
+// filter, drag off): what is held is 10 m and a factor of 2.5. What is left is the gusts: the drag
+// sees the airspeed, and a gust the wind state has not followed reads as ground speed. (Much of
+// the INS alone's 37.9 m is its heading: with motor_field on it ends 5.6 m off, drag 6.3 m.)
 TEST(DragFusion, TwentySecondOutageInWindEndsCloserWithDrag) {
   const UavRun with = run_ins(outage_flight(), VehicleKind::kMultirotor, "");
   const UavRun without = run_ins(outage_flight(), VehicleKind::kMultirotor, "drag = \"off\"");

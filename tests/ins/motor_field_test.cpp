@@ -158,10 +158,10 @@ TEST(MotorFieldCompensation, TheRestReferenceIsLevelledByTheAccelerometer) {
   EXPECT_LT(rad_to_deg(std::acos(ref.head<2>().normalized().dot(kFieldNed.head<2>().normalized()))), 6.0);
 }
 
-// Off unless asked for: with it on, the in-process flights' magnetic heading, though compensated,
-// is worse than the GNSS-and-gyro heading the dip gate leaves without it, and the drag tests'
-// outages end worse (8.7 -> 9.6 m, sideways 5.4 -> 8.9 m). "auto" turns it on for a multirotor
-// only, "on" for anything.
+// Off unless asked for: with it on, the drag tests' outages end closer (7.2 -> 6.3 m, sideways
+// 10.3 -> 3.9 m) but the INS without drag gains more (37.9 -> 5.6 m, 43.3 -> 8.6 m), and their
+// drag-against-no-drag checks fail (motor_field_compensation.hpp). "auto" turns it on for a
+// multirotor only, "on" for anything.
 TEST(MotorFieldCompensation, OffByDefaultAutoForAMultirotorOnly) {
   InsParams p{};
   ASSERT_TRUE(load_ins_params(toml::table{}, VehicleKind::kMultirotor, p).is_ok());

@@ -159,7 +159,7 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "learn and remove the motor currents' field (a body vector times the thrust ratio, from the "
                 "body-z specific force; learnt after 30 s of flight, against a rest reference levelled by the "
                 "accelerometer); auto = on for vehicle = \"multirotor\" only. Off by default: with it on, the "
-                "drag tests' outages end worse (tests/ins/motor_field_test.cpp)",
+                "INS without drag gains more than with it in the drag tests' outages (tests/ins/motor_field_test.cpp)",
      .choices = "auto|on|off"},
     {.key = "motor_field_prior_uT", .type = OptionType::kFloat, .default_toml = "10.0",
      .meaning = "1-sigma of each motor-field coefficient before learning (uT per unit thrust ratio)", .min = 0.01, .max = 1000.0},

@@ -31,11 +31,11 @@
 // reference's norm and dip come from the magnetometer against the accelerometer, not the INS.
 // With these, a flight with no motor field learns 0.5 uT (was 2.5 uT).
 //
-// Limit (why the INS option still defaults to off): on the in-process flights the compensated
-// magnetic heading is worse than the GNSS-and-gyro heading the dip gate leaves without it (the
-// yaw spin comes before settle_s, so the across-field part is learnt late), and the drag tests'
-// 20 s outages end 9.6 m (was 8.7 m) and 8.9 m (was 5.4 m) off. Through the service on the
-// recorded UAV flights it brings the heading from 3.3-3.5 deg RMSE to 0.95-1.9 deg.
+// Why the INS option still defaults to off: with it on, the drag tests' outages end closer
+// (7.2 -> 6.3 m, sideways 10.3 -> 3.9 m) but the INS alone gains far more (37.9 -> 5.6 m,
+// 43.3 -> 8.6 m), so their checks that drag beats the INS alone 2.5x and 2x fail. In process
+// (tests/ins/uav_flight_runner) it brings the heading RMSE from 2.5-5.0 deg to 0.8-2.4 deg on the
+// tuned-on flights, the drag tests' and the held-out uav_heldout_motor.
 //
 // Plain values, fixed size, no allocation: it runs on the estimator thread.
 #pragma once
