@@ -162,9 +162,13 @@ TEST(MotorFieldCompensation, TheRestReferenceIsLevelledByTheAccelerometer) {
 // 10.3 -> 3.9 m) but the INS without drag gains more (37.9 -> 5.6 m, 43.3 -> 8.6 m), and their
 // drag-against-no-drag checks fail (motor_field_compensation.hpp). "auto" turns it on for a
 // multirotor only, "on" for anything.
-TEST(MotorFieldCompensation, OffByDefaultAutoForAMultirotorOnly) {
+TEST(MotorFieldCompensation, AutoByDefaultSoOnForAMultirotorOnly) {
   InsParams p{};
   ASSERT_TRUE(load_ins_params(toml::table{}, VehicleKind::kMultirotor, p).is_ok());
+  EXPECT_TRUE(p.motor_field);
+  ASSERT_TRUE(load_ins_params(toml::table{}, VehicleKind::kGround, p).is_ok());
+  EXPECT_FALSE(p.motor_field);
+  ASSERT_TRUE(load_ins_params(toml::parse("motor_field = \"off\""), VehicleKind::kMultirotor, p).is_ok());
   EXPECT_FALSE(p.motor_field);
   const toml::table autos = toml::parse("motor_field = \"auto\"");
   ASSERT_TRUE(load_ins_params(autos, VehicleKind::kMultirotor, p).is_ok());

@@ -135,8 +135,9 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "random walk density of the drag coefficient (payload, air density)", .min = 0.0, .max = 1.0},
     {.key = "wind_init_m_s", .type = OptionType::kFloat, .default_toml = "5.0",
      .meaning = "1-sigma of the unknown wind per horizontal axis before any drag update (m/s)", .min = 0.01, .max = 50.0},
-    {.key = "wind_walk_m_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "0.1",
-     .meaning = "random walk density of the wind states", .min = 0.0, .max = 10.0},
+    {.key = "wind_walk_m_s2_sqrt_hz", .type = OptionType::kFloat, .default_toml = "0.25",
+     .meaning = "random walk density of the wind states: at gust rate (1 m/s gusts over seconds), "
+                "since a gust the wind has not followed reads as ground speed in an outage", .min = 0.0, .max = 10.0},
     {.key = "drag_noise_m_s2", .type = OptionType::kFloat, .default_toml = "0.1",
      .meaning = "1-sigma of what the drag model misses per body axis, beyond the window's own scatter (m/s^2)", .min = 1e-3, .max = 10.0},
     {.key = "drag_rate_hz", .type = OptionType::kFloat, .default_toml = "10.0",
@@ -155,11 +156,10 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "rate of magnetometer heading updates (Hz)", .min = 0.1, .max = 1000.0},
     {.key = "declination_deg", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "magnetic declination, true = magnetic + this (default: the site's)", .min = -180.0, .max = 180.0},
-    {.key = "motor_field", .type = OptionType::kEnum, .default_toml = "\"off\"",
+    {.key = "motor_field", .type = OptionType::kEnum, .default_toml = "\"auto\"",
      .meaning = "learn and remove the motor currents' field (a body vector times the thrust ratio, from the "
                 "body-z specific force; learnt after 30 s of flight, against a rest reference levelled by the "
-                "accelerometer); auto = on for vehicle = \"multirotor\" only. Off by default: with it on, the "
-                "INS without drag gains more than with it in the drag tests' outages (tests/ins/motor_field_test.cpp)",
+                "accelerometer); auto = on for vehicle = \"multirotor\" only",
      .choices = "auto|on|off"},
     {.key = "motor_field_prior_uT", .type = OptionType::kFloat, .default_toml = "10.0",
      .meaning = "1-sigma of each motor-field coefficient before learning (uT per unit thrust ratio)", .min = 0.01, .max = 1000.0},

@@ -31,11 +31,10 @@
 // reference's norm and dip come from the magnetometer against the accelerometer, not the INS.
 // With these, a flight with no motor field learns 0.5 uT (was 2.5 uT).
 //
-// Why the INS option still defaults to off: with it on, the drag tests' outages end closer
-// (7.2 -> 6.3 m, sideways 10.3 -> 3.9 m) but the INS alone gains far more (37.9 -> 5.6 m,
-// 43.3 -> 8.6 m), so their checks that drag beats the INS alone 2.5x and 2x fail. In process
-// (tests/ins/uav_flight_runner) it brings the heading RMSE from 2.5-5.0 deg to 0.8-2.4 deg on the
-// tuned-on flights, the drag tests' and the held-out uav_heldout_motor.
+// On by default for a multirotor (motor_field = "auto"), with the wind walking at gust rate: the
+// two together end the survey's 20 s outage 3.3 m off instead of 27 m, and bring the heading RMSE
+// of the tuned-on flights from 3.4-3.6 deg to 1.0-1.7 deg (held out 5.4 -> 2.0 deg). Either one
+// alone is worse: a freer wind state turns a wrong heading into velocity error.
 //
 // Plain values, fixed size, no allocation: it runs on the estimator thread.
 #pragma once
