@@ -10,10 +10,11 @@
 // vehicle) and the accelerometer scatter the drag window measures in flight.
 //
 // Units: white-noise densities (rad/s/sqrt(Hz), m/s^2/sqrt(Hz)) and bias random-walk densities
-// (rad/s^2/sqrt(Hz) = rad/s/sqrt(s), m/s^3/sqrt(Hz)). The turn-on bias is not here: how much of
-// the datasheet's raw offset is left depends on the calibration a board does, not on the chip
-// (the INS's gyro/accel_bias_init_* options). The simulator (sim's imu_model) takes its sensors'
-// noise from the same rows, so what it simulates is what the INS assumes.
+// (rad/s^2/sqrt(Hz) = rad/s/sqrt(s), m/s^3/sqrt(Hz)). The turn-on bias is not in the rows: how
+// much of the datasheet's raw offset is left depends on the calibration a board does (the INS's
+// gyro/accel_bias_init_* options), except where the chip trims itself (accel_bias_turn_on_m_s2_of).
+// The simulator (sim's imu_model) takes its sensors' noise from the same rows, so what it
+// simulates is what the INS assumes.
 #pragma once
 
 #include <array>
@@ -88,6 +89,26 @@ constexpr std::optional<ImuNoisePreset> imu_noise_preset(std::string_view name) 
   for (const ImuNoisePreset& p : kImuNoisePresets)
     if (p.name == name) return p;
   return std::nullopt;
+}
+
+// The gyro's sensitivity (scale-factor) tolerance by chip, 1-sigma (the datasheet's, taken as
+// 3 sigma); 0 = unknown (a calibrated IMU: no scale-factor term). Only the chip it was measured on
+// (the seed scenarios): another chip's entry changes its flights' figures and must come with them.
+// Read by the attitude EKF and the INS alike.
+constexpr double gyro_scale_sigma_of(std::string_view imu_model) {
+  if (imu_model == "itg3200-adxl345") return 0.02;  // ITG-3200: +-6 %
+  return 0.0;
+}
+
+// What is left of the accelerometer's turn-on bias on a board calibrated as the chip allows,
+// 1-sigma per axis (m/s^2); 0 = unknown (the INS's declared accel_bias_init_m_s2 then). The
+// ADXL345 trims its offset in its OFSX/OFSY/OFSZ registers at 15.6 mg/LSB (rev. E, "Offset
+// calibration"): at most half an LSB is left, uniform, 15.6 mg / sqrt(12) = 4.5 mg = 0.044 m/s^2.
+// The INS's prior matters at rest, where a tilt and the bias across gravity are one pair: a
+// prior ten times the chip's lets the pair walk by degrees (plugins/sim/seed/README.md).
+constexpr double accel_bias_turn_on_m_s2_of(std::string_view imu_model) {
+  if (imu_model == "itg3200-adxl345") return 0.044;
+  return 0.0;
 }
 
 // The declared default: the ADIS16405's preset.

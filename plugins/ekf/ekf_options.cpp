@@ -2,19 +2,12 @@
 
 #include <string_view>
 
+#include "insd/imu_noise_presets.hpp"
 #include "insd/navmath/angles.hpp"
 
 namespace insd::ekf_plugin {
 
 namespace {
-
-// The gyro's sensitivity tolerance by chip (datasheet, taken as 3 sigma); 0 = unknown (a
-// calibrated IMU: no scale-factor term). Only the chip it was measured on (the seed scenarios):
-// another chip's entry changes its flights' figures and must come with them.
-double gyro_scale_sigma_of(std::string_view imu_model) {
-  if (imu_model == "itg3200-adxl345") return 0.02;  // ITG-3200: +-6 %
-  return 0.0;
-}
 
 // What both EKF models read alike beyond the shared attitude fragment.
 template <class P>
@@ -44,7 +37,7 @@ estimator_kit::PositionModel position_model(const Options& o) {
 void read_params(const Options& o, const SiteInfo& site, attitude::MekfParams& p) {
   read_ekf_common(o, site, p);
   p.bias_walk_rad_s2_rthz = o.number("gyro_bias_walk_rad_s2_rthz");
-  p.gyro_scale_sigma = o.maybe_number("gyro_scale_sigma").value_or(gyro_scale_sigma_of(site.imu_model));
+  p.gyro_scale_sigma = o.maybe_number("gyro_scale_sigma").value_or(insd::gyro_scale_sigma_of(site.imu_model));
   p.accel_lpf_tau_s = o.number("accel_lpf_tau_s");
 }
 

@@ -49,6 +49,14 @@ void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
     p(kGyroBias + i, kGyroBias + i) += qbg;
     p(kAccelBias + i, kAccelBias + i) += qba;
   }
+  if (q.gyro_scale_sigma > 0.0) {
+    // A scale-factor error s turns an angle theta into an error s theta: about each body axis,
+    // s^2 per radian turned, rotated into NED (as the attitude EKF's, mekf.cpp).
+    const Eigen::Matrix3d r_nb = x.nav.q_nb.toRotationMatrix();
+    const Eigen::Vector3d turned_rad = ((gyro_meas_rad_s - x.gyro_bias_rad_s) * dt_s).cwiseAbs();
+    p.block<3, 3>(kAtt, kAtt) +=
+        (q.gyro_scale_sigma * q.gyro_scale_sigma) * (r_nb * turned_rad.asDiagonal() * r_nb.transpose());
+  }
   p(kBaroOffset, kBaroOffset) += q.baro_offset_m_sqrt_s * q.baro_offset_m_sqrt_s * dt_s;
   p = 0.5 * (p + p.transpose()).eval();
 }

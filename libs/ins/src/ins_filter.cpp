@@ -53,6 +53,7 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   q_.accel_m_s2_sqrt_hz = std::hypot(params_.accel_noise_m_s2_sqrt_hz, params_.accel_vibration_m_s2_sqrt_hz);
   q_.gyro_bias_rad_s2_sqrt_hz = params_.gyro_bias_walk_rad_s2_sqrt_hz;
   q_.accel_bias_m_s3_sqrt_hz = params_.accel_bias_walk_m_s3_sqrt_hz;
+  q_.gyro_scale_sigma = params_.gyro_scale_sigma;
   q_.baro_offset_m_sqrt_s = params_.baro_offset_walk_m_sqrt_s;
   takeoff_ = TakeoffFrame{};
   odom_ = LocalPosition(params_.odom_pull_time_s);
@@ -355,6 +356,8 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   ProcessNoise q = q_;
   q.accel_m_s2_sqrt_hz = std::max(q_.accel_m_s2_sqrt_hz, state_.vibration_noise_m_s2_sqrt_hz);
   if (!state_.baro_offset_known) q.baro_offset_m_sqrt_s = 0.0;  // no barometer: its row of P stays zero
+  // A scale-factor error scales the true rate: at rest the gyro reads only noise, which it does not scale.
+  if (state_.at_rest) q.gyro_scale_sigma = 0.0;
   state_.kf.predict(gyro, accel, dt, q);
   state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;
 

@@ -32,6 +32,10 @@ constexpr OptionSpec kInsOptions[] = {
     {.key = "accel_bias_walk_m_s3_sqrt_hz", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "accelerometer bias random walk density (default: imu_model's, ADIS16405 1.0e-4)",
      .min = 0.0, .max = 1.0},
+    {.key = "gyro_scale_sigma", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "gyro scale-factor error, 1 sigma (fraction): the attitude variance grows by its square "
+                "per radian turned; default: imu_model's (itg3200-adxl345 0.02), else 0 (calibrated)",
+     .min = 0.0, .max = 0.5},
     // The vehicle's vibration, not the chip's noise: added root-sum-square to it in the prediction.
     {.key = "vibration_gyro_rad_s_sqrt_hz", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "rotor vibration on the gyro as a white-noise density (default: 1.5e-3 for vehicle = "
@@ -43,8 +47,10 @@ constexpr OptionSpec kInsOptions[] = {
                 "drag window's measured scatter is used when larger", .min = 0.0, .max = 10.0},
     {.key = "gyro_bias_init_rad_s", .type = OptionType::kFloat, .default_toml = "0.05",
      .meaning = "1-sigma of the gyro bias before any estimate (uncalibrated MEMS)", .min = 1e-6, .max = 1.0},
-    {.key = "accel_bias_init_m_s2", .type = OptionType::kFloat, .default_toml = "0.5",
-     .meaning = "1-sigma of the accelerometer bias before any estimate", .min = 1e-5, .max = 5.0},
+    {.key = "accel_bias_init_m_s2", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "1-sigma of the accelerometer bias before any estimate (default: what the imu_model's "
+                "own offset calibration leaves, itg3200-adxl345 0.044; else 0.5, uncalibrated MEMS)",
+     .min = 1e-5, .max = 5.0},
     {.key = "gyro_bias_warm_rad_s", .type = OptionType::kFloat, .default_toml = "0.0035",
      .meaning = "1-sigma of the gyro bias when it starts from a saved state (turn-on repeatability)", .min = 1e-6, .max = 1.0},
     // Renamed from *_seeded_* ("seed" names the paper): refused naming the new key.
@@ -229,13 +235,19 @@ insd::Status load_ins_params(const toml::table& t, const insd::SiteInfo& site, I
       o.maybe_number("gyro_bias_walk_rad_s2_sqrt_hz").value_or(preset->gyro_bias_walk_rad_s2_sqrt_hz);
   p.accel_bias_walk_m_s3_sqrt_hz =
       o.maybe_number("accel_bias_walk_m_s3_sqrt_hz").value_or(preset->accel_bias_walk_m_s3_sqrt_hz);
+  p.gyro_scale_sigma = o.maybe_number("gyro_scale_sigma").value_or(insd::gyro_scale_sigma_of(preset->name));
   // The vehicle's vibration (PX4 EKF2's multirotor defaults as densities at its 10 ms step:
   // sigma sqrt(dt)); none on other vehicles.
   const bool rotors = vehicle == insd::VehicleKind::kMultirotor;
   p.gyro_vibration_rad_s_sqrt_hz = o.maybe_number("vibration_gyro_rad_s_sqrt_hz").value_or(rotors ? 1.5e-3 : 0.0);
   p.accel_vibration_m_s2_sqrt_hz = o.maybe_number("vibration_accel_m_s2_sqrt_hz").value_or(rotors ? 0.035 : 0.0);
   p.gyro_bias_init_rad_s = o.number("gyro_bias_init_rad_s");
-  p.accel_bias_init_m_s2 = o.number("accel_bias_init_m_s2");
+  // The turn-on bias left by the chip's own offset calibration where the chip says, else
+  // uncalibrated MEMS (half a m/s^2).
+  constexpr double kUncalibratedAccelBias_m_s2 = 0.5;
+  const double chip_accel_bias_m_s2 = insd::accel_bias_turn_on_m_s2_of(preset->name);
+  p.accel_bias_init_m_s2 = o.maybe_number("accel_bias_init_m_s2")
+                               .value_or(chip_accel_bias_m_s2 > 0.0 ? chip_accel_bias_m_s2 : kUncalibratedAccelBias_m_s2);
   p.gyro_bias_warm_rad_s = o.number("gyro_bias_warm_rad_s");
   p.accel_bias_warm_m_s2 = o.number("accel_bias_warm_m_s2");
   p.align_static_s = o.number("align_static_s");

@@ -28,6 +28,9 @@ struct InsParams {
   double accel_noise_m_s2_sqrt_hz;
   double gyro_bias_walk_rad_s2_sqrt_hz;
   double accel_bias_walk_m_s3_sqrt_hz;
+  // The gyro's scale-factor error, 1 sigma (a fraction): the attitude's variance grows by its
+  // square per radian turned about each body axis (0: a calibrated gyro, no such term).
+  double gyro_scale_sigma;
   double gyro_bias_init_rad_s;
   double accel_bias_init_m_s2;
   // The same when the biases come from a state file an earlier run saved: what is left is the
