@@ -53,7 +53,7 @@ void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
     // A scale-factor error s turns an angle theta into an error s theta: about each body axis,
     // s^2 per radian turned, rotated into NED (as the attitude EKF's, mekf.cpp).
     const Eigen::Matrix3d r_nb = x.nav.q_nb.toRotationMatrix();
-    const Eigen::Vector3d turned_rad = ((gyro_meas_rad_s - x.gyro_bias_rad_s) * dt_s).cwiseAbs();
+    const Eigen::Vector3d turned_rad = (q.turn_rate_b_rad_s * dt_s).cwiseAbs();
     p.block<3, 3>(kAtt, kAtt) +=
         (q.gyro_scale_sigma * q.gyro_scale_sigma) * (r_nb * turned_rad.asDiagonal() * r_nb.transpose());
   }

@@ -34,6 +34,9 @@ constexpr double kRestMaxRate_rad_s = 0.035;
 constexpr double kMinDragCoeff_1_s = 0.01;
 constexpr double kLearnDragSpeed_m_s = 2.0;  // over ground: k is learnt in motion only
 constexpr double kDragGateScale = 10.0;      // drag_fusion.hpp: the outage's only witness
+// The scale-factor error acts on turns, not on vibration: a drive motor's 37 Hz swing is cut
+// 20-fold by a 0.1 s low-pass, a turn of a second or more passes.
+constexpr double kTurnRateTau_s = 0.1;
 
 bool finite3(const Vector3d& v) { return v.allFinite(); }
 
@@ -56,6 +59,7 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   q_.gyro_scale_sigma = params_.gyro_scale_sigma;
   q_.baro_offset_m_sqrt_s = params_.baro_offset_walk_m_sqrt_s;
   takeoff_ = TakeoffFrame{};
+  turn_rate_b_rad_s_.setZero();
   odom_ = LocalPosition(params_.odom_pull_time_s);
   // The receiver's wander: the option, else the GNSS source's; unknown or zero = white (inert).
   if (!std::isfinite(params_.gnss_error_tau_s)) params_.gnss_error_tau_s = site.gnss_error_tau_s;
@@ -357,6 +361,9 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   q.accel_m_s2_sqrt_hz = std::max(q_.accel_m_s2_sqrt_hz, state_.vibration_noise_m_s2_sqrt_hz);
   if (!state_.baro_offset_known) q.baro_offset_m_sqrt_s = 0.0;  // no barometer: its row of P stays zero
   // A scale-factor error scales the true rate: at rest the gyro reads only noise, which it does not scale.
+  const double a = std::min(1.0, dt / kTurnRateTau_s);
+  turn_rate_b_rad_s_ += a * (gyro - state_.kf.x.gyro_bias_rad_s - turn_rate_b_rad_s_);
+  q.turn_rate_b_rad_s = turn_rate_b_rad_s_;
   if (state_.at_rest) q.gyro_scale_sigma = 0.0;
   state_.kf.predict(gyro, accel, dt, q);
   state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;

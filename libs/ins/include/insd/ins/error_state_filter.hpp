@@ -21,6 +21,9 @@ struct ProcessNoise {
   double gyro_bias_rad_s2_sqrt_hz = 0.0;  // gyro bias random walk
   double accel_bias_m_s3_sqrt_hz = 0.0;   // accelerometer bias random walk
   double gyro_scale_sigma = 0.0;          // scale-factor error: variance per radian turned
+  // The body's turn rate the scale-factor error acts on (FRD): the gyro less its bias, smoothed so
+  // that vibration, which swings the body back and forth without turning it, is not counted.
+  Eigen::Vector3d turn_rate_b_rad_s = Eigen::Vector3d::Zero();
   double baro_offset_m_sqrt_s = 0.0;      // barometer offset random walk (0 until a barometer)
   double wind_m_s2_sqrt_hz = 0.0;         // wind random walk (0: the wind states stay put)
   double drag_coeff_1_s2_sqrt_hz = 0.0;   // drag coefficient random walk

@@ -166,6 +166,8 @@ class InsFilter {
   InsParams params_{};
   InsSite site_{};
   ProcessNoise q_{};
+  // The gyro less its bias, low-passed over kTurnRateTau_s: the turn the scale factor acts on.
+  Eigen::Vector3d turn_rate_b_rad_s_ = Eigen::Vector3d::Zero();
   double declination_rad_ = 0.0;
   RestDetector::Thresholds rest_thresholds_{};
   GravityAverager::Thresholds gravity_thresholds_{};
