@@ -84,6 +84,22 @@ TEST(ImuNoisePresets, AnExplicitNoiseOptionWinsOverThePreset) {
   EXPECT_EQ(p.gyro_bias_walk_rad_s2_sqrt_hz, mpu.gyro_bias_walk_rad_s2_sqrt_hz);
 }
 
+// Beyond the noise rows, a chip may say its gyro scale-factor error and what its own offset trim
+// leaves of the accelerometer's turn-on bias (the seed robot's INS tilt at rest depends on it).
+TEST(ImuNoisePresets, TheSeedChipSetsTheScaleFactorTermAndTheTrimmedBiasPrior) {
+  const InsParams seed = configured(site_with("itg3200-adxl345"));
+  EXPECT_DOUBLE_EQ(seed.gyro_scale_sigma, 0.02);       // ITG-3200 +-6 % as 3 sigma
+  EXPECT_DOUBLE_EQ(seed.accel_bias_init_m_s2, 0.044);  // ADXL345 15.6 mg/LSB trim, / sqrt(12)
+  const InsParams none = configured(SiteInfo{});        // unknown chip: no term, uncalibrated MEMS
+  EXPECT_DOUBLE_EQ(none.gyro_scale_sigma, 0.0);
+  EXPECT_DOUBLE_EQ(none.accel_bias_init_m_s2, 0.5);
+  EXPECT_DOUBLE_EQ(configured(site_with("mpu9250")).accel_bias_init_m_s2, 0.5);
+  const InsParams forced =
+      configured(site_with("itg3200-adxl345"), "accel_bias_init_m_s2 = 0.3\ngyro_scale_sigma = 0.0");
+  EXPECT_DOUBLE_EQ(forced.accel_bias_init_m_s2, 0.3);  // the explicit option wins
+  EXPECT_DOUBLE_EQ(forced.gyro_scale_sigma, 0.0);
+}
+
 TEST(ImuNoisePresets, TheImuModelOptionOverridesTheSitesChip) {
   expect_preset(configured(site_with("mpu9250"), "imu_model = \"bmi088\""), *imu_noise_preset("bmi088"));
   expect_preset(configured(SiteInfo{}, "imu_model = \"icm20948\""), *imu_noise_preset("icm20948"));
