@@ -7,36 +7,19 @@
 #include "broad_harness.hpp"
 #include "insd/attitude/euler_ekf.hpp"
 #include "insd/attitude/mekf.hpp"
-#include "insd/attitude/nav_output.hpp"
-#include "insd/navmath/rotation.hpp"
+#include "stamped_core.hpp"
 
 namespace {
 
 using insd::attitude::testing::broad_folder;
 using insd::attitude::testing::BroadScore;
 using insd::attitude::testing::score_broad_trial;
-using insd::navmath::to_eigen;
 
 constexpr double kBroadRate_hz = 285.714286;
 
 template <class Core>
-struct Adapter {
-  Core filter{};
-  insd::attitude::SampleClock imu_clock, mag_clock;
-  void on_imu(const insd::ImuSample& s) {
-    const double dt = imu_clock.step(s.t_ns, 1.0 / kBroadRate_hz, 0.5);
-    if (dt > 0.0) filter.update_imu(to_eigen(s.gyro_rad_s), to_eigen(s.accel_m_s2), dt);
-  }
-  void on_mag(const insd::MagSample& s) {
-    const double dt = mag_clock.step(s.t_ns, 1.0 / kBroadRate_hz, 1.0);
-    if (dt > 0.0) filter.update_mag(to_eigen(s.mag_uT), dt);
-  }
-  Eigen::Quaterniond q_nb() const { return filter.q_nb(); }
-};
-
-template <class Core>
 BroadScore run(const char* label, const char* trial) {
-  Adapter<Core> f;
+  insd::attitude::testing::StampedCore<Core> f(kBroadRate_hz);
   const BroadScore s = score_broad_trial(broad_folder(trial), f);
   std::printf("%-10s %-36s total %6.2f heading %6.2f inclination %6.2f deg (%zu)\n", label, trial,
               s.total_deg, s.heading_deg, s.inclination_deg, s.scored);

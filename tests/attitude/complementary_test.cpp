@@ -6,6 +6,7 @@
 #include "insd/attitude/complementary_filter.hpp"
 #include "insd/attitude/nav_output.hpp"
 #include "insd/navmath/angles.hpp"
+#include "stamped_core.hpp"
 #include "synthetic_imu.hpp"
 
 namespace {
@@ -18,22 +19,10 @@ using insd::navmath::deg_to_rad;
 using insd::navmath::rad_to_deg;
 using insd::navmath::to_eigen;
 
-// Feeds records to the core the way the plugin does (sample time from the stamps).
-struct ComplementaryAdapter {
+// The plugin's feeding (stamped_core.hpp), with the rate and parameters of each test.
+struct ComplementaryAdapter : insd::attitude::testing::StampedCore<ComplementaryFilter> {
   explicit ComplementaryAdapter(const ComplementaryParams& p = {}, double rate_hz = 285.714)
-      : filter(p), nominal_dt_s(1.0 / rate_hz) {}
-  void on_imu(const insd::ImuSample& s) {
-    const double dt = imu_clock.step(s.t_ns, nominal_dt_s, 0.5);
-    if (dt > 0.0) filter.update_imu(to_eigen(s.gyro_rad_s), to_eigen(s.accel_m_s2), dt);
-  }
-  void on_mag(const insd::MagSample& s) {
-    const double dt = mag_clock.step(s.t_ns, nominal_dt_s, 1.0);
-    if (dt > 0.0) filter.update_mag(to_eigen(s.mag_uT), dt);
-  }
-  Eigen::Quaterniond q_nb() const { return filter.q_nb(); }
-  ComplementaryFilter filter;
-  insd::attitude::SampleClock imu_clock, mag_clock;
-  double nominal_dt_s;
+      : StampedCore(rate_hz, p) {}
 };
 
 void run_still(ComplementaryAdapter& f, SyntheticImu& sim, double seconds) {

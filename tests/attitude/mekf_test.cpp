@@ -13,21 +13,10 @@ namespace {
 using insd::attitude::Mekf;
 using insd::attitude::MekfParams;
 using insd::attitude::testing::SensorModel;
+using insd::attitude::testing::run_core;
 using insd::attitude::testing::SyntheticImu;
 using insd::navmath::rad_to_deg;
-using insd::navmath::to_eigen;
 
-template <class F>
-void run(F& f, SyntheticImu& sim, const Eigen::Vector3d& omega, double seconds) {
-  insd::ImuSample imu;
-  insd::MagSample mag;
-  const int n = static_cast<int>(std::lround(seconds / sim.dt_s()));
-  for (int k = 0; k < n; ++k) {
-    sim.step(omega, imu, mag);
-    f.update_imu(to_eigen(imu.gyro_rad_s), to_eigen(imu.accel_m_s2), sim.dt_s());
-    f.update_mag(to_eigen(mag.mag_uT), sim.dt_s());
-  }
-}
 
 double err_deg(const Eigen::Quaterniond& a, const Eigen::Quaterniond& b) {
   return rad_to_deg(insd::navmath::angle_between(a, b));
@@ -57,7 +46,7 @@ TEST(Mekf, StaticAlignmentReportsItsUncertainty) {
   const Eigen::Quaterniond q_true = insd::navmath::quat_from_euler(0.1, 0.2, -2.0);
   SyntheticImu sim(SensorModel{}, q_true);
   Mekf f;
-  run(f, sim, Eigen::Vector3d::Zero(), 0.02);
+  run_core(f, sim, Eigen::Vector3d::Zero(), 0.02);
   EXPECT_LT(err_deg(f.q_nb(), q_true), 0.01);
   const auto& P = f.state().P;
   EXPECT_GT(P(0, 0), 0.0);
@@ -69,9 +58,9 @@ TEST(Mekf, TracksThroughNinetyDegreesPitch) {
   SensorModel m = insd::attitude::testing::seed_chips();
   SyntheticImu sim(m, Eigen::Quaterniond::Identity());
   Mekf f;
-  run(f, sim, Eigen::Vector3d::Zero(), 5.0);
-  run(f, sim, Eigen::Vector3d(0.0, M_PI / 6.0, 0.0), 3.0);  // pitch up to 90 deg
-  run(f, sim, Eigen::Vector3d::Zero(), 30.0);
+  run_core(f, sim, Eigen::Vector3d::Zero(), 5.0);
+  run_core(f, sim, Eigen::Vector3d(0.0, M_PI / 6.0, 0.0), 3.0);  // pitch up to 90 deg
+  run_core(f, sim, Eigen::Vector3d::Zero(), 30.0);
   EXPECT_NEAR(rad_to_deg(insd::navmath::euler_from_quat(sim.q_nb()).y()), 90.0, 0.1);
   EXPECT_LT(std::abs(rad_to_deg(insd::navmath::euler_from_quat(f.q_nb()).y()) - 90.0), 1.0);
   EXPECT_LT(err_deg(f.q_nb(), sim.q_nb()), 2.0);
@@ -86,7 +75,7 @@ TEST(Mekf, MagnetometerCannotTilt) {
   p.mag.dip_tol_rad = 10.0;
   p.mag_gate_chi2 = 1e12;
   Mekf f(p);
-  run(f, sim, Eigen::Vector3d::Zero(), 2.0);
+  run_core(f, sim, Eigen::Vector3d::Zero(), 2.0);
   const Eigen::Vector3d before = insd::navmath::euler_from_quat(f.q_nb());
   for (int k = 0; k < 300; ++k) f.update_mag(Eigen::Vector3d(-30.0, 25.0, 10.0), 0.01);
   const Eigen::Vector3d after = insd::navmath::euler_from_quat(f.q_nb());
@@ -98,7 +87,7 @@ TEST(Mekf, MagnetometerCannotTilt) {
 TEST(Mekf, RejectsDisturbedFieldAndFlagsIt) {
   SyntheticImu sim(SensorModel{}, Eigen::Quaterniond::Identity());
   Mekf f;
-  run(f, sim, Eigen::Vector3d::Zero(), 2.0);
+  run_core(f, sim, Eigen::Vector3d::Zero(), 2.0);
   const double yaw0 = insd::navmath::euler_from_quat(f.q_nb()).z();
   for (int k = 0; k < 100; ++k) f.update_mag(Eigen::Vector3d(0.0, 60.0, 45.0), 0.01);
   EXPECT_TRUE(f.state().health.mag_disturbed);
@@ -110,14 +99,14 @@ TEST(Mekf, SiteFieldFixesTheReference) {
   SyntheticImu sim(SensorModel{}, Eigen::Quaterniond::Identity());
   Mekf f;
   f.set_site_field(Eigen::Vector3d(20.0, 0.0, 45.0) * 1.3);  // the site says: 30 % stronger
-  run(f, sim, Eigen::Vector3d::Zero(), 1.0);
+  run_core(f, sim, Eigen::Vector3d::Zero(), 1.0);
   EXPECT_TRUE(f.state().health.mag_disturbed);
 }
 
 TEST(Mekf, SkipsAccelerometerFarFromGravity) {
   SyntheticImu sim(SensorModel{}, Eigen::Quaterniond::Identity());
   Mekf f;
-  run(f, sim, Eigen::Vector3d::Zero(), 5.0);
+  run_core(f, sim, Eigen::Vector3d::Zero(), 5.0);
   // 3 s of 7 m/s^2 sideways: once the NED low-pass has seen it, | |f_lp| - g | > 2 m/s^2.
   // Believed, it would tilt the estimate by 35 deg.
   for (int k = 0; k < 300; ++k) {
@@ -134,7 +123,7 @@ TEST(Mekf, LearnsGyroBiasAtRest) {
   m.gyro_noise_rad_s = 0.005;
   SyntheticImu sim(m, Eigen::Quaterniond::Identity());
   Mekf f;
-  run(f, sim, Eigen::Vector3d::Zero(), 5.0);
+  run_core(f, sim, Eigen::Vector3d::Zero(), 5.0);
   EXPECT_TRUE(f.state().health.at_rest);
   EXPECT_LT((f.state().gyro_bias_rad_s - m.gyro_bias_rad_s).norm(), 0.001);
   EXPECT_LT(f.state().P(5, 5), 1e-5);
@@ -143,7 +132,7 @@ TEST(Mekf, LearnsGyroBiasAtRest) {
 TEST(Mekf, RecoversFromNonFiniteInputWithoutCorruption) {
   SyntheticImu sim(SensorModel{}, Eigen::Quaterniond::Identity());
   Mekf f;
-  run(f, sim, Eigen::Vector3d::Zero(), 1.0);
+  run_core(f, sim, Eigen::Vector3d::Zero(), 1.0);
   const double nan = std::nan("");
   f.update_imu(Eigen::Vector3d(nan, 0, 0), Eigen::Vector3d(0, 0, -9.81), 0.01);
   f.update_mag(Eigen::Vector3d(0, nan, 0), 0.01);
@@ -156,8 +145,8 @@ TEST(Mekf, RecoversFromNonFiniteInputWithoutCorruption) {
 TEST(EulerEkf, FlagsTheSingularityAtNinetyDegreesPitch) {
   SyntheticImu sim(SensorModel{}, Eigen::Quaterniond::Identity());
   insd::attitude::EulerEkf f;
-  run(f, sim, Eigen::Vector3d::Zero(), 2.0);
-  run(f, sim, Eigen::Vector3d(0.0, M_PI / 6.0, 0.0), 3.0);
+  run_core(f, sim, Eigen::Vector3d::Zero(), 2.0);
+  run_core(f, sim, Eigen::Vector3d(0.0, M_PI / 6.0, 0.0), 3.0);
   EXPECT_TRUE(f.state().health.numerical_fault);
   EXPECT_TRUE(f.q_nb().coeffs().allFinite());
 }

@@ -20,22 +20,12 @@
 
 namespace {
 
+using insd::attitude::testing::run_core;
 using insd::attitude::testing::SyntheticImu;
 using insd::navmath::deg_to_rad;
 using insd::navmath::rad_to_deg;
 using insd::navmath::to_eigen;
 
-template <class F>
-void run(F& f, SyntheticImu& sim, const Eigen::Vector3d& omega, double seconds) {
-  insd::ImuSample imu;
-  insd::MagSample mag;
-  const int n = static_cast<int>(std::lround(seconds / sim.dt_s()));
-  for (int k = 0; k < n; ++k) {
-    sim.step(omega, imu, mag);
-    f.update_imu(to_eigen(imu.gyro_rad_s), to_eigen(imu.accel_m_s2), sim.dt_s());
-    f.update_mag(to_eigen(mag.mag_uT), sim.dt_s());
-  }
-}
 
 double pitch_error_deg(const Eigen::Quaterniond& est, const Eigen::Quaterniond& truth) {
   return rad_to_deg(insd::navmath::euler_from_quat(est).y() - insd::navmath::euler_from_quat(truth).y());
@@ -65,9 +55,9 @@ template <class F>
 void table_case(F& f, const Eigen::Vector3d& axis, double angle_deg, double& pitch_err,
                 double& yaw_err) {
   SyntheticImu sim(insd::attitude::testing::seed_chips(), Eigen::Quaterniond::Identity());
-  run(f, sim, Eigen::Vector3d::Zero(), 5.0);
-  if (angle_deg > 0.0) run(f, sim, axis * deg_to_rad(30.0), angle_deg / 30.0);
-  run(f, sim, Eigen::Vector3d::Zero(), 40.0);
+  run_core(f, sim, Eigen::Vector3d::Zero(), 5.0);
+  if (angle_deg > 0.0) run_core(f, sim, axis * deg_to_rad(30.0), angle_deg / 30.0);
+  run_core(f, sim, Eigen::Vector3d::Zero(), 40.0);
   pitch_err = pitch_error_deg(f.q_nb(), sim.q_nb());
   yaw_err = yaw_error_deg(f.q_nb(), sim.q_nb());
 }
@@ -93,9 +83,9 @@ const SeedResults& results() {
     {
       F f;
       SyntheticImu sim(insd::attitude::testing::seed_chips(), Eigen::Quaterniond::Identity());
-      run(f, sim, Eigen::Vector3d::Zero(), 60.0);
+      run_core(f, sim, Eigen::Vector3d::Zero(), 60.0);
       out.fig9_pitch_1min_deg = pitch_error_deg(f.q_nb(), sim.q_nb());
-      run(f, sim, Eigen::Vector3d::Zero(), 540.0);
+      run_core(f, sim, Eigen::Vector3d::Zero(), 540.0);
       out.fig9_pitch_10min_deg = pitch_error_deg(f.q_nb(), sim.q_nb());
     }
     double unused = 0.0;

@@ -6,6 +6,7 @@
 // field m_b = R_nb^T m_ned.
 #pragma once
 
+#include <cmath>
 #include <cstdint>
 #include <random>
 
@@ -90,5 +91,19 @@ class SyntheticImu {
   std::mt19937 rng_;
   std::normal_distribution<double> normal_{0.0, 1.0};
 };
+
+// Runs a core (update_imu / update_mag in seconds) over `seconds` of the generator turning at
+// `omega` (body rad/s): every sample fed at the generator's nominal step.
+template <class Core>
+void run_core(Core& f, SyntheticImu& sim, const Eigen::Vector3d& omega, double seconds) {
+  insd::ImuSample imu;
+  insd::MagSample mag;
+  const int n = static_cast<int>(std::lround(seconds / sim.dt_s()));
+  for (int k = 0; k < n; ++k) {
+    sim.step(omega, imu, mag);
+    f.update_imu(navmath::to_eigen(imu.gyro_rad_s), navmath::to_eigen(imu.accel_m_s2), sim.dt_s());
+    f.update_mag(navmath::to_eigen(mag.mag_uT), sim.dt_s());
+  }
+}
 
 }  // namespace insd::attitude::testing
