@@ -7,9 +7,12 @@
 
 #include <fstream>
 
+#include "fault_config.hpp"
 #include "run_process.hpp"
 
+using insd::test::imu_fault_source;
 using insd::test::insd_binary;
+using insd::test::kRealTimeForEver;
 using insd::test::run_process;
 
 namespace {
@@ -24,16 +27,8 @@ std::string write_config(const std::string& name, const std::string& body) {
 }  // namespace
 
 TEST(CliFaults, ARequiredSourceThatFailsStopsInsdWithAMessageAndExitOne) {
-  const std::string path = write_config("required.toml", R"(
-[[source]]
-plugin = "fault_source"
-name = "imu"
-fast = false
-fault = "error_at_start"
-
-[estimator]
-primary = "steady_est"
-)");
+  const std::string path =
+      write_config("required.toml", imu_fault_source("fast = false\nfault = \"error_at_start\"\n"));
   const auto r = run_process({insd_binary(), "--config", path, "--duration", "20"});
   EXPECT_EQ(r.exit_code, 1) << r.output;
   EXPECT_NE(r.output.find("fault_source"), std::string::npos) << r.output;
@@ -43,16 +38,7 @@ primary = "steady_est"
 }
 
 TEST(CliFaults, AStopSignalEndsInsdWithinABoundWhileASinkIsBlockedForEver) {
-  const std::string path = write_config("blocked.toml", R"(
-[[source]]
-plugin = "fault_source"
-name = "imu"
-samples = 0
-fast = false
-
-[estimator]
-primary = "steady_est"
-
+  const std::string path = write_config("blocked.toml", imu_fault_source(kRealTimeForEver) + R"(
 [[sink]]
 plugin = "blocking_sink"
 )");

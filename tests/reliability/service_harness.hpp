@@ -13,6 +13,7 @@
 #include "insd/config/service_config.hpp"
 #include "insd/core/accounting.hpp"
 #include "insd/core/service.hpp"
+#include "fault_config.hpp"
 
 namespace insd::test {
 

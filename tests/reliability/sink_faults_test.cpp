@@ -52,16 +52,8 @@ double seconds_since(std::chrono::steady_clock::time_point t0) {
 TEST(SinkFaults, ABlockedSinkDropsAndCountsWhileTheOtherSinkGetsEverything) {
   g_release = false;
   const auto t0 = std::chrono::steady_clock::now();
-  const RunResult r = run_service(with_plugins(R"(
-[[source]]
-plugin = "fault_source"
-name = "imu"
-samples = 0
-fast = false
-
-[estimator]
-primary = "steady_est"
-)"), 2.0, a_stuck_sink(), 1.0);
+  const RunResult r =
+      run_service(with_plugins(imu_fault_source(kRealTimeForEver)), 2.0, a_stuck_sink(), 1.0);
   const double took_s = seconds_since(t0);
   g_release = true;
   ASSERT_TRUE(r.built);

@@ -12,9 +12,8 @@ using namespace insd::test;
 namespace {
 
 std::string one_source(const std::string& fault, const std::string& extra = "", int bad = 20) {
-  return with_plugins("[[source]]\nplugin = \"fault_source\"\nname = \"imu\"\nsamples = 2000\nfault = \"" + fault +
-                      "\"\nfault_at = 500\nfault_samples = " + std::to_string(bad) + "\n" + extra +
-                      "\n[estimator]\nprimary = \"steady_est\"\n");
+  return with_plugins(imu_fault_source("samples = 2000\nfault = \"" + fault + "\"\nfault_at = 500\nfault_samples = " +
+                                       std::to_string(bad) + "\n" + extra));
 }
 
 }  // namespace

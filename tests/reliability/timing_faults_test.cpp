@@ -11,9 +11,8 @@ namespace {
 
 // 200 Hz for 20 s of data; the fault from 5 s to 10 s.
 std::string timing_fault(const std::string& fault) {
-  return with_plugins("[[source]]\nplugin = \"fault_source\"\nname = \"imu\"\nsamples = 4000\nfault = \"" + fault +
-                      "\"\nfault_at = 1000\nfault_samples = 1000\nstall_s = 3.0\n"
-                      "\n[estimator]\nprimary = \"steady_est\"\n");
+  return with_plugins(imu_fault_source("samples = 4000\nfault = \"" + fault +
+                                       "\"\nfault_at = 1000\nfault_samples = 1000\nstall_s = 3.0\n"));
 }
 
 // The flags of source 0 in the diagnostics whose time is within [from_s, to_s) of the data.
@@ -57,19 +56,9 @@ INSTANTIATE_TEST_SUITE_P(Source, RateFaults, ::testing::Values("half_rate", "dou
 
 // In real time too: a source that stops sending for 2 s is stale, then fresh again.
 TEST(TimingFaults, ARealTimeStallIsStaleAndRecovers) {
-  const RunResult r = run_service(with_plugins(R"(
-[[source]]
-plugin = "fault_source"
-name = "imu"
-samples = 0
-fast = false
-fault = "stall"
-fault_at = 200
-stall_s = 2.0
-
-[estimator]
-primary = "steady_est"
-)"), 5.5);
+  const RunResult r = run_service(
+      with_plugins(imu_fault_source(std::string(kRealTimeForEver) + "fault = \"stall\"\nfault_at = 200\nstall_s = 2.0\n")),
+      5.5);
   ASSERT_TRUE(r.built);
   EXPECT_EQ(r.exit_code, 0);
   bool saw_stale = false;

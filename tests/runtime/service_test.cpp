@@ -82,6 +82,18 @@ RunResult run_service(const std::string& toml, double duration_s = 0.0, core::Se
   return out;
 }
 
+// test_imu sending in real time until the run is stopped, into test_gyro; an estimator's own
+// table may follow.
+const std::string kRealTimeConfig = R"(
+[[source]]
+plugin = "test_imu"
+samples = 0
+fast = false
+
+[estimator]
+primary = "test_gyro"
+)";
+
 const char* kLockstepConfig = R"(
 [[source]]
 plugin = "test_imu"
@@ -138,15 +150,7 @@ TEST(Service, EstimatorAndSinkThreadsRunOnBoundedStacks) {
 }
 
 TEST(Service, DurationStopsARealTimeRunCleanly) {
-  const RunResult r = run_service(with_plugins(R"(
-[[source]]
-plugin = "test_imu"
-samples = 0
-fast = false
-
-[estimator]
-primary = "test_gyro"
-)"), 1.5);
+  const RunResult r = run_service(with_plugins(kRealTimeConfig), 1.5);
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_FALSE(r.lockstep);
   EXPECT_GT(r.nav.size(), 100u);  // ~150 cycles in 1.5 s; generous for a loaded machine
@@ -169,14 +173,7 @@ TEST(Service, OverrunsAreCountedAndSkippedNeverBursted) {
     if (i < starts.size()) starts[i] = monotonic_ns();
     outputs = published;  // the estimator's output() calls so far: it sleeps in every 20th
   };
-  const RunResult r = run_service(with_plugins(R"(
-[[source]]
-plugin = "test_imu"
-samples = 0
-fast = false
-
-[estimator]
-primary = "test_gyro"
+  const RunResult r = run_service(with_plugins(kRealTimeConfig + R"(
 [estimator.test_gyro]
 sleep_every = 20
 sleep_ms = 35.0
