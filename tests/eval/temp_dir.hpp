@@ -4,6 +4,7 @@
 #include <filesystem>
 #include <fstream>
 #include <random>
+#include <sstream>
 #include <string>
 #include <string_view>
 
@@ -34,6 +35,14 @@ class TempDir {
  private:
   std::filesystem::path path_;
 };
+
+// The whole of a file ("" when it cannot be read).
+inline std::string read_text(const std::filesystem::path& p) {
+  std::ifstream in(p, std::ios::binary);
+  std::stringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
 
 inline std::filesystem::path data_dir() {
   const char* d = std::getenv("INSD_DATA_DIR");

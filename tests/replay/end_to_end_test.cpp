@@ -15,18 +15,12 @@
 namespace insd {
 namespace {
 
+using test::read_text;
 using test::TempDir;
 
 std::filesystem::path bin_dir() {
   const char* d = std::getenv("INSD_BIN_DIR");
   return d != nullptr ? std::filesystem::path(d) : std::filesystem::path();
-}
-
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
 }
 
 // Why the end-to-end tests cannot run here, or "".

@@ -30,6 +30,7 @@
 namespace insd::recorder {
 namespace {
 
+using test::read_text;
 using test::TempDir;
 
 // Keeps every log message, to count the reports.
@@ -43,13 +44,6 @@ class MessageSink final : public spdlog::sinks::base_sink<std::mutex> {
   }
   void flush_() override {}
 };
-
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 // Every line has the header's number of fields, and the file ends on a newline.
 void expect_whole_csv(const std::filesystem::path& p) {

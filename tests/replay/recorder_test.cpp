@@ -17,14 +17,8 @@ namespace insd::recorder {
 namespace {
 
 using test::FakeSourceContext;
+using test::read_text;
 using test::TempDir;
-
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
 
 FakeSourceContext replay(const std::filesystem::path& path, double stop_s) {
   replay::ReplaySource src;

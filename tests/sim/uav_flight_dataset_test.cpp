@@ -17,12 +17,7 @@
 namespace insd::sim {
 namespace {
 
-std::string read_text(const std::filesystem::path& p) {
-  std::ifstream in(p);
-  std::stringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using test::read_text;
 
 // A JSON number field of insd-eval --json's output (NaN when absent).
 double json_number(const std::string& json, const std::string& key) {
