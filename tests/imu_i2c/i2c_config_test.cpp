@@ -18,6 +18,14 @@ using imu_io::parse_i2c_source_config;
 
 toml::table parse(std::string_view text) { return toml::parse(text); }
 
+// The error parse_i2c_source_config gives for `options`; the test fails if it accepts them.
+Status rejection(std::string_view options) {
+  I2cSourceConfig c;
+  const Status s = parse_i2c_source_config(parse(options), c);
+  EXPECT_FALSE(s) << options;
+  return s;
+}
+
 TEST(I2cConfig, TranslatesDevicesRolesAndTiming) {
   const auto t = parse(R"(
     bus = "/dev/i2c-3"
@@ -79,54 +87,37 @@ TEST(I2cConfig, TranslatesTheOptionalBarometer) {
 }
 
 TEST(I2cConfig, RejectsABarometerOnAnImuChipsAddressOrOfAnUnknownKind) {
-  I2cSourceConfig c;
-  Status s = parse_i2c_source_config(parse(R"(devices = [{chip = "mpu9250", address = 0x68}]
-    baro = {chip = "bmp280", address = 0x68})"), c);
-  ASSERT_FALSE(s);
+  Status s = rejection(R"(devices = [{chip = "mpu9250", address = 0x68}]
+    baro = {chip = "bmp280", address = 0x68})");
   EXPECT_NE(s.message().find("mpu9250"), std::string::npos) << s.message();
-  s = parse_i2c_source_config(parse(R"(devices = [{chip = "mpu9250", address = 0x68}]
-    baro = {chip = "bmp180", address = 0x77})"), c);
-  ASSERT_FALSE(s);
+  s = rejection(R"(devices = [{chip = "mpu9250", address = 0x68}]
+    baro = {chip = "bmp180", address = 0x77})");
   EXPECT_NE(s.message().find("bmp280|bmp388|ms5611"), std::string::npos) << s.message();
 }
 
 TEST(I2cConfig, RejectsTwoDevicesForOneRole) {
-  const auto t = parse(R"(devices = [{chip = "mpu9250", address = 0x68}, {chip = "adxl345", address = 0x53, role = "accel"}])");
-  I2cSourceConfig c;
-  const Status s = parse_i2c_source_config(t, c);
-  ASSERT_FALSE(s);
+  const Status s = rejection(R"(devices = [{chip = "mpu9250", address = 0x68}, {chip = "adxl345", address = 0x53, role = "accel"}])");
   EXPECT_NE(s.message().find("devices[1]"), std::string::npos) << s.message();
   EXPECT_NE(s.message().find("already"), std::string::npos) << s.message();
 }
 
 TEST(I2cConfig, RejectsARoleTheChipDoesNotMeasure) {
-  const auto t = parse(R"(devices = [{chip = "itg3200", address = 0x68, role = "accel"}])");
-  I2cSourceConfig c;
-  const Status s = parse_i2c_source_config(t, c);
-  ASSERT_FALSE(s);
+  const Status s = rejection(R"(devices = [{chip = "itg3200", address = 0x68, role = "accel"}])");
   EXPECT_NE(s.message().find("cannot be the accel"), std::string::npos) << s.message();
 }
 
 TEST(I2cConfig, RequiresTheMpu9250BeforeItsAk8963) {
-  const auto t = parse(R"(devices = [{chip = "ak8963", address = 0x0c}, {chip = "mpu9250", address = 0x68}])");
-  I2cSourceConfig c;
-  const Status s = parse_i2c_source_config(t, c);
-  ASSERT_FALSE(s);
+  const Status s = rejection(R"(devices = [{chip = "ak8963", address = 0x0c}, {chip = "mpu9250", address = 0x68}])");
   EXPECT_NE(s.message().find("bypass"), std::string::npos) << s.message();
 }
 
 TEST(I2cConfig, RequiresAGyroAndAnAccelerometer) {
-  const auto t = parse(R"(devices = [{chip = "itg3200", address = 0x68}])");
-  I2cSourceConfig c;
-  const Status s = parse_i2c_source_config(t, c);
-  ASSERT_FALSE(s);
+  const Status s = rejection(R"(devices = [{chip = "itg3200", address = 0x68}])");
   EXPECT_NE(s.message().find("accelerometer"), std::string::npos) << s.message();
 }
 
 TEST(I2cConfig, RejectsABadAxisName) {
-  const auto t = parse(R"(devices = [{chip = "mpu9250", address = 0x68, axes = ["x", "x", "z"]}])");
-  I2cSourceConfig c;
-  EXPECT_FALSE(parse_i2c_source_config(t, c));
+  rejection(R"(devices = [{chip = "mpu9250", address = 0x68, axes = ["x", "x", "z"]}])");
 }
 
 // Keys every [[source]] takes, handled by the runtime (docs/design.md, README "Configuration").
