@@ -118,8 +118,9 @@ function(insd_add_test name)
                        SKIP_REGULAR_EXPRESSION "${INSD_EVERY_SKIPPED_LINE}")
 endfunction()
 
-# insd_add_tool(name SOURCES ... [LIBS ...]): a command-line tool in bin/.
-function(insd_add_tool name)
+# What a tool and a bench share: an executable with the project's defaults, not built at all in
+# a concurrency-only build (the caller checks `if(TARGET name)`).
+function(insd_add_executable_ name)
   cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
   if(INSD_CONCURRENCY_ONLY)
     return()
@@ -127,18 +128,59 @@ function(insd_add_tool name)
   add_executable(${name} ${A_SOURCES})
   insd_target_defaults(${name})
   target_link_libraries(${name} PRIVATE ${A_LIBS})
-  install(TARGETS ${name} RUNTIME DESTINATION bin)
+endfunction()
+
+# insd_add_tool(name SOURCES ... [LIBS ...]): a command-line tool in bin/.
+function(insd_add_tool name)
+  insd_add_executable_(${name} ${ARGN})
+  if(TARGET ${name})
+    install(TARGETS ${name} RUNTIME DESTINATION bin)
+  endif()
 endfunction()
 
 # insd_add_bench(name SOURCES ... [LIBS ...]): a Google Benchmark binary (target `benches` builds
 # all, and lists them in benches.txt for `make bench`).
 function(insd_add_bench name)
-  cmake_parse_arguments(A "" "" "SOURCES;LIBS" ${ARGN})
-  if(INSD_CONCURRENCY_ONLY)
-    return()
+  insd_add_executable_(${name} ${ARGN})
+  if(TARGET ${name})
+    target_link_libraries(${name} PRIVATE benchmark::benchmark Threads::Threads)
+    set_property(GLOBAL APPEND PROPERTY INSD_BENCHES ${name})
   endif()
-  add_executable(${name} ${A_SOURCES})
-  insd_target_defaults(${name})
-  target_link_libraries(${name} PRIVATE ${A_LIBS} benchmark::benchmark Threads::Threads)
-  set_property(GLOBAL APPEND PROPERTY INSD_BENCHES ${name})
+endfunction()
+
+# insd_add_test_plugin(target SOURCE file OUTPUT_NAME name DIR folder [INLINES_HIDDEN]): a plugin
+# only tests load, built into a folder of their own so that it is never listed with the real ones.
+function(insd_add_test_plugin target)
+  cmake_parse_arguments(A "INLINES_HIDDEN" "SOURCE;OUTPUT_NAME;DIR" "" ${ARGN})
+  add_library(${target} MODULE ${A_SOURCE})
+  insd_target_defaults(${target})
+  set_target_properties(${target} PROPERTIES OUTPUT_NAME ${A_OUTPUT_NAME} PREFIX lib
+    LIBRARY_OUTPUT_DIRECTORY ${A_DIR} CXX_VISIBILITY_PRESET hidden)
+  if(A_INLINES_HIDDEN)
+    set_target_properties(${target} PROPERTIES VISIBILITY_INLINES_HIDDEN ON)
+  endif()
+endfunction()
+
+# insd_add_dds_types(prefix IDL file... [INCLUDES dir...] [LIBS lib...]): the C types idlc generates
+# from the IDL files, as the static library prefix_types (idlc_generate() gives an INTERFACE target,
+# prefix_idl, whose sources would be compiled again in every user; they are compiled once here).
+# Default extensibility final, as ROS 2 and PX4 need.
+function(insd_add_dds_types prefix)
+  cmake_parse_arguments(A "" "" "IDL;INCLUDES;LIBS" ${ARGN})
+  idlc_generate(TARGET ${prefix}_idl FILES ${A_IDL} INCLUDES ${A_INCLUDES} DEFAULT_EXTENSIBILITY final)
+  get_target_property(generated ${prefix}_idl INTERFACE_SOURCES)
+  add_library(${prefix}_types STATIC ${generated})
+  add_dependencies(${prefix}_types ${prefix}_idl_generate)
+  target_include_directories(${prefix}_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
+  target_link_libraries(${prefix}_types PUBLIC ${A_LIBS} CycloneDDS::ddsc)
+endfunction()
+
+# insd_test_depends(test target...): builds each of the targets this build has before `test` (a test
+# that starts insd or loads real plugins; a target the build leaves out is passed over).
+function(insd_test_depends test)
+  foreach(needed ${ARGN})
+    if(TARGET ${needed})
+      add_dependencies(${test} ${needed})
+    endif()
+  endforeach()
 endfunction()

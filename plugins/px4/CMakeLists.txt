@@ -4,14 +4,7 @@ if(INSD_CONCURRENCY_ONLY)
   return()
 endif()
 
-idlc_generate(TARGET insd_px4_idl
-  FILES ${CMAKE_SOURCE_DIR}/interfaces/dds/px4_msgs.idl
-  DEFAULT_EXTENSIBILITY final)
-get_target_property(insd_px4_generated insd_px4_idl INTERFACE_SOURCES)
-add_library(insd_px4_types STATIC ${insd_px4_generated})
-add_dependencies(insd_px4_types insd_px4_idl_generate)
-target_include_directories(insd_px4_types PUBLIC ${CMAKE_CURRENT_BINARY_DIR})
-target_link_libraries(insd_px4_types PUBLIC CycloneDDS::ddsc)
+insd_add_dds_types(insd_px4 IDL ${CMAKE_SOURCE_DIR}/interfaces/dds/px4_msgs.idl)
 
 insd_add_library(insd_px4_sink
   SOURCES src/px4_sink.cpp src/px4_messages.cpp src/px4_topics.cpp

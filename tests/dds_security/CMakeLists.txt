@@ -19,9 +19,5 @@ insd_add_test(test_dds_security_insd SOURCES insd_network_input_test.cpp LIBS in
   LABELS spawns)
 target_compile_definitions(test_dds_security_insd PRIVATE ${dds_security_test_defs})
 add_dependencies(test_dds_security_insd insd-echo)
-foreach(needed insd insd_plugin_sim insd_plugin_complementary insd_plugin_dds insd_plugin_px4_dds
-       insd_plugin_ardupilot_dds insd_plugin_mavlink)
-  if(TARGET ${needed})
-    add_dependencies(test_dds_security_insd ${needed})
-  endif()
-endforeach()
+insd_test_depends(test_dds_security_insd insd insd_plugin_sim insd_plugin_complementary insd_plugin_dds
+                  insd_plugin_px4_dds insd_plugin_ardupilot_dds insd_plugin_mavlink)

@@ -7,12 +7,8 @@ endif()
 set(INSD_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/test_plugins)
 
 function(insd_test_plugin target file_name source)
-  add_library(${target} MODULE ${source})
-  insd_target_defaults(${target})
-  set_target_properties(${target} PROPERTIES
-    OUTPUT_NAME insd_${file_name} PREFIX lib
-    LIBRARY_OUTPUT_DIRECTORY ${INSD_TEST_PLUGIN_DIR}
-    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
+  insd_add_test_plugin(${target} SOURCE ${source} OUTPUT_NAME insd_${file_name} DIR ${INSD_TEST_PLUGIN_DIR}
+                       INLINES_HIDDEN)
 endfunction()
 
 insd_test_plugin(insd_test_plugin_source test_source plugins/test_source.cpp)

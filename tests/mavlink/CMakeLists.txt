@@ -42,9 +42,6 @@ if(TARGET test_mavlink_service)
                              INSD_MAVLINK_DECODER="${CMAKE_CURRENT_SOURCE_DIR}/decode.js"
                              INSD_TEST_SOURCE_DIR="${CMAKE_SOURCE_DIR}" INSD_TEST_BIN_DIR="${CMAKE_BINARY_DIR}/bin")
   add_dependencies(test_mavlink_service mavlink_npm)
-  foreach(needed insd insd_plugin_sim insd_plugin_complementary insd_plugin_mavlink insd_plugin_recorder)
-    if(TARGET ${needed})
-      add_dependencies(test_mavlink_service ${needed})
-    endif()
-  endforeach()
+  insd_test_depends(test_mavlink_service insd insd_plugin_sim insd_plugin_complementary insd_plugin_mavlink
+                    insd_plugin_recorder)
 endif()

@@ -49,11 +49,7 @@ add_dependencies(test_px4_fastdds px4-fastdds-echo)
 insd_add_test(test_px4_service SOURCES service_test.cpp LIBS insd_px4_sink TIMEOUT 180 LABELS spawns)
 target_compile_definitions(test_px4_service PRIVATE ${px4_test_defs})
 add_dependencies(test_px4_service px4-fastdds-echo)
-foreach(needed insd insd_plugin_sim insd_plugin_ekf insd_plugin_complementary insd_plugin_px4_dds)
-  if(TARGET ${needed})
-    add_dependencies(test_px4_service ${needed})
-  endif()
-endforeach()
+insd_test_depends(test_px4_service insd insd_plugin_sim insd_plugin_ekf insd_plugin_complementary insd_plugin_px4_dds)
 
 # bench_px4's fastdds_reader case runs the subscriber.
 add_dependencies(bench_px4 px4-fastdds-echo)
