@@ -49,9 +49,11 @@ inline toml::table sink_options(const std::string& ns) {
   return t;
 }
 
-inline std::unique_ptr<DdsSink> started_sink(const toml::table& options) {
-  auto sink = std::make_unique<DdsSink>();
-  const PluginConfig cfg{options, "sink[0] dds", "", {}};
+// A sink of this plugin family (DdsSink, px4's, ardupilot's) configured with `options` and started.
+template <class SinkType = DdsSink>
+std::unique_ptr<SinkType> started_sink(const toml::table& options, const char* instance_name = "sink[0] dds") {
+  auto sink = std::make_unique<SinkType>();
+  const PluginConfig cfg{options, instance_name, "", {}};
   const Status configured = sink->configure(cfg);
   EXPECT_TRUE(configured) << configured.message();
   const Status started = sink->start();

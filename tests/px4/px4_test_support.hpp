@@ -49,22 +49,13 @@ inline OutputRecord record_of(const NavState& n) {
 }
 
 inline toml::table px4_options(const std::string& ns, double rate_hz = 1000.0) {
-  toml::table t;
-  t.insert("domain", dds::test::test_domain());
-  t.insert("namespace", ns);
+  toml::table t = dds::test::sink_options(ns);
   t.insert("rate_hz", rate_hz);
-  t.insert("cyclone_config", dds::test::loopback_config());
   return t;
 }
 
 inline std::unique_ptr<Px4Sink> started_px4_sink(const toml::table& options) {
-  auto sink = std::make_unique<Px4Sink>();
-  const PluginConfig cfg{options, "sink[0] px4_dds", "", {}};
-  const Status configured = sink->configure(cfg);
-  EXPECT_TRUE(configured) << configured.message();
-  const Status started = sink->start();
-  EXPECT_TRUE(started) << started.message();
-  return sink;
+  return dds::test::started_sink<Px4Sink>(options, "sink[0] px4_dds");
 }
 
 }  // namespace insd::px4::test
