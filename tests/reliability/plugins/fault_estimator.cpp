@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "../../support/gyro_yaw.hpp"
 #include "insd/plugin.hpp"
 
 #ifndef FAULT_ESTIMATOR_NAME
@@ -33,22 +34,17 @@ class FaultEstimator final : public insd::Estimator {
   void on_imu(const insd::ImuSample& s) override {
     ++samples_;
     if (faulty() && fault_ == "throw_on_imu") throw std::runtime_error("matrix not invertible");
-    if (last_t_ != 0) yaw_ += s.gyro_rad_s[2] * static_cast<double>(s.t_ns - last_t_) * 1e-9;
-    last_t_ = s.t_ns;
+    yaw_.on_imu(s);
   }
   void on_mag(const insd::MagSample&) override {}
   void on_gnss(const insd::GnssFix&) override {}
   void output(insd::NavState& out) const override {
     if (faulty() && fault_ == "throw_in_output") throw std::logic_error("output while diverged");
-    out = insd::NavState{};
-    out.t_ns = last_t_;
-    out.q_nb = {std::cos(yaw_ / 2), 0.0, 0.0, std::sin(yaw_ / 2)};
-    out.euler_rad = {0.0, 0.0, std::remainder(yaw_, 2 * M_PI)};
-    out.health = 0;
+    yaw_.output(out);
     if (faulty() && fault_ == "nan_output") out.q_nb[0] = std::numeric_limits<double>::quiet_NaN();
   }
   void reinitialise(const insd::NavState& from) override {
-    if (std::isfinite(from.euler_rad[2])) yaw_ = from.euler_rad[2];
+    if (std::isfinite(from.euler_rad[2])) yaw_.yaw_rad = from.euler_rad[2];
   }
 
  private:
@@ -57,8 +53,7 @@ class FaultEstimator final : public insd::Estimator {
   }
   std::string fault_ = "none";
   std::int64_t fault_at_ = 0, fault_samples_ = 0, samples_ = 0;
-  std::int64_t last_t_ = 0;
-  double yaw_ = 0;
+  insd::test::GyroYaw yaw_;
 };
 
 }  // namespace

@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "../../support/gyro_yaw.hpp"
 #include "insd/plugin.hpp"
 
 #ifndef TEST_ESTIMATOR_NAME
@@ -24,10 +25,7 @@ class TestGyroEstimator final : public insd::Estimator {
     sleep_ms_ = cfg.options["sleep_ms"].value_or(0.0);
     return insd::Status::ok();
   }
-  void on_imu(const insd::ImuSample& s) override {
-    if (last_t_ != 0) yaw_ += s.gyro_rad_s[2] * static_cast<double>(s.t_ns - last_t_) * 1e-9;
-    last_t_ = s.t_ns;
-  }
+  void on_imu(const insd::ImuSample& s) override { yaw_.on_imu(s); }
   void on_mag(const insd::MagSample&) override {}
   void on_gnss(const insd::GnssFix&) override {}
   void output(insd::NavState& out) const override {
@@ -36,20 +34,15 @@ class TestGyroEstimator final : public insd::Estimator {
       const timespec ts{ns / 1'000'000'000, ns % 1'000'000'000};
       nanosleep(&ts, nullptr);
     }
-    out = insd::NavState{};
-    out.t_ns = last_t_;
-    out.q_nb = {std::cos(yaw_ / 2), 0.0, 0.0, std::sin(yaw_ / 2)};
-    out.euler_rad = {0.0, 0.0, std::remainder(yaw_, 2 * M_PI)};
-    out.health = 0;
+    yaw_.output(out);
   }
-  void reinitialise(const insd::NavState& from) override { yaw_ = from.euler_rad[2]; }
+  void reinitialise(const insd::NavState& from) override { yaw_.yaw_rad = from.euler_rad[2]; }
 
  private:
   std::int64_t sleep_every_ = 0;
   double sleep_ms_ = 0;
   mutable std::int64_t outputs_ = 0;
-  std::int64_t last_t_ = 0;
-  double yaw_ = 0;
+  insd::test::GyroYaw yaw_;
 };
 
 }  // namespace
