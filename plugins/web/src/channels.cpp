@@ -123,6 +123,21 @@ void timestamp(JsonWriter& w, std::int64_t t_ns) {
   w.field_int("t_ns", t_ns);
 }
 
+// `out` started afresh as a message object stamped at t_ns; the caller adds its fields and closes it.
+JsonWriter stamped_message(std::string& out, std::int64_t t_ns) {
+  out.clear();
+  JsonWriter w(out);
+  w.begin_object();
+  timestamp(w, t_ns);
+  return w;
+}
+
+// The fields of an IMU or magnetometer sample's origin: the body frame, the source, the counter.
+template <class Sample>
+void body_sample(JsonWriter& w, const Sample& s) {
+  w.field_str("frame_id", "body_frd").field_uint("source_id", s.source_id).field_uint("counter", s.counter);
+}
+
 void ned(JsonWriter& w, std::string_view k, const Vec3& v) { w.vec3(k, v.data(), "ned"); }
 void xyz(JsonWriter& w, std::string_view k, const Vec3& v) { w.vec3(k, v.data(), "xyz"); }
 
@@ -188,22 +203,16 @@ std::string advertise_message() {
 }
 
 void encode_imu(const ImuSample& s, std::string& out) {
-  out.clear();
-  JsonWriter w(out);
-  w.begin_object();
-  timestamp(w, s.t_ns);
-  w.field_str("frame_id", "body_frd").field_uint("source_id", s.source_id).field_uint("counter", s.counter);
+  JsonWriter w = stamped_message(out, s.t_ns);
+  body_sample(w, s);
   xyz(w, "angular_velocity_rad_s", s.gyro_rad_s);
   xyz(w, "linear_acceleration_m_s2", s.accel_m_s2);
   w.field_uint("flags", s.flags).end_object();
 }
 
 void encode_mag(const MagSample& s, std::string& out) {
-  out.clear();
-  JsonWriter w(out);
-  w.begin_object();
-  timestamp(w, s.t_ns);
-  w.field_str("frame_id", "body_frd").field_uint("source_id", s.source_id).field_uint("counter", s.counter);
+  JsonWriter w = stamped_message(out, s.t_ns);
+  body_sample(w, s);
   xyz(w, "magnetic_field_uT", s.mag_uT);
   w.field_uint("flags", s.flags).end_object();
 }
@@ -218,10 +227,7 @@ bool encode_gnss_location(const GnssFix& f, std::string& out) {
 }
 
 void encode_gnss_status(const GnssFix& f, std::string& out) {
-  out.clear();
-  JsonWriter w(out);
-  w.begin_object();
-  timestamp(w, f.t_ns);
+  JsonWriter w = stamped_message(out, f.t_ns);
   w.field_int("utc_ns", f.utc_ns).field_uint("source_id", f.source_id);
   w.field_uint("fix_type", static_cast<unsigned>(f.fix_type)).field_uint("gga_quality", f.gga_quality);
   w.field_uint("satellites", f.satellites);
@@ -232,10 +238,7 @@ void encode_gnss_status(const GnssFix& f, std::string& out) {
 }
 
 void encode_nav(const NavState& n, std::string& out) {
-  out.clear();
-  JsonWriter w(out);
-  w.begin_object();
-  timestamp(w, n.t_ns);
+  JsonWriter w = stamped_message(out, n.t_ns);
   w.field_int("utc_ns", n.utc_ns);
   w.key("q_nb").begin_object().field("w", n.q_nb[0]).field("x", n.q_nb[1]).field("y", n.q_nb[2]).field("z", n.q_nb[3]).end_object();
   w.field("roll_rad", n.euler_rad[0]).field("pitch_rad", n.euler_rad[1]).field("yaw_rad", n.euler_rad[2]);
@@ -299,10 +302,7 @@ bool encode_transform(const NavState& n, std::string& out) {
 }
 
 void encode_diagnostics(const Diagnostics& d, std::string& out) {
-  out.clear();
-  JsonWriter w(out);
-  w.begin_object();
-  timestamp(w, d.t_ns);
+  JsonWriter w = stamped_message(out, d.t_ns);
   const DeadlineStats& s = d.deadline;
   w.key("deadline").begin_object().field_int("period_ns", s.period_ns).field_uint("cycles", s.cycles);
   w.field_uint("misses", s.misses).field_uint("skipped_periods", s.skipped_periods).field_uint("longest_miss_run", s.longest_miss_run);
@@ -321,10 +321,7 @@ void encode_diagnostics(const Diagnostics& d, std::string& out) {
 }
 
 void encode_health(const Diagnostics& d, const NavState& n, std::string& out) {
-  out.clear();
-  JsonWriter w(out);
-  w.begin_object();
-  timestamp(w, n.t_ns > d.t_ns ? n.t_ns : d.t_ns);
+  JsonWriter w = stamped_message(out, n.t_ns > d.t_ns ? n.t_ns : d.t_ns);
   w.field_str("active", n.active == 0 ? "primary" : "fallback");
   w.key("active_estimator").string_field(n.estimator, kEstimatorNameLen);
   w.key("primary").string_field(d.primary, kEstimatorNameLen);
