@@ -1,6 +1,6 @@
 // Analog Devices ADXL345 three-axis accelerometer (SparkFun 6DOF Digital board), per the ADXL345
 // data sheet rev. E. Register numbers from Table 19 "Register map".
-#include "chip_common.hpp"
+#include "chip_driver.hpp"
 #include "chips.hpp"
 
 namespace insd::imu_io {
@@ -22,22 +22,13 @@ constexpr double kRange_g[] = {2.0, 4.0, 8.0, 16.0};
 constexpr double kRate_hz[] = {6.25, 12.5, 25.0, 50.0, 100.0, 200.0, 400.0, 800.0, 1600.0, 3200.0};
 constexpr std::uint8_t kFirstRateCode = 0x06;
 
-class Adxl345 final : public ImuChip {
+class Adxl345 final : public ChipDriver {
  public:
-  std::string_view name() const override { return "adxl345"; }
-  std::uint8_t roles() const override { return kRoleAccel; }
+  Adxl345()
+      : ChipDriver({.name = "adxl345", .roles = kRoleAccel, .default_address = 0x53, .id_reg = kDevId,
+                    .id_read = "DEVID read", .id = 0xE5, .status_reg = kIntSource, .ready_mask = 0x80}) {}
 
-  Status probe(I2cTransport& bus, std::uint8_t address) override {
-    std::uint8_t id = 0;
-    if (I2cError e = read_reg(bus, address, kDevId, id); e != I2cError::kOk)
-      return bus_failure(bus, address, name(), "DEVID read", e);
-    if (id != 0xE5) return id_mismatch(bus, address, name(), kDevId, 0xE5, id);
-    return Status::ok();
-  }
-
-  Status configure(I2cTransport& bus, const ChipSettings& s) override {
-    address_ = s.address;
-    applied_ = s;
+  Status configure_chip(I2cTransport& bus, const ChipSettings& s) override {
     const int range = pick_at_least(s.accel_range_g, kRange_g, 3);
     if (range < 0) return Status::error(fmt::format("{}: adxl345 range {} g exceeds its +-16 g", where(bus, address_), s.accel_range_g));
     // Choose the rate whose half-bandwidth is nearest the asked low-pass, else the asked rate.
@@ -58,10 +49,6 @@ class Adxl345 final : public ImuChip {
     return write_sequence(bus, address_, name(), writes);
   }
 
-  I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    return read_ready_bit(bus, address_, kIntSource, 0x80, ready);
-  }
-
   I2cError read(I2cTransport& bus, ChipReading& out) override {
     std::uint8_t raw[6];
     if (I2cError e = bus.read_block(address_, kDataX0, raw); e != I2cError::kOk) return e;
@@ -70,12 +57,8 @@ class Adxl345 final : public ImuChip {
     return I2cError::kOk;
   }
 
-  ChipSettings applied() const override { return applied_; }
-
  private:
-  std::uint8_t address_ = 0x53;
   std::int32_t full_scale_lsb_ = 4096;
-  ChipSettings applied_{};
 };
 
 }  // namespace

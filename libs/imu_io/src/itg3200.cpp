@@ -1,6 +1,6 @@
 // InvenSense ITG-3200 three-axis gyroscope (SparkFun 6DOF Digital board), per the ITG-3200 Product
 // Specification rev 1.4 (PS-ITG-3200A). Register numbers from section 8 "Register map".
-#include "chip_common.hpp"
+#include "chip_driver.hpp"
 #include "chips.hpp"
 
 namespace insd::imu_io {
@@ -20,23 +20,15 @@ constexpr double kLsbPerDegS = 14.375;        // sec. 3.1 "Sensitivity scale fac
 // DLPF_CFG 0..6 bandwidths (sec. 8.3, table): 0 runs the internal clock at 8 kHz, the others 1 kHz.
 constexpr double kBandwidth_hz[] = {256.0, 188.0, 98.0, 42.0, 20.0, 10.0, 5.0};
 
-class Itg3200 final : public ImuChip {
+class Itg3200 final : public ChipDriver {
  public:
-  std::string_view name() const override { return "itg3200"; }
-  std::uint8_t roles() const override { return kRoleGyro; }
+  // WHO_AM_I: bit 0 is undefined and bit 7 reserved, so only bits 6:1 are compared.
+  Itg3200()
+      : ChipDriver({.name = "itg3200", .roles = kRoleGyro, .default_address = 0x68, .id_reg = kWhoAmI,
+                    .id_read = "WHO_AM_I read", .id = 0x68, .id_mask = 0x7E, .status_reg = kIntStatus,
+                    .ready_mask = 0x01}) {}
 
-  Status probe(I2cTransport& bus, std::uint8_t address) override {
-    std::uint8_t id = 0;
-    if (I2cError e = read_reg(bus, address, kWhoAmI, id); e != I2cError::kOk)
-      return bus_failure(bus, address, name(), "WHO_AM_I read", e);
-    // Bit 0 is undefined and bit 7 reserved: compare bits 6:1 only.
-    if ((id & 0x7E) != 0x68) return id_mismatch(bus, address, name(), kWhoAmI, 0x68, id);
-    return Status::ok();
-  }
-
-  Status configure(I2cTransport& bus, const ChipSettings& s) override {
-    address_ = s.address;
-    applied_ = s;
+  Status configure_chip(I2cTransport& bus, const ChipSettings& s) override {
     if (s.gyro_range_dps > 2000.0) return Status::error(fmt::format("{}: itg3200 range {} deg/s exceeds its +-2000 deg/s", where(bus, address_), s.gyro_range_dps));
     applied_.gyro_range_dps = 2000.0;
     const double rate = s.rate_hz > 0.0 ? s.rate_hz : 100.0;
@@ -55,22 +47,12 @@ class Itg3200 final : public ImuChip {
     return write_sequence(bus, address_, name(), writes);
   }
 
-  I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    return read_ready_bit(bus, address_, kIntStatus, 0x01, ready);
-  }
-
   I2cError read(I2cTransport& bus, ChipReading& out) override {
     std::uint8_t raw[6];
     if (I2cError e = bus.read_block(address_, kGyroXoutH, raw); e != I2cError::kOk) return e;
     out.gyro_saturated = axes_to_si(raw, be16, 32767, kDegToRad / kLsbPerDegS, out.gyro_rad_s);
     return I2cError::kOk;
   }
-
-  ChipSettings applied() const override { return applied_; }
-
- private:
-  std::uint8_t address_ = 0x68;
-  ChipSettings applied_{};
 };
 
 }  // namespace

@@ -1,7 +1,7 @@
 // ST LSM303DLM accelerometer + magnetometer (the seed's compass), per the LSM303DLM data sheet
 // (Doc ID 018116 rev 1): two I2C devices in one package, the accelerometer at 0x18/0x19 and the
 // magnetometer at 0x1E. Both share the package axes, so no axis mapping between them is needed.
-#include "chip_common.hpp"
+#include "chip_driver.hpp"
 #include "chips.hpp"
 
 namespace insd::imu_io {
@@ -24,10 +24,11 @@ constexpr double kAccelRate_hz[] = {50.0, 100.0, 400.0, 1000.0};
 // Low-pass cut-off that goes with each data rate (CTRL_REG1_A data-rate table); not separately settable.
 constexpr double kAccelCutoff_hz[] = {37.0, 74.0, 292.0, 780.0};
 
-class Lsm303dlmAccel final : public ImuChip {
+class Lsm303dlmAccel final : public ChipDriver {
  public:
-  std::string_view name() const override { return "lsm303dlm_accel"; }
-  std::uint8_t roles() const override { return kRoleAccel; }
+  Lsm303dlmAccel()
+      : ChipDriver({.name = "lsm303dlm_accel", .roles = kRoleAccel, .default_address = 0x18,
+                    .status_reg = kStatusRegA, .ready_mask = 0x08}) {}
 
   // This accelerometer has no identity register (the register map has none for it), so the probe
   // proves a live LSM303-style register file: REFERENCE_A must read back what was written.
@@ -43,9 +44,7 @@ class Lsm303dlmAccel final : public ImuChip {
     return Status::ok();
   }
 
-  Status configure(I2cTransport& bus, const ChipSettings& s) override {
-    address_ = s.address;
-    applied_ = s;
+  Status configure_chip(I2cTransport& bus, const ChipSettings& s) override {
     const int range = pick_at_least(s.accel_range_g, kAccelRange_g, 2);
     if (range < 0) return Status::error(fmt::format("{}: lsm303dlm_accel range {} g exceeds its +-8 g", where(bus, address_), s.accel_range_g));
     int rate = pick_at_least(s.rate_hz > 0.0 ? s.rate_hz : 100.0, kAccelRate_hz, 1);
@@ -63,10 +62,6 @@ class Lsm303dlmAccel final : public ImuChip {
     return write_sequence(bus, address_, name(), writes);
   }
 
-  I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    return read_ready_bit(bus, address_, kStatusRegA, 0x08, ready);
-  }
-
   I2cError read(I2cTransport& bus, ChipReading& out) override {
     std::uint8_t raw[6];
     if (I2cError e = bus.read_block(address_, kOutXLA | kAutoIncrement, raw); e != I2cError::kOk) return e;
@@ -76,12 +71,8 @@ class Lsm303dlmAccel final : public ImuChip {
     return I2cError::kOk;
   }
 
-  ChipSettings applied() const override { return applied_; }
-
  private:
-  std::uint8_t address_ = 0x18;
   double mg_per_digit_ = 1.0;
-  ChipSettings applied_{};
 };
 
 // ---- magnetometer (sec. 10 "Register description", magnetic field) ----
@@ -99,22 +90,13 @@ constexpr double kMagLsbPerGaussZ[] = {980.0, 760.0, 600.0, 400.0, 355.0, 295.0,
 constexpr double kUtPerGauss = 100.0;
 constexpr std::int16_t kMagOverflow = -4096;  // the data sheet's overflow marker
 
-class Lsm303dlmMag final : public ImuChip {
+class Lsm303dlmMag final : public ChipDriver {
  public:
-  std::string_view name() const override { return "lsm303dlm_mag"; }
-  std::uint8_t roles() const override { return kRoleMag; }
+  Lsm303dlmMag()
+      : ChipDriver({.name = "lsm303dlm_mag", .roles = kRoleMag, .default_address = 0x1E, .id_reg = kWhoAmIM,
+                    .id_read = "WHO_AM_I_M read", .id = 0x3C, .status_reg = kSrRegM, .ready_mask = 0x01}) {}
 
-  Status probe(I2cTransport& bus, std::uint8_t address) override {
-    std::uint8_t id = 0;
-    if (I2cError e = read_reg(bus, address, kWhoAmIM, id); e != I2cError::kOk)
-      return bus_failure(bus, address, name(), "WHO_AM_I_M read", e);
-    if (id != 0x3C) return id_mismatch(bus, address, name(), kWhoAmIM, 0x3C, id);
-    return Status::ok();
-  }
-
-  Status configure(I2cTransport& bus, const ChipSettings& s) override {
-    address_ = s.address;
-    applied_ = s;
+  Status configure_chip(I2cTransport& bus, const ChipSettings& s) override {
     const int gain = pick_at_least(s.mag_range_uT, kMagRange_uT, 0);  // +-1.3 gauss holds the Earth's field
     if (gain < 0) return Status::error(fmt::format("{}: lsm303dlm_mag range {} uT exceeds its +-810 uT", where(bus, address_), s.mag_range_uT));
     int rate = pick_at_least(s.rate_hz > 0.0 ? s.rate_hz : 75.0, kMagRate_hz, 6);
@@ -132,10 +114,6 @@ class Lsm303dlmMag final : public ImuChip {
     return write_sequence(bus, address_, name(), writes);
   }
 
-  I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    return read_ready_bit(bus, address_, kSrRegM, 0x01, ready);
-  }
-
   I2cError read(I2cTransport& bus, ChipReading& out) override {
     std::uint8_t raw[6];
     if (I2cError e = bus.read_block(address_, kOutXHM, raw); e != I2cError::kOk) return e;
@@ -145,13 +123,9 @@ class Lsm303dlmMag final : public ImuChip {
     return I2cError::kOk;
   }
 
-  ChipSettings applied() const override { return applied_; }
-
  private:
-  std::uint8_t address_ = 0x1E;
   double lsb_per_uT_xy_ = 11.0;
   double lsb_per_uT_z_ = 9.8;
-  ChipSettings applied_{};
 };
 
 }  // namespace

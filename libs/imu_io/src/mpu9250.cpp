@@ -2,7 +2,7 @@
 // Product Specification rev 1.1 (PS), Register Map rev 1.6 (RM) and the AKM AK8963 data sheet.
 // The AK8963 is reached directly at 0x0C once the MPU's I2C bypass is on, which configure() of the
 // mpu9250 does; list the mpu9250 device before the ak8963.
-#include "chip_common.hpp"
+#include "chip_driver.hpp"
 #include "chips.hpp"
 
 namespace insd::imu_io {
@@ -30,22 +30,13 @@ constexpr double kAccelLsbPerG[] = {16384.0, 8192.0, 4096.0, 2048.0}; // PS 3.2 
 constexpr double kGyroBandwidth_hz[] = {184.0, 92.0, 41.0, 20.0, 10.0, 5.0};     // DLPF_CFG 1..6 (RM 4.5)
 constexpr double kAccelBandwidth_hz[] = {218.1, 99.0, 44.8, 21.2, 10.2, 5.05};   // A_DLPF_CFG 1..6 (RM 4.8)
 
-class Mpu9250 final : public ImuChip {
+class Mpu9250 final : public ChipDriver {
  public:
-  std::string_view name() const override { return "mpu9250"; }
-  std::uint8_t roles() const override { return kRoleGyro | kRoleAccel; }
+  Mpu9250()
+      : ChipDriver({.name = "mpu9250", .roles = kRoleGyro | kRoleAccel, .default_address = 0x68, .id_reg = kWhoAmI,
+                    .id_read = "WHO_AM_I read", .id = 0x71, .status_reg = kIntStatus, .ready_mask = 0x01}) {}
 
-  Status probe(I2cTransport& bus, std::uint8_t address) override {
-    std::uint8_t id = 0;
-    if (I2cError e = read_reg(bus, address, kWhoAmI, id); e != I2cError::kOk)
-      return bus_failure(bus, address, name(), "WHO_AM_I read", e);
-    if (id != 0x71) return id_mismatch(bus, address, name(), kWhoAmI, 0x71, id);
-    return Status::ok();
-  }
-
-  Status configure(I2cTransport& bus, const ChipSettings& s) override {
-    address_ = s.address;
-    applied_ = s;
+  Status configure_chip(I2cTransport& bus, const ChipSettings& s) override {
     const int gyro_fs = pick_at_least(s.gyro_range_dps, kGyroRange_dps, 3);
     if (gyro_fs < 0) return Status::error(fmt::format("{}: mpu9250 gyro range {} deg/s exceeds its +-2000 deg/s", where(bus, address_), s.gyro_range_dps));
     const int accel_fs = pick_at_least(s.accel_range_g, kAccelRange_g, 3);
@@ -77,10 +68,6 @@ class Mpu9250 final : public ImuChip {
     return write_sequence(bus, address_, name(), writes);
   }
 
-  I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    return read_ready_bit(bus, address_, kIntStatus, 0x01, ready);
-  }
-
   I2cError read(I2cTransport& bus, ChipReading& out) override {
     std::uint8_t raw[14];
     if (I2cError e = bus.read_block(address_, kAccelXoutH, raw); e != I2cError::kOk) return e;
@@ -90,13 +77,9 @@ class Mpu9250 final : public ImuChip {
     return I2cError::kOk;
   }
 
-  ChipSettings applied() const override { return applied_; }
-
  private:
-  std::uint8_t address_ = 0x68;
   double rad_s_per_lsb_ = 0.0;
   double m_s2_per_lsb_ = 0.0;
-  ChipSettings applied_{};
 };
 
 // ---- AK8963 (AK8963 data sheet sec. 8 "Registers") ----
@@ -109,22 +92,14 @@ constexpr std::uint8_t kModePowerDown = 0x00, kModeFuseRom = 0x0F;
 constexpr std::uint8_t kModeContinuous8Hz = 0x02, kModeContinuous100Hz = 0x06;
 constexpr double kUtPerLsb16 = 0.15;  // 16-bit output sensitivity (sec. 8.3.5 / Table 5.3)
 
-class Ak8963 final : public ImuChip {
+class Ak8963 final : public ChipDriver {
  public:
-  std::string_view name() const override { return "ak8963"; }
-  std::uint8_t roles() const override { return kRoleMag; }
+  Ak8963()
+      : ChipDriver({.name = "ak8963", .roles = kRoleMag, .default_address = 0x0C, .id_reg = kWia,
+                    .id_read = "WIA read (is the mpu9250 bypass on?)", .id = 0x48, .status_reg = kSt1,
+                    .ready_mask = 0x01}) {}
 
-  Status probe(I2cTransport& bus, std::uint8_t address) override {
-    std::uint8_t id = 0;
-    if (I2cError e = read_reg(bus, address, kWia, id); e != I2cError::kOk)
-      return bus_failure(bus, address, name(), "WIA read (is the mpu9250 bypass on?)", e);
-    if (id != 0x48) return id_mismatch(bus, address, name(), kWia, 0x48, id);
-    return Status::ok();
-  }
-
-  Status configure(I2cTransport& bus, const ChipSettings& s) override {
-    address_ = s.address;
-    applied_ = s;
+  Status configure_chip(I2cTransport& bus, const ChipSettings& s) override {
     if (s.mag_range_uT > 4912.0) return Status::error(fmt::format("{}: ak8963 range {} uT exceeds its +-4912 uT", where(bus, address_), s.mag_range_uT));
     applied_.mag_range_uT = 4912.0;
     const bool fast = !(s.rate_hz > 0.0 && s.rate_hz <= 8.0);
@@ -147,10 +122,6 @@ class Ak8963 final : public ImuChip {
     return Status::ok();
   }
 
-  I2cError data_ready(I2cTransport& bus, bool& ready) override {
-    return read_ready_bit(bus, address_, kSt1, 0x01, ready);
-  }
-
   I2cError read(I2cTransport& bus, ChipReading& out) override {
     std::uint8_t raw[7];
     if (I2cError e = bus.read_block(address_, kHxl, raw); e != I2cError::kOk) return e;
@@ -163,12 +134,8 @@ class Ak8963 final : public ImuChip {
     return I2cError::kOk;
   }
 
-  ChipSettings applied() const override { return applied_; }
-
  private:
-  std::uint8_t address_ = 0x0C;
   double ut_per_lsb_[3] = {kUtPerLsb16, kUtPerLsb16, kUtPerLsb16};
-  ChipSettings applied_{};
 };
 
 }  // namespace
