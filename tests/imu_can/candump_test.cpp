@@ -98,10 +98,12 @@ class CandumpReplay : public ::testing::Test {
     std::remove(path_.c_str());
     rmdir(dir_.c_str());
   }
-  // The imu_can source's settings for replaying the log at full speed, no periodic statistics.
-  imu_io::CanSourceConfig replay_config() const {
+  // The imu_can source's settings for replaying the log at `speed` times real time (0: as fast as
+  // possible), no periodic statistics.
+  imu_io::CanSourceConfig replay_config(double speed = 0.0) const {
     imu_io::CanSourceConfig config;
     config.replay = true;
+    config.replay_speed = speed;
     config.log_file = path_;
     config.stats_interval_s = 0.0;
     return config;
@@ -225,10 +227,7 @@ TEST_F(CandumpReplay, PacedReplayKeepsTheLogsSpacingScaledBySpeed) {
   ASSERT_TRUE(source.open());
   EXPECT_FALSE(source.as_fast_as_possible());
   imu_io::MbedFrameAssembler assembler;
-  imu_io::CanSourceConfig config;
-  config.replay = true;
-  config.replay_speed = 2.0;
-  config.stats_interval_s = 0.0;
+  const imu_io::CanSourceConfig config = replay_config(2.0);
   FakeSourceContext ctx;
   const std::int64_t start = imu_io::monotonic_now_ns();
   ASSERT_TRUE(imu_io::run_can_acquisition(ctx, source, assembler, config));
@@ -246,10 +245,7 @@ TEST_F(CandumpReplay, PacedReplayStopsDuringALongPauseInTheLog) {
   imu_io::CandumpSource source(path_, 1.0);
   ASSERT_TRUE(source.open());
   imu_io::MbedFrameAssembler assembler;
-  imu_io::CanSourceConfig config;
-  config.replay = true;
-  config.replay_speed = 1.0;
-  config.stats_interval_s = 0.0;
+  const imu_io::CanSourceConfig config = replay_config(1.0);
   FakeSourceContext ctx;
   std::thread stopper([&] {
     std::this_thread::sleep_for(std::chrono::milliseconds(150));

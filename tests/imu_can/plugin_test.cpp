@@ -12,6 +12,7 @@
 #include <set>
 
 #include "../imu_i2c/fake_source_context.hpp"
+#include "../support/built_plugin.hpp"
 #include "insd/imu_io/socketcan.hpp"
 #include "insd/imu_io/linux_i2c.hpp"
 #include "insd/plugin.hpp"
@@ -19,32 +20,6 @@
 
 namespace insd::test {
 namespace {
-
-struct LoadedPlugin {
-  void* handle = nullptr;
-  const PluginDescriptor* descriptor = nullptr;
-  explicit LoadedPlugin(const std::string& name) {
-    const char* dir = std::getenv("INSD_PLUGIN_PATH");
-    const std::string path = std::string(dir ? dir : ".") + "/libinsd_" + name + ".so";
-    handle = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-    EXPECT_NE(handle, nullptr) << dlerror();
-    if (!handle) return;
-    const auto* abi = static_cast<const std::uint32_t*>(dlsym(handle, INSD_PLUGIN_ABI_SYMBOL));
-    EXPECT_NE(abi, nullptr);
-    if (abi) {
-      EXPECT_EQ(*abi, kPluginAbiVersion);
-    }
-    auto fn = reinterpret_cast<const PluginDescriptor* (*)()>(dlsym(handle, INSD_PLUGIN_DESCRIPTOR_SYMBOL));
-    EXPECT_NE(fn, nullptr);
-    if (fn) descriptor = fn();
-  }
-  ~LoadedPlugin() {
-    if (handle) dlclose(handle);
-  }
-  std::unique_ptr<Source, void (*)(void*)> create() const {
-    return {static_cast<Source*>(descriptor->create()), descriptor->destroy};
-  }
-};
 
 std::set<std::string> keys(const OptionTable& t) {
   std::set<std::string> k;
@@ -54,7 +29,7 @@ std::set<std::string> keys(const OptionTable& t) {
 
 TEST(ImuPlugins, DescribeThemselvesAsSources) {
   for (const char* name : {"imu_i2c", "imu_can"}) {
-    LoadedPlugin p(name);
+    BuiltPlugin p(name);
     ASSERT_NE(p.descriptor, nullptr) << name;
     EXPECT_EQ(p.descriptor->kind, PluginKind::kSource);
     EXPECT_STREQ(p.descriptor->name, name);
@@ -62,8 +37,8 @@ TEST(ImuPlugins, DescribeThemselvesAsSources) {
     for (std::size_t i = 0; i < p.descriptor->options.size; ++i)
       EXPECT_STRNE(p.descriptor->options.specs[i].meaning, "") << name << " " << p.descriptor->options.specs[i].key;
   }
-  EXPECT_TRUE(keys(LoadedPlugin("imu_i2c").descriptor->options).count("devices"));
-  EXPECT_TRUE(keys(LoadedPlugin("imu_can").descriptor->options).count("interface"));
+  EXPECT_TRUE(keys(BuiltPlugin("imu_i2c").descriptor->options).count("devices"));
+  EXPECT_TRUE(keys(BuiltPlugin("imu_can").descriptor->options).count("interface"));
 }
 
 TEST(ImuPlugins, CanPluginReplaysACandumpLogRelativeToItsConfig) {
@@ -84,9 +59,9 @@ TEST(ImuPlugins, CanPluginReplaysACandumpLogRelativeToItsConfig) {
         log << "\n";
       }
   }
-  LoadedPlugin p("imu_can");
+  BuiltPlugin p("imu_can");
   ASSERT_NE(p.descriptor, nullptr);
-  auto source = p.create();
+  auto source = p.create<Source>();
   const toml::table options = toml::parse(R"(transport = "candump"
 log_file = "drive.log"
 replay_speed = "max"
@@ -104,9 +79,9 @@ stats_interval_s = 0.0)");
 }
 
 TEST(ImuPlugins, I2cPluginNamesTheBusItCannotOpen) {
-  LoadedPlugin p("imu_i2c");
+  BuiltPlugin p("imu_i2c");
   ASSERT_NE(p.descriptor, nullptr);
-  auto source = p.create();
+  auto source = p.create<Source>();
   const toml::table options = toml::parse(R"(bus = "/dev/i2c-insd-absent"
 devices = [{chip = "mpu9250", address = 0x68}])");
   PluginConfig config{.options = options, .instance_name = "source[0] imu", .config_path = "", .site = {}};
@@ -119,9 +94,9 @@ devices = [{chip = "mpu9250", address = 0x68}])");
 }
 
 TEST(ImuPlugins, I2cPluginRejectsABadDeviceListAtConfigure) {
-  LoadedPlugin p("imu_i2c");
+  BuiltPlugin p("imu_i2c");
   ASSERT_NE(p.descriptor, nullptr);
-  auto source = p.create();
+  auto source = p.create<Source>();
   const toml::table options = toml::parse(R"(devices = [{chip = "itg3200", address = 0x68}])");
   PluginConfig config{.options = options, .instance_name = "source[0] imu", .config_path = "", .site = {}};
   const Status s = source->configure(config);
