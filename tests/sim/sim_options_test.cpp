@@ -1,14 +1,14 @@
 // The sim's declared options are usable as declared, and the built plugin exports them.
-#include <dlfcn.h>
-
 #include <cstdlib>
 #include <string>
 
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
+#include "../support/built_plugin.hpp"
 #include "insd/plugin.hpp"
 #include "insd/sim/sim_options.hpp"
+#include "sim_fixture.hpp"
 
 namespace insd::sim {
 namespace {
@@ -45,26 +45,38 @@ TEST(SimOptions, EveryDeclaredDefaultParsesAndIsInItsRange) {
   check_defaults(kSimOptions, std::size(kSimOptions));
 }
 
+// The robot's course and the multirotor's flight are segment tables read alike: a kind among the
+// vehicle's own, and a positive duration.
+TEST(SimOptions, ASegmentOfAnUnknownKindOrWithoutADurationIsRefusedNamingWhy) {
+  const auto refusal = [](const std::string& options) {
+    SimSource sim;
+    const Status s = testing::configure(sim, options);
+    EXPECT_FALSE(s) << options;
+    return s.message();
+  };
+  EXPECT_NE(refusal("course = [{kind = \"straight\", duration_s = 1.0}, {kind = \"jump\", duration_s = 1.0}]\n")
+                .find("course[1]: kind must be straight, turn, slope or stop, not \"jump\""),
+            std::string::npos);
+  EXPECT_NE(refusal("course = [{kind = \"stop\"}]\n").find("course[0]: needs a positive duration_s"),
+            std::string::npos);
+  EXPECT_NE(refusal("vehicle = \"multirotor\"\nflight = [{kind = \"roll\", duration_s = 1.0}]\n")
+                .find("flight[0]: kind must be takeoff, hover, yaw, leg or land, not \"roll\""),
+            std::string::npos);
+  EXPECT_NE(refusal("vehicle = \"multirotor\"\nflight = [{kind = \"hover\", duration_s = -1.0}]\n")
+                .find("flight[0]: needs a positive duration_s"),
+            std::string::npos);
+}
+
 TEST(SimPlugin, BuiltLibraryExportsTheSimSourceDescriptor) {
-  const char* dir = std::getenv("INSD_PLUGIN_PATH");
-  if (dir == nullptr) GTEST_SKIP() << "INSD_PLUGIN_PATH not set (run through ctest)";
-  const std::string path = std::string(dir) + "/libinsd_sim.so";
-  void* lib = dlopen(path.c_str(), RTLD_NOW | RTLD_LOCAL);
-  ASSERT_NE(lib, nullptr) << dlerror();
-  const auto* abi = static_cast<const std::uint32_t*>(dlsym(lib, INSD_PLUGIN_ABI_SYMBOL));
-  ASSERT_NE(abi, nullptr);
-  EXPECT_EQ(*abi, kPluginAbiVersion);
-  using DescriptorFn = const PluginDescriptor* (*)();
-  auto fn = reinterpret_cast<DescriptorFn>(dlsym(lib, INSD_PLUGIN_DESCRIPTOR_SYMBOL));
-  ASSERT_NE(fn, nullptr);
-  const PluginDescriptor* d = fn();
+  if (std::getenv("INSD_PLUGIN_PATH") == nullptr) GTEST_SKIP() << "INSD_PLUGIN_PATH not set (run through ctest)";
+  const test::BuiltPlugin plugin("sim");
+  const PluginDescriptor* d = plugin.descriptor;
+  ASSERT_NE(d, nullptr);
   EXPECT_EQ(std::string(d->name), "sim");
   EXPECT_EQ(d->kind, PluginKind::kSource);
   EXPECT_EQ(d->options.size, std::size(kSimOptions));
-  void* source = d->create();
+  const auto source = plugin.create<Source>();
   ASSERT_NE(source, nullptr);
-  d->destroy(source);
-  dlclose(lib);
 }
 
 }  // namespace

@@ -27,20 +27,14 @@ namespace insd::sim {
 
 namespace {
 
+constexpr KindName<FlightKind> kFlightKinds[] = {{"takeoff", FlightKind::kTakeoff}, {"hover", FlightKind::kHover},
+                                                 {"yaw", FlightKind::kYaw},         {"leg", FlightKind::kLeg},
+                                                 {"land", FlightKind::kLand}};
+
 Status parse_flight(const toml::node* node, std::vector<FlightSegment>& out) {
-  out.clear();
-  return for_each_table(node, "flight", [&out](const toml::table& table, const std::string& where) {
+  return parse_segments(node, "flight", kFlightKinds, out,
+                        [](const toml::table& table, const std::string& where, FlightSegment& s) {
     const toml::table* t = &table;
-    FlightSegment s;
-    const std::string kind = (*t)["kind"].value_or(std::string{});
-    if (kind == "takeoff") s.kind = FlightKind::kTakeoff;
-    else if (kind == "hover") s.kind = FlightKind::kHover;
-    else if (kind == "yaw") s.kind = FlightKind::kYaw;
-    else if (kind == "leg") s.kind = FlightKind::kLeg;
-    else if (kind == "land") s.kind = FlightKind::kLand;
-    else return Status::error(where + "kind must be takeoff, hover, yaw, leg or land, not \"" + kind + "\"");
-    s.duration_s = as_number(t->get("duration_s"));
-    if (!(s.duration_s > 0.0)) return Status::error(where + "needs a positive duration_s");
     auto optional = [&](const char* key) {
       return t->contains(key) ? as_number(t->get(key)) : 0.0;
     };
@@ -57,7 +51,6 @@ Status parse_flight(const toml::node* node, std::vector<FlightSegment>& out) {
     for (double v : {s.height_m, s.yaw_rad, s.forward_m_s, s.right_m_s, s.climb_m, s.yaw_rate_rad_s}) {
       if (!std::isfinite(v)) return Status::error(where + "a value is not a number");
     }
-    out.push_back(s);
     return Status::ok();
   });
 }
@@ -170,16 +163,14 @@ Status SimSource::run_multirotor(SourceContext& ctx) {
       clock.mag_done();
     }
     if (clock.gps_due(t)) {
+      GnssFix f{};
       const bool sent = !u.in_outage(t_s);
       if (sent) {
         const Eigen::Vector3d white{u.gps_white_m * unit(gps_white_rng), u.gps_white_m * unit(gps_white_rng),
                                     u.gps_alt_white_m * unit(gps_white_rng)};
-        GnssFix f = gps.fix(ts.p_ned_m + white, ts.v_ned_m_s, clock.since_last_fix_s(t), gps_rng);
-        if (!push_fix(ctx, nmea, f, t, t_ns)) return Status::ok();
-      } else {
-        ctx.advance_watermark(t_ns);  // lockstep: nothing older than t is still to come from us
+        f = gps.fix(ts.p_ned_m + white, ts.v_ned_m_s, clock.since_last_fix_s(t), gps_rng);
       }
-      clock.gps_done(t, sent);
+      if (!gnss_epoch(ctx, nmea, clock, sent ? &f : nullptr, t, t_ns)) return Status::ok();
     }
   }
   return Status::ok();

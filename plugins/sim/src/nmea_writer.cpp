@@ -42,6 +42,22 @@ void degrees_minutes(double angle_deg, long long& deg, long long& min_e4) {
   min_e4 = total % 600'000;
 }
 
+// "ddmm.mmmm,N,dddmm.mmmm,E": the position fields, as GGA and RMC both carry them.
+struct LatLonField {
+  char text[64];
+};
+
+LatLonField lat_lon_field(const NmeaEpoch& e) {
+  long long lat_d, lat_m, lon_d, lon_m;
+  degrees_minutes(e.lat_deg, lat_d, lat_m);
+  degrees_minutes(e.lon_deg, lon_d, lon_m);
+  LatLonField f{};
+  std::snprintf(f.text, sizeof f.text, "%02lld%02lld.%04lld,%c,%03lld%02lld.%04lld,%c", lat_d, lat_m / 10'000,
+                lat_m % 10'000, e.lat_deg < 0.0 ? 'S' : 'N', lon_d, lon_m / 10'000, lon_m % 10'000,
+                e.lon_deg < 0.0 ? 'W' : 'E');
+  return f;
+}
+
 // Appends "*hh" to the sentence in out[0..len) and returns the new length (0 if it did not fit).
 std::size_t finish(char (&out)[kNmeaMaxLen], int len) {
   if (len <= 0 || static_cast<std::size_t>(len) + 3 >= kNmeaMaxLen) return 0;
@@ -55,32 +71,17 @@ std::size_t finish(char (&out)[kNmeaMaxLen], int len) {
 
 std::size_t format_gga(const NmeaEpoch& e, char (&out)[kNmeaMaxLen]) {
   const Clock c = clock_of(e.utc_ns);
-  long long lat_d, lat_m, lon_d, lon_m;
-  degrees_minutes(e.lat_deg, lat_d, lat_m);
-  degrees_minutes(e.lon_deg, lon_d, lon_m);
-  const int len = std::snprintf(
-      out, kNmeaMaxLen,
-      "$GPGGA,%02d%02d%02d.%03d,%02lld%02lld.%04lld,%c,%03lld%02lld.%04lld,%c,1,%02u,%.2f,%.1f,M,"
-      "%.1f,M,,",
-      c.hh, c.mm, c.ss, c.ms, lat_d, lat_m / 10'000, lat_m % 10'000, e.lat_deg < 0.0 ? 'S' : 'N',
-      lon_d, lon_m / 10'000, lon_m % 10'000, e.lon_deg < 0.0 ? 'W' : 'E',
-      static_cast<unsigned>(e.satellites), static_cast<double>(e.hdop), e.alt_msl_m,
-      e.geoid_separation_m);
+  const int len = std::snprintf(out, kNmeaMaxLen, "$GPGGA,%02d%02d%02d.%03d,%s,1,%02u,%.2f,%.1f,M,%.1f,M,,", c.hh,
+                                c.mm, c.ss, c.ms, lat_lon_field(e).text, static_cast<unsigned>(e.satellites),
+                                static_cast<double>(e.hdop), e.alt_msl_m, e.geoid_separation_m);
   return finish(out, len);
 }
 
 std::size_t format_rmc(const NmeaEpoch& e, char (&out)[kNmeaMaxLen]) {
   const Clock c = clock_of(e.utc_ns);
-  long long lat_d, lat_m, lon_d, lon_m;
-  degrees_minutes(e.lat_deg, lat_d, lat_m);
-  degrees_minutes(e.lon_deg, lon_d, lon_m);
-  const int len = std::snprintf(
-      out, kNmeaMaxLen,
-      "$GPRMC,%02d%02d%02d.%03d,A,%02lld%02lld.%04lld,%c,%03lld%02lld.%04lld,%c,%.2f,%.2f,"
-      "%02d%02d%02d,,,A",
-      c.hh, c.mm, c.ss, c.ms, lat_d, lat_m / 10'000, lat_m % 10'000, e.lat_deg < 0.0 ? 'S' : 'N',
-      lon_d, lon_m / 10'000, lon_m % 10'000, e.lon_deg < 0.0 ? 'W' : 'E',
-      e.speed_m_s * kKnotsPerMps, e.course_deg, c.day, c.month, c.year2);
+  const int len = std::snprintf(out, kNmeaMaxLen, "$GPRMC,%02d%02d%02d.%03d,A,%s,%.2f,%.2f,%02d%02d%02d,,,A", c.hh,
+                                c.mm, c.ss, c.ms, lat_lon_field(e).text, e.speed_m_s * kKnotsPerMps,
+                                e.course_deg, c.day, c.month, c.year2);
   return finish(out, len);
 }
 

@@ -4,6 +4,7 @@
 #pragma once
 
 #include <cstddef>
+#include <vector>
 #include <string>
 #include <string_view>
 
@@ -47,6 +48,41 @@ Status for_each_table(const toml::node* node, const std::string& name, Parse&& p
     if (Status st = parse(*t, where); !st) return st;
   }
   return Status::ok();
+}
+
+// A segment kind as the "kind" key names it.
+template <typename Kind>
+struct KindName {
+  const char* name;
+  Kind kind;
+};
+
+// Reads the array option `name` of segment tables into `out` (cleared first): each table needs a
+// "kind" among `kinds` and a positive "duration_s"; read_rest(table, where, segment) then reads
+// the keys of its kind into the segment, whose kind and duration_s are set.
+template <typename Segment, typename Kind, std::size_t N, typename ReadRest>
+Status parse_segments(const toml::node* node, const std::string& name, const KindName<Kind> (&kinds)[N],
+                      std::vector<Segment>& out, ReadRest&& read_rest) {
+  out.clear();
+  return for_each_table(node, name, [&](const toml::table& t, const std::string& where) {
+    const std::string kind = t["kind"].value_or(std::string{});
+    Segment s;
+    bool known = false;
+    std::string choices;
+    for (std::size_t i = 0; i < N; ++i) {
+      if (kind == kinds[i].name) {
+        s.kind = kinds[i].kind;
+        known = true;
+      }
+      choices += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string(kinds[i].name);
+    }
+    if (!known) return Status::error(where + "kind must be " + choices + ", not \"" + kind + "\"");
+    s.duration_s = as_number(t.get("duration_s"));
+    if (!(s.duration_s > 0.0)) return Status::error(where + "needs a positive duration_s");
+    if (Status st = read_rest(t, where, s); !st) return st;
+    out.push_back(s);
+    return Status::ok();
+  });
 }
 
 }  // namespace insd::sim

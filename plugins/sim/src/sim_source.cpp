@@ -27,19 +27,15 @@ namespace {
 
 constexpr double kStandardGravity_m_s2 = 9.80665;  // the datasheets' "g"
 
+constexpr KindName<SegmentKind> kSegmentKinds[] = {{"straight", SegmentKind::kStraight},
+                                                   {"turn", SegmentKind::kTurn},
+                                                   {"slope", SegmentKind::kSlope},
+                                                   {"stop", SegmentKind::kStop}};
+
 Status parse_course(const toml::node* node, std::vector<Segment>& out) {
-  out.clear();
-  return for_each_table(node, "course", [&out](const toml::table& table, const std::string& where) {
+  return parse_segments(node, "course", kSegmentKinds, out,
+                        [](const toml::table& table, const std::string& where, Segment& s) {
     const toml::table* t = &table;
-    Segment s;
-    const std::string kind = (*t)["kind"].value_or(std::string{});
-    if (kind == "straight") s.kind = SegmentKind::kStraight;
-    else if (kind == "turn") s.kind = SegmentKind::kTurn;
-    else if (kind == "slope") s.kind = SegmentKind::kSlope;
-    else if (kind == "stop") s.kind = SegmentKind::kStop;
-    else return Status::error(where + "kind must be straight, turn, slope or stop, not \"" + kind + "\"");
-    s.duration_s = as_number(t->get("duration_s"));
-    if (!(s.duration_s > 0.0)) return Status::error(where + "needs a positive duration_s");
     if (t->contains("speed_m_s")) {
       s.speed_m_s = as_number(t->get("speed_m_s"));
       if (!(s.speed_m_s >= 0.0)) return Status::error(where + "speed_m_s must be >= 0");
@@ -54,7 +50,6 @@ Status parse_course(const toml::node* node, std::vector<Segment>& out) {
       if (!std::isfinite(p)) return Status::error(where + "a slope needs pitch_deg");
       s.pitch_rad = navmath::deg_to_rad(p);
     }
-    out.push_back(s);
     return Status::ok();
   });
 }
@@ -204,17 +199,25 @@ std::int64_t SimSource::end_time_ns() const {
   return std::llround(d * 1e9);
 }
 
-bool SimSource::push_fix(SourceContext& ctx, NmeaRoundTrip& nmea, GnssFix& f, std::int64_t t,
-                         std::int64_t t_ns) const {
+bool SimSource::gnss_epoch(SourceContext& ctx, NmeaRoundTrip& nmea, SampleClock& clock, GnssFix* fix,
+                           std::int64_t t, std::int64_t t_ns) const {
+  if (fix == nullptr) {
+    ctx.advance_watermark(t_ns);  // lockstep: nothing older than t is still to come from us
+    clock.gps_done(t, false);
+    return true;
+  }
+  GnssFix& f = *fix;
   f.t_ns = t_ns;
   f.utc_ns = true_utc_ns(settings_.start_utc_ns, t);
   f.source_id = ctx.source_id();
   if (settings_.gps_via_nmea && !nmea.pass(f, settings_.gps.geoid_separation_m, t_ns)) {
     ctx.count_malformed();  // our own sentences refused: a bug, counted, never pushed
-    return true;
+  } else {
+    f.latency_ns = 0;  // stamped at its epoch: no receiver delay (set after the NMEA round trip)
+    if (!ctx.push(SensorRecord::of(f)) && ctx.lockstep()) return false;
   }
-  f.latency_ns = 0;  // stamped at its epoch: no receiver delay (set after the NMEA round trip)
-  return ctx.push(SensorRecord::of(f)) || !ctx.lockstep();
+  clock.gps_done(t, true);
+  return true;
 }
 
 Status SimSource::run(SourceContext& ctx) {
@@ -272,14 +275,10 @@ Status SimSource::run(SourceContext& ctx) {
       clock.mag_done();
     }
     if (clock.gps_due(t)) {
+      GnssFix f{};
       const bool sent = !in_window(fx.gps_outages_s, static_cast<double>(t) * 1e-9);
-      if (sent) {
-        GnssFix f = gps.fix(ts.p_ned_m, ts.v_ned_m_s, clock.since_last_fix_s(t), gps_rng);
-        if (!push_fix(ctx, nmea, f, t, t_ns)) return Status::ok();
-      } else {
-        ctx.advance_watermark(t_ns);  // lockstep: nothing older than t is still to come from us
-      }
-      clock.gps_done(t, sent);
+      if (sent) f = gps.fix(ts.p_ned_m, ts.v_ned_m_s, clock.since_last_fix_s(t), gps_rng);
+      if (!gnss_epoch(ctx, nmea, clock, sent ? &f : nullptr, t, t_ns)) return Status::ok();
     }
   }
   return Status::ok();

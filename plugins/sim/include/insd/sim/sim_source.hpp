@@ -57,6 +57,7 @@ struct SimSettings {
 
 class OptionReader;
 class NmeaRoundTrip;
+class SampleClock;
 
 class SimSource final : public Source {
  public:
@@ -78,9 +79,11 @@ class SimSource final : public Source {
   static Status configure_multirotor(const OptionReader& o, double keep, MultirotorSettings& uav,
                                      FlightPlan& plan);
   Status run_multirotor(SourceContext& ctx);
-  // Stamps a fix at simulated time t, passes it through NMEA when configured, pushes it; false
-  // when the run must end (lockstep stopping).
-  bool push_fix(SourceContext& ctx, NmeaRoundTrip& nmea, GnssFix& f, std::int64_t t, std::int64_t t_ns) const;
+  // The GNSS epoch due at simulated time t (both vehicles): the fix (nullptr inside an outage) is
+  // stamped, passed through NMEA when configured and pushed; without one only the watermark moves
+  // on. False when the run must end (lockstep stopping).
+  bool gnss_epoch(SourceContext& ctx, NmeaRoundTrip& nmea, SampleClock& clock, GnssFix* fix, std::int64_t t,
+                  std::int64_t t_ns) const;
 
   SimSettings settings_{};
   Course course_{};
