@@ -1,6 +1,4 @@
 // The console sink's status lines and its summary score, fed records directly.
-#include <dlfcn.h>
-
 #include <cmath>
 #include <cstdlib>
 #include <cstring>
@@ -11,6 +9,8 @@
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
+#include "../support/built_plugin.hpp"
+#include "../support/output_record.hpp"
 #include "insd/console/console_sink.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
@@ -21,38 +21,28 @@ namespace {
 using navmath::deg_to_rad;
 
 Status configure(ConsoleSink& sink, const std::string& text) {
-  const toml::table options = toml::parse(text);
-  return sink.configure(PluginConfig{options, "sink[0] console", "", SiteInfo{}});
+  return test::configure_from_text(sink, text, "sink[0] console");
 }
 
 OutputRecord truth_record(std::int64_t t_ns, const Eigen::Quaterniond& q) {
-  OutputRecord r;
-  r.kind = RecordKind::kTruth;
-  r.truth = Truth{};
-  r.truth.t_ns = t_ns;
-  r.truth.q_nb = navmath::to_array(q);
-  r.truth.flags = kTruthHasAttitude;
-  return r;
+  Truth truth{};
+  truth.t_ns = t_ns;
+  truth.q_nb = navmath::to_array(q);
+  truth.flags = kTruthHasAttitude;
+  return test::output_of(truth);
 }
 
 OutputRecord nav_record(std::int64_t t_ns, const Eigen::Quaterniond& q) {
-  OutputRecord r;
-  r.kind = RecordKind::kNav;
-  r.nav = NavState{};
-  r.nav.t_ns = t_ns;
-  r.nav.q_nb = navmath::to_array(q);
-  r.nav.euler_rad = navmath::to_array(navmath::euler_from_quat(q));
-  std::strncpy(r.nav.estimator, "complementary", kEstimatorNameLen);
-  r.nav.validity = kNavAttitudeValid;
-  return r;
+  NavState nav{};
+  nav.t_ns = t_ns;
+  nav.q_nb = navmath::to_array(q);
+  nav.euler_rad = navmath::to_array(navmath::euler_from_quat(q));
+  std::strncpy(nav.estimator, "complementary", kEstimatorNameLen);
+  nav.validity = kNavAttitudeValid;
+  return test::output_of(nav);
 }
 
-OutputRecord diag_record() {
-  OutputRecord r;
-  r.kind = RecordKind::kDiagnostics;
-  r.diag = Diagnostics{};
-  return r;
-}
+OutputRecord diag_record() { return test::output_of(Diagnostics{}); }
 
 // A moving true attitude, and the estimate = truth rotated by `error` (applied in NED).
 Eigen::Quaterniond true_attitude(int k) {
@@ -261,19 +251,14 @@ TEST(ConsoleSink, RejectsEveryNBelowOne) {
 }
 
 TEST(ConsolePlugin, BuiltLibraryExportsTheConsoleSinkDescriptor) {
-  const char* dir = std::getenv("INSD_PLUGIN_PATH");
-  if (dir == nullptr) GTEST_SKIP() << "INSD_PLUGIN_PATH not set (run through ctest)";
-  void* lib = dlopen((std::string(dir) + "/libinsd_console.so").c_str(), RTLD_NOW | RTLD_LOCAL);
-  ASSERT_NE(lib, nullptr) << dlerror();
-  using DescriptorFn = const PluginDescriptor* (*)();
-  auto fn = reinterpret_cast<DescriptorFn>(dlsym(lib, INSD_PLUGIN_DESCRIPTOR_SYMBOL));
-  ASSERT_NE(fn, nullptr);
-  const PluginDescriptor* d = fn();
+  if (std::getenv("INSD_PLUGIN_PATH") == nullptr) GTEST_SKIP() << "INSD_PLUGIN_PATH not set (run through ctest)";
+  const test::BuiltPlugin plugin("console");
+  const PluginDescriptor* d = plugin.descriptor;
+  ASSERT_NE(d, nullptr);
   EXPECT_EQ(std::string(d->name), "console");
   EXPECT_EQ(d->kind, PluginKind::kSink);
   EXPECT_EQ(d->options.size, std::size(kConsoleOptions));
   d->destroy(d->create());
-  dlclose(lib);
 }
 
 }  // namespace

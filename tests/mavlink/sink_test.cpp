@@ -16,6 +16,7 @@
 #include <gtest/gtest.h>
 #include <toml++/toml.h>
 
+#include "../support/output_record.hpp"
 #include "insd/mavlink_sink/mavlink_sink.hpp"
 #include "nav_fixture.hpp"
 #include "node_decoder.hpp"
@@ -27,17 +28,14 @@ namespace {
 using mavlink_sink::MavlinkSink;
 
 Status configure(MavlinkSink& sink, const std::string& text) {
-  const toml::table options = toml::parse(text);
-  return sink.configure(PluginConfig{options, "sink[0] mavlink", "", SiteInfo{}});
+  return test::configure_from_text(sink, text, "sink[0] mavlink");
 }
 
 // One second of a 100 Hz estimator (data time from t0_ns), yawing 90 deg, rolled 30 deg,
 // climbing; the first record is still initialising.
 void feed_one_second(MavlinkSink& sink, std::int64_t t0_ns) {
   for (int i = 0; i < 100; ++i) {
-    OutputRecord r;
-    r.kind = RecordKind::kNav;
-    r.nav = valid_nav(t0_ns + i * 10'000'000LL, 30.0, 0.0, 90.0, {0.0, 4.0, -2.0}, {1.0 * i, 2.0, -3.0});
+    OutputRecord r = test::output_of(valid_nav(t0_ns + i * 10'000'000LL, 30.0, 0.0, 90.0, {0.0, 4.0, -2.0}, {1.0 * i, 2.0, -3.0}));
     if (i == 0 && t0_ns == 0) r.nav.health = kHealthInitialising;
     sink.consume(r);
   }
@@ -117,9 +115,7 @@ TEST(MavlinkSink, GpsInputWhenTurnedOnWithTheReceiversGeometry) {
   fix.gnss.satellites = 14;
   sink.consume(fix);
   for (int i = 0; i < 100; ++i) {
-    OutputRecord r;
-    r.kind = RecordKind::kNav;
-    r.nav = valid_nav(i * 10'000'000LL, 0.0, 0.0, 0.0, {4.0, 0.0, 0.0}, {0.04 * i, 0.0, 0.0});
+    OutputRecord r = test::output_of(valid_nav(i * 10'000'000LL, 0.0, 0.0, 0.0, {4.0, 0.0, 0.0}, {0.04 * i, 0.0, 0.0}));
     r.nav.lat_deg = 47.0;
     r.nav.lon_deg = 8.0 + 1e-7 * i;
     r.nav.alt_msl_m = 400.0;

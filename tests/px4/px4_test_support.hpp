@@ -10,6 +10,7 @@
 #include <toml++/toml.h>
 
 #include "../dds/dds_test_support.hpp"
+#include "../support/output_record.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "insd/px4/px4_sink.hpp"
 
@@ -41,12 +42,7 @@ inline NavState nav_at(std::int64_t t_ns, double yaw_deg, double pitch_deg, doub
   return n;
 }
 
-inline OutputRecord record_of(const NavState& n) {
-  OutputRecord r;
-  r.kind = RecordKind::kNav;
-  r.nav = n;
-  return r;
-}
+inline OutputRecord record_of(const NavState& n) { return insd::test::output_of(n); }
 
 inline toml::table px4_options(const std::string& ns, double rate_hz = 1000.0) {
   toml::table t = dds::test::sink_options(ns);

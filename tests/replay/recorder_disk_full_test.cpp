@@ -24,6 +24,7 @@
 #include <spdlog/spdlog.h>
 
 #include "../eval/temp_dir.hpp"
+#include "../support/output_record.hpp"
 #include "insd/recorder/csv_writer.hpp"
 #include "insd/recorder/recorder_sink.hpp"
 
@@ -62,23 +63,21 @@ void expect_whole_csv(const std::filesystem::path& p) {
 }
 
 OutputRecord imu_record(std::uint64_t i) {
-  OutputRecord r;
-  r.kind = RecordKind::kImu;
-  r.imu.t_ns = static_cast<std::int64_t>(1'000'000'000 + i * 10'000'000);
-  r.imu.counter = static_cast<std::uint32_t>(i);
-  r.imu.gyro_rad_s = {0.001 * static_cast<double>(i), -0.02, 0.123456789};
-  r.imu.accel_m_s2 = {0.1, -0.2, -9.80665};
-  r.imu.flags = kImuGyroValid | kImuAccelValid;
-  return r;
+  ImuSample imu{};
+  imu.t_ns = static_cast<std::int64_t>(1'000'000'000 + i * 10'000'000);
+  imu.counter = static_cast<std::uint32_t>(i);
+  imu.gyro_rad_s = {0.001 * static_cast<double>(i), -0.02, 0.123456789};
+  imu.accel_m_s2 = {0.1, -0.2, -9.80665};
+  imu.flags = kImuGyroValid | kImuAccelValid;
+  return test::output_of(imu);
 }
 
 OutputRecord nav_record(std::uint64_t i) {
-  OutputRecord r;
-  r.kind = RecordKind::kNav;
-  r.nav.t_ns = static_cast<std::int64_t>(1'000'000'000 + i * 10'000'000);
-  r.nav.q_nb = {0.9, 0.1, 0.2, 0.3};
-  r.nav.euler_rad = {0.01, 0.02, 0.03};
-  return r;
+  NavState nav{};
+  nav.t_ns = static_cast<std::int64_t>(1'000'000'000 + i * 10'000'000);
+  nav.q_nb = {0.9, 0.1, 0.2, 0.3};
+  nav.euler_rad = {0.01, 0.02, 0.03};
+  return test::output_of(nav);
 }
 
 struct ChildReport {
