@@ -6,6 +6,7 @@
 #pragma once
 
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <string>
@@ -15,6 +16,7 @@
 #include "insd/asl/asl_streams.hpp"
 #include "insd/eval/attitude_error.hpp"
 #include "insd/navmath/rotation.hpp"
+#include "stamped_core.hpp"
 
 namespace insd::attitude::testing {
 
@@ -74,6 +76,32 @@ BroadScore score_broad_trial(const std::filesystem::path& folder, Filter& filter
   s.heading_deg = k * std::sqrt(se_heading / static_cast<double>(n));
   s.inclination_deg = k * std::sqrt(se_incl / static_cast<double>(n));
   return s;
+}
+
+inline constexpr double kBroadRate_hz = 285.714286;  // the IMU rate of the BROAD trials
+
+// One trial through Core (its defaults) fed at BROAD's rate as the plugins feed it, scored, and
+// its line printed (the README's table).
+template <class Core>
+BroadScore run_broad_trial(const char* label, const char* trial) {
+  StampedCore<Core> f(kBroadRate_hz);
+  const BroadScore s = score_broad_trial(broad_folder(trial), f);
+  std::printf("%-10s %-36s total %6.2f heading %6.2f inclination %6.2f deg (%zu)\n", label, trial, s.total_deg,
+              s.heading_deg, s.inclination_deg, s.scored);
+  return s;
+}
+
+// All eight trials, each line printed, then their means.
+template <class Core>
+void run_all_broad_trials(const char* label) {
+  double t = 0.0, h = 0.0, i = 0.0;
+  for (const char* trial : kBroadTrials) {
+    const BroadScore s = run_broad_trial<Core>(label, trial);
+    t += s.total_deg;
+    h += s.heading_deg;
+    i += s.inclination_deg;
+  }
+  std::printf("%s mean total %.2f heading %.2f inclination %.2f deg\n", label, t / 8, h / 8, i / 8);
 }
 
 }  // namespace insd::attitude::testing
