@@ -6,7 +6,9 @@
 #include <sstream>
 
 #include "../eval/temp_dir.hpp"
+#include "../support/output_record.hpp"
 #include "fake_source_context.hpp"
+#include "run_replay.hpp"
 #include "insd/asl/dataset_info.hpp"
 #include "insd/eval/recording.hpp"
 #include "insd/recorder/recorder_sink.hpp"
@@ -21,14 +23,7 @@ using test::read_text;
 using test::TempDir;
 
 FakeSourceContext replay(const std::filesystem::path& path, double stop_s) {
-  replay::ReplaySource src;
-  const toml::table o{{"path", path.string()}, {"stop_s", stop_s}};
-  const Status c = src.configure(PluginConfig{o, "replay", "", {}});
-  EXPECT_TRUE(c.is_ok()) << c.message();
-  FakeSourceContext ctx;
-  const Status r = src.run(ctx);
-  EXPECT_TRUE(r.is_ok()) << r.message();
-  return ctx;
+  return test::run_replay(toml::table{{"path", path.string()}, {"stop_s", stop_s}});
 }
 
 OutputRecord as_output(const SensorRecord& s) {
@@ -118,10 +113,7 @@ std::string record_one_nav(const TempDir& dir, const NavState& nav) {
   EXPECT_TRUE(sink.configure(PluginConfig{o, "recorder", "", {}}).is_ok());
   EXPECT_EQ(sink.wanted_kinds() & kind_bit(RecordKind::kImu), 0u);
   EXPECT_TRUE(sink.start().is_ok());
-  OutputRecord r;
-  r.kind = RecordKind::kNav;
-  r.nav = nav;
-  sink.consume(r);
+  sink.consume(test::output_of(nav));
   sink.stop();
   return read_text(dir.path() / "nav0" / "data.csv");
 }

@@ -5,6 +5,7 @@
 
 #include "../eval/temp_dir.hpp"
 #include "fake_source_context.hpp"
+#include "run_replay.hpp"
 #include "record_bytes.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "insd/replay/replay_source.hpp"
@@ -13,6 +14,7 @@ namespace insd::replay {
 namespace {
 
 using test::FakeSourceContext;
+using test::run_replay;
 using test::TempDir;
 
 std::string broad02() { return (test::data_dir() / "broad" / "02_undisturbed_slow_rotation_B").string(); }
@@ -21,17 +23,6 @@ std::string gnss_ins_sim() { return (test::data_dir() / "nav" / "gnss_ins_sim_mi
 
 Status configure(ReplaySource& src, toml::table options) {
   return src.configure(PluginConfig{options, "source[0] replay", "", {}});
-}
-
-// Runs a replay of `options` to the end in lockstep; fails the test on error.
-FakeSourceContext run_replay(toml::table options) {
-  ReplaySource src;
-  const Status c = configure(src, std::move(options));
-  EXPECT_TRUE(c.is_ok()) << c.message();
-  FakeSourceContext ctx;
-  const Status r = src.run(ctx);
-  EXPECT_TRUE(r.is_ok()) << r.message();
-  return ctx;
 }
 
 std::size_t count(const FakeSourceContext& ctx, RecordKind k) {
