@@ -5,6 +5,7 @@
 #include <set>
 
 #include "insd/config/validate.hpp"
+#include "../support/shipped_config.hpp"
 #include "insd/imu_io/can_config.hpp"
 
 namespace insd::test {
@@ -54,21 +55,14 @@ TEST(CanConfig, TheMbedBoardsImuChipIsTheSitesImuModel) {
 }
 
 TEST(CanConfig, ShippedPiConfigUsesOnlyDeclaredKeysAndParses) {
-  const char* src = std::getenv("INSD_SOURCE_DIR");
-  ASSERT_NE(src, nullptr) << "run through ctest (INSD_SOURCE_DIR)";
-  const toml::table file = toml::parse_file(std::string(src) + "/config/pi-can.toml");
-  const toml::table* source = nullptr;
-  for (const auto& s : *file["source"].as_array())
-    if ((*s.as_table())["plugin"].value_or(std::string()) == "imu_can") source = s.as_table();
+  const toml::table file = shipped_config("pi-can.toml");
+  const toml::table* source = source_of(file, "imu_can");
   ASSERT_NE(source, nullptr);
-  std::set<std::string> declared = {"plugin", "name", "mounting", "calibration", "ring_capacity", "priority", "cpu", "required"};
-  for (const auto& o : imu_io::kCanSourceOptions) declared.insert(o.key);
-  for (const auto& [key, value] : *source) EXPECT_TRUE(declared.count(std::string(key.str()))) << "undeclared key " << key.str();
+  expect_declared_keys(*source, imu_io::kCanSourceOptions);
   imu_io::CanSourceConfig c;
   const Status s = imu_io::parse_can_source_config(*source, c);
   EXPECT_TRUE(s) << s.message();
-  EXPECT_EQ(file["estimator"]["primary"].value_or(std::string()), "ekf");
-  EXPECT_EQ(file["estimator"]["fallback"].value_or(std::string()), "complementary");
+  expect_ekf_with_complementary_fallback(file);
 }
 
 }  // namespace

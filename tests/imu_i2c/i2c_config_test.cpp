@@ -8,6 +8,7 @@
 
 #include <toml++/toml.h>
 
+#include "../support/shipped_config.hpp"
 #include "insd/imu_io/i2c_config.hpp"
 
 namespace insd::test {
@@ -120,34 +121,19 @@ TEST(I2cConfig, RejectsABadAxisName) {
   rejection(R"(devices = [{chip = "mpu9250", address = 0x68, axes = ["x", "x", "z"]}])");
 }
 
-// Keys every [[source]] takes, handled by the runtime (docs/design.md, README "Configuration").
-const std::set<std::string> kGenericSourceKeys = {"plugin", "name", "mounting", "calibration", "ring_capacity", "priority", "cpu", "required"};
-
 TEST(I2cConfig, ShippedPiConfigUsesOnlyDeclaredKeysAndParses) {
-  const char* src = std::getenv("INSD_SOURCE_DIR");
-  ASSERT_NE(src, nullptr) << "run through ctest (INSD_SOURCE_DIR)";
-  const toml::table file = toml::parse_file(std::string(src) + "/config/pi-i2c.toml");
-  const toml::array* sources = file["source"].as_array();
-  ASSERT_NE(sources, nullptr);
-  const toml::table* source = nullptr;
-  for (const auto& s : *sources)
-    if (s.as_table() && (*s.as_table())["plugin"].value_or(std::string()) == "imu_i2c") source = s.as_table();
+  const toml::table file = shipped_config("pi-i2c.toml");
+  const toml::table* source = source_of(file, "imu_i2c");
   ASSERT_NE(source, nullptr) << "pi-i2c.toml has an imu_i2c source";
-  std::set<std::string> declared;
-  for (const auto& o : imu_io::kI2cSourceOptions) declared.insert(o.key);
+  expect_declared_keys(*source, imu_io::kI2cSourceOptions);
   std::set<std::string> device_keys;
   for (const auto& o : imu_io::kI2cDeviceOptions) device_keys.insert(o.key);
-  for (const auto& [key, value] : *source) {
-    const std::string k(key.str());
-    EXPECT_TRUE(declared.count(k) || kGenericSourceKeys.count(k)) << "undeclared key " << k;
-  }
   for (const auto& d : *(*source)["devices"].as_array())
     for (const auto& [key, value] : *d.as_table()) EXPECT_TRUE(device_keys.count(std::string(key.str()))) << key.str();
   I2cSourceConfig c;
   const Status s = parse_i2c_source_config(*source, c);
   EXPECT_TRUE(s) << s.message();
-  EXPECT_EQ(file["estimator"]["primary"].value_or(std::string()), "ekf");
-  EXPECT_EQ(file["estimator"]["fallback"].value_or(std::string()), "complementary");
+  expect_ekf_with_complementary_fallback(file);
 }
 
 }  // namespace
