@@ -82,17 +82,11 @@ RunResult run_service(const std::string& toml, double duration_s = 0.0, core::Se
   return out;
 }
 
-// test_imu sending in real time until the run is stopped, into test_gyro; an estimator's own
+// test_imu sending in real time until the run is stopped, into `primary`; an estimator's own
 // table may follow.
-const std::string kRealTimeConfig = R"(
-[[source]]
-plugin = "test_imu"
-samples = 0
-fast = false
-
-[estimator]
-primary = "test_gyro"
-)";
+std::string real_time_config(const std::string& primary = "test_gyro") {
+  return "\n[[source]]\nplugin = \"test_imu\"\nsamples = 0\nfast = false\n\n[estimator]\nprimary = \"" + primary + "\"\n";
+}
 
 const char* kLockstepConfig = R"(
 [[source]]
@@ -150,7 +144,7 @@ TEST(Service, EstimatorAndSinkThreadsRunOnBoundedStacks) {
 }
 
 TEST(Service, DurationStopsARealTimeRunCleanly) {
-  const RunResult r = run_service(with_plugins(kRealTimeConfig), 1.5);
+  const RunResult r = run_service(with_plugins(real_time_config()), 1.5);
   EXPECT_EQ(r.exit_code, 0);
   EXPECT_FALSE(r.lockstep);
   EXPECT_GT(r.nav.size(), 100u);  // ~150 cycles in 1.5 s; generous for a loaded machine
@@ -173,7 +167,7 @@ TEST(Service, OverrunsAreCountedAndSkippedNeverBursted) {
     if (i < starts.size()) starts[i] = monotonic_ns();
     outputs = published;  // the estimator's output() calls so far: it sleeps in every 20th
   };
-  const RunResult r = run_service(with_plugins(kRealTimeConfig + R"(
+  const RunResult r = run_service(with_plugins(real_time_config() + R"(
 [estimator.test_gyro]
 sleep_every = 20
 sleep_ms = 35.0
@@ -256,18 +250,13 @@ std::string write_file(const std::string& name, const std::string& text) {
   return path;
 }
 
-std::string realtime_config(const std::string& primary) {
-  return with_plugins("[[source]]\nplugin = \"test_imu\"\nsamples = 0\nfast = false\n\n[estimator]\nprimary = \"" +
-                      primary + "\"\n");
-}
-
 }  // namespace
 
 // reload() (insd's SIGHUP, from the main thread) re-reads the file and swaps the estimators
 // between two cycles; the source and the sink keep running (no record lost from the ring, the
 // output never stops). The Service takes no signal itself: the reloads come from its wait hook.
 TEST(Service, ReloadSwapsEstimatorsAndRefusesABadConfig) {
-  const std::string path = write_file("reload.toml", realtime_config("test_gyro"));
+  const std::string path = write_file("reload.toml", with_plugins(real_time_config("test_gyro")));
   loader::PluginLoader loader;
   config::LoadResult cfg = config::load_service_config(path, loader);
   ASSERT_TRUE(cfg.config) << config::format_issues(cfg.issues);
@@ -282,11 +271,11 @@ TEST(Service, ReloadSwapsEstimatorsAndRefusesABadConfig) {
     std::this_thread::sleep_for(std::chrono::nanoseconds(max_ns));
     const auto since = std::chrono::steady_clock::now() - started;
     if (edits == 0 && since > std::chrono::milliseconds(500)) {
-      write_file("reload.toml", realtime_config("no_such_estimator"));  // a bad edit first
+      write_file("reload.toml", with_plugins(real_time_config("no_such_estimator")));  // a bad edit first
       EXPECT_FALSE(service.reload(path));
       ++edits;
     } else if (edits == 1 && since > std::chrono::milliseconds(1000)) {
-      write_file("reload.toml", realtime_config("test_gyro2"));
+      write_file("reload.toml", with_plugins(real_time_config("test_gyro2")));
       EXPECT_TRUE(service.reload(path));
       ++edits;
     }
