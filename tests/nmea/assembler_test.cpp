@@ -212,6 +212,20 @@ TEST(FixAssembler, LeapSecondSixtyIsItsOwnEpoch) {
   EXPECT_EQ(f00->utc_ns, new_year);
 }
 
+// civil_from_days (the recorder's RMC date, insd-nmea's ISO time) inverts days_from_civil.
+TEST(CivilDates, CivilFromDaysInvertsDaysFromCivil) {
+  for (std::int64_t days = -800'000; days <= 800'000; days += 37) {
+    const CivilDate d = civil_from_days(days);
+    ASSERT_EQ(days_from_civil(d.year, d.month, d.day), days) << d.year << "-" << d.month << "-" << d.day;
+  }
+  const CivilDate leap = civil_from_days(days_from_civil(2024, 2, 29));
+  EXPECT_EQ(leap.year, 2024);
+  EXPECT_EQ(leap.month, 2);
+  EXPECT_EQ(leap.day, 29);
+  const CivilDate epoch = civil_from_days(0);
+  EXPECT_EQ(epoch.year * 10000 + epoch.month * 100 + epoch.day, 19700101);
+}
+
 TEST(FixAssembler, TwoDigitYearsAndTheWeekRollover) {
   FixAssembler::Options off;
   off.rollover_pivot_utc_ns = 0;

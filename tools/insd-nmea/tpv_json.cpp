@@ -3,21 +3,10 @@
 #include <cmath>
 #include <cstdio>
 
+#include "insd/nmea/fields.hpp"
+
 namespace insd::nmea {
 namespace {
-
-// Inverse of days_from_civil (Howard Hinnant's civil_from_days).
-void civil_from_days(std::int64_t z, int& y, int& m, int& d) {
-  z += 719468;
-  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
-  const std::int64_t doe = z - era * 146097;
-  const std::int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  const std::int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const std::int64_t mp = (5 * doy + 2) / 153;
-  d = static_cast<int>(doy - (153 * mp + 2) / 5 + 1);
-  m = static_cast<int>(mp < 10 ? mp + 3 : mp - 9);
-  y = static_cast<int>(yoe + era * 400 + (m <= 2 ? 1 : 0));
-}
 
 void field(std::string& out, const char* name, double v, int decimals) {
   if (std::isnan(v)) return;
@@ -33,11 +22,10 @@ std::string iso8601_utc(std::int64_t utc_ns) {
   std::int64_t days = utc_ns / kDay;
   std::int64_t ns = utc_ns % kDay;
   if (ns < 0) ns += kDay, --days;
-  int y = 0, mo = 0, d = 0;
-  civil_from_days(days, y, mo, d);
+  const CivilDate date = civil_from_days(days);
   const std::int64_t s = ns / 1'000'000'000;
   char b[64];
-  std::snprintf(b, sizeof b, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", y, mo, d, static_cast<int>(s / 3600),
+  std::snprintf(b, sizeof b, "%04d-%02d-%02dT%02d:%02d:%02d.%03dZ", date.year, date.month, date.day, static_cast<int>(s / 3600),
                 static_cast<int>(s / 60 % 60), static_cast<int>(s % 60), static_cast<int>(ns / 1'000'000 % 1000));
   return b;
 }

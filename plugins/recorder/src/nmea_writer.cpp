@@ -3,6 +3,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "insd/nmea/fields.hpp"
 #include "insd/nmea/messages.hpp"
 #include "insd/recorder/number_format.hpp"
 
@@ -25,19 +26,11 @@ void append_time(std::string& out, std::int64_t t_ns) {
   out += buf;
 }
 
-// ddmmyy from days since the epoch (civil-from-days, Howard Hinnant's algorithm).
+// ddmmyy of the day t_ns falls in.
 void append_date(std::string& out, std::int64_t t_ns) {
-  std::int64_t z = t_ns / kNsPerDay + 719468;
-  const std::int64_t era = (z >= 0 ? z : z - 146096) / 146097;
-  const std::int64_t doe = z - era * 146097;
-  const std::int64_t yoe = (doe - doe / 1460 + doe / 36524 - doe / 146096) / 365;
-  const std::int64_t doy = doe - (365 * yoe + yoe / 4 - yoe / 100);
-  const std::int64_t mp = (5 * doy + 2) / 153;
-  const std::int64_t d = doy - (153 * mp + 2) / 5 + 1;
-  const std::int64_t m = mp < 10 ? mp + 3 : mp - 9;
-  const std::int64_t y = yoe + era * 400 + (m <= 2 ? 1 : 0);
+  const nmea::CivilDate date = nmea::civil_from_days(t_ns / kNsPerDay);
   char buf[16];
-  std::snprintf(buf, sizeof buf, "%02d%02d%02d", static_cast<int>(d), static_cast<int>(m), static_cast<int>(y % 100));
+  std::snprintf(buf, sizeof buf, "%02d%02d%02d", date.day, date.month, date.year % 100);
   out += buf;
 }
 

@@ -52,6 +52,11 @@ double ddmm_to_degrees(double ddmm);
 int full_year(int year_as_written);
 // Days since 1970-01-01 of a proleptic Gregorian date (Howard Hinnant's days_from_civil).
 std::int64_t days_from_civil(int year, int month, int day);
+// The inverse: the date `days` after 1970-01-01 (Howard Hinnant's civil_from_days).
+struct CivilDate {
+  int year = 1970, month = 1, day = 1;
+};
+CivilDate civil_from_days(std::int64_t days);
 // UTC nanoseconds since the Unix epoch of a date (year as written) and a time of day.
 std::int64_t utc_ns(const Date& date, const TimeOfDay& time);
 
