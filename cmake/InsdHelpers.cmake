@@ -49,13 +49,9 @@ function(insd_add_plugin name)
   if(INSD_CONCURRENCY_ONLY)
     return()
   endif()
-  add_library(insd_plugin_${name} MODULE ${A_SOURCES})
-  insd_target_defaults(insd_plugin_${name})
+  insd_add_plugin_module(insd_plugin_${name} SOURCES ${A_SOURCES} OUTPUT_NAME insd_${name}
+                         DIR ${INSD_PLUGIN_OUTPUT_DIR} INLINES_HIDDEN)
   target_link_libraries(insd_plugin_${name} PRIVATE ${A_LIBS})
-  set_target_properties(insd_plugin_${name} PROPERTIES
-    OUTPUT_NAME insd_${name} PREFIX lib
-    LIBRARY_OUTPUT_DIRECTORY ${INSD_PLUGIN_OUTPUT_DIR}
-    CXX_VISIBILITY_PRESET hidden VISIBILITY_INLINES_HIDDEN ON)
   install(TARGETS insd_plugin_${name} LIBRARY DESTINATION lib/insd/plugins)
   set_property(GLOBAL APPEND PROPERTY INSD_PLUGINS insd_plugin_${name})
 endfunction()
@@ -148,11 +144,13 @@ function(insd_add_bench name)
   endif()
 endfunction()
 
-# insd_add_test_plugin(target SOURCE file OUTPUT_NAME name DIR folder [INLINES_HIDDEN]): a plugin
-# only tests load, built into a folder of their own so that it is never listed with the real ones.
-function(insd_add_test_plugin target)
-  cmake_parse_arguments(A "INLINES_HIDDEN" "SOURCE;OUTPUT_NAME;DIR" "" ${ARGN})
-  add_library(${target} MODULE ${A_SOURCE})
+# insd_add_plugin_module(target SOURCES ... OUTPUT_NAME name DIR folder [INLINES_HIDDEN]): a plugin
+# library (lib<name>.so in `folder`, only the descriptor exported): each plugin of insd_add_plugin,
+# and the plugins only tests load, built into folders of their own so that they are never listed
+# with the real ones.
+function(insd_add_plugin_module target)
+  cmake_parse_arguments(A "INLINES_HIDDEN" "OUTPUT_NAME;DIR" "SOURCES" ${ARGN})
+  add_library(${target} MODULE ${A_SOURCES})
   insd_target_defaults(${target})
   set_target_properties(${target} PROPERTIES OUTPUT_NAME ${A_OUTPUT_NAME} PREFIX lib
     LIBRARY_OUTPUT_DIRECTORY ${A_DIR} CXX_VISIBILITY_PRESET hidden)

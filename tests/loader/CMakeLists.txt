@@ -7,7 +7,7 @@ endif()
 set(INSD_TEST_PLUGIN_DIR ${CMAKE_BINARY_DIR}/tests/test_plugins)
 
 function(insd_test_plugin target file_name source)
-  insd_add_test_plugin(${target} SOURCE ${source} OUTPUT_NAME insd_${file_name} DIR ${INSD_TEST_PLUGIN_DIR}
+  insd_add_plugin_module(${target} SOURCES ${source} OUTPUT_NAME insd_${file_name} DIR ${INSD_TEST_PLUGIN_DIR}
                        INLINES_HIDDEN)
 endfunction()
 

@@ -2,11 +2,11 @@
 # that stall, jump in time or change rate; sinks that block for ever; the rings' accounting; the
 # config file's permissions. Plugins that misbehave on purpose live under plugins/.
 set(reliability_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/plugins)
-insd_add_test_plugin(reliability_fault_source SOURCE plugins/fault_source.cpp OUTPUT_NAME insd_fault_source DIR ${reliability_plugin_dir})
-insd_add_test_plugin(reliability_fault_estimator SOURCE plugins/fault_estimator.cpp OUTPUT_NAME insd_fault_est DIR ${reliability_plugin_dir})
-insd_add_test_plugin(reliability_steady_estimator SOURCE plugins/fault_estimator.cpp OUTPUT_NAME insd_steady_est DIR ${reliability_plugin_dir})
+insd_add_plugin_module(reliability_fault_source SOURCES plugins/fault_source.cpp OUTPUT_NAME insd_fault_source DIR ${reliability_plugin_dir})
+insd_add_plugin_module(reliability_fault_estimator SOURCES plugins/fault_estimator.cpp OUTPUT_NAME insd_fault_est DIR ${reliability_plugin_dir})
+insd_add_plugin_module(reliability_steady_estimator SOURCES plugins/fault_estimator.cpp OUTPUT_NAME insd_steady_est DIR ${reliability_plugin_dir})
 target_compile_definitions(reliability_steady_estimator PRIVATE FAULT_ESTIMATOR_NAME="steady_est")
-insd_add_test_plugin(reliability_blocking_sink SOURCE plugins/blocking_sink.cpp OUTPUT_NAME insd_blocking_sink DIR ${reliability_plugin_dir})
+insd_add_plugin_module(reliability_blocking_sink SOURCES plugins/blocking_sink.cpp OUTPUT_NAME insd_blocking_sink DIR ${reliability_plugin_dir})
 set(reliability_plugins reliability_fault_source reliability_fault_estimator
     reliability_steady_estimator reliability_blocking_sink)
 

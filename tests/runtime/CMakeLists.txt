@@ -5,10 +5,10 @@ target_include_directories(test_ring PRIVATE ${CMAKE_SOURCE_DIR}/runtime/core/in
 
 # Plugins only these tests use, kept out of the real plugin folder.
 set(test_plugin_dir ${CMAKE_CURRENT_BINARY_DIR}/plugins)
-insd_add_test_plugin(test_imu_source SOURCE plugins/test_imu_source.cpp OUTPUT_NAME insd_test_imu DIR ${test_plugin_dir})
-insd_add_test_plugin(test_gyro_estimator SOURCE plugins/test_gyro_estimator.cpp OUTPUT_NAME insd_test_gyro DIR ${test_plugin_dir})
+insd_add_plugin_module(test_imu_source SOURCES plugins/test_imu_source.cpp OUTPUT_NAME insd_test_imu DIR ${test_plugin_dir})
+insd_add_plugin_module(test_gyro_estimator SOURCES plugins/test_gyro_estimator.cpp OUTPUT_NAME insd_test_gyro DIR ${test_plugin_dir})
 # The same estimator under a second name, to be a fallback (a fallback must differ from the primary).
-insd_add_test_plugin(test_gyro2_estimator SOURCE plugins/test_gyro_estimator.cpp OUTPUT_NAME insd_test_gyro2 DIR ${test_plugin_dir})
+insd_add_plugin_module(test_gyro2_estimator SOURCES plugins/test_gyro_estimator.cpp OUTPUT_NAME insd_test_gyro2 DIR ${test_plugin_dir})
 target_compile_definitions(test_gyro2_estimator PRIVATE TEST_ESTIMATOR_NAME="test_gyro2")
 
 # A sink's ring and its Diagnostics beside it (two threads, so also under TSan); the runtime's
