@@ -25,6 +25,18 @@ I2cError from_errno(int e) {
   }
 }
 
+// One I2C_RDWR transfer of `n` messages (a repeated start between them, no address to select).
+I2cError rdwr(int fd, i2c_msg* msgs, std::uint32_t n) {
+  i2c_rdwr_ioctl_data xfer{.msgs = msgs, .nmsgs = n};
+  return ::ioctl(fd, I2C_RDWR, &xfer) < 0 ? from_errno(errno) : I2cError::kOk;
+}
+
+// One SMBus transaction with the address select() set.
+I2cError smbus(int fd, std::uint8_t read_write, std::uint8_t command, std::uint32_t size, i2c_smbus_data* data) {
+  i2c_smbus_ioctl_data args{.read_write = read_write, .command = command, .size = size, .data = data};
+  return ::ioctl(fd, I2C_SMBUS, &args) < 0 ? from_errno(errno) : I2cError::kOk;
+}
+
 }  // namespace
 
 LinuxI2cTransport::~LinuxI2cTransport() { close(); }
@@ -64,16 +76,12 @@ I2cError LinuxI2cTransport::read_block(std::uint8_t address, std::uint8_t reg,
         {.addr = address, .flags = 0, .len = 1, .buf = &reg_byte},
         {.addr = address, .flags = I2C_M_RD, .len = static_cast<__u16>(out.size()), .buf = out.data()},
     };
-    i2c_rdwr_ioctl_data xfer{.msgs = msgs, .nmsgs = 2};
-    if (::ioctl(fd_, I2C_RDWR, &xfer) < 0) return from_errno(errno);
-    return I2cError::kOk;
+    return rdwr(fd_, msgs, 2);
   }
   if (I2cError e = select(address); e != I2cError::kOk) return e;
   i2c_smbus_data data{};
   data.block[0] = static_cast<__u8>(out.size());  // I2C-block read: requested length in block[0]
-  i2c_smbus_ioctl_data args{.read_write = I2C_SMBUS_READ, .command = reg,
-                            .size = I2C_SMBUS_I2C_BLOCK_DATA, .data = &data};
-  if (::ioctl(fd_, I2C_SMBUS, &args) < 0) return from_errno(errno);
+  if (I2cError e = smbus(fd_, I2C_SMBUS_READ, reg, I2C_SMBUS_I2C_BLOCK_DATA, &data); e != I2cError::kOk) return e;
   if (data.block[0] < out.size()) return I2cError::kIo;  // short read
   std::memcpy(out.data(), &data.block[1], out.size());
   return I2cError::kOk;
@@ -84,17 +92,12 @@ I2cError LinuxI2cTransport::write_byte(std::uint8_t address, std::uint8_t reg, s
   if (mode_ == I2cMode::kRdwr) {
     std::uint8_t buf[2] = {reg, value};
     i2c_msg msg{.addr = address, .flags = 0, .len = 2, .buf = buf};
-    i2c_rdwr_ioctl_data xfer{.msgs = &msg, .nmsgs = 1};
-    if (::ioctl(fd_, I2C_RDWR, &xfer) < 0) return from_errno(errno);
-    return I2cError::kOk;
+    return rdwr(fd_, &msg, 1);
   }
   if (I2cError e = select(address); e != I2cError::kOk) return e;
   i2c_smbus_data data{};
   data.byte = value;
-  i2c_smbus_ioctl_data args{.read_write = I2C_SMBUS_WRITE, .command = reg,
-                            .size = I2C_SMBUS_BYTE_DATA, .data = &data};
-  if (::ioctl(fd_, I2C_SMBUS, &args) < 0) return from_errno(errno);
-  return I2cError::kOk;
+  return smbus(fd_, I2C_SMBUS_WRITE, reg, I2C_SMBUS_BYTE_DATA, &data);
 }
 
 I2cError LinuxI2cTransport::write_command(std::uint8_t address, std::uint8_t command) {
@@ -102,15 +105,11 @@ I2cError LinuxI2cTransport::write_command(std::uint8_t address, std::uint8_t com
   if (mode_ == I2cMode::kRdwr) {
     std::uint8_t byte = command;
     i2c_msg msg{.addr = address, .flags = 0, .len = 1, .buf = &byte};
-    i2c_rdwr_ioctl_data xfer{.msgs = &msg, .nmsgs = 1};
-    if (::ioctl(fd_, I2C_RDWR, &xfer) < 0) return from_errno(errno);
-    return I2cError::kOk;
+    return rdwr(fd_, &msg, 1);
   }
   if (I2cError e = select(address); e != I2cError::kOk) return e;
   // SMBus send byte: the command travels in the `command` field, no data block.
-  i2c_smbus_ioctl_data args{.read_write = I2C_SMBUS_WRITE, .command = command, .size = I2C_SMBUS_BYTE, .data = nullptr};
-  if (::ioctl(fd_, I2C_SMBUS, &args) < 0) return from_errno(errno);
-  return I2cError::kOk;
+  return smbus(fd_, I2C_SMBUS_WRITE, command, I2C_SMBUS_BYTE, nullptr);
 }
 
 }  // namespace insd::imu_io
