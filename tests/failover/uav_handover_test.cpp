@@ -4,6 +4,13 @@
 // config/sim-uav.toml (its options and the estimators' as that file gives them), run to memory
 // first; the runtime's Supervisor then drives the built `ekf` (primary) and `complementary`
 // (fallback) plugins over it, cycle by cycle at 100 Hz, and a failover is forced mid-flight.
+//
+// The motors' field ([2, -1, 4] uT times the thrust ratio at the magnetometer) moves |B| by ~7 %:
+// the fallback keeps the Earth-field reference it learnt with the motors off through the
+// handover, so that field fails its gate and the handed heading is held on the gyro. How good the
+// fallback can be is then set by the primary: as shipped (the INS's motor_field = off) the ekf's
+// own heading is ~2.7 deg off on this flight; with motor_field = auto (on for a multirotor) it is
+// ~0.3 deg off, and the fallback then stays within the issue's 2 deg for 60 s.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -143,14 +150,21 @@ struct Outcome {
   double fallback_error_after_deg = 0.0;        // just after the handover
   double tilt_change_at_handover_deg = 0.0;         // the fallback's roll/pitch across the handover
   std::vector<double> fallback_error_deg;       // every cycle of the kWatch_s after the failover
+  int mag_disturbed_cycles = 0;                 // of those, the fallback's field failed its gate
   int switches = 0;
   bool stayed_on_fallback = true;
 };
 
-Outcome fly(double drift_deg_s, double drift_for_s) {
+// motor_field: the primary's [estimator.ekf.ins] motor_field ("off" as shipped, or "auto").
+Outcome fly(double drift_deg_s, double drift_for_s, const char* motor_field = "off") {
   const Flight& f = flight();
   loader::PluginLoader loader;
-  auto ekf = configured<Estimator>(loader, "ekf", PluginKind::kEstimator, f.ekf_options, f.site);
+  toml::table ekf_options = f.ekf_options;
+  toml::table ins;
+  if (const toml::table* given = ekf_options["ins"].as_table()) ins = *given;
+  ins.insert_or_assign("motor_field", std::string(motor_field));
+  ekf_options.insert_or_assign("ins", ins);
+  auto ekf = configured<Estimator>(loader, "ekf", PluginKind::kEstimator, ekf_options, f.site);
   auto complementary =
       configured<Estimator>(loader, "complementary", PluginKind::kEstimator, f.complementary_options, f.site);
   DriftingHeading primary(*ekf);
@@ -204,6 +218,7 @@ Outcome fly(double drift_deg_s, double drift_for_s) {
     }
     if (forced) {
       o.fallback_error_deg.push_back(heading_error_deg(fb.q_nb, truth));
+      if (fb.health & kHealthMagDisturbed) ++o.mag_disturbed_cycles;
       o.stayed_on_fallback = o.stayed_on_fallback && out.active == 1;
     }
   }
@@ -211,33 +226,57 @@ Outcome fly(double drift_deg_s, double drift_for_s) {
   return o;
 }
 
-double worst_abs(const std::vector<double>& v) {
+double worst_abs(const std::vector<double>& v, double about = 0.0) {
   double w = 0.0;
-  for (double x : v) w = std::max(w, std::abs(x));
+  for (double x : v) w = std::max(w, std::abs(x - about));
   return w;
 }
 
 }  // namespace
 
 // At the failover the fallback takes the primary's heading of before the window (not its own,
-// which on this flight is off the other way) and keeps its own tilt; its heading then holds.
+// which on this flight is off the other way) and keeps its own tilt; the motor-disturbed field
+// then fails its gate (the reference it learnt with the motors off is kept), so it holds the
+// handed heading on its gyro rather than turning towards the motors' field.
 TEST(UavHandover, TheFallbackTakesThePrimarysHeadingOfBeforeTheWindowAndHoldsIt) {
   const Outcome o = fly(0.0, 0.0);
   const double worst = worst_abs(o.fallback_error_deg);
-  std::printf("failover at %.0f s: heading error (estimate - truth) of the primary %.2f deg now, %.2f deg "
-              "2.25 s before; the fallback's own %.2f deg; handed over %.2f deg; worst over the %.0f s after "
-              "%.2f deg (issue 17 asks < 2 deg: the primary's own heading is off by more than that on "
-              "this flight as shipped); tilt change at the handover %.3f deg\n",
+  const double drift = worst_abs(o.fallback_error_deg, o.fallback_error_after_deg);
+  const double disturbed = static_cast<double>(o.mag_disturbed_cycles) / static_cast<double>(o.fallback_error_deg.size());
+  std::printf("motor_field off: failover at %.0f s: heading error (estimate - truth) of the primary %.2f deg now, "
+              "%.2f deg 2.25 s before; the fallback's own %.2f deg; handed over %.2f deg; over the %.0f s after: "
+              "worst %.2f deg, at most %.2f deg from the handed heading, field gated out %.0f %% of the cycles; "
+              "tilt change at the handover %.3f deg\n",
               kFailover_s, o.primary_error_at_failover_deg, o.primary_error_window_ago_deg,
-              o.fallback_error_before_deg, o.fallback_error_after_deg, kWatch_s, worst, o.tilt_change_at_handover_deg);
+              o.fallback_error_before_deg, o.fallback_error_after_deg, kWatch_s, worst, drift, 100.0 * disturbed,
+              o.tilt_change_at_handover_deg);
   EXPECT_EQ(o.switches, 1);
   EXPECT_TRUE(o.stayed_on_fallback);
   ASSERT_GT(std::abs(o.fallback_error_before_deg - o.primary_error_window_ago_deg), 3.0)
       << "the two estimators agree on this flight: the handover would not show";
   EXPECT_NEAR(o.fallback_error_after_deg, o.primary_error_window_ago_deg, 0.5);  // the primary's heading
   EXPECT_LT(o.tilt_change_at_handover_deg, 0.05);                                    // the fallback's tilt
-  // Held for the whole watch: within 1.5 deg of where the handover put it.
-  EXPECT_LT(worst, std::abs(o.fallback_error_after_deg) + 1.5);
+  // The motors' field is seen as disturbed for the whole watch (it was accepted, and followed to
+  // 4.0 deg, when the handover made the fallback learn its reference again in flight).
+  EXPECT_GT(disturbed, 0.95);
+  // Held on the gyro: the handed bias's residual drifts 2.5 deg in the 60 s.
+  EXPECT_LT(drift, 2.85);
+}
+
+// With the primary's motor-field compensation on (motor_field = auto) its heading is right at the
+// failover, and the fallback then stays within the issue's 2 deg of truth for 60 s.
+TEST(UavHandover, WithThePrimarysMotorFieldOnTheFallbackStaysWithin2DegFor60s) {
+  const Outcome o = fly(0.0, 0.0, "auto");
+  const double worst = worst_abs(o.fallback_error_deg);
+  std::printf("motor_field auto: heading error of the primary %.2f deg at the failover, %.2f deg 2.25 s before; "
+              "handed over %.2f deg; worst over the %.0f s after %.2f deg (issue 17: < 2 deg)\n",
+              o.primary_error_at_failover_deg, o.primary_error_window_ago_deg, o.fallback_error_after_deg, kWatch_s,
+              worst);
+  EXPECT_EQ(o.switches, 1);
+  EXPECT_TRUE(o.stayed_on_fallback);
+  EXPECT_NEAR(o.fallback_error_after_deg, o.primary_error_window_ago_deg, 0.5);
+  EXPECT_LT(o.tilt_change_at_handover_deg, 0.05);
+  EXPECT_LT(worst, 1.8);  // 1.57 achieved; the issue asks 2
 }
 
 // A primary drifting slowly inside the disagreement window hands over none of the drift: the

@@ -37,7 +37,14 @@ void ComplementaryFilter::reset() {
 
 void ComplementaryFilter::reset_to(const Eigen::Quaterniond& q_nb,
                                    const Eigen::Vector3d& gyro_bias_rad_s) {
+  // The Earth's field did not change with the estimator: the reference the gate learnt (on the
+  // ground, motors off) is kept, so a field the running motors disturb is still seen as disturbed
+  // and does not pull the handed heading. The unused clock starts again: the heading is fresh.
+  MagGateState gate = gate_.state();
+  gate.disturbed_s = 0.0;
   reset();
+  gate_.restore(gate);
+  state_.mag_gate = gate;
   state_.q_nb = q_nb.normalized();
   state_.gyro_bias_rad_s = gyro_bias_rad_s;
   state_.health.initialising = false;
