@@ -52,6 +52,8 @@ class ComplementaryEstimator final : public insd::estimator_kit::AttitudeEstimat
     p.bias_max_rad_s = deg_to_rad(o.number("bias_max_deg_s"));
     p.mag_heading_tol_rad = deg_to_rad(o.number("mag_heading_tol_deg"));
     p.mag_reject_max_s = o.number("mag_reject_max_s");
+    // Only a multirotor's motors put a thrust-following field on the magnetometer.
+    p.motor_field.enabled = cfg.site.vehicle == insd::VehicleKind::kMultirotor;
     setup(insd::attitude::ComplementaryFilter(p),
           {.name = "complementary", .nominal_dt_s = insd::estimator_kit::nominal_dt_s(o),
            .valid_after_gravity_alone = false});

@@ -7,10 +7,12 @@
 //
 // The motors' field ([2, -1, 4] uT times the thrust ratio at the magnetometer) moves |B| by ~7 %:
 // the fallback keeps the Earth-field reference it learnt with the motors off through the
-// handover, so that field fails its gate and the handed heading is held on the gyro. How good the
-// fallback can be is then set by the primary: as shipped (the INS's motor_field = off) the ekf's
-// own heading is ~2.7 deg off on this flight; with motor_field = auto (on for a multirotor) it is
-// ~0.3 deg off, and the fallback then stays within the issue's 2 deg for 60 s.
+// handover, so that field fails its gate; it then learns the motors' body vector in 2 s from the
+// handed heading, its own tilt and that reference (attitude/handover_motor_field.hpp), and the
+// compensated field holds the handed heading. How good the fallback can be is then set by the
+// primary: as shipped (the INS's motor_field = off) the ekf's own heading is ~2.7 deg off on this
+// flight; with motor_field = auto (on for a multirotor) it is ~0.3 deg off, and the fallback then
+// stays within the issue's 2 deg for 60 s.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -236,8 +238,9 @@ double worst_abs(const std::vector<double>& v, double about = 0.0) {
 
 // At the failover the fallback takes the primary's heading of before the window (not its own,
 // which on this flight is off the other way) and keeps its own tilt; the motor-disturbed field
-// then fails its gate (the reference it learnt with the motors off is kept), so it holds the
-// handed heading on its gyro rather than turning towards the motors' field.
+// fails its gate (the reference it learnt with the motors off is kept), the motors' vector is
+// learnt against the handed heading, and the compensated field holds that heading (to within
+// what the handed heading has wrong: as the vehicle yaws it shows between -e and +e).
 TEST(UavHandover, TheFallbackTakesThePrimarysHeadingOfBeforeTheWindowAndHoldsIt) {
   const Outcome o = fly(0.0, 0.0);
   const double worst = worst_abs(o.fallback_error_deg);
@@ -256,11 +259,11 @@ TEST(UavHandover, TheFallbackTakesThePrimarysHeadingOfBeforeTheWindowAndHoldsIt)
       << "the two estimators agree on this flight: the handover would not show";
   EXPECT_NEAR(o.fallback_error_after_deg, o.primary_error_window_ago_deg, 0.5);  // the primary's heading
   EXPECT_LT(o.tilt_change_at_handover_deg, 0.05);                                    // the fallback's tilt
-  // The motors' field is seen as disturbed for the whole watch (it was accepted, and followed to
-  // 4.0 deg, when the handover made the fallback learn its reference again in flight).
-  EXPECT_GT(disturbed, 0.95);
-  // Held on the gyro: the handed bias's residual drifts 2.5 deg in the 60 s.
-  EXPECT_LT(drift, 2.85);
+  // The compensated field passes the gate again (2 s of learning aside).
+  EXPECT_LT(disturbed, 0.05);
+  // 2.97 deg achieved. Without the motors' vector the gated-out field left the gyro alone
+  // (5.00 deg); with the reference re-learnt in flight it followed the motors' field (3.98 deg).
+  EXPECT_LT(worst, 3.4);
 }
 
 // With the primary's motor-field compensation on (motor_field = auto) its heading is right at the
@@ -276,7 +279,9 @@ TEST(UavHandover, WithThePrimarysMotorFieldOnTheFallbackStaysWithin2DegFor60s) {
   EXPECT_TRUE(o.stayed_on_fallback);
   EXPECT_NEAR(o.fallback_error_after_deg, o.primary_error_window_ago_deg, 0.5);
   EXPECT_LT(o.tilt_change_at_handover_deg, 0.05);
-  EXPECT_LT(worst, 1.8);  // 1.57 achieved; the issue asks 2
+  // 1.09 achieved; the issue asks 2. (Gyro alone after the handover 1.57; the field with the
+  // reference re-learnt in flight 4.02.)
+  EXPECT_LT(worst, 1.25);
 }
 
 // A primary drifting slowly inside the disagreement window hands over none of the drift: the

@@ -40,11 +40,16 @@ void ComplementaryFilter::reset_to(const Eigen::Quaterniond& q_nb,
   // The Earth's field did not change with the estimator: the reference the gate learnt (on the
   // ground, motors off) is kept, so a field the running motors disturb is still seen as disturbed
   // and does not pull the handed heading. The unused clock starts again: the heading is fresh.
+  // So does the thrust the motors make: its low-pass goes on.
   MagGateState gate = gate_.state();
   gate.disturbed_s = 0.0;
+  const HandoverMotorField thrust = state_.motor_field;
   reset();
   gate_.restore(gate);
   state_.mag_gate = gate;
+  state_.motor_field.thrust_ratio = thrust.thrust_ratio;
+  state_.motor_field.at_rest = thrust.at_rest;
+  arm(state_.motor_field, params_.motor_field);
   state_.q_nb = q_nb.normalized();
   state_.gyro_bias_rad_s = gyro_bias_rad_s;
   state_.health.initialising = false;
@@ -63,6 +68,7 @@ void ComplementaryFilter::update_imu(const Eigen::Vector3d& gyro_rad_s,
   const bool rest = rest_.update(gyro_rad_s, state_.gyro_bias_rad_s, accel_m_s2, dt_s);
   state_.rest = rest_.state();
   state_.health.at_rest = rest;
+  observe_thrust(state_.motor_field, params_.motor_field, accel_m_s2, rest, params_.gravity_m_s2, dt_s);
   if (rest) {
     // At rest the low-passed gyro reads only its bias.
     const double k = std::clamp(dt_s / params_.bias_tau_rest_s, 0.0, 1.0);
@@ -143,9 +149,26 @@ void ComplementaryFilter::update_accel(const Eigen::Vector3d& accel_m_s2, double
   learn_bias(state_.gyro_bias_rad_s, state_.q_nb, error_n, ki, params_.bias_max_rad_s);
 }
 
-void ComplementaryFilter::update_mag(const Eigen::Vector3d& mag_uT, double dt_s) {
+bool ComplementaryFilter::learning_motor_field(const Eigen::Vector3d& mag_uT, double dt_s) {
+  auto& mf = state_.motor_field;
+  if (mf.phase == HandoverMotorField::Phase::kArmed) {
+    MagGate probe = gate_;  // the gate's verdict on the raw field, without moving its reference
+    decide(mf, params_.motor_field, gate_.state().valid && !probe.accept(state_.q_nb * mag_uT, dt_s));
+  }
+  if (mf.phase != HandoverMotorField::Phase::kLearning) return false;
+  const MagGateState& ref = gate_.state();
+  learn(mf, params_.motor_field, state_.q_nb, mag_uT,
+        reference_field_ned_uT(ref.ref_norm_uT, ref.ref_dip_rad, params_.declination_rad), dt_s);
+  state_.mag_unused_s += dt_s;
+  state_.health.mag_rejected = true;
+  return true;
+}
+
+void ComplementaryFilter::update_mag(const Eigen::Vector3d& raw_mag_uT, double dt_s) {
   auto& h = state_.health;
-  if (!finite(mag_uT) || !(mag_uT.norm() > 1e-6) || !(dt_s > 0.0) || h.initialising) return;
+  if (!finite(raw_mag_uT) || !(raw_mag_uT.norm() > 1e-6) || !(dt_s > 0.0) || h.initialising) return;
+  if (h.heading_initialised && learning_motor_field(raw_mag_uT, dt_s)) return;
+  const Eigen::Vector3d mag_uT = compensate(state_.motor_field, raw_mag_uT);
   const Eigen::Vector3d m_n = state_.q_nb * mag_uT;
   const double heading = field_heading_ned_rad(m_n);
   if (!std::isfinite(heading)) {

@@ -13,6 +13,10 @@
 //     mag_reject_max_s, then re-acquired gently.
 // Gyro bias: learnt from both corrections (integral action, critically damped) when the sample
 // is trusted, and quickly at rest.
+// Handed over at a failover (reset_to): the given heading and bias, its own learnt field
+// reference kept; on a multirotor whose field the motors disturb, their body vector is learnt
+// from the next samples against that heading and removed in proportion to the thrust
+// (handover_motor_field.hpp), so the field holds the handed heading.
 // No matrix inversion, no covariance: every step is a bounded rotation, so it cannot diverge.
 //
 // VQF-style: Params (documented defaults), State (plain data, save/restore), update functions per
@@ -25,6 +29,7 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "insd/attitude/handover_motor_field.hpp"
 #include "insd/attitude/mag_gate.hpp"
 #include "insd/attitude/rest_detector.hpp"
 
@@ -78,6 +83,9 @@ struct ComplementaryParams {
   double mag_reject_max_s = 60.0;   // VQF's magMaxRejectionTime
   double mag_reacquire_factor = 2.0;
   double declination_rad = 0.0;     // true heading = magnetic heading + declination
+  // A multirotor's motor field, learnt at a handover against the handed heading (off unless the
+  // plugin's site says multirotor).
+  HandoverMotorFieldParams motor_field{};
   RestParams rest{};
 };
 
@@ -105,6 +113,7 @@ struct ComplementaryState {
   Eigen::Vector3d accel_lp_n_m_s2 = Eigen::Vector3d::Zero();  // low-passed specific force, NED
   bool accel_lp_n_valid = false;
   bool mag_reacquiring = false;
+  HandoverMotorField motor_field{};
   RestState rest{};
   ComplementaryHealth health{};
 };
@@ -123,11 +132,15 @@ class ComplementaryFilter {
   const ComplementaryState& state() const { return state_; }
   const ComplementaryParams& params() const { return params_; }
   void set_state(const ComplementaryState& s);
-  // Start over from a given attitude and bias (failover recovery).
+  // Start over from a given attitude and bias (failover recovery). The learnt Earth-field
+  // reference is kept, and a multirotor's motor field is learnt from the next samples.
   void reset_to(const Eigen::Quaterniond& q_nb, const Eigen::Vector3d& gyro_bias_rad_s);
   void reset();
 
  private:
+  // While the motors' field is being learnt after a handover the sample is used for that only.
+  bool learning_motor_field(const Eigen::Vector3d& mag_uT, double dt_s);
+
   ComplementaryParams params_;
   ComplementaryState state_;
   RestDetector rest_;
