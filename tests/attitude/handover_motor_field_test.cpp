@@ -53,12 +53,14 @@ TEST(HandoverMotorField, LearnsTheMotorsVectorFromTheHandedAttitudeAndRemovesItW
   arm(m, p);
   decide(m, p, true);
   ASSERT_EQ(m.phase, Phase::kLearning);
+  EXPECT_EQ(field_gain(m, p), 1.0);
   bool known = false;
   int i = 0;
   for (; !known && i < 1000; ++i) known = learn(m, p, kAttitude, reading(1.05, i), kReference, kDt);
   ASSERT_TRUE(known);
   EXPECT_NEAR(i * kDt, p.learn_s, 0.02);
   EXPECT_LT((m.coeff_uT - kMotors_uT).norm(), 0.05) << m.coeff_uT.transpose();
+  EXPECT_EQ(field_gain(m, p), p.field_gain);  // the compensated field is trusted less
   // Climbing harder: the compensated reading is the Earth's field again.
   hover(m, p, 1.3);
   hover(m, p, 1.3);

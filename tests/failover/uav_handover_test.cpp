@@ -9,7 +9,8 @@
 // the fallback keeps the Earth-field reference it learnt with the motors off through the
 // handover, so that field fails its gate; it then learns the motors' body vector in 2 s from the
 // handed heading, its own tilt and that reference (attitude/handover_motor_field.hpp), and the
-// compensated field holds the handed heading. How good the fallback can be is then set by the
+// compensated field holds the handed heading (at a quarter of the usual heading gain: the learnt
+// vector carries the handover's tilt error). How good the fallback can be is then set by the
 // primary: as shipped (the INS's motor_field = off) the ekf's own heading is ~2.7 deg off on this
 // flight; with motor_field = auto (on for a multirotor) it is ~0.3 deg off, and the fallback then
 // stays within the issue's 2 deg for 60 s.
@@ -261,9 +262,10 @@ TEST(UavHandover, TheFallbackTakesThePrimarysHeadingOfBeforeTheWindowAndHoldsIt)
   EXPECT_LT(o.tilt_change_at_handover_deg, 0.05);                                    // the fallback's tilt
   // The compensated field passes the gate again (2 s of learning aside).
   EXPECT_LT(disturbed, 0.05);
-  // 2.97 deg achieved. Without the motors' vector the gated-out field left the gyro alone
-  // (5.00 deg); with the reference re-learnt in flight it followed the motors' field (3.98 deg).
-  EXPECT_LT(worst, 3.4);
+  // 3.12 deg achieved (the handed heading is 2.51 off). Without the motors' vector the gated-out
+  // field left the gyro alone (5.00 deg); with the reference re-learnt in flight it followed the
+  // motors' field (3.98 deg).
+  EXPECT_LT(worst, 3.55);
 }
 
 // With the primary's motor-field compensation on (motor_field = auto) its heading is right at the
@@ -279,9 +281,9 @@ TEST(UavHandover, WithThePrimarysMotorFieldOnTheFallbackStaysWithin2DegFor60s) {
   EXPECT_TRUE(o.stayed_on_fallback);
   EXPECT_NEAR(o.fallback_error_after_deg, o.primary_error_window_ago_deg, 0.5);
   EXPECT_LT(o.tilt_change_at_handover_deg, 0.05);
-  // 1.09 achieved; the issue asks 2. (Gyro alone after the handover 1.57; the field with the
+  // 0.55 deg achieved; the issue asks 2. (Gyro alone after the handover 1.57; the field with the
   // reference re-learnt in flight 4.02.)
-  EXPECT_LT(worst, 1.25);
+  EXPECT_LT(worst, 0.63);
 }
 
 // A primary drifting slowly inside the disagreement window hands over none of the drift: the

@@ -223,13 +223,14 @@ void ComplementaryFilter::update_mag(const Eigen::Vector3d& raw_mag_uT, double d
       reacquiring ? 1.0 / params_.mag_reacquire_factor
                   : std::min(1.0 + state_.heading_drift_bound_rad / mag_resolution_rad,
                              params_.gain_boost_max);
-  const double k = std::clamp(boost * dt_s / params_.tau_mag_s, 0.0, 1.0);
+  const double gain = field_gain(state_.motor_field, params_.motor_field);  // < 1: compensated
+  const double k = std::clamp(gain * boost * dt_s / params_.tau_mag_s, 0.0, 1.0);
   state_.q_nb = rotate_about_down(state_.q_nb, k * error);
   // The heading is now known to the field's accuracy again, as fast as the correction pulls it.
   state_.heading_drift_bound_rad *= 1.0 - k;
   if (reacquiring) return;  // a large re-acquisition error is not a bias
   const Eigen::Vector3d error_n(0.0, 0.0, error);
-  const double ki = dt_s / (params_.tau_mag_s * params_.bias_tau_motion_s);
+  const double ki = gain * dt_s / (params_.tau_mag_s * params_.bias_tau_motion_s);
   learn_bias(state_.gyro_bias_rad_s, state_.q_nb, error_n, ki, params_.bias_max_rad_s);
 }
 

@@ -11,8 +11,8 @@
 // learnt with the motors stopped, plus the declination): it knows R_nb and m_ned, so each sample
 // of the next learn_s gives c = (m_b - R_nb^T m_ned) / r directly, and the average is kept.
 // The compensated field then passes the norm/dip gate again and holds the handed heading (with
-// the heading loop's integral action on the gyro's vertical bias) instead of leaving the gyro to
-// drift alone or following the motors' field.
+// the heading loop's integral action on the gyro's vertical bias, both at a reduced gain) instead
+// of leaving the gyro to drift alone or following the motors' field.
 //
 // Learnt only when it is needed: the raw field fails the gate at the first sample after the
 // handover (a field the gate accepts is the Earth's: no compensation) and the motors run
@@ -33,6 +33,11 @@ struct HandoverMotorFieldParams {
   double learn_s = 2.0;           // average over this long after the handover (0.4 uT noise -> ~0.03 uT)
   double min_thrust_ratio = 0.3;  // below, the motors' field is too small to learn (or they are off)
   double thrust_tau_s = 0.1;      // low-pass of the body-z specific force (rotor vibration out)
+  // The learnt vector carries the handover's errors: the fallback's tilt error times the vertical
+  // field (~0.75 uT per degree at a 64 deg dip, i.e. ~2 deg of heading once the vehicle has turned)
+  // and the handed heading's. So the compensated field corrects heading (and the gyro's vertical
+  // bias) at this fraction of an undisturbed field's gain: time constant 4 x tau_mag (64 s).
+  double field_gain = 0.25;
 };
 
 struct HandoverMotorField {
@@ -68,6 +73,11 @@ bool learn(HandoverMotorField& m, const HandoverMotorFieldParams& p, const Eigen
 inline Eigen::Vector3d compensate(const HandoverMotorField& m, const Eigen::Vector3d& mag_b_uT) {
   if (m.phase != HandoverMotorField::Phase::kKnown) return mag_b_uT;
   return mag_b_uT - m.coeff_uT * thrust_ratio(m);
+}
+
+// The heading gain of the field relative to an undisturbed one (1 until a vector is known).
+inline double field_gain(const HandoverMotorField& m, const HandoverMotorFieldParams& p) {
+  return m.phase == HandoverMotorField::Phase::kKnown ? p.field_gain : 1.0;
 }
 
 // The Earth's field in NED from a reference norm and dip (positive down) and the declination.
