@@ -16,11 +16,12 @@
 //
 // Learnt only when it is needed: the raw field fails the gate at the first sample after the
 // handover (a field the gate accepts is the Earth's: no compensation) and the motors run
-// (r >= min_thrust_ratio). What the handed heading has wrong, e, goes into c; as the vehicle yaws
-// it shows as a heading error between -e and +e, never more.
+// (r >= min_thrust_ratio). What the handed heading has wrong, e, goes into c (as the vehicle yaws
+// it shows as a heading error between -e and +e), and so does the fallback's tilt error at the
+// handover times the vertical field: hence field_gain below.
 //
 // Plain data and free functions, fixed size, no allocation: it runs on the estimator thread and
-// is saved and restored with the filter's state.
+// lives in the filter's State (set_state restores it; it is not written to the state file).
 #pragma once
 
 #include <Eigen/Core>
