@@ -11,9 +11,9 @@
 // handed heading, its own tilt and that reference (attitude/handover_motor_field.hpp), and the
 // compensated field holds the handed heading (at a quarter of the usual heading gain: the learnt
 // vector carries the handover's tilt error). How good the fallback can be is then set by the
-// primary: as shipped (the INS's motor_field = off) the ekf's own heading is ~2.7 deg off on this
-// flight; with motor_field = auto (on for a multirotor) it is ~0.3 deg off, and the fallback then
-// stays within the 2 deg for 60 s.
+// primary: as shipped (the INS's motor_field = auto, on for a multirotor) the ekf's own heading
+// is ~0.3 deg off on this flight, and the fallback then stays within the 2 deg for 60 s;
+// with motor_field = off it is ~2.7 deg off, and the fallback holds that.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -158,7 +158,7 @@ struct Outcome {
   bool stayed_on_fallback = true;
 };
 
-// motor_field: the primary's [estimator.ekf.ins] motor_field ("off" as shipped, or "auto").
+// motor_field: the primary's [estimator.ekf.ins] motor_field ("off", or "auto" as shipped).
 Outcome fly(double drift_deg_s, double drift_for_s, const char* motor_field = "off") {
   const Flight& f = flight();
   loader::PluginLoader loader;
@@ -268,8 +268,8 @@ TEST(UavHandover, TheFallbackTakesThePrimarysHeadingOfBeforeTheWindowAndHoldsIt)
   EXPECT_LT(worst, 3.55);
 }
 
-// With the primary's motor-field compensation on (motor_field = auto) its heading is right at the
-// failover, and the fallback then stays within the 2 deg of truth for 60 s.
+// With the primary's motor-field compensation on (motor_field = auto, the multirotor's default)
+// its heading is right at the failover, and the fallback then stays within the 2 deg of truth for 60 s.
 TEST(UavHandover, WithThePrimarysMotorFieldOnTheFallbackStaysWithin2DegFor60s) {
   const Outcome o = fly(0.0, 0.0, "auto");
   const double worst = worst_abs(o.fallback_error_deg);
