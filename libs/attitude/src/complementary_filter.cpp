@@ -27,7 +27,7 @@ void learn_bias(Eigen::Vector3d& bias_rad_s, const Eigen::Quaterniond& q_nb,
 }  // namespace
 
 ComplementaryFilter::ComplementaryFilter(const ComplementaryParams& params)
-    : params_(params), rest_(params.rest), gate_(params.mag) {}
+    : params_(params), rest_(rest_config(params.rest)), gate_(params.mag) {}
 
 void ComplementaryFilter::reset() {
   state_ = ComplementaryState{};
@@ -65,14 +65,14 @@ void ComplementaryFilter::set_state(const ComplementaryState& s) {
 void ComplementaryFilter::update_imu(const Eigen::Vector3d& gyro_rad_s,
                                      const Eigen::Vector3d& accel_m_s2, double dt_s) {
   if (!finite(gyro_rad_s) || !finite(accel_m_s2) || !(dt_s > 0.0)) return;
-  const bool rest = rest_.update(gyro_rad_s, state_.gyro_bias_rad_s, accel_m_s2, dt_s);
+  const bool rest = rest_.update(gyro_rad_s, accel_m_s2, dt_s, state_.gyro_bias_rad_s);
   state_.rest = rest_.state();
   state_.health.at_rest = rest;
   observe_thrust(state_.motor_field, params_.motor_field, accel_m_s2, rest, params_.gravity_m_s2, dt_s);
   if (rest) {
     // At rest the low-passed gyro reads only its bias.
     const double k = std::clamp(dt_s / params_.bias_tau_rest_s, 0.0, 1.0);
-    state_.gyro_bias_rad_s += k * (rest_.gyro_lp_rad_s() - state_.gyro_bias_rad_s);
+    state_.gyro_bias_rad_s += k * (rest_.gyro_mean_rad_s() - state_.gyro_bias_rad_s);
   }
   update_gyro(gyro_rad_s, dt_s);
   update_accel(accel_m_s2, dt_s);

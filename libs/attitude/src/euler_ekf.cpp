@@ -14,7 +14,8 @@ namespace {
 using Mat3 = Eigen::Matrix3d;
 }  // namespace
 
-EulerEkf::EulerEkf(const EulerEkfParams& params) : p_(params), rest_(params.rest), gate_(params.mag) {
+EulerEkf::EulerEkf(const EulerEkfParams& params)
+    : p_(params), rest_(rest_config(params.rest)), gate_(params.mag) {
   reset();
 }
 
@@ -57,11 +58,11 @@ void EulerEkf::update_imu(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector
     }
     return;
   }
-  s_.health.at_rest = rest_.update(gyro_rad_s, s_.gyro_bias_rad_s, accel_m_s2, dt_s);
+  s_.health.at_rest = rest_.update(gyro_rad_s, accel_m_s2, dt_s, s_.gyro_bias_rad_s);
   s_.rest = rest_.state();
   if (s_.health.at_rest) {
     const double k = std::clamp(dt_s / p_.rest_bias_tau_s, 0.0, 1.0);
-    s_.gyro_bias_rad_s += k * (rest_.gyro_lp_rad_s() - s_.gyro_bias_rad_s);
+    s_.gyro_bias_rad_s += k * (rest_.gyro_mean_rad_s() - s_.gyro_bias_rad_s);
   }
   update_gyro(gyro_rad_s, dt_s);
   update_accel(accel_m_s2);

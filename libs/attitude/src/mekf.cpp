@@ -26,7 +26,10 @@ void joseph_update(Mat6& P, const Eigen::Matrix<double, 6, M>& K,
 }
 }  // namespace
 
-Mekf::Mekf(const MekfParams& params) : p_(params), rest_(params.rest), gate_(params.mag) { reset(); }
+Mekf::Mekf(const MekfParams& params)
+    : p_(params), rest_(rest_config(params.rest)), gate_(params.mag) {
+  reset();
+}
 
 void Mekf::reset() {
   const MagGateState keep = gate_.state();
@@ -72,7 +75,7 @@ void Mekf::update_imu(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& 
     s_.rate_rad_s = gyro_rad_s - s_.gyro_bias_rad_s;
     return;
   }
-  s_.health.at_rest = rest_.update(gyro_rad_s, s_.gyro_bias_rad_s, accel_m_s2, dt_s);
+  s_.health.at_rest = rest_.update(gyro_rad_s, accel_m_s2, dt_s, s_.gyro_bias_rad_s);
   s_.rest = rest_.state();
   update_gyro(gyro_rad_s, dt_s);
   update_accel(accel_m_s2, dt_s);
@@ -82,7 +85,7 @@ void Mekf::update_imu(const Eigen::Vector3d& gyro_rad_s, const Eigen::Vector3d& 
     const Eigen::Matrix<double, 6, 3> U = s_.P.rightCols<3>();
     const Mat3 S = s_.P.bottomRightCorner<3, 3>() + Mat3::Identity() * r;
     const Eigen::Matrix<double, 6, 3> K = U * S.inverse();
-    const Eigen::Vector3d nu = rest_.gyro_lp_rad_s() - s_.gyro_bias_rad_s;
+    const Eigen::Vector3d nu = rest_.gyro_mean_rad_s() - s_.gyro_bias_rad_s;
     apply_correction(K * nu);
     joseph_update<3>(s_.P, K, U, S);
   }

@@ -31,7 +31,7 @@
 
 #include "insd/attitude/handover_motor_field.hpp"
 #include "insd/attitude/mag_gate.hpp"
-#include "insd/attitude/rest_detector.hpp"
+#include "insd/attitude/rest_params.hpp"
 
 namespace insd::attitude {
 
@@ -143,7 +143,7 @@ class ComplementaryFilter {
 
   ComplementaryParams params_;
   ComplementaryState state_;
-  RestDetector rest_;
+  navmath::RestDetector rest_;
   MagGate gate_;
 };
 

@@ -15,7 +15,7 @@
 
 #include "insd/attitude/ekf_health.hpp"
 #include "insd/attitude/mag_gate.hpp"
-#include "insd/attitude/rest_detector.hpp"
+#include "insd/attitude/rest_params.hpp"
 
 namespace insd::attitude {
 
@@ -67,7 +67,7 @@ class EulerEkf {
   void guard();
   EulerEkfParams p_;
   EulerEkfState s_;
-  RestDetector rest_;
+  navmath::RestDetector rest_;
   MagGate gate_;
 };
 

@@ -21,7 +21,7 @@
 
 #include "insd/attitude/ekf_health.hpp"
 #include "insd/attitude/mag_gate.hpp"
-#include "insd/attitude/rest_detector.hpp"
+#include "insd/attitude/rest_params.hpp"
 
 namespace insd::attitude {
 
@@ -91,7 +91,7 @@ class Mekf {
 
   MekfParams p_;
   MekfState s_;
-  RestDetector rest_;
+  navmath::RestDetector rest_;
   MagGate gate_;
 };
 
