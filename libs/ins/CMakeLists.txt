@@ -11,7 +11,6 @@ insd_add_library(insd_ins
     src/in_motion_alignment.cpp
     src/stationary_alignment.cpp
     src/gravity_averager.cpp
-    src/rest_detector.cpp
     src/ins_options.cpp
     src/local_position.cpp
     src/motor_field_compensation.cpp

@@ -86,10 +86,8 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   motor_field_.configure({.prior_uT = params_.motor_field_prior_uT, .walk_uT_sqrt_s = params_.motor_field_walk_uT_sqrt_s});
   motor_field_.set_site_reference(site.field_ned_uT);
   t_motor_field_ns_ = 0;
-  rest_thresholds_.window_s = params_.rest_window_s;
-  rest_thresholds_.gyro_std_rad_s = params_.rest_gyro_std_rad_s;
-  rest_thresholds_.accel_std_m_s2 = params_.rest_accel_std_m_s2;
-  rest_thresholds_.accel_shift_m_s2 = params_.rest_accel_shift_m_s2;
+  rest_config_ = ins_rest_config(params_.rest_window_s, params_.rest_gyro_std_rad_s,
+                                 params_.rest_accel_std_m_s2, params_.rest_accel_shift_m_s2);
   gravity_thresholds_.window_s = params_.align_gravity_window_s;
   gravity_thresholds_.max_rate_rad_s = navmath::deg_to_rad(params_.align_gravity_rate_deg_s);
   gravity_thresholds_.max_shift_m_s2 = params_.align_gravity_shift_m_s2;
@@ -98,7 +96,7 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
 
 void InsFilter::reset_state() {
   state_ = InsState{};
-  state_.rest.configure(rest_thresholds_);
+  state_.rest.configure(rest_config_);
   // A fixed origin (the option's, else the site's) is configured: it survives the reset.
   const double olat = std::isfinite(params_.origin_lat_deg) ? params_.origin_lat_deg
                                                             : site_.origin_lat_deg;
@@ -344,8 +342,7 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   if (state_.aligned && rest) {
     const Vector3d w_ie_b =
         state_.kf.x.nav.q_nb.conjugate() * wgs84::earth_rate_ned(state_.kf.x.nav.lat_rad);
-    rest = (state_.rest.gyro_mean_rad_s() - state_.kf.x.gyro_bias_rad_s - w_ie_b).norm() <
-           kRestMaxRate_rad_s;
+    rest = state_.rest.mean_rate_rad_s(state_.kf.x.gyro_bias_rad_s, w_ie_b) < kRestMaxRate_rad_s;
   }
   state_.at_rest = rest;
 

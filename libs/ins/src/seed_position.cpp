@@ -79,11 +79,8 @@ void SeedPosition::configure(const SeedParams& params, const insd::SiteInfo& sit
   declination_rad_ = std::isfinite(params_.declination_deg)
                          ? navmath::deg_to_rad(params_.declination_deg)
                          : (std::isfinite(site.declination_rad) ? site.declination_rad : 0.0);
-  RestDetector::Thresholds thr;
-  thr.window_s = params_.rest_window_s;
-  thr.gyro_std_rad_s = params_.rest_gyro_std_rad_s;
-  thr.accel_std_m_s2 = params_.rest_accel_std_m_s2;
-  rest_.configure(thr);
+  rest_.configure(ins_rest_config(params_.rest_window_s, params_.rest_gyro_std_rad_s,
+                                  params_.rest_accel_std_m_s2));
   hp_accel_.set_cutoff(params_.accel_highpass_hz);
   hp_vel_.set_cutoff(params_.velocity_highpass_hz);
   reset();

@@ -32,7 +32,7 @@
 #include "insd/ins/ins_state.hpp"
 #include "insd/ins/local_position.hpp"
 #include "insd/ins/motor_field_compensation.hpp"
-#include "insd/ins/rest_detector.hpp"
+#include "insd/ins/rest_config.hpp"
 #include "insd/ins/stationary_alignment.hpp"
 #include "insd/navmath/wgs84.hpp"
 
@@ -169,7 +169,7 @@ class InsFilter {
   // The gyro less its bias, low-passed over kTurnRateTau_s: the turn the scale factor acts on.
   Eigen::Vector3d turn_rate_b_rad_s_ = Eigen::Vector3d::Zero();
   double declination_rad_ = 0.0;
-  RestDetector::Thresholds rest_thresholds_{};
+  navmath::RestConfig rest_config_{};
   GravityAverager::Thresholds gravity_thresholds_{};
 
   // The height above take-off's frame: its zero and the day's temperature offset, both from the

@@ -17,14 +17,14 @@
 #include "insd/ins/gravity_averager.hpp"
 #include "insd/ins/in_motion_alignment.hpp"
 #include "insd/ins/ins_inputs.hpp"
-#include "insd/ins/rest_detector.hpp"
+#include "insd/ins/rest_config.hpp"
 #include "insd/navmath/wgs84.hpp"
 
 namespace insd::ins {
 
 struct InsState {
   ErrorStateFilter kf{};
-  RestDetector rest{};
+  navmath::RestDetector rest{};
 
   bool biases_warm = false;  // the biases came from an earlier run (warm start: the warm sigmas)
   bool aligned = false;

@@ -28,7 +28,7 @@
 #include <toml++/toml.h>
 
 #include "insd/ins/high_pass.hpp"
-#include "insd/ins/rest_detector.hpp"
+#include "insd/ins/rest_config.hpp"
 #include "insd/navmath/wgs84.hpp"
 #include "insd/options.hpp"
 #include "insd/plugin.hpp"
@@ -75,7 +75,7 @@ class SeedPosition final : public insd::Estimator {
   SeedParams params_{};
   insd::SiteInfo site_{};
   double declination_rad_ = 0.0;
-  RestDetector rest_{};
+  navmath::RestDetector rest_{};
   HighPass3 hp_accel_{};
   HighPass3 hp_vel_{};
 
