@@ -133,7 +133,7 @@ bool progress(const Args& a, const calibrate::Recording& r) {
     const ImuStats s = imu_stats(r.imu);
     std::fprintf(stderr, "\rgyro: %zu samples, gyro std %.4f rad/s, accel std %.3f m/s^2%s   ", s.n,
                  s.gyro_std_rad_s.maxCoeff(), s.accel_std_m_s2.maxCoeff(),
-                 s.n > 1 && !s.at_rest({}) ? "  MOVED: keep it still" : "");
+                 s.n > 1 && !s.at_rest() ? "  MOVED: keep it still" : "");
     return false;
   }
   const auto seen = faces_seen(find_static_segments(r.imu));

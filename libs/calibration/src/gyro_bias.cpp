@@ -15,23 +15,15 @@ ImuStats imu_stats(std::span<const ImuSample> samples) {
     const Eigen::Vector3d a(x.accel_m_s2[0], x.accel_m_s2[1], x.accel_m_s2[2]);
     if (!g.allFinite() || !a.allFinite()) continue;
     ++s.n;
-    // Welford's update: a large bias (ITG-3200 raw: up to 40 deg/s) does not cost precision.
-    const double k = static_cast<double>(s.n);
-    const Eigen::Vector3d dg = g - s.gyro_mean_rad_s, da = a - s.accel_mean_m_s2;
-    s.gyro_mean_rad_s += dg / k;
-    s.accel_mean_m_s2 += da / k;
-    g2 += dg.cwiseProduct(g - s.gyro_mean_rad_s);
-    a2 += da.cwiseProduct(a - s.accel_mean_m_s2);
+    navmath::welford_add(s.n, s.gyro_mean_rad_s, g2, g);
+    navmath::welford_add(s.n, s.accel_mean_m_s2, a2, a);
   }
-  if (s.n > 1) {
-    const double d = static_cast<double>(s.n - 1);
-    s.gyro_std_rad_s = (g2 / d).cwiseSqrt();
-    s.accel_std_m_s2 = (a2 / d).cwiseSqrt();
-  }
+  s.gyro_std_rad_s = navmath::welford_std(s.n, g2);
+  s.accel_std_m_s2 = navmath::welford_std(s.n, a2);
   return s;
 }
 
-Outcome<GyroBias> estimate_gyro_bias(std::span<const ImuSample> samples, const RestLimits& limits) {
+Outcome<GyroBias> estimate_gyro_bias(std::span<const ImuSample> samples, const navmath::RestConfig& rest) {
   using detail::fmt;
   GyroBias out;
   out.stats = imu_stats(samples);
@@ -42,11 +34,11 @@ Outcome<GyroBias> estimate_gyro_bias(std::span<const ImuSample> samples, const R
   }
   const double gyro_std = out.stats.gyro_std_rad_s.maxCoeff();
   const double accel_std = out.stats.accel_std_m_s2.maxCoeff();
-  if (gyro_std > limits.gyro_std_rad_s || accel_std > limits.accel_std_m_s2) {
+  if (!out.stats.at_rest(rest)) {
     return Outcome<GyroBias>::refuse(
         "the device moved during the recording (gyro std " + fmt(gyro_std, 4) + " rad/s, limit " +
-        fmt(limits.gyro_std_rad_s, 4) + "; accel std " + fmt(accel_std, 3) + " m/s^2, limit " +
-        fmt(limits.accel_std_m_s2, 3) + "): put it on a still surface, do not touch it, and record again");
+        fmt(rest.gyro_max_rad_s, 4) + "; accel std " + fmt(accel_std, 3) + " m/s^2, limit " +
+        fmt(rest.accel_max_m_s2, 3) + "): put it on a still surface, do not touch it, and record again");
   }
   out.bias_rad_s = out.stats.gyro_mean_rad_s;
   out.bias_sigma_rad_s = out.stats.gyro_std_rad_s / std::sqrt(static_cast<double>(out.stats.n));

@@ -18,6 +18,7 @@ struct GyroBias {
 
 inline constexpr std::size_t kMinGyroSamples = 50;
 
-Outcome<GyroBias> estimate_gyro_bias(std::span<const ImuSample> samples, const RestLimits& limits = {});
+Outcome<GyroBias> estimate_gyro_bias(std::span<const ImuSample> samples,
+                                     const navmath::RestConfig& rest = kCalibrationRest);
 
 }  // namespace insd::calibration

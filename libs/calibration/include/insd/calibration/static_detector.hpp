@@ -1,7 +1,7 @@
-// Finds the still periods of a recording: consecutive windows (default 0.5 s) whose gyro and
-// accelerometer spreads are all below the rest limits, merged, and kept when they last at
-// least `min_duration_s`. The six-position calibration takes its positions from these, so a
-// person simply turns the board and holds it, with no key press per position.
+// Finds the still periods of a recording: consecutive blocks (rest.window_s, default 0.5 s) that
+// the rest detector finds at rest (every axis's spread below the limits), merged, and kept when
+// they last at least `min_duration_s`. The six-position calibration takes its positions from
+// these, so a person simply turns the board and holds it, with no key press per position.
 #pragma once
 
 #include <span>
@@ -17,9 +17,8 @@ struct StaticSegment {
 };
 
 struct StaticDetectorOptions {
-  double window_s = 0.5;
   double min_duration_s = 2.0;
-  RestLimits limits{};
+  navmath::RestConfig rest = kCalibrationRest;  // kBlockSpread, blocks of window_s
 };
 
 std::vector<StaticSegment> find_static_segments(std::span<const ImuSample> samples,
