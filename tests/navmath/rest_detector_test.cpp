@@ -79,7 +79,9 @@ TEST(RestDetector, AStillImuIsAtRestAfterTheHoldInEveryConfiguration) {
 }
 
 TEST(RestDetector, ASlowTurnInPlaceIsNotRest) {
-  const Vector3d yaw_rate(0.0, 0.0, 0.1);  // 5.7 deg/s: as quiet as rest, yet a turn
+  // 2.9 deg/s: as quiet as rest, each sample well inside the attitude's 6 deg/s peak rule, yet a
+  // turn that a zero-rate update would learn as bias.
+  const Vector3d yaw_rate(0.0, 0.0, 0.05);
   {
     RestDetector d(attitude_like());  // the mean-rate rule inside the test
     Imu imu;
@@ -90,7 +92,7 @@ TEST(RestDetector, ASlowTurnInPlaceIsNotRest) {
     Imu imu;
     first_rest_s(d, imu, 1000, yaw_rate);
     EXPECT_TRUE(d.at_rest());
-    EXPECT_NEAR(d.mean_rate_rad_s(imu.bias_rad_s), 0.1, 0.01);
+    EXPECT_NEAR(d.mean_rate_rad_s(imu.bias_rad_s), 0.05, 0.005);
     EXPECT_GT(d.mean_rate_rad_s(imu.bias_rad_s), 0.035);
     // With the turn's rate given as the Earth's, nothing is left of it: the gate subtracts both.
     EXPECT_LT(d.mean_rate_rad_s(imu.bias_rad_s, yaw_rate), 0.005);
