@@ -42,14 +42,14 @@ void fly_and_check(const char* file, const Bounds& b) {
   }
 }
 
-// Measured when set: 5.05 m, 0.560 m/s, 3.33 deg, outage end 27.9 m. The issue asks for the raw
-// GPS's 1.85 m, 0.15 m/s, 1 deg and 3 m: the bounds hold what is achieved, not the goal. Most of
-// the outage end is the gusts (27.9 m falls to 6.5 m with gust_sigma_m_s = 0), the rest the
-// heading (the motor field, off by default).
-TEST(UavFlightAccuracy, SurveyWithItsOutage) { fly_and_check("uav_survey.toml", {5.8, 0.64, 3.8, 32.0}); }
+// Measured when set: 1.66 m, 0.215 m/s, 1.83 deg, outage end 2.47 m (in process; the service's
+// replay gives 1.62 m and 3.30 m). The issue asks for the raw GPS's 1.85 m, 0.15 m/s, 1 deg and
+// 3 m: the bounds hold what is achieved, not the goal. Before the motor field was on by default
+// and the wind walked at gust rate: 5.05 m, 0.560 m/s, 3.33 deg, 27.9 m.
+TEST(UavFlightAccuracy, SurveyWithItsOutage) { fly_and_check("uav_survey.toml", {1.9, 0.245, 2.1, 2.85}); }
 
-// Measured when set: 0.80 m, 0.507 m/s, 2.77 deg (no outage).
-TEST(UavFlightAccuracy, FigureEights) { fly_and_check("uav_figure8.toml", {0.92, 0.58, 3.2, -1.0}); }
+// Measured when set: 0.87 m, 0.325 m/s, 1.00 deg (no outage); before: 0.80 m, 0.507 m/s, 2.77 deg.
+TEST(UavFlightAccuracy, FigureEights) { fly_and_check("uav_figure8.toml", {1.0, 0.37, 1.15, -1.0}); }
 
 }  // namespace
 }  // namespace insd::ins
