@@ -19,13 +19,16 @@ axis, a fixed pseudo-random draw per data set), as a second power-up of the same
 
     insd-accuracy --build build/release [--data DIR] [--estimators ekf,complementary]
                   [--only SUBSTRING] [--json OUT] [--keep] [--check FIGURES.toml] [--seed DIR]
+                  [--no-seed | --seed-only]
 
 --seed (default <build>/seed-data, written by the seed_scenarios target) adds the seed table when
 that folder exists: the ekf beside the official VQF on the seed-grade robot scenarios, the set
-tuned on and the held-out set apart (seed_table.py, copied beside this script).
+tuned on and the held-out set apart (seed_table.py, copied beside this script). --no-seed leaves
+it out; --seed-only runs nothing else (make test checks each part on its own).
 
---check holds the table to the README's headline figures (tests/accuracy/headline.toml, run by
-`make test`): each listed figure must be within its bound, its bound within 15 % of the figure the
+--check holds the table to the README's headline figures (tests/accuracy/headline.toml for the
+shared data, uav_headline.toml for the UAV flights, seed_headline.toml for the seed table's
+`dataset = "seed-heldout/<scenario>"` rows; all three run by `make test`): each listed figure must be within its bound, its bound within 15 % of the figure the
 README prints (a guard that guards), and the measurement still that figure (within 5 %), so the
 README, the bounds and the measurement cannot drift apart.
 """
@@ -132,7 +135,16 @@ def second_power_up(folder, out_dir, gyro_sigma_rad_s, accel_sigma_m_s2):
 MAX_BOUND_MARGIN = 0.15
 
 
-def check_figures(path, rows, means):
+def seed_row(seed, dataset, estimator):
+    """The seed table's scores of `estimator` ("ekf" or "vqf") on `dataset` ("<set>/<scenario>")."""
+    set_name, _, scenario = dataset.partition("/")
+    for r in (seed or {}).get(set_name, []):
+        if r["scenario"] == scenario:
+            return r.get(estimator) or {"error": r.get(f"{estimator}_error", "not run")}
+    return None
+
+
+def check_figures(path, rows, means, seed=None):
     """Problems (strings) of the measured table against the headline figures in `path`: each
     figure's `measured` is what the README prints (rounded there), `bound` what the test allows."""
     with open(path, "rb") as f:
@@ -145,6 +157,8 @@ def check_figures(path, rows, means):
         recorded, bound = float(fig["measured"]), float(fig["bound"])
         if fig["dataset"] == "broad/mean":
             row = next((m for m in means if m["estimator"] == fig["estimator"]), None)
+        elif fig["dataset"].startswith("seed"):
+            row = seed_row(seed, fig["dataset"], fig["estimator"])
         else:
             row = next((r for r in rows if r["dataset"] == fig["dataset"] and r["estimator"] == fig["estimator"]), None)
         if row is None or "error" in row or row.get(fig["metric"]) is None:
@@ -211,6 +225,9 @@ def main():
     ap.add_argument("--keep", action="store_true", help="keep the recordings and logs")
     ap.add_argument("--check", default="", help="headline figures (TOML) the table must hold")
     ap.add_argument("--seed", default="", help="seed-grade scenarios (default <build>/seed-data)")
+    parts = ap.add_mutually_exclusive_group()
+    parts.add_argument("--no-seed", action="store_true", help="leave the seed table out")
+    parts.add_argument("--seed-only", action="store_true", help="only the seed table")
     args = ap.parse_args()
 
     build = os.path.abspath(args.build)
@@ -233,7 +250,7 @@ def main():
             skipped.append(e)
             print(f"insd-accuracy: estimator '{e}' skipped: no {plugins}/libinsd_{e}.so yet")
     datasets = []
-    for group in ("broad", "nav"):
+    for group in () if args.seed_only else ("broad", "nav"):
         root = os.path.join(args.data, group)
         if not os.path.isdir(root):
             print(f"insd-accuracy: no {root}")
@@ -379,7 +396,10 @@ def main():
         print(f"\nskipped estimators (plugin not built): {', '.join(skipped)}")
 
     seed = insd_seed_table.seed_section(args.seed or os.path.join(build, "seed-data"), build, work,
-                                        config_text, run_insd) if "ekf" in estimators else None
+                                        config_text, run_insd) if "ekf" in estimators and not args.no_seed else None
+    if args.seed_only and seed is None:
+        sys.exit(f"insd-accuracy: no seed-grade scenarios in {args.seed or os.path.join(build, 'seed-data')}: "
+                 "build the seed_scenarios target")
 
     with open(json_out, "w") as f:
         json.dump({"data": args.data, "estimators": estimators, "skipped_estimators": skipped, "rows": rows,
@@ -391,7 +411,7 @@ def main():
         shutil.rmtree(work, ignore_errors=True)
     if args.check:
         print(f"\nheadline figures ({args.check}):")
-        problems = check_figures(args.check, rows, means)
+        problems = check_figures(args.check, rows, means, seed)
         for p in problems:
             print(f"  FAIL {p}")
         if problems:
