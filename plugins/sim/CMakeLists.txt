@@ -15,16 +15,26 @@ insd_add_plugin(sim SOURCES src/sim_plugin.cpp LIBS insd_sim)
 # Simulated UAV flights as ASL data sets in the build tree (never committed: ~30 MB each):
 #   cmake --build build/release --target uav_flights
 #   build/release/bin/insd-accuracy --build build/release --data build/release/uav-data
+#   build/release/bin/insd-accuracy --build build/release --data build/release/uav-heldout
 set(INSD_UAV_FLIGHTS uav_survey uav_figure8)
+# The held-out flights (tests/ins/flights: other seeds, winds, gusts, drag, motor fields, barometer
+# errors; never tuned on) go to uav-heldout/, so that make test can hold their figures too.
+set(INSD_UAV_HELDOUT_FLIGHTS uav_heldout_motor uav_heldout_calm uav_heldout_gusty uav_heldout_baro)
 set(uav_flight_dirs)
-foreach(flight ${INSD_UAV_FLIGHTS})
-  set(dir ${CMAKE_BINARY_DIR}/uav-data/nav/${flight})
+foreach(flight ${INSD_UAV_FLIGHTS} ${INSD_UAV_HELDOUT_FLIGHTS})
+  if(flight IN_LIST INSD_UAV_HELDOUT_FLIGHTS)
+    set(dir ${CMAKE_BINARY_DIR}/uav-heldout/nav/${flight})
+    set(config ${CMAKE_SOURCE_DIR}/tests/ins/flights/${flight}.toml)
+  else()
+    set(dir ${CMAKE_BINARY_DIR}/uav-data/nav/${flight})
+    set(config ${CMAKE_CURRENT_SOURCE_DIR}/flights/${flight}.toml)
+  endif()
   add_custom_command(
     OUTPUT ${dir}/dataset.toml
     COMMAND ${CMAKE_COMMAND} -DINSD=$<TARGET_FILE:insd> -DPLUGINS=${INSD_PLUGIN_OUTPUT_DIR}
-            -DCONFIG=${CMAKE_CURRENT_SOURCE_DIR}/flights/${flight}.toml -DOUT=${dir}
+            -DCONFIG=${config} -DOUT=${dir}
             -P ${CMAKE_CURRENT_SOURCE_DIR}/flights/record_flight.cmake
-    DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/flights/${flight}.toml
+    DEPENDS ${config}
             ${CMAKE_CURRENT_SOURCE_DIR}/flights/record_flight.cmake
             insd insd_plugin_sim insd_plugin_ekf insd_plugin_complementary insd_plugin_recorder
     COMMENT "Recording the simulated UAV flight ${flight}"

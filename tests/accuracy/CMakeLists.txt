@@ -22,6 +22,12 @@ add_test(NAME accuracy_uav
                  --data ${CMAKE_BINARY_DIR}/uav-data --estimators ekf
                  --check ${CMAKE_CURRENT_SOURCE_DIR}/uav_headline.toml --json ${CMAKE_BINARY_DIR}/accuracy-uav.json)
 set_tests_properties(accuracy_uav PROPERTIES TIMEOUT 1500 LABELS accuracy)
+add_test(NAME accuracy_uav_heldout
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_BINARY_DIR}/bin/insd-accuracy --build ${CMAKE_BINARY_DIR} --no-seed
+                 --data ${CMAKE_BINARY_DIR}/uav-heldout --estimators ekf
+                 --check ${CMAKE_CURRENT_SOURCE_DIR}/uav_heldout_headline.toml
+                 --json ${CMAKE_BINARY_DIR}/accuracy-uav-heldout.json)
+set_tests_properties(accuracy_uav_heldout PROPERTIES TIMEOUT 1500 LABELS accuracy)
 add_test(NAME accuracy_seed
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_BINARY_DIR}/bin/insd-accuracy --build ${CMAKE_BINARY_DIR} --seed-only
                  --check ${CMAKE_CURRENT_SOURCE_DIR}/seed_headline.toml --json ${CMAKE_BINARY_DIR}/accuracy-seed.json)
