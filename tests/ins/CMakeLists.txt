@@ -31,7 +31,8 @@ insd_add_test(test_ins_drive_accuracy SOURCES drive_accuracy_test.cpp LIBS insd_
 # Tests that fly the simulated multirotor through the INS in process (the sim's static core):
 # rotor-drag fusion, and the motor field at the magnetometer (motor_field_compensation.hpp).
 function(insd_add_uav_ins_test name source)
-  insd_add_test(${name} SOURCES ${source} uav_flight_runner.cpp LIBS insd_ins insd_sim insd_navmath TIMEOUT 300)
+  # 900 s: the drag test flies its outage five times (about 100 s under ASan, 300 s under qemu).
+  insd_add_test(${name} SOURCES ${source} uav_flight_runner.cpp LIBS insd_ins insd_sim insd_navmath TIMEOUT 900)
   if(TARGET ${name})
     target_include_directories(${name} PRIVATE ${CMAKE_SOURCE_DIR}/tests/sim ${CMAKE_CURRENT_SOURCE_DIR})
     target_compile_definitions(${name} PRIVATE INSD_SIM_UAV_CONFIG="${CMAKE_SOURCE_DIR}/config/sim-uav.toml"
