@@ -270,8 +270,8 @@ TEST(I2cAcquisition, PushesBarometerRecordsWithTheSourceId) {
       EXPECT_GE(baro[j].t_ns - baro[i].t_ns, static_cast<std::int64_t>(j - i - 1) * 20'000'000) << i << ".." << j;
     }
   }
-  const double mean_ns = static_cast<double>(baro.back().t_ns - baro.front().t_ns) / static_cast<double>(baro.size() - 1);
-  EXPECT_GE(mean_ns, 20e6 * 0.95) << "never faster than 50 Hz on average";
+  // (No separate mean-rate check: i = 0, j = last above already says the whole run is never faster
+  // than 50 Hz, allowing for one late first read, which a mean over the readings does not.)
 }
 
 TEST(I2cAcquisition, PacesSamplesAtTheConfiguredRateWithIncreasingTimestamps) {
@@ -286,6 +286,7 @@ TEST(I2cAcquisition, PacesSamplesAtTheConfiguredRateWithIncreasingTimestamps) {
   b.accel.before_transfer = [&] { if (!(b.accel.regs[0x30] & 0x80)) b.accel.publish({0.0, 0.0, -9.8}); };
   constexpr std::size_t kSamples = 40;
   FakeSourceContext ctx(kSamples);
+  const std::int64_t start_ns = monotonic_now_ns();
   ASSERT_TRUE(imu_io::run_i2c_acquisition(ctx, b.sampler, config));
   ASSERT_EQ(ctx.imu.size(), kSamples);
   for (std::size_t i = 1; i < ctx.imu.size(); ++i) {
@@ -293,10 +294,14 @@ TEST(I2cAcquisition, PacesSamplesAtTheConfiguredRateWithIncreasingTimestamps) {
     EXPECT_GT(ctx.imu[i].counter, ctx.imu[i - 1].counter);
     EXPECT_EQ(ctx.imu[i].source_id, ctx.source_id());
   }
-  // Absolute wake-ups never run ahead of the schedule (a slow machine may only fall behind).
-  const std::int64_t span_ns = ctx.imu.back().t_ns - ctx.imu.front().t_ns;
+  // Absolute wake-ups never run ahead of the schedule (a slow machine may only fall behind): the
+  // tick with counter c wakes at the loop's start + (c + 1) periods or later, and skipped periods
+  // advance the counter with the schedule. Comparing two samples' stamps instead is load-sensitive:
+  // a late first sample shortens the span without a skipped period to show for it.
+  for (const ImuSample& s : ctx.imu) {
+    EXPECT_GE(s.t_ns, start_ns + (static_cast<std::int64_t>(s.counter) + 1) * 5'000'000) << "sample " << s.counter << " ran ahead";
+  }
   const std::uint32_t steps = ctx.imu.back().counter - ctx.imu.front().counter;
-  EXPECT_GE(span_ns, static_cast<std::int64_t>(steps) * 5'000'000 * 9 / 10);
   // Every period is a sample or a counted miss. A loaded machine may also miss periods before the
   // first or after the last kept sample, so the counter span is bounded by the total, not equal.
   const auto& stats = b.sampler.stats();
