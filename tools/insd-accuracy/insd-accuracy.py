@@ -155,16 +155,10 @@ def check_figures(path, rows, means, seed=None):
     for fig in figures:
         name = f"{fig['dataset']} {fig['estimator']} {fig['metric']}"
         recorded, bound = float(fig["measured"]), float(fig["bound"])
-        if fig["dataset"] == "broad/mean":
-            row = next((m for m in means if m["estimator"] == fig["estimator"]), None)
-        elif fig["dataset"].startswith("seed"):
-            row = seed_row(seed, fig["dataset"], fig["estimator"])
-        else:
-            row = next((r for r in rows if r["dataset"] == fig["dataset"] and r["estimator"] == fig["estimator"]), None)
-        if row is None or "error" in row or row.get(fig["metric"]) is None:
-            problems.append(f"{name}: not measured" + (f" ({row['error']})" if row and "error" in row else ""))
+        value = measured_value(fig, rows, means, seed)
+        if value is None:
+            problems.append(f"{name}: not measured")
             continue
-        value = row[fig["metric"]]
         if bound > recorded * (1 + MAX_BOUND_MARGIN) + 1e-9:
             problems.append(f"{name}: bound {bound} is more than {MAX_BOUND_MARGIN:.0%} above the figure {recorded}")
         if value > bound:
@@ -175,6 +169,40 @@ def check_figures(path, rows, means, seed=None):
         else:
             print(f"  ok  {name}: {value:.4f} (README {recorded}, bound {bound})")
     return problems
+
+
+def measured_value(fig, rows, means, seed):
+    """The table's value for one headline figure, or None when it was not measured."""
+    if fig["dataset"] == "broad/mean":
+        row = next((m for m in means if m["estimator"] == fig["estimator"]), None)
+    elif fig["dataset"].startswith("seed"):
+        row = seed_row(seed, fig["dataset"], fig["estimator"])
+    else:
+        row = next((r for r in rows if r["dataset"] == fig["dataset"] and r["estimator"] == fig["estimator"]), None)
+    if row is None or "error" in row:
+        return None
+    return row.get(fig["metric"])
+
+
+def update_figures(path, rows, means, seed, margin=0.12):
+    """Rewrites `measured` (and `bound`, `margin` above it) of every figure in `path` from this
+    table, keeping the file's comments and order: for a change that moves figures on purpose; the
+    README's digits are then updated by hand from the same run. Returns the figures not measured."""
+    with open(path, "rb") as f:
+        figures = tomllib.load(f).get("figure", [])
+    with open(path) as f:
+        blocks = f.read().split("[[figure]]")
+    missing = []
+    for i, fig in enumerate(figures, start=1):
+        value = measured_value(fig, rows, means, seed)
+        if value is None:
+            missing.append(f"{fig['dataset']} {fig['estimator']} {fig['metric']}")
+            continue
+        block = re.sub(r"(?m)^measured = .*$", f"measured = {value:.4f}", blocks[i])
+        blocks[i] = re.sub(r"(?m)^bound = .*$", f"bound = {value * (1 + margin):.4f}", block)
+    with open(path, "w") as f:
+        f.write("[[figure]]".join(blocks))
+    return missing
 
 
 def config_text(dataset, estimator, recording, state_file=""):
@@ -224,6 +252,8 @@ def main():
     ap.add_argument("--json", default="", help="where to write the table as JSON")
     ap.add_argument("--keep", action="store_true", help="keep the recordings and logs")
     ap.add_argument("--check", default="", help="headline figures (TOML) the table must hold")
+    ap.add_argument("--update", default="", help="headline figures (TOML) to rewrite from this table "
+                    "(measured, and bound 12 %% above), for a change that moves them on purpose")
     ap.add_argument("--seed", default="", help="seed-grade scenarios (default <build>/seed-data)")
     parts = ap.add_mutually_exclusive_group()
     parts.add_argument("--no-seed", action="store_true", help="leave the seed table out")
@@ -409,6 +439,9 @@ def main():
         print(f"recordings and logs kept in {work}")
     else:
         shutil.rmtree(work, ignore_errors=True)
+    if args.update:
+        missing = update_figures(args.update, rows, means, seed)
+        print(f"\nupdated {args.update}" + (f"; not measured, left as they were: {', '.join(missing)}" if missing else ""))
     if args.check:
         print(f"\nheadline figures ({args.check}):")
         problems = check_figures(args.check, rows, means, seed)
