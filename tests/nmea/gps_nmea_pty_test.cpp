@@ -125,18 +125,43 @@ std::vector<Line> capture(const std::string& dataset, double seconds) {
   return out;
 }
 
-// Writes the lines at their recorded pace; returns the monotonic time each line's write began.
-std::vector<std::int64_t> play(int fd, const std::vector<Line>& lines) {
-  std::vector<std::int64_t> written;
+// How long a test waits for something the plugin does on its own thread: a deadline, not a
+// pause (every wait returns as soon as its condition holds), so it can be far longer than the
+// plugin needs on an idle machine without slowing the test; a loaded CI machine (two cores,
+// sanitizers) can hold a thread off the CPU for hundreds of milliseconds.
+constexpr std::int64_t kPatienceNs = 30'000'000'000;
+
+// Waits until the plugin has read everything written to the pty; returns that time. The test
+// polls its own descriptor of the slave, whose input queue the plugin's shares: Linux's n_tty
+// poll first moves what the master wrote (queued to a worker) into that queue, then says whether
+// any of it is still unread, so "not readable" means read by the plugin, not "not there yet".
+std::int64_t wait_read(const Pty& pty) {
+  const std::int64_t until = monotonic_ns() + kPatienceNs;
+  pollfd unread{pty.slave, POLLIN, 0};
+  while (::poll(&unread, 1, 0) == 1 && monotonic_ns() < until) std::this_thread::sleep_for(std::chrono::microseconds(200));
+  EXPECT_EQ(::poll(&unread, 1, 0), 0) << "the plugin did not read the pty";
+  return monotonic_ns();
+}
+
+struct Played {
+  std::vector<std::int64_t> written;  // monotonic time each line's write began
+  std::vector<std::int64_t> read;     // when the plugin was seen to have read it
+};
+
+// Writes the lines at their recorded pace (or later: each line only once the plugin has read the
+// one before, so what it stamps is bracketed by `written` and `read`).
+Played play(const Pty& pty, const std::vector<Line>& lines) {
+  Played p;
   const std::int64_t start = monotonic_ns() + 20'000'000;
   for (const Line& l : lines) {
     const std::int64_t due = start + (l.t_ns - lines.front().t_ns);
     std::this_thread::sleep_for(std::chrono::nanoseconds(std::max<std::int64_t>(0, due - monotonic_ns())));
-    written.push_back(monotonic_ns());
+    p.written.push_back(monotonic_ns());
     const std::string bytes = l.sentence + "\r\n";
-    EXPECT_EQ(::write(fd, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
+    EXPECT_EQ(::write(pty.master, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
+    p.read.push_back(wait_read(pty));
   }
-  return written;
+  return p;
 }
 
 std::vector<GnssFix> reference_fixes(const std::vector<Line>& lines) {
@@ -149,14 +174,42 @@ std::vector<GnssFix> reference_fixes(const std::vector<Line>& lines) {
   return out;
 }
 
-bool wait_for(const FakeContext& ctx, std::size_t n, double timeout_s) {
-  const auto until = std::chrono::steady_clock::now() + std::chrono::duration<double>(timeout_s);
-  while (std::chrono::steady_clock::now() < until) {
-    if (ctx.fixes().size() >= n) return true;
-    std::this_thread::sleep_for(std::chrono::milliseconds(10));
-  }
-  return ctx.fixes().size() >= n;
+// Waits (kPatienceNs at most) until `done()` holds.
+template <typename Done>
+bool wait_until(Done done) {
+  const std::int64_t until = monotonic_ns() + kPatienceNs;
+  while (!done() && monotonic_ns() < until) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  return done();
 }
+
+bool wait_for_fixes(const FakeContext& ctx, std::size_t n) {
+  return wait_until([&] { return ctx.fixes().size() >= n; });
+}
+
+// What spdlog's default logger says while it lives (the plugin logs from its own thread).
+class LogCapture {
+ public:
+  LogCapture() : sink_(std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(256)), previous_(spdlog::default_logger()) {
+    spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink_));
+  }
+  ~LogCapture() { spdlog::set_default_logger(previous_); }
+  std::vector<std::string> lines() const { return sink_->last_formatted(); }
+  int count(const std::string& text) const {
+    int n = 0;
+    for (const auto& l : lines()) n += l.find(text) != std::string::npos ? 1 : 0;
+    return n;
+  }
+  bool contains(const std::string& text) const { return count(text) > 0; }
+  bool wait_for(const std::string& text, int n = 1) const { return wait_until([&] { return count(text) >= n; }); }
+
+ private:
+  std::shared_ptr<spdlog::sinks::ringbuffer_sink_mt> sink_;
+  std::shared_ptr<spdlog::logger> previous_;
+};
+
+// The plugin says "reading DEVICE" once it opened, configured and flushed the port (it drops
+// what arrived before): only bytes written after that reach it.
+bool wait_open(const LogCapture& log, const std::string& device) { return log.wait_for("reading " + device); }
 
 struct Running {
   Plugin plugin;
@@ -188,17 +241,23 @@ TEST(GpsNmeaPlugin, ReadsAPseudoTerminalAtRealRateAndStampsFixesAtTheirFirstByte
   const auto lines = capture("navego_synthetic_adis16405", 2.0);  // 5 Hz: 10 epochs
   const auto expected = reference_fixes(lines);
   ASSERT_EQ(expected.size(), 10u);
-  Running run(toml::table{{"device", pty.name}, {"baud", 57600}});
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));  // let it open the port
-  const auto written = play(pty.master, lines);
-  ASSERT_TRUE(wait_for(run.ctx, expected.size(), 2.0));
+  LogCapture log;
+  // An epoch closes when the next one begins; the silence timeout (default 150 ms of wall clock,
+  // which a loaded machine can put between this test's writes of one epoch's two sentences) is
+  // assembler_test's, on given times.
+  Running run(toml::table{{"device", pty.name}, {"baud", 57600}, {"epoch_timeout_ms", 1000.0}});
+  ASSERT_TRUE(wait_open(log, pty.name));
+  const Played played = play(pty, lines);
+  ASSERT_TRUE(wait_for_fixes(run.ctx, expected.size()));
   const auto fixes = run.ctx.fixes();
   ASSERT_EQ(fixes.size(), expected.size());
   for (std::size_t i = 0; i < fixes.size(); ++i) {
-    // Each epoch's first sentence is lines[2 i]; the fix is stamped when its first byte came in.
-    EXPECT_GE(fixes[i].t_ns, written[2 * i]);
-    // Stamping at the epoch's close would be >= 150 ms late; 100 ms leaves room for a loaded machine.
-    EXPECT_LT(fixes[i].t_ns - written[2 * i], 100'000'000) << "stamped late at fix " << i;
+    // Each epoch's first sentence is lines[2 i]; the fix is stamped when its first byte came in:
+    // after the test wrote it, and no later than the plugin had read it, which play() waits for
+    // before it writes the epoch's second sentence. A stamp at the epoch's close (its last
+    // sentence, or the next epoch) would come after that, however loaded the machine.
+    EXPECT_GE(fixes[i].t_ns, played.written[2 * i]);
+    EXPECT_LE(fixes[i].t_ns, played.read[2 * i]) << "stamped after its first sentence was read, at fix " << i;
     EXPECT_EQ(fixes[i].source_id, 3);
     EXPECT_EQ(fixes[i].utc_ns, expected[i].utc_ns);
     EXPECT_EQ(fixes[i].lat_deg, expected[i].lat_deg);
@@ -212,23 +271,25 @@ TEST(GpsNmeaPlugin, ReadsAPseudoTerminalAtRealRateAndStampsFixesAtTheirFirstByte
 TEST(GpsNmeaPlugin, DeclaresTheConfiguredReceiverLatencyOnEveryFix) {
   Pty pty;
   const auto lines = capture("navego_synthetic_adis16405", 1.0);
-  Running run(toml::table{{"device", pty.name}, {"baud", 57600}, {"latency_ms", 82.5}});
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
-  play(pty.master, lines);
-  ASSERT_TRUE(wait_for(run.ctx, 4, 2.0));
+  LogCapture log;
+  Running run(toml::table{{"device", pty.name}, {"baud", 57600}, {"latency_ms", 82.5}, {"epoch_timeout_ms", 1000.0}});
+  ASSERT_TRUE(wait_open(log, pty.name));
+  play(pty, lines);
+  ASSERT_TRUE(wait_for_fixes(run.ctx, 4));
   for (const GnssFix& f : run.ctx.fixes()) EXPECT_EQ(f.latency_ns, 82'500'000);
 }
 
 TEST(GpsNmeaPlugin, CountsGarbageAndBadChecksumsAsMalformed) {
   Pty pty;
+  LogCapture log;
   Running run(toml::table{{"device", pty.name}, {"baud", 9600}});
-  std::this_thread::sleep_for(std::chrono::milliseconds(100));
+  ASSERT_TRUE(wait_open(log, pty.name));
   const std::string junk =
       "\xff\xfe noise\r\n$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*48\r\n"
       "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,*47\r\n";
   ASSERT_EQ(::write(pty.master, junk.data(), junk.size()), static_cast<ssize_t>(junk.size()));
-  ASSERT_TRUE(wait_for(run.ctx, 1, 2.0));
-  for (int i = 0; i < 100 && run.ctx.malformed_.load() < 2; ++i) std::this_thread::sleep_for(std::chrono::milliseconds(10));
+  ASSERT_TRUE(wait_for_fixes(run.ctx, 1));
+  wait_until([&] { return run.ctx.malformed_.load() >= 2; });
   EXPECT_EQ(run.ctx.malformed_.load(), 2u);  // one garbage run, one checksum mismatch
 }
 
@@ -238,22 +299,19 @@ TEST(GpsNmeaPlugin, SkipsASpaceBeforeAnRmcsDollarAndCountsItInItsStatistics) {
   const std::string capture = testing::data_dir() + "/nmea/gpsd/mtk-3329.log";
   const auto gpsd = testing::gpsd_rmc_tpvs(capture);
   ASSERT_EQ(gpsd.size(), 5u);
-  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
-  auto previous = spdlog::default_logger();
-  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  LogCapture log;
   std::vector<GnssFix> fixes;
   {
     Pty pty;
     Running run(toml::table{{"device", pty.name}, {"baud", 57600}});
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_TRUE(wait_open(log, pty.name));
     std::string bytes;
     for (const auto& l : testing::with_space_before_rmc(capture, 1)) bytes += l + "\r\n";
     ASSERT_EQ(::write(pty.master, bytes.data(), bytes.size()), static_cast<ssize_t>(bytes.size()));
-    ASSERT_TRUE(wait_for(run.ctx, 4, 2.0));
+    ASSERT_TRUE(wait_for_fixes(run.ctx, 4));
     fixes = run.ctx.fixes();
   }  // stopped: the statistics line is logged
-  const auto logged = sink->last_formatted();
-  spdlog::set_default_logger(previous);
+  const auto logged = log.lines();
   ASSERT_GE(fixes.size(), 4u);
   for (std::size_t i = 0; i < 4; ++i) {
     EXPECT_TRUE(fixes[i].flags & kGnssHasVelocity) << "fix " << i;
@@ -278,21 +336,23 @@ TEST(GpsNmeaPlugin, ReopensAPortThatDisappearedAndCarriesOn) {
   const auto lines = capture("gnss_ins_sim_mid_accuracy", 0.45);  // 10 Hz: 5 epochs
   ASSERT_EQ(lines.size(), 10u);
   {
+    LogCapture log;
     auto first = std::make_unique<Pty>();
     repoint(first->name);
-    Running run(toml::table{{"device", link.string()}, {"baud", 115200}, {"reopen_min_ms", 20.0}, {"reopen_max_ms", 100.0}});
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
-    play(first->master, lines);
-    ASSERT_TRUE(wait_for(run.ctx, 5, 2.0));
+    Running run(toml::table{{"device", link.string()}, {"baud", 115200}, {"reopen_min_ms", 20.0}, {"reopen_max_ms", 100.0},
+                            {"epoch_timeout_ms", 1000.0}});
+    ASSERT_TRUE(wait_open(log, link.string()));
+    play(*first, lines);
+    ASSERT_TRUE(wait_for_fixes(run.ctx, 5));
     first.reset();  // the receiver is unplugged: its pty vanishes
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    ASSERT_TRUE(log.wait_for("disappeared"));
     Pty second;  // plugged in again, under another name
     repoint(second.name);
-    std::this_thread::sleep_for(std::chrono::milliseconds(600));  // reopen_max_ms is 100
+    ASSERT_TRUE(log.wait_for(link.string() + " is back")) << "reopened with reopen_max_ms = 100";
     std::vector<Line> later = capture("gnss_ins_sim_mid_accuracy", 0.95);
     later.erase(later.begin(), later.begin() + 10);
-    play(second.master, later);
-    ASSERT_TRUE(wait_for(run.ctx, 10, 2.0));
+    play(second, later);
+    ASSERT_TRUE(wait_for_fixes(run.ctx, 10));
     const auto fixes = run.ctx.fixes();
     ASSERT_EQ(fixes.size(), 10u);
     for (std::size_t i = 1; i < fixes.size(); ++i) {
@@ -307,28 +367,25 @@ TEST(GpsNmeaPlugin, AcceptsChecksumlessSentencesOnlyWhenConfigured) {
   const std::string gga = "$GPGGA,123519,4807.038,N,01131.000,E,1,08,0.9,545.4,M,46.9,M,,\r\n";
   for (bool require : {true, false}) {
     Pty pty;
+    LogCapture log;
     Running run(toml::table{{"device", pty.name}, {"require_checksum", require}});
-    std::this_thread::sleep_for(std::chrono::milliseconds(100));
+    ASSERT_TRUE(wait_open(log, pty.name));
     ASSERT_EQ(::write(pty.master, gga.data(), gga.size()), static_cast<ssize_t>(gga.size()));
-    std::this_thread::sleep_for(std::chrono::milliseconds(400));
+    // The one sentence ends as a fix (its epoch closed by silence) or as one malformed count.
+    ASSERT_TRUE(wait_until([&] { return run.ctx.fixes().size() + run.ctx.malformed_.load() >= 1; }));
     EXPECT_EQ(run.ctx.fixes().size(), require ? 0u : 1u);
     EXPECT_EQ(run.ctx.malformed_.load(), require ? 1u : 0u);
   }
 }
 
 TEST(GpsNmeaPlugin, SaysOnceThatItCannotOpenTheDeviceWhileRetrying) {
-  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
-  auto previous = spdlog::default_logger();
-  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  LogCapture log;
   {
     Running run(toml::table{{"device", "/nonexistent/ttyGPS"}, {"reopen_min_ms", 10.0}, {"reopen_max_ms", 20.0}});
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // ~15 attempts
+    ASSERT_TRUE(log.wait_for("cannot open /nonexistent/ttyGPS"));
+    std::this_thread::sleep_for(std::chrono::milliseconds(300));  // ~15 more attempts (fewer on a loaded machine)
   }
-  const auto logged = sink->last_formatted();
-  spdlog::set_default_logger(previous);
-  int said = 0;
-  for (const auto& l : logged) said += l.find("cannot open /nonexistent/ttyGPS") != std::string::npos;
-  EXPECT_EQ(said, 1);
+  EXPECT_EQ(log.count("cannot open /nonexistent/ttyGPS"), 1);
 }
 
 TEST(GpsNmeaPlugin, RefusesAConfigurationItCannotHonour) {
@@ -341,10 +398,10 @@ TEST(GpsNmeaPlugin, RefusesAConfigurationItCannotHonour) {
 }
 
 // Reads what the plugin writes to the receiver until `n` CR LF terminated commands arrived.
-std::vector<std::string> read_commands(int fd, std::size_t n, double timeout_s) {
+std::vector<std::string> read_commands(int fd, std::size_t n) {
   std::vector<std::string> out;
   std::string pending;
-  const std::int64_t until = monotonic_ns() + static_cast<std::int64_t>(timeout_s * 1e9);
+  const std::int64_t until = monotonic_ns() + kPatienceNs;
   while (out.size() < n && monotonic_ns() < until) {
     pollfd p{fd, POLLIN, 0};
     if (::poll(&p, 1, 20) <= 0) continue;
@@ -361,53 +418,37 @@ std::vector<std::string> read_commands(int fd, std::size_t n, double timeout_s) 
 }
 
 TEST(GpsNmeaPlugin, SetsUpAMediaTekReceiverAndReportsItsAcknowledgements) {
-  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
-  auto previous = spdlog::default_logger();
-  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  LogCapture log;
   {
     Pty pty;
     toml::array sentences{"RMC", "GGA"};
+    // The acknowledgements come from this test's thread, which a loaded machine can hold off past
+    // a receiver's few hundred milliseconds; the timeout itself is the next test's.
     Running run(toml::table{{"device", pty.name},
                             {"baud", 57600},
                             {"mtk_rate_hz", 5},
                             {"mtk_sentences", sentences},
-                            {"mtk_ack_timeout_ms", 300.0}});
-    const auto commands = read_commands(pty.master, 2, 2.0);
+                            {"mtk_ack_timeout_ms", 20000.0}});
+    const auto commands = read_commands(pty.master, 2);
     // Byte for byte the commands of mtk_ls20031_notes.txt.
     ASSERT_EQ(commands.size(), 2u);
     EXPECT_EQ(commands[0], "$PMTK220,200*2C");
     EXPECT_EQ(commands[1], "$PMTK314,0,1,0,1,0,0,0,0,0,0,0,0,0,0,0,0,0,0,0*28");
     const std::string acks = nmea_command("PMTK001,220,3") + nmea_command("PMTK001,314,2");
     ASSERT_EQ(::write(pty.master, acks.data(), acks.size()), static_cast<ssize_t>(acks.size()));
-    std::this_thread::sleep_for(std::chrono::milliseconds(200));
+    EXPECT_TRUE(log.wait_for("acknowledged PMTK220"));
+    EXPECT_TRUE(log.wait_for("refused PMTK314: valid command, action failed"));
   }
-  const auto logged = sink->last_formatted();
-  spdlog::set_default_logger(previous);
-  auto contains = [&](const std::string& text) {
-    for (const auto& l : logged) {
-      if (l.find(text) != std::string::npos) return true;
-    }
-    return false;
-  };
-  EXPECT_TRUE(contains("acknowledged PMTK220"));
-  EXPECT_TRUE(contains("refused PMTK314: valid command, action failed"));
 }
 
 TEST(GpsNmeaPlugin, ReportsACommandTheReceiverNeverAcknowledged) {
-  auto sink = std::make_shared<spdlog::sinks::ringbuffer_sink_mt>(64);
-  auto previous = spdlog::default_logger();
-  spdlog::set_default_logger(std::make_shared<spdlog::logger>("test", sink));
+  LogCapture log;
   {
     Pty pty;
     Running run(toml::table{{"device", pty.name}, {"mtk_rate_hz", 10}, {"mtk_ack_timeout_ms", 100.0}});
-    EXPECT_EQ(read_commands(pty.master, 1, 2.0).at(0), "$PMTK220,100*2F");
-    std::this_thread::sleep_for(std::chrono::milliseconds(300));
+    EXPECT_EQ(read_commands(pty.master, 1).at(0), "$PMTK220,100*2F");
+    EXPECT_TRUE(log.wait_for("no acknowledgement of PMTK220"));
   }
-  const auto logged = sink->last_formatted();
-  spdlog::set_default_logger(previous);
-  bool found = false;
-  for (const auto& l : logged) found = found || l.find("no acknowledgement of PMTK220") != std::string::npos;
-  EXPECT_TRUE(found);
 }
 
 }  // namespace
