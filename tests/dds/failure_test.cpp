@@ -72,8 +72,14 @@ StuckRun run_with_stuck_subscriber(const char* history, int depth, int n) {
   const std::string ns = unique_namespace(std::string("stuck_") + history);
   auto sink = started_sink(reliable_imu(ns, depth, history));
   auto echo = spawn_echo({"--namespace", ns, "--topic", "imu", "--reliable", "--json", "--timeout", "60"});
+  // 3 s of a 500 Hz stream, and on until the subscriber has printed a sample: discovery and
+  // insd-echo's start take longer than 3 s on a loaded machine under a sanitizer (a deadline, well
+  // inside insd-echo's own --timeout, not a pause).
+  const auto start = std::chrono::steady_clock::now();
   std::uint32_t i = 0;
-  for (auto end = std::chrono::steady_clock::now() + 3s; std::chrono::steady_clock::now() < end; ++i) {
+  for (; std::chrono::steady_clock::now() < start + 3s ||
+         (std::chrono::steady_clock::now() < start + 40s && !echo->poll() && echo->lines().empty());
+       ++i) {
     sink->consume(imu_record(mono_now_ns(), i));
     std::this_thread::sleep_for(2ms);
   }
