@@ -42,7 +42,9 @@ add_custom_target(web_test_node ALL DEPENDS ${copies} ${node_dir}/node_modules/.
 
 insd_add_test(test_web_channels SOURCES channels_test.cpp server_test.cpp LIBS insd_web_core TIMEOUT 60)
 
-insd_add_test(test_web SOURCES web_test.cpp TIMEOUT 180)
+# 600 s: three live runs with Node.js and Chromium beside them took 74 s in release on this
+# 2-core machine with three busy loops and two other builds; ASan makes insd 2-5x slower.
+insd_add_test(test_web SOURCES web_test.cpp TIMEOUT 600)
 target_compile_definitions(test_web PRIVATE INSD_NODE="${INSD_NODE}" INSD_CHROMIUM="${INSD_CHROMIUM}"
   INSD_WEB_NODE_DIR="${node_dir}" INSD_WEB_ARTIFACTS="${CMAKE_CURRENT_BINARY_DIR}")
 add_dependencies(test_web web_test_node insd insd_plugin_web insd_plugin_sim insd_plugin_recorder insd_plugin_ekf

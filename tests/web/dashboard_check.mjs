@@ -61,7 +61,7 @@ async function cdp(endpoint) {
   return { ws, send, on: (f) => listeners.push(f) };
 }
 
-async function view(url, out, screenshot) {
+async function view(url, out, screenshot, insdPid) {
   const chrome = launchChromium();
   try {
     const c = await cdp(await chrome.endpoint);
@@ -128,7 +128,8 @@ async function view(url, out, screenshot) {
     const shot = await s("Page.captureScreenshot", { format: "png", captureBeyondViewport: true });
     fs.mkdirSync(path.dirname(screenshot), { recursive: true });
     fs.writeFileSync(screenshot, Buffer.from(shot.data, "base64"));
-    // insd stops (its --duration): the page must say so.
+    // insd stops (SIGINT from here, as the test's own stop would): the page must say so.
+    process.kill(Number(insdPid), "SIGINT");
     await waitFor("the page to say the data stopped", "['stopped', 'disconnected'].includes(document.getElementById('status').dataset.state)", 30);
     shown.stoppedStatus = await evaluate("document.getElementById('status').textContent");
     shown.updatesPerSecond = updates;
@@ -191,8 +192,8 @@ function check(file, rec) {
               `v ${d.vn}/${d.ve}/${d.vd} m/s, position ${d.pn}/${d.pe} m, height ${d.height} m; redrawn at ${d.updatesPerSecond.toFixed(1)} Hz`);
 }
 
-const [mode, a, b, c] = process.argv.slice(2);
-if (mode === "view") await view(a, b, c);
+const [mode, a, b, c, d] = process.argv.slice(2);
+if (mode === "view") await view(a, b, c, d);
 else if (mode === "check") check(a, b);
-else fail("usage: dashboard_check.mjs view URL OUT SCREENSHOT | check OUT RECORDING");
+else fail("usage: dashboard_check.mjs view URL OUT SCREENSHOT INSD_PID | check OUT RECORDING");
 process.exit(0);

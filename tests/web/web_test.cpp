@@ -32,10 +32,14 @@ std::string slurp(const std::string& path) {
 }
 
 // A running insd whose output goes to a file, so the test can read its address while it runs.
+// The test stops it (SIGINT, insd's clean stop) once its client is done and the run has lasted
+// run_s since it listened: a fixed --duration counted from the spawn would give the client
+// whatever its own start-up (Node.js, Chromium) and insd's left of it, which on a loaded machine
+// can be nothing. --duration only bounds a run whose test hangs.
 class LiveInsd {
  public:
   // client_queue_kb: the default 1 MiB, or less where a stalled client must be dropped quickly.
-  LiveInsd(const std::string& name, double duration_s, int client_queue_kb = 1024) {
+  LiveInsd(const std::string& name, double run_s, int client_queue_kb = 1024) : run_s_(run_s) {
     dir_ = std::filesystem::temp_directory_path() / ("insd_web_" + name + "_" + std::to_string(getpid()));
     std::filesystem::remove_all(dir_);
     std::filesystem::create_directories(dir_);
@@ -53,7 +57,7 @@ class LiveInsd {
     log_ = (dir_ / "insd.log").string();
     std::vector<std::string> argv = insd::test::exec_wrapper();
     for (const std::string& a : {insd::test::insd_binary(), std::string("--config"), config, std::string("--duration"),
-                                 std::to_string(duration_s)})
+                                 std::to_string(kBoundS)})
       argv.push_back(a);
     std::vector<char*> args;
     for (auto& a : argv) args.push_back(a.data());
@@ -65,17 +69,20 @@ class LiveInsd {
     const int rc = posix_spawn(&pid_, args[0], &actions, nullptr, args.data(), environ);
     posix_spawn_file_actions_destroy(&actions);
     if (rc != 0) pid_ = -1;
-    // The sink logs its address once it listens: http://HOST:PORT/
+    // The sink logs its address once it listens: http://HOST:PORT/ (a deadline, not a pause).
     const std::regex address(R"(dashboard at (http://[0-9.]+:([0-9]+)/))");
-    for (int i = 0; i < 200 && pid_ > 0 && http_.empty(); ++i) {
+    const auto give_up = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+    while (pid_ > 0 && http_.empty() && std::chrono::steady_clock::now() < give_up) {
       std::smatch m;
       const std::string text = slurp(log_);
       if (std::regex_search(text, m, address)) {
         http_ = m[1];
         ws_ = "ws://" + http_.substr(7, http_.size() - 8);
+      } else {
+        std::this_thread::sleep_for(std::chrono::milliseconds(50));
       }
-      std::this_thread::sleep_for(std::chrono::milliseconds(50));
     }
+    listening_ = std::chrono::steady_clock::now();
   }
   ~LiveInsd() {
     if (pid_ > 0 && !reaped_) {
@@ -90,6 +97,14 @@ class LiveInsd {
     reaped_ = true;
     return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
   }
+  // Stops insd once it has run run_s since it listened (what the checks count on), then waits.
+  int stop() {
+    std::this_thread::sleep_until(listening_ + std::chrono::duration_cast<std::chrono::steady_clock::duration>(
+                                                   std::chrono::duration<double>(run_s_)));
+    kill(pid_, SIGINT);
+    return wait();
+  }
+  pid_t pid() const { return pid_; }
   const std::string& http() const { return http_; }
   const std::string& ws() const { return ws_; }
   const std::string& recording() const { return recording_; }
@@ -97,8 +112,11 @@ class LiveInsd {
   std::string log() const { return slurp(log_); }
 
  private:
+  static constexpr double kBoundS = 300.0;
   std::filesystem::path dir_;
   std::string recording_, log_, http_, ws_;
+  double run_s_;
+  std::chrono::steady_clock::time_point listening_;
   pid_t pid_ = -1;
   bool reaped_ = false;
 };
@@ -120,7 +138,7 @@ TEST(WebSink, FoxgloveClientDecodesEveryChannelAsRecorded) {
   ASSERT_FALSE(insd.ws().empty()) << insd.log();
   const auto collected = node("foxglove_client.mjs", {"collect", insd.ws(), insd.file("client.json"), "3"});
   EXPECT_EQ(collected.exit_code, 0) << collected.output;
-  ASSERT_EQ(insd.wait(), 0) << insd.log();
+  ASSERT_EQ(insd.stop(), 0) << insd.log();
   const auto checked = node("foxglove_client.mjs", {"check", insd.file("client.json"), insd.recording()});
   EXPECT_EQ(checked.exit_code, 0) << checked.output;
   std::cout << collected.output << checked.output;
@@ -131,7 +149,7 @@ TEST(WebSink, HostileClientsCostOnlyThemselves) {
   ASSERT_FALSE(insd.ws().empty()) << insd.log();
   const auto abused = node("robustness.mjs", {"abuse", insd.ws(), insd.file("witness.txt")});
   EXPECT_EQ(abused.exit_code, 0) << abused.output;
-  ASSERT_EQ(insd.wait(), 0) << insd.log();
+  ASSERT_EQ(insd.stop(), 0) << insd.log();
   const auto checked = node("robustness.mjs", {"check", insd.recording(), insd.file("witness.txt")});
   EXPECT_EQ(checked.exit_code, 0) << checked.output;
   std::cout << abused.output << checked.output;
@@ -149,8 +167,11 @@ TEST(WebSink, DashboardShowsTheRunInChromium) {
   ASSERT_FALSE(insd.http().empty()) << insd.log();
   const std::string screenshot = std::string(INSD_WEB_ARTIFACTS) + "/dashboard.png";
   setenv("CHROMIUM", INSD_CHROMIUM, 1);
-  const auto viewed = node("dashboard_check.mjs", {"view", insd.http(), insd.file("dashboard.json"), screenshot});
+  // The page must show that insd stopped: the view stops it (SIGINT) once it has its screenshot.
+  const auto viewed = node("dashboard_check.mjs",
+                           {"view", insd.http(), insd.file("dashboard.json"), screenshot, std::to_string(insd.pid())});
   EXPECT_EQ(viewed.exit_code, 0) << viewed.output;
+  if (viewed.exit_code != 0) kill(insd.pid(), SIGINT);
   ASSERT_EQ(insd.wait(), 0) << insd.log();
   const auto checked = node("dashboard_check.mjs", {"check", insd.file("dashboard.json"), insd.recording()});
   EXPECT_EQ(checked.exit_code, 0) << checked.output;
