@@ -279,5 +279,38 @@ TEST(LocalPosition, HoldsAtRestAndIsPulledSlowlyInMotion) {
   EXPECT_GT(lp.ned_m().x(), held.x() + 0.004);
 }
 
+
+TEST(LocalPosition, ThePullLeansOnTheAbsoluteOnlyAsFarAsItsOwnDriftHasGrown) {
+  // A drive from a rest: the local position's variance is what 1 s of a 0.02 m/s velocity
+  // sigma can have drifted (0.02 m), the absolute position is 5 m off with a 2 m sigma (a
+  // receiver's wander): the pull is 1e-4 of the flat dt / tau, a tenth of a millimetre a second.
+  LocalPosition lp(100.0);
+  LocalPosition::Step s;
+  s.dt_s = 0.01;
+  s.velocity_known = true;
+  s.absolute_known = true;
+  s.abs_ned_m = Vector3d::Zero();  // anchored at the start
+  s.abs_var_m2 = Vector3d::Constant(4.0);
+  s.vel_var_m2_s2 = Vector3d::Constant(0.02 * 0.02);
+  lp.step(s);
+  s.abs_ned_m = Vector3d(5.0, 0.0, 0.0);
+  for (int i = 0; i < 99; ++i) lp.step(s);
+  const double flat_m = 5.0 * 1.0 / 100.0;  // what a flat pull moves it in 1 s: 5 cm
+  EXPECT_GT(lp.ned_m().x(), 0.0);
+  EXPECT_LT(lp.ned_m().x(), 1e-3 * flat_m);
+  EXPECT_NEAR(lp.var_m2().x(), 0.02 * 0.02, 1e-6);
+  // Hours later its drift can be far larger than the absolute error: it follows at dt / tau.
+  LocalPosition far(100.0);
+  s.abs_ned_m = Vector3d::Zero();
+  s.vel_var_m2_s2 = Vector3d::Constant(1e4);  // 100 m/s sigma: one step leaves 1 m^2
+  far.step(s);
+  s.vel_var_m2_s2 = Vector3d::Zero();
+  s.abs_var_m2 = Vector3d::Constant(1e-6);
+  s.abs_ned_m = Vector3d(10.0, 0.0, 0.0);
+  const Vector3d before = far.ned_m();
+  far.step(s);
+  EXPECT_NEAR(far.ned_m().x() - before.x(), (10.0 - before.x()) * 0.01 / 100.0, 1e-8);
+}
+
 }  // namespace
 }  // namespace insd::ins

@@ -1,9 +1,11 @@
 // The local position (ROS's `odom` beside the GNSS-tied `map`): NED axes from the point where the
 // INS first knew its velocity, continuous by construction. It integrates the INS's corrected
 // velocity, stands still at rest (where the zero-velocity updates hold the velocity at zero), and
-// in motion is pulled towards the absolute position with a time constant of minutes, so that it
-// cannot drift away forever while a GNSS correction, a reset of the absolute position or a
-// failover moves it only through that slow pull, never by a step.
+// in motion is pulled towards the absolute position with a time constant of minutes, weighted per
+// axis by how far its own drift can have grown against the absolute position's error (its
+// variance over both), so that it cannot drift away forever while a GNSS correction, a reset of
+// the absolute position or a failover moves it only through that slow pull, never by a step, and
+// a short drive from a rest is the INS's alone.
 //
 // Its variance is relative to the start point: it grows with the velocity's (the velocity error
 // integrated as if fully correlated over the step, the conservative bound) and is pulled towards
