@@ -124,6 +124,31 @@ TEST(HeightAboveTakeoff, ARecordingWithoutTheColumnSaysNotAvailableNeverZero) {
   EXPECT_NE(json.str().find("\"height_above_takeoff_rmse_m\": null"), std::string::npos) << json.str();
 }
 
+TEST(StaticDataSet, ItsJsonKeepsTheLocalPositionsDriftThoughNoAttitudeIsScored) {
+  TempDir d;
+  // Truth at rest for 4 s, every sample flagged not moving: one rest, no moving sample, so
+  // nothing is scored; the local position creeps 0, 0.01, 0.03, 0.03, 0.02 m north: it moved
+  // 0.03 m at most.
+  write_dataset_toml(d, "data");
+  std::string truth =
+      "#timestamp [ns],p_RS_R_x [m],p_RS_R_y [m],p_RS_R_z [m],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z [],moving []\n";
+  for (int i = 0; i < 5; ++i) truth += std::to_string(std::int64_t{i} * 1'000'000'000) + ",0,0,0,1,0,0,0,0\n";
+  d.write("data/state_groundtruth_estimate0/data.csv", truth);
+  std::string nav = "#timestamp [ns],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z [],odom_x [m],odom_y [m],odom_z [m]\n";
+  const double creep[] = {0.0, 0.01, 0.03, 0.03, 0.02};
+  for (int i = 0; i < 5; ++i) nav += std::to_string(std::int64_t{i} * 1'000'000'000) + ",1,0,0,0," +
+                                     std::to_string(creep[i]) + ",0,0\n";
+  d.write("rec/nav0/data.csv", nav);
+  const Loaded l = load(d);
+  const Evaluation ev = evaluate(l.truth, l.info, l.rec.track);
+  EXPECT_FALSE(ev.ok);
+  std::ostringstream json;
+  eval_tool::print_json(json, l.info, ev, {}, 0);
+  EXPECT_NE(json.str().find("\"error\": "), std::string::npos) << json.str();
+  EXPECT_NE(json.str().find("\"rests\": 1"), std::string::npos) << json.str();
+  EXPECT_NE(json.str().find("\"rest_drift_max_m\": 0.03"), std::string::npos) << json.str();
+}
+
 // Truth flies north at 1 m/s from the origin, 2 m up (down -2), sampled every 0.5 s for 15 s.
 // The estimate stays at the origin's latitude and longitude at 10 Hz until 12 s, so its
 // horizontal error at time t is t metres.
@@ -191,6 +216,11 @@ TEST(GnssGaps, EachGapLongerThanTheThresholdWithTheErrorAtItsEnd) {
   EXPECT_NEAR(g.gaps[1].length_s, 4.0, 1e-9);
   EXPECT_TRUE(std::isnan(g.gaps[1].end_horizontal_error_m));
   EXPECT_NEAR(g.gap_end_max_m, 8.0, 1e-6);
+  // Inside the gaps the error is worst where the estimate is furthest behind: at 8.0 s in the
+  // first (its end), at 12.0 s in the second (its last output), so 12 m overall.
+  EXPECT_NEAR(g.gaps[0].max_horizontal_error_m, 8.0, 1e-6);
+  EXPECT_NEAR(g.gaps[1].max_horizontal_error_m, 12.0, 1e-6);
+  EXPECT_NEAR(g.gap_max_m, 12.0, 1e-6);
 
   // A longer threshold leaves only the 5 s gap.
   GnssScoreOptions five;
@@ -202,7 +232,33 @@ TEST(GnssGaps, EachGapLongerThanTheThresholdWithTheErrorAtItsEnd) {
   eval_tool::print_text(text, l.info, evaluate(l.truth, l.info, l.rec.track), {"data set", g}, 0);
   EXPECT_NE(text.str().find("GNSS gaps  2, end-of-gap horizontal error max 8.000 m"), std::string::npos) << text.str();
   EXPECT_NE(text.str().find("gap at 3.05 s, 5.00 s long: horizontal error 8.000 m at its end"), std::string::npos);
-  EXPECT_NE(text.str().find("gap at 10.05 s, 4.00 s long: horizontal error n/a m at its end"), std::string::npos);
+  EXPECT_NE(text.str().find("gap at 10.05 s, 4.00 s long: horizontal error n/a m at its end, 12.000 m at most"),
+            std::string::npos);
+  EXPECT_NE(text.str().find("inside a gap max 12.000 m"), std::string::npos) << text.str();
+}
+
+TEST(TimeToPosition, FromTheFirstFixToTheEstimatesFirstPosition) {
+  TempDir d;
+  write_flight(d);
+  // The estimate publishes no position (empty latitude and longitude) before 4.0 s, as an INS
+  // before its alignment; the first fix arrives at 1.05 s: 2.95 s to a position.
+  std::string nav = "#timestamp [ns],q_RS_w [],q_RS_x [],q_RS_y [],q_RS_z [],lat [deg],lon [deg],alt [m]\n";
+  for (int i = 0; i <= 120; ++i) {
+    nav += std::to_string(std::int64_t{i} * 100'000'000) + (i < 40 ? ",1,0,0,0,,,\n" : ",1,0,0,0,0,0,102\n");
+  }
+  d.write("rec/nav0/data.csv", nav);
+  d.write("data/gnss0/nmea.log", epoch_at_origin(1, 102.0) + epoch_at_origin(2, 102.0));
+  const Loaded l = load(d);
+  const GnssScores g = score_gnss(l.truth, l.info, asl::read_gnss_fixes(d.path() / "data"), l.rec.track);
+  EXPECT_NEAR(g.time_to_position_s, 2.95, 1e-9);
+  std::ostringstream json;
+  eval_tool::print_json(json, l.info, evaluate(l.truth, l.info, l.rec.track), {"data set", g}, 0);
+  EXPECT_NE(json.str().find("\"time_to_position_s\": 2.95"), std::string::npos) << json.str();
+  // Without a position after the first fix: not available, never 0.
+  std::vector<EstimateSample> none = l.rec.track.samples();
+  for (EstimateSample& s : none) s.lla = kNaN3;
+  EXPECT_TRUE(std::isnan(
+      score_gnss(l.truth, l.info, asl::read_gnss_fixes(d.path() / "data"), EstimateTrack(none)).time_to_position_s));
 }
 
 TEST(GnssGaps, TheRecordingsFixesOnItsOwnClockAreUsedWithTheTimeOffset) {

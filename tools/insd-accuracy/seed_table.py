@@ -12,11 +12,22 @@ error over the stretch (what a reading at rest shows), the table gives the worst
 
 The ekf runs as `make accuracy` runs it (replay speed "max" -> ekf -> recorder), VQF through
 bin/insd-vqf (built only with -DINSD_VQF_DIR=...; without it the VQF columns are empty).
+
+Positions: insd-eval scores the same ekf recordings (POSITION_KEYS, its --json names): the local
+position's displacement from the first rest to the last against the truth's (the 1 m drive) and
+its largest movement within a rest (10 minutes static), the absolute position's horizontal RMSE
+beside the raw GPS's, the largest horizontal error inside the GNSS outage and at its end, and the
+time from the first fix to the first position (the alignment; the tour).
 """
 
+import json
 import math
 import os
 import subprocess
+
+POSITION_KEYS = ("displacement_measured_m", "displacement_true_m", "displacement_error_m", "rest_drift_max_m",
+                 "horizontal_rmse_m", "gnss_horizontal_rmse_m", "gnss_gap_max_m", "gnss_gap_end_max_m",
+                 "time_to_position_s")
 
 SETTLE_S = 10.0
 HOLD_MIN_S = 5.0
@@ -92,6 +103,16 @@ def score(estimate, truth, moving):
             "worst_hold_deg": max(holds) * deg if holds else None}
 
 
+def positions(insd_eval, folder, rec):
+    """insd-eval's position figures (POSITION_KEYS) of a recording, or {} when it scores none."""
+    ev = subprocess.run([insd_eval, "--truth", folder, "--estimate", rec, "--json"], capture_output=True, text=True)
+    try:
+        scores = json.loads(ev.stdout)
+    except json.JSONDecodeError:
+        return {}
+    return {k: scores[k] for k in POSITION_KEYS if scores.get(k) is not None}
+
+
 def run_set(root, work, insd, vqf_tool, config_text, run_insd, prefix):
     rows = []
     for name in sorted(os.listdir(root)):
@@ -105,6 +126,8 @@ def run_set(root, work, insd, vqf_tool, config_text, run_insd, prefix):
             f.write(config_text(folder, "ekf", rec))
         rc, _ = run_insd(insd, rec + ".toml", rec + ".log")
         row["ekf"] = score(read_quats(os.path.join(rec, "nav0", "data.csv"), 4), truth, moving) if rc == 0 else None
+        if row["ekf"] is not None:
+            row["ekf"].update(positions(os.path.join(os.path.dirname(insd), "insd-eval"), folder, rec))
         if rc != 0:
             row["ekf_error"] = f"insd exit {rc} (see {rec}.log)"
         row["vqf"] = None
@@ -116,8 +139,8 @@ def run_set(root, work, insd, vqf_tool, config_text, run_insd, prefix):
     return rows
 
 
-def fmt(v):
-    return "      -" if v is None else f"{v:7.2f}"
+def fmt(v, decimals=2):
+    return "      -" if v is None else f"{v:7.{decimals}f}"
 
 
 def print_table(title, rows):
@@ -131,6 +154,17 @@ def print_table(title, rows):
         print(f"{r['scenario']:<22} " + " ".join(fmt(e.get(k)) for k in keys) + "   " +
               " ".join(fmt(v.get(k)) for k in keys) + "   " + fmt(ratio) +
               (f"  {r['ekf_error']}" if "ekf_error" in r else ""))
+
+
+def print_positions(title, rows):
+    print(f"\n{title}")
+    print(f"{'scenario':<22} {'local':>7} {'of':>7} {'error':>7} {'rest':>7}   {'horiz':>7} {'GPS h':>7} "
+          f"{'gap max':>7} {'gap end':>7} {'align':>7}")
+    print(f"{'':<22} {'m':>7} {'m':>7} {'m':>7} {'m':>7}   {'m':>7} {'m':>7} {'m':>7} {'m':>7} {'s':>7}")
+    for r in rows:
+        e = r["ekf"] or {}
+        print(f"{r['scenario']:<22} " + " ".join(fmt(e.get(k), 3) for k in POSITION_KEYS[:4]) + "   " +
+              " ".join(fmt(e.get(k), 3) for k in POSITION_KEYS[4:]))
 
 
 def seed_section(seed_root, build, work, config_text, run_insd):
@@ -151,6 +185,13 @@ def seed_section(seed_root, build, work, config_text, run_insd):
     for set_name, label in SETS:
         if set_name in result:
             print_table(f"{set_name}/ ({label})", result[set_name])
+    print("\npositions of the same ekf runs (insd-eval): local = the local position's displacement from the first "
+          "rest to the last, of the truth's, and its error; rest = its largest movement within a rest; horiz = the "
+          "absolute position's horizontal RMSE beside the raw GPS's; gap max / end = the largest horizontal error "
+          "inside the GNSS outage / at its end; align = first fix -> first position")
+    for set_name, label in SETS:
+        if set_name in result:
+            print_positions(f"{set_name}/ ({label})", result[set_name])
     if not vqf_tool:
         print("(no VQF column: configure with -DINSD_VQF_DIR=<checkout of the official VQF> and build insd-vqf)")
     return result

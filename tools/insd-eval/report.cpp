@@ -25,6 +25,14 @@ std::string json_num(double v) {
 // A figure that may be missing: "n/a", never a 0 that reads as perfect.
 std::string num_or_na(double v, int decimals) { return std::isfinite(v) ? num(v, decimals) : "n/a"; }
 
+void print_json_displacement(std::ostream& out, const eval::DisplacementScores& d) {
+  out << ", \"rests\": " << d.rests << ", \"displacement_true_m\": " << json_num(d.true_m)
+      << ", \"displacement_measured_m\": " << json_num(d.measured_m)
+      << ", \"displacement_error_m\": " << json_num(d.error_m)
+      << ", \"rest_drift_max_m\": " << json_num(d.rest_drift_max_m)
+      << ", \"rest_drift_absolute_max_m\": " << json_num(d.rest_drift_absolute_max_m);
+}
+
 }  // namespace
 
 std::string json_escape(const std::string& s) {
@@ -81,11 +89,13 @@ void print_text(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
         << num_or_na(g.vertical_rmse_m, 3) << " m, " << g.scored << " of " << g.fixes << " fixes (the "
         << gnss.from << "'s gnss0, at their " << (g.fix_time_from_utc ? "UTC" : "reception time") << ")\n";
     out << "GNSS gaps  " << g.gaps.size() << ", end-of-gap horizontal error max " << num_or_na(g.gap_end_max_m, 3)
-        << " m\n";
+        << " m, inside a gap max " << num_or_na(g.gap_max_m, 3) << " m\n";
     for (const eval::GnssGap& gap : g.gaps) {
       out << "  gap at " << num(gap.start_s, 2) << " s, " << num(gap.length_s, 2) << " s long: horizontal error "
-          << num_or_na(gap.end_horizontal_error_m, 3) << " m at its end\n";
+          << num_or_na(gap.end_horizontal_error_m, 3) << " m at its end, " << num_or_na(gap.max_horizontal_error_m, 3)
+          << " m at most\n";
     }
+    out << "align      first position " << num_or_na(g.time_to_position_s, 2) << " s after the first fix\n";
   }
   if (std::isfinite(s.nees_attitude) || std::isfinite(s.nees_position)) {
     out << "NEES       attitude " << num(s.nees_attitude, 2) << ", position " << num(s.nees_position, 2)
@@ -98,7 +108,10 @@ void print_json(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
   const eval::Scores& s = ev.scores;
   out << "{\"dataset\": \"" << json_escape(info.name) << "\", \"metric\": \"" << s.metric << "\"";
   if (!ev.ok) {
-    out << ", \"error\": \"" << json_escape(ev.problem) << "\"}\n";
+    // A static data set scores no attitude (no moving sample) but its local position's drift.
+    out << ", \"error\": \"" << json_escape(ev.problem) << "\"";
+    print_json_displacement(out, ev.displacement);
+    out << "}\n";
     return;
   }
   out << ", \"scored\": " << s.scored << ", \"truth_samples\": " << s.truth_samples
@@ -115,24 +128,22 @@ void print_json(std::ostream& out, const asl::DatasetInfo& info, const eval::Eva
       << ", \"nees_position\": " << json_num(s.nees_position)
       << ", \"height_scored\": " << s.height_scored
       << ", \"height_above_takeoff_rmse_m\": " << json_num(s.height_above_takeoff_rmse_m)
-      << ", \"height_above_takeoff_max_m\": " << json_num(s.height_above_takeoff_max_m)
-      << ", \"rests\": " << ev.displacement.rests
-      << ", \"displacement_true_m\": " << json_num(ev.displacement.true_m)
-      << ", \"displacement_measured_m\": " << json_num(ev.displacement.measured_m)
-      << ", \"displacement_error_m\": " << json_num(ev.displacement.error_m)
-      << ", \"rest_drift_max_m\": " << json_num(ev.displacement.rest_drift_max_m)
-      << ", \"rest_drift_absolute_max_m\": " << json_num(ev.displacement.rest_drift_absolute_max_m);
+      << ", \"height_above_takeoff_max_m\": " << json_num(s.height_above_takeoff_max_m);
+  print_json_displacement(out, ev.displacement);
   if (!gnss.from.empty()) {
     const eval::GnssScores& g = gnss.scores;
     out << ", \"gnss_from\": \"" << gnss.from << "\", \"gnss_fixes\": " << g.fixes
         << ", \"gnss_scored\": " << g.scored << ", \"gnss_time\": \"" << (g.fix_time_from_utc ? "utc" : "received")
         << "\", \"gnss_horizontal_rmse_m\": " << json_num(g.horizontal_rmse_m)
         << ", \"gnss_vertical_rmse_m\": " << json_num(g.vertical_rmse_m)
-        << ", \"gnss_gap_end_max_m\": " << json_num(g.gap_end_max_m) << ", \"gnss_gaps\": [";
+        << ", \"gnss_gap_end_max_m\": " << json_num(g.gap_end_max_m)
+        << ", \"gnss_gap_max_m\": " << json_num(g.gap_max_m)
+        << ", \"time_to_position_s\": " << json_num(g.time_to_position_s) << ", \"gnss_gaps\": [";
     for (std::size_t i = 0; i < g.gaps.size(); ++i) {
       out << (i == 0 ? "" : ", ") << "{\"start_s\": " << json_num(g.gaps[i].start_s)
           << ", \"length_s\": " << json_num(g.gaps[i].length_s)
-          << ", \"end_horizontal_error_m\": " << json_num(g.gaps[i].end_horizontal_error_m) << "}";
+          << ", \"end_horizontal_error_m\": " << json_num(g.gaps[i].end_horizontal_error_m)
+          << ", \"max_horizontal_error_m\": " << json_num(g.gaps[i].max_horizontal_error_m) << "}";
     }
     out << "]";
   }

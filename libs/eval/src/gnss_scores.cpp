@@ -43,6 +43,18 @@ std::int64_t fix_time_ns(const GnssFix& f, const asl::DatasetInfo& info, std::in
 
 double rms(double sum2, std::size_t n) { return n == 0 ? kNaN : std::sqrt(sum2 / static_cast<double>(n)); }
 
+double max_or(double a, double b) { return std::isfinite(a) ? std::max(a, b) : b; }
+
+// The estimate's horizontal error at its sample `e` (estimate clock), if it has a position and
+// the truth one there.
+std::optional<double> horizontal_error_m(const EstimateSample& e, const std::vector<TruthSample>& truth,
+                                         const asl::DatasetInfo& info, std::int64_t estimate_offset_ns) {
+  if (!finite(e.lla)) return std::nullopt;
+  const std::optional<Eigen::Vector3d> p_true = truth_position_at(truth, e.t_ns - estimate_offset_ns);
+  if (!p_true) return std::nullopt;
+  return (ned_from_origin(info, e.lla[0], e.lla[1], e.lla[2]) - *p_true).head<2>().norm();
+}
+
 }  // namespace
 
 bool valid_fix(const GnssFix& f) {
@@ -112,15 +124,32 @@ GnssScores score_gnss(const std::vector<TruthSample>& truth, const asl::DatasetI
     if (it != est.begin()) {
       const EstimateSample& e = *(it - 1);
       const std::int64_t t_e = e.t_ns - options.estimate_time_offset_ns;
-      const std::optional<Eigen::Vector3d> p_true = truth_position_at(truth, t_e);
-      if (resume - t_e <= kGapEndWindowNs && p_true && finite(e.lla)) {
-        const Eigen::Vector3d d = ned_from_origin(info, e.lla[0], e.lla[1], e.lla[2]) - *p_true;
-        gap.end_horizontal_error_m = d.head<2>().norm();
-        out.gap_end_max_m = std::isfinite(out.gap_end_max_m) ? std::max(out.gap_end_max_m, gap.end_horizontal_error_m)
-                                                             : gap.end_horizontal_error_m;
+      const std::optional<double> err = horizontal_error_m(e, truth, info, options.estimate_time_offset_ns);
+      if (resume - t_e <= kGapEndWindowNs && err) {
+        gap.end_horizontal_error_m = *err;
+        out.gap_end_max_m = max_or(out.gap_end_max_m, *err);
       }
     }
+    const auto from = std::lower_bound(est.begin(), it, last + options.estimate_time_offset_ns,
+                                       [](const EstimateSample& s, std::int64_t t) { return s.t_ns < t; });
+    for (auto e = from; e != it; ++e) {
+      if (const std::optional<double> err = horizontal_error_m(*e, truth, info, options.estimate_time_offset_ns)) {
+        gap.max_horizontal_error_m = max_or(gap.max_horizontal_error_m, *err);
+      }
+    }
+    if (std::isfinite(gap.max_horizontal_error_m)) out.gap_max_m = max_or(out.gap_max_m, gap.max_horizontal_error_m);
     out.gaps.push_back(gap);
+  }
+  if (!valid.empty()) {
+    const std::int64_t first_fix = valid.front().t_ns - options.fix_time_offset_ns;
+    const auto from = std::lower_bound(est.begin(), est.end(), first_fix + options.estimate_time_offset_ns,
+                                       [](const EstimateSample& s, std::int64_t t) { return s.t_ns < t; });
+    const auto first = std::find_if(from, est.end(), [](const EstimateSample& e) {
+      return std::isfinite(e.lla[0]) && std::isfinite(e.lla[1]);
+    });
+    if (first != est.end()) {
+      out.time_to_position_s = seconds(first->t_ns - options.estimate_time_offset_ns - first_fix);
+    }
   }
   return out;
 }

@@ -12,7 +12,13 @@
 //     gap's final second that is more than kGapEndGuardNs before the fix that ends the gap (so it
 //     cannot already include that fix), against the truth at that output's time. A gap whose last
 //     second has no output, or no position, has a NaN error ("n/a"). Silence before the first
-//     fix (alignment) and after the last one (no fix resumes) is not a gap.
+//     fix (alignment) and after the last one (no fix resumes) is not a gap. Beside it the largest
+//     horizontal error of any output inside the gap (from the last fix to that same guard): what
+//     the vehicle's position was worst off while it had no GNSS.
+//   - the time to a position: from the first valid fix (its reception time) to the estimate's
+//     first output with a position (finite latitude and longitude) at or after it; NaN when
+//     there is none. An INS publishes no position before it has aligned, so this is the time it
+//     took to align once GNSS was there.
 #pragma once
 
 #include <cstdint>
@@ -34,6 +40,7 @@ struct GnssGap {
   double start_s = 0.0;   // time of the last fix before the gap, from the first truth sample
   double length_s = 0.0;  // until the fix that ends it
   double end_horizontal_error_m = kNaN;
+  double max_horizontal_error_m = kNaN;  // of any output inside the gap (NaN: none with a position)
 };
 
 struct GnssScores {
@@ -43,6 +50,8 @@ struct GnssScores {
   bool fix_time_from_utc = false;  // the fixes were placed in time by their UTC, not their reception
   std::vector<GnssGap> gaps;
   double gap_end_max_m = kNaN;    // the largest end-of-gap horizontal error (NaN: no gap scored)
+  double gap_max_m = kNaN;        // the largest horizontal error inside any gap
+  double time_to_position_s = kNaN;  // first valid fix -> the estimate's first position
 };
 
 struct GnssScoreOptions {
