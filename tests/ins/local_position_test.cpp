@@ -195,9 +195,10 @@ TEST(LocalPosition, AOneMetreDriveFromRestToRestMeasuresOneMetre) {
   // The length is the local position's own (the velocity it integrates, held at the rests).
   EXPECT_NEAR(local, truth, 0.05);
   // The vector's error includes the heading's (about 2.5 deg here: 0.045 m sideways per metre),
-  // which the attitude work of the seed issue (item 3) owns; the issue's 0.05 m is met once
-  // that is. Held 15 % above what is achieved (0.073 m), so a regression shows before the goal.
-  EXPECT_LT(local_err, 0.085);
+  // which the attitude work of the seed issue (item 3) owns. Held 15 % above what is achieved
+  // (0.044 m; 0.073 m while the pull towards the absolute position dragged it 2 % of the
+  // receiver's wander and the local position integrated the velocity a stop leaves).
+  EXPECT_LT(local_err, 0.051);
 }
 
 TEST(GnssWander, ModelledTheAbsolutePositionIsNoWorseThanWhite) {
@@ -259,12 +260,27 @@ TEST(LocalPosition, HoldsAtRestAndIsPulledSlowlyInMotion) {
   s.v_ned_m_s = Vector3d(0.3, 0.0, 0.0);  // what a GNSS correction left in the velocity
   for (int i = 0; i < 100; ++i) lp.step(s);
   EXPECT_EQ(lp.ned_m(), Vector3d::Zero());
-  // In motion the absolute position moves 10 m away at once: the local one follows at dt / tau.
+  // Out of the estimator's rest, the IMU no longer quiet (a stop's mean specific force still
+  // settling) but the velocity a stop leaves (2 cm/s): still, the rest is held.
   s.at_rest = false;
-  s.v_ned_m_s = Vector3d::Zero();
+  s.v_ned_m_s = Vector3d(0.0, 0.02, 0.0);
+  lp.step(s);
+  EXPECT_EQ(lp.ned_m(), Vector3d::Zero());
+  // In motion (east) the absolute position moves 10 m north at once: the local one follows at
+  // dt / tau (its variance, however small, is all of it: the absolute's is zero here).
+  s.v_ned_m_s = Vector3d(0.0, 0.5, 0.0);
   s.abs_ned_m = Vector3d(15.0, 0.0, 0.0);
   lp.step(s);
   EXPECT_NEAR(lp.ned_m().x(), 10.0 * 0.01 / 100.0, 1e-12);
+  // East: 5 mm, and the first 1/25 of the 0.2 mm the slow step moved (taken in over 0.25 s),
+  // pulled back towards 0 at dt / tau too.
+  EXPECT_NEAR(lp.ned_m().y(), (0.005 + 0.0002 * 0.01 / 0.25) * (1.0 - 0.01 / 100.0), 1e-12);
+  // The rest is not held past that motion: slow again, with the IMU loud, it moves.
+  const Vector3d moving = lp.ned_m();
+  s.v_ned_m_s = Vector3d(0.0, 0.02, 0.0);
+  s.abs_ned_m = moving + Vector3d(5.0, 0.0, 0.0);  // anchored at 5 m: the pull's target is here
+  lp.step(s);
+  EXPECT_NEAR(lp.ned_m().y(), moving.y() + 0.0002 + (0.0002 - 0.0002 * 0.04) * 0.04, 1e-7);
   EXPECT_GT(lp.var_m2().x(), 0.0);
   // Out of the estimator's rest (a noisy GNSS speed) but with a quiet IMU and a velocity of a
   // correction's size: still. A quiet IMU at a steady 0.5 m/s: motion.
@@ -279,6 +295,48 @@ TEST(LocalPosition, HoldsAtRestAndIsPulledSlowlyInMotion) {
   EXPECT_GT(lp.ned_m().x(), held.x() + 0.004);
 }
 
+TEST(LocalPosition, ASlowStartFromARestIsTakenInOnceTheMotionShows) {
+  LocalPosition lp(1e6);
+  LocalPosition::Step s;
+  s.dt_s = 0.01;
+  s.velocity_known = true;
+  s.at_rest = true;
+  for (int i = 0; i < 10; ++i) lp.step(s);
+  // Off the estimator's rest the velocity ramps up at 0.2 m/s^2: below 5 cm/s (0.25 s) it cannot
+  // tell motion from a correction and holds, then it moves, and after the catch-up it has all of
+  // it: 0.1 * t^2 over 1 s, then 0.2 m/s.
+  s.at_rest = false;
+  s.imu_quiet = true;
+  double moved_m = 0.0;
+  for (int i = 1; i <= 100; ++i) {
+    s.v_ned_m_s = Vector3d(0.2 * 0.01 * i, 0.0, 0.0);
+    lp.step(s);
+    moved_m += s.v_ned_m_s.x() * s.dt_s;
+    if (i == 20) {
+      EXPECT_EQ(lp.ned_m().x(), 0.0);  // 4 cm/s: not yet
+    }
+  }
+  for (int i = 0; i < 100; ++i) {  // on at 0.2 m/s while the catch-up ends
+    lp.step(s);
+    moved_m += s.v_ned_m_s.x() * s.dt_s;
+  }
+  EXPECT_NEAR(lp.ned_m().x(), moved_m, 1e-5);
+  // A correction's flicker (slow, off the rest for 0.2 s, then at rest again) moves nothing.
+  LocalPosition flicker(1e6);
+  s.imu_quiet = false;
+  s.v_ned_m_s = Vector3d::Zero();
+  s.at_rest = true;
+  flicker.step(s);
+  s.at_rest = false;
+  s.v_ned_m_s = Vector3d(0.03, 0.0, 0.0);
+  for (int i = 0; i < 20; ++i) flicker.step(s);
+  s.at_rest = true;
+  flicker.step(s);
+  s.at_rest = false;
+  s.v_ned_m_s = Vector3d(0.5, 0.0, 0.0);
+  flicker.step(s);
+  EXPECT_NEAR(flicker.ned_m().x(), 0.005, 1e-12);
+}
 
 TEST(LocalPosition, ThePullLeansOnTheAbsoluteOnlyAsFarAsItsOwnDriftHasGrown) {
   // A drive from a rest: the local position's variance is what 1 s of a 0.02 m/s velocity

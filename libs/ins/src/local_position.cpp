@@ -12,10 +12,36 @@ void LocalPosition::step(const Step& s) {
     anchored_ = true;
   }
   // At rest the vehicle does not move: whatever the filter's velocity still carries (a GNSS
-  // correction's share) is not motion.
-  const bool still = s.at_rest || (s.imu_quiet && s.v_ned_m_s.norm() < kStillSpeed_m_s);
-  if (still || !(s.dt_s > 0.0)) return;
-  ned_m_ += s.v_ned_m_s * s.dt_s;
+  // correction's share) is not motion. Once the estimator has found a rest it stays one until
+  // the velocity shows motion: after a stop the IMU's mean specific force settles for a second or
+  // two, and each time it moves past where the rest began the rest tests start again, while the
+  // velocity that the stop left in the filter (the receiver's noise, centimetres per second) is
+  // not motion either.
+  const bool slow = s.v_ned_m_s.norm() < kStillSpeed_m_s;
+  rest_held_ = s.at_rest || (rest_held_ && slow);
+  const bool still = rest_held_ || (s.imu_quiet && slow);
+  if (!(s.dt_s > 0.0)) return;
+  // A motion from a rest is slower than kStillSpeed_m_s for its first few tenths of a second, and
+  // taken for still there: what the velocity moved then is kept aside (for kSlowStart_s at most,
+  // so a long still stretch leaves nothing) and, once the velocity shows the motion, taken in
+  // over kCatchUp_s (no step). A rest of the estimator's says it was no motion.
+  if (still && !s.at_rest) {
+    if (slow_s_ > kSlowStart_s) {  // too long to be a start: begin again
+      slow_start_m_.setZero();
+      slow_s_ = 0.0;
+    }
+    slow_start_m_ += s.v_ned_m_s * s.dt_s;
+    slow_s_ += s.dt_s;
+    return;
+  }
+  slow_s_ = 0.0;
+  if (s.at_rest) slow_start_m_.setZero();
+  if (still) return;
+  catch_up_m_ += slow_start_m_;
+  slow_start_m_.setZero();
+  const Eigen::Vector3d caught_m = std::min(1.0, s.dt_s / kCatchUp_s) * catch_up_m_;
+  catch_up_m_ -= caught_m;
+  ned_m_ += s.v_ned_m_s * s.dt_s + caught_m;
   const Eigen::Vector3d sd = var_m2_.cwiseSqrt() + s.vel_var_m2_s2.cwiseMax(0.0).cwiseSqrt() * s.dt_s;
   var_m2_ = sd.cwiseProduct(sd);
   if (!s.absolute_known) return;
