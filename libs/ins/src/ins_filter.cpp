@@ -401,10 +401,15 @@ void InsFilter::apply_rest_updates() {
   const Observation<3> zv = observe_velocity_ned(state_.kf.x);
   const Matrix3d rv = Matrix3d::Identity() * (params_.zupt_noise_m_s * params_.zupt_noise_m_s);
   state_.kf.update<3>(-zv.predicted, zv.h, rv, 1e6);
-  // Zero angular rate: the rest window's mean gyro is the bias plus the Earth's rate.
+  // Zero angular rate: the rest window's mean gyro is the bias plus the Earth's rate. Gated at
+  // the chi-square gate: the rest test lets a turn in place that slows below kRestMaxRate_rad_s
+  // (2 deg/s, far above a learnt bias's uncertainty) through, and its mean still holds the end of
+  // the turn; fused, that turn became gyro bias (tuned-on yaw holds: 0.3 deg/s on the vertical
+  // axis, half a degree of heading after each turn). A rate the bias's own variance cannot
+  // explain is motion, not bias; a bias that truly moved is accepted again as its variance grows.
   const Observation<3> zr = observe_gyro_at_rest(state_.kf.x);
   const Matrix3d rr = Matrix3d::Identity() * (params_.zaru_noise_rad_s * params_.zaru_noise_rad_s);
-  state_.kf.update<3>(state_.rest.gyro_mean_rad_s() - zr.predicted, zr.h, rr, 1e6);
+  state_.kf.update<3>(state_.rest.gyro_mean_rad_s() - zr.predicted, zr.h, rr, 1.0);
 }
 
 void InsFilter::apply_nhc() {
@@ -526,7 +531,13 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
   r(0) = sd * sd;
   // Until the motor field is learnt, a reading that moves with thrust says less about heading.
   if (params_.motor_field) r(0) += motor_field_.heading_var_rad2(state_.kf.x.nav.q_nb);
-  const UpdateResult res = state_.kf.update<1>(innov, o.h, r, 1.0);
+  // The field says nothing about the accelerometer's bias, yet its gain reached the bias through
+  // the tilt's correlation with it: at rest a tilt and the bias across gravity are one
+  // unobservable pair (the velocity updates see only their sum), and the heading innovation,
+  // biased by the very tilt error that pair leaves (levelling the field with it), walked the pair
+  // at a constant rate (static, held-out set: 0.044 m/s^2 and 0.17 deg of tilt in 10 min, all of
+  // it from this update). Held: the accelerometer's bias learns from motion only.
+  const UpdateResult res = state_.kf.update<1>(innov, o.h, r, 1.0, kAccelBias, 3);
   state_.mag_ratio = static_cast<float>(res.test_ratio);
   state_.mag_rejected = !res.accepted;
   return true;
