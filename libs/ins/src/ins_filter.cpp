@@ -59,7 +59,6 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   q_.gyro_scale_sigma = params_.gyro_scale_sigma;
   q_.baro_offset_m_sqrt_s = params_.baro_offset_walk_m_sqrt_s;
   takeoff_ = TakeoffFrame{};
-  turn_rate_b_rad_s_.setZero();
   odom_ = LocalPosition(params_.odom_pull_time_s);
   // The receiver's wander: the option, else the GNSS source's; unknown or zero = white (inert).
   if (!std::isfinite(params_.gnss_error_tau_s)) params_.gnss_error_tau_s = site.gnss_error_tau_s;
@@ -359,8 +358,8 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   if (!state_.baro_offset_known) q.baro_offset_m_sqrt_s = 0.0;  // no barometer: its row of P stays zero
   // A scale-factor error scales the true rate: at rest the gyro reads only noise, which it does not scale.
   const double a = std::min(1.0, dt / kTurnRateTau_s);
-  turn_rate_b_rad_s_ += a * (gyro - state_.kf.x.gyro_bias_rad_s - turn_rate_b_rad_s_);
-  q.turn_rate_b_rad_s = turn_rate_b_rad_s_;
+  state_.turn_rate_b_rad_s += a * (gyro - state_.kf.x.gyro_bias_rad_s - state_.turn_rate_b_rad_s);
+  q.turn_rate_b_rad_s = state_.turn_rate_b_rad_s;
   if (state_.at_rest) q.gyro_scale_sigma = 0.0;
   state_.kf.predict(gyro, accel, dt, q);
   state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;

@@ -166,8 +166,6 @@ class InsFilter {
   InsParams params_{};
   InsSite site_{};
   ProcessNoise q_{};
-  // The gyro less its bias, low-passed over kTurnRateTau_s: the turn the scale factor acts on.
-  Eigen::Vector3d turn_rate_b_rad_s_ = Eigen::Vector3d::Zero();
   double declination_rad_ = 0.0;
   navmath::RestConfig rest_config_{};
   GravityAverager::Thresholds gravity_thresholds_{};
