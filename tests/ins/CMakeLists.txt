@@ -22,7 +22,7 @@ target_link_libraries(insd_ins_synthetic PUBLIC insd_ins)
 insd_add_test(test_ins_mechanisation SOURCES mechanisation_test.cpp LIBS insd_ins_synthetic TIMEOUT 120)
 insd_add_test(test_ins_jacobians SOURCES jacobian_test.cpp LIBS insd_ins TIMEOUT 60)
 insd_add_test(test_ins_estimator SOURCES estimator_test.cpp in_motion_alignment_test.cpp gnss_updates_test.cpp
-                ins_filter_test.cpp LIBS insd_ins_synthetic insd_config TIMEOUT 120)
+                ins_filter_test.cpp rest_updates_test.cpp LIBS insd_ins_synthetic insd_config TIMEOUT 120)
 insd_add_test(test_ins_baro SOURCES baro_fusion_test.cpp LIBS insd_ins_synthetic insd_sim TIMEOUT 120)
 insd_add_test(test_ins_alignment SOURCES alignment_test.cpp LIBS insd_ins_synthetic TIMEOUT 60)
 insd_add_test(test_ins_seed SOURCES seed_test.cpp LIBS insd_ins_synthetic TIMEOUT 60)

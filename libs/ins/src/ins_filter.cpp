@@ -530,13 +530,15 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
   r(0) = sd * sd;
   // Until the motor field is learnt, a reading that moves with thrust says less about heading.
   if (params_.motor_field) r(0) += motor_field_.heading_var_rad2(state_.kf.x.nav.q_nb);
-  // The field says nothing about the accelerometer's bias, yet its gain reached the bias through
-  // the tilt's correlation with it: at rest a tilt and the bias across gravity are one
-  // unobservable pair (the velocity updates see only their sum), and the heading innovation,
-  // biased by the very tilt error that pair leaves (levelling the field with it), walked the pair
-  // at a constant rate (static, held-out set: 0.044 m/s^2 and 0.17 deg of tilt in 10 min, all of
-  // it from this update). Held: the accelerometer's bias learns from motion only.
-  const UpdateResult res = state_.kf.update<1>(innov, o.h, r, 1.0, kAccelBias, 3);
+  // The field says nothing about the accelerometer's bias, yet at rest its gain reached the bias
+  // through the tilt's correlation with it: there a tilt and the bias across gravity are one
+  // unobservable pair (the velocity updates see only their sum), and the heading innovations
+  // moved the pair along it at a steady rate (static, held-out set: 0.044 m/s^2 and 0.17 deg of
+  // tilt in 10 min, all of it from this update, measured update by update). Held at rest; in
+  // motion the pair separates and the correlation is the motion's (a multirotor hovering without
+  // a rest needs it: its tilt, moved by the unlearnt gyro bias, is absorbed by the accelerometer
+  // bias).
+  const UpdateResult res = state_.kf.update<1>(innov, o.h, r, 1.0, state_.at_rest ? kAccelBias : -1, 3);
   state_.mag_ratio = static_cast<float>(res.test_ratio);
   state_.mag_rejected = !res.accepted;
   return true;
