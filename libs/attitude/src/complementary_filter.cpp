@@ -47,7 +47,7 @@ void ComplementaryFilter::reset_to(const Eigen::Quaterniond& q_nb,
   reset();
   gate_.restore(gate);
   state_.mag_gate = gate;
-  state_.motor_field.thrust_ratio = thrust.thrust_ratio;
+  state_.motor_field.thrust = thrust.thrust;
   state_.motor_field.at_rest = thrust.at_rest;
   arm(state_.motor_field, params_.motor_field);
   state_.q_nb = q_nb.normalized();

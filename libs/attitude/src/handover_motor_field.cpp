@@ -1,6 +1,5 @@
 #include "insd/attitude/handover_motor_field.hpp"
 
-#include <algorithm>
 #include <cmath>
 
 namespace insd::attitude {
@@ -8,9 +7,7 @@ namespace insd::attitude {
 void observe_thrust(HandoverMotorField& m, const HandoverMotorFieldParams& p, const Eigen::Vector3d& accel_b_m_s2,
                     bool at_rest, double gravity_m_s2, double dt_s) {
   m.at_rest = at_rest;
-  const double r = -accel_b_m_s2.z() / gravity_m_s2;
-  if (!std::isfinite(r) || !(dt_s > 0.0)) return;
-  m.thrust_ratio += std::clamp(dt_s / p.thrust_tau_s, 0.0, 1.0) * (r - m.thrust_ratio);
+  m.thrust.update(accel_b_m_s2.z(), gravity_m_s2, dt_s, p.thrust_tau_s);
 }
 
 void decide(HandoverMotorField& m, const HandoverMotorFieldParams& p, bool raw_field_disturbed) {

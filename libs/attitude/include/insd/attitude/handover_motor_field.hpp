@@ -27,6 +27,8 @@
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
+#include "insd/navmath/thrust_ratio.hpp"
+
 namespace insd::attitude {
 
 struct HandoverMotorFieldParams {
@@ -47,14 +49,14 @@ struct HandoverMotorField {
   Eigen::Vector3d coeff_uT = Eigen::Vector3d::Zero();  // c, body FRD, uT per unit thrust ratio
   Eigen::Vector3d sum_uT = Eigen::Vector3d::Zero();    // of the learning window's samples
   double learnt_s = 0.0;
-  double thrust_ratio = 0.0;  // low-passed -f_z / g
+  navmath::ThrustRatio thrust{};  // low-passed -f_z / g (navmath/thrust_ratio.hpp)
   bool at_rest = true;
 };
 
 // The thrust-ratio proxy from one IMU sample (body FRD specific force, m/s^2).
 void observe_thrust(HandoverMotorField& m, const HandoverMotorFieldParams& p, const Eigen::Vector3d& accel_b_m_s2,
                     bool at_rest, double gravity_m_s2, double dt_s);
-inline double thrust_ratio(const HandoverMotorField& m) { return m.at_rest ? 0.0 : m.thrust_ratio; }
+inline double thrust_ratio(const HandoverMotorField& m) { return m.at_rest ? 0.0 : m.thrust.value(); }
 
 // At the handover: learn from the next samples if the field proves disturbed.
 inline void arm(HandoverMotorField& m, const HandoverMotorFieldParams& p) {
