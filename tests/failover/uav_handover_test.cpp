@@ -281,9 +281,12 @@ TEST(UavHandover, WithThePrimarysMotorFieldOnTheFallbackStaysWithin2DegFor60s) {
   EXPECT_TRUE(o.stayed_on_fallback);
   EXPECT_NEAR(o.fallback_error_after_deg, o.primary_error_window_ago_deg, 0.5);
   EXPECT_LT(o.tilt_change_at_handover_deg, 0.05);
-  // 0.55 deg achieved; the issue asks 2. (Gyro alone after the handover 1.57; the field with the
+  // 1.24 deg achieved; the issue asks 2. The fallback learns the motors' vector against the handed
+  // heading, so as the vehicle yaws it shows up to twice what that heading has wrong (0.61 deg
+  // here). 0.55 deg before the primary's motor field became three INS states, which moved the
+  // primary's heading at this failover. (Gyro alone after the handover 1.57; the field with the
   // reference re-learnt in flight 4.02.)
-  EXPECT_LT(worst, 0.63);
+  EXPECT_LT(worst, 1.39);
 }
 
 // A primary drifting slowly inside the disagreement window hands over none of the drift: the

@@ -123,6 +123,19 @@ TEST(Observations, MagHeadingJacobianIncludesTheLevellingOfTheField) {
   EXPECT_GT(std::abs(o.h(0, kAtt + 0) - yaw_only.h(0, kAtt + 0)), 0.1);
 }
 
+TEST(Observations, MagFieldWithMotorsJacobianMatchesFiniteDifference) {
+  FullState x = sample_state();
+  x.motor_field_uT = Vector3d(2.0, -1.0, 4.0);
+  const Vector3d ref_ned(21.4, 1.2, 43.3);
+  auto fn = [&](const FullState& y) { return observe_mag_field_with_motors(y, ref_ned, 0.95); };
+  const Observation<3> o = fn(x);
+  expect_jacobian_matches<3>(x, o, fn);
+  // The motors' columns are the thrust ratio; on the ground (r = 0) the reading knows nothing of c.
+  EXPECT_NEAR(o.h(0, kMotorField), 0.95, 1e-12);
+  const Observation<3> on_ground = observe_mag_field_with_motors(x, ref_ned, 0.0);
+  EXPECT_TRUE((on_ground.h.block<3, 3>(0, kMotorField).isZero()));
+}
+
 TEST(Observations, GyroAtRestJacobianMatchesFiniteDifference) {
   const FullState x = sample_state();
   auto fn = [](const FullState& y) { return observe_gyro_at_rest(y); };

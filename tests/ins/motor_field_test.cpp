@@ -1,11 +1,10 @@
-// The motor currents' field at a multirotor's magnetometer (issue 17, item 4): learnt against the
-// INS's attitude with the body-z specific force as the thrust proxy, removed before the heading
-// update (motor_field_compensation.hpp, InsFilter::on_mag).
+// The motor currents' field at a multirotor's magnetometer (issue 17, item 4): three states of the
+// INS (per unit thrust ratio, the body-z specific force its proxy) fused with the magnetometer's
+// three axes (motor_field_compensation.hpp, InsFilter::on_mag).
 #include <gtest/gtest.h>
 
 #include <cmath>
 #include <cstdio>
-#include <random>
 #include <string>
 
 #include <toml++/toml.h>
@@ -28,140 +27,59 @@ using navmath::rad_to_deg;
 constexpr double kG = 9.80665;
 const Vector3d kFieldNed(21.4, 1.2, 43.3);
 
-// Hover-like flight: yaw sweeping, tilt of a few degrees, thrust between 0.8 and 1.3, every
-// reading the reference through the true attitude plus c r plus white noise. The first
-// MotorFieldParams::settle_s (30 s) of it teach nothing.
-struct Synthetic {
-  Vector3d c_uT;
-  double noise_uT = 0.4;
-};
-
-MotorFieldCompensation learnt_on(const Synthetic& s, double seconds, double yaw_span_deg) {
+// The thrust ratio the motor-field states are read with: zero on the ground (motors stopped),
+// the low-passed -f_z / g in the air; the compensation removes c r and nothing at rest.
+TEST(MotorFieldCompensation, TheFieldFollowsTheThrustAndIsNothingOnTheGround) {
   MotorFieldCompensation m;
-  m.configure({});
-  m.set_site_reference(kFieldNed);
-  std::mt19937_64 rng(7);
-  std::normal_distribution<double> n(0.0, s.noise_uT);
-  const double dt = 0.01;
-  for (int i = 0; i < static_cast<int>(seconds / dt); ++i) {
-    const double t = i * dt;
-    const double r = 1.05 + 0.25 * std::sin(0.7 * t);
-    const Quaterniond q = navmath::quat_from_euler(deg_to_rad(3.0 * std::sin(0.3 * t)), deg_to_rad(-4.0),
-                                                   deg_to_rad(yaw_span_deg * std::sin(0.05 * t)));
-    m.observe_thrust(dt, Vector3d(0.0, 0.0, -r * kG), false, kG);
-    const Vector3d mag = q.conjugate() * kFieldNed + s.c_uT * m.thrust_ratio() + Vector3d(n(rng), n(rng), n(rng));
-    m.learn(dt, q, mag, 1e-6);
-  }
-  return m;
-}
-
-TEST(MotorFieldCompensation, LearnsTheBodyVectorPerUnitThrust) {
-  const Synthetic s{.c_uT = Vector3d(3.0, -2.0, 5.0)};
-  const MotorFieldCompensation m = learnt_on(s, 300.0, 90.0);
-  EXPECT_LT((m.coefficient_uT() - s.c_uT).cwiseAbs().maxCoeff(), 0.1) << m.coefficient_uT().transpose();
-  // Learnt: what is left of the field moves the heading by about a degree (the learner assumes a
-  // degree of tilt error correlated over 10 s, against the coefficients' random walk).
-  EXPECT_LT(rad_to_deg(std::sqrt(m.heading_var_rad2(Quaterniond::Identity()))), 1.5);
-}
-
-// At one heading, the field's norm and dip cannot tell the part across the horizontal field (the
-// one that turns the heading): it stays unknown and the magnetometer's heading stays de-weighted.
-TEST(MotorFieldCompensation, WithoutYawTheHeadingPartStaysUnknown) {
-  const Synthetic s{.c_uT = Vector3d(3.0, -2.0, 5.0)};
-  const MotorFieldCompensation m = learnt_on(s, 90.0, 0.0);
-  EXPECT_NEAR(m.coefficient_uT().z(), s.c_uT.z(), 0.2);  // down: seen at any heading
-  EXPECT_NEAR(m.coefficient_uT().x(), s.c_uT.x(), 0.2);  // along the field (heading north)
-  const MotorFieldCompensation yawing = learnt_on(s, 90.0, 90.0);
-  EXPECT_GT(m.heading_var_rad2(Quaterniond::Identity()), 4.0 * yawing.heading_var_rad2(Quaterniond::Identity()));
-}
-
-TEST(MotorFieldCompensation, UnlearntItDeWeightsTheHeadingInTheAirOnly) {
-  MotorFieldCompensation m;
-  m.configure({});
-  m.set_site_reference(kFieldNed);
-  m.observe_thrust(0.01, Vector3d(0.0, 0.0, -kG), true, kG);  // at rest: motors stopped
+  m.configure(0.1);
+  const Vector3d c(2.0, -1.0, 4.0), mag(10.0, -5.0, 40.0);
+  m.observe_thrust(0.01, Vector3d(0.0, 0.0, -kG), true, kG);
   EXPECT_EQ(m.thrust_ratio(), 0.0);
-  EXPECT_EQ(m.heading_var_rad2(Quaterniond::Identity()), 0.0);
-  EXPECT_EQ(m.compensate(Vector3d(1.0, 2.0, 3.0)), Vector3d(1.0, 2.0, 3.0));
-  m.observe_thrust(0.01, Vector3d(0.0, 0.0, -kG), false, kG);  // hovering
-  EXPECT_NEAR(m.thrust_ratio(), 1.0, 1e-12);
-  // 10 uT of prior across a 21 uT horizontal field: tens of degrees, the magnetometer all but off.
-  EXPECT_GT(rad_to_deg(std::sqrt(m.heading_var_rad2(Quaterniond::Identity()))), 20.0);
+  EXPECT_EQ(m.compensate(mag, c), mag);
+  for (int i = 0; i < 200; ++i) m.observe_thrust(0.01, Vector3d(0.3, -0.2, -1.2 * kG), false, kG);
+  EXPECT_NEAR(m.thrust_ratio(), 1.2, 1e-6);
+  EXPECT_LT((m.compensate(mag, c) - (mag - 1.2 * c)).norm(), 1e-5);
 }
 
-TEST(MotorFieldCompensation, AFieldTheMotorsCannotMakeIsNotLearnt) {
-  MotorFieldCompensation m = learnt_on({.c_uT = Vector3d(1.0, 1.0, 1.0)}, 60.0, 60.0);
-  const Vector3d before = m.coefficient_uT();
-  ASSERT_GT(before.norm(), 0.5);  // it has been learning
-  // A 60 uT disturbance (a car beside the landing spot) while hovering level at north.
-  m.observe_thrust(0.01, Vector3d(0.0, 0.0, -kG), false, kG);
-  const Vector3d mag = kFieldNed + Vector3d(60.0, 0.0, 0.0) + before * m.thrust_ratio();
-  EXPECT_FALSE(m.learn(0.01, Quaterniond::Identity(), mag, 1e-6));
-  EXPECT_EQ(m.coefficient_uT(), before);
-}
-
-// Nothing is learnt until the motors have run for settle_s without a stop (the INS's tilt after
-// take-off is degrees off while its covariance says less); a landing starts the clock again.
-TEST(MotorFieldCompensation, NothingIsLearntUntilTheMotorsHaveRunForTheSettleTime) {
+// Without a site field, the rest reference's norm and dip come from the magnetometer against the
+// accelerometer, not from the INS's tilt: a 3 deg tilt error at rest (a still-settling alignment)
+// leaves them alone.
+TEST(MotorFieldCompensation, WithoutASiteFieldTheRestReferenceIsLevelledByTheAccelerometer) {
   MotorFieldCompensation m;
-  const MotorFieldParams p{};
-  m.configure(p);
-  m.set_site_reference(kFieldNed);
-  const Vector3d c(3.0, -2.0, 5.0);
-  const double dt = 0.01;
-  auto fly = [&](double seconds) {
-    int learnt = 0;
-    for (int i = 0; i < static_cast<int>(seconds / dt); ++i) {
-      m.observe_thrust(dt, Vector3d(0.0, 0.0, -kG), false, kG);
-      learnt += m.learn(dt, Quaterniond::Identity(), kFieldNed + c * m.thrust_ratio(), 1e-6) ? 1 : 0;
-    }
-    return learnt;
-  };
-  EXPECT_EQ(fly(p.settle_s - 1.0), 0);
-  EXPECT_EQ(m.coefficient_uT(), Vector3d::Zero());
-  EXPECT_GT(fly(2.0), 0);
-  EXPECT_FALSE(m.coefficient_uT().isZero());
-  m.observe_thrust(dt, Vector3d(0.0, 0.0, -kG), true, kG);  // landed: motors stopped
-  EXPECT_FALSE(m.settled());
-  EXPECT_EQ(fly(p.settle_s - 1.0), 0);
-}
-
-// However large the residual, one sample moves the coefficient by at most max_rate_uT_s x dt.
-TEST(MotorFieldCompensation, OneSampleTeachesAtMostTheCappedRate) {
-  MotorFieldCompensation m;
-  const MotorFieldParams p{};
-  m.configure(p);
-  m.set_site_reference(kFieldNed);
-  const double dt = 0.01;
-  for (int i = 0; i < static_cast<int>((p.settle_s + 1.0) / dt); ++i) m.observe_thrust(dt, Vector3d(0.0, 0.0, -kG), false, kG);
-  ASSERT_TRUE(m.settled());
-  // 8 uT down at hover: well inside the unlearnt prior's gate, far beyond one sample's cap.
-  ASSERT_TRUE(m.learn(dt, Quaterniond::Identity(), kFieldNed + Vector3d(0.0, 0.0, 8.0), 1e-6));
-  EXPECT_LE(m.coefficient_uT().norm(), p.max_rate_uT_s * dt * (1.0 + 1e-9));
-  EXPECT_GT(m.coefficient_uT().norm(), 0.5 * p.max_rate_uT_s * dt);
-}
-
-// The rest reference's norm and dip come from the magnetometer against the accelerometer, not
-// from the INS's tilt: a 3 deg tilt error at rest (a still-settling alignment) leaves them alone.
-TEST(MotorFieldCompensation, TheRestReferenceIsLevelledByTheAccelerometer) {
-  MotorFieldCompensation m;
-  m.configure({});
+  m.configure(0.1);
   const Quaterniond q_true = navmath::quat_from_euler(deg_to_rad(2.0), deg_to_rad(-1.5), deg_to_rad(70.0));
   const Quaterniond q_ins = q_true * navmath::quat_from_euler(deg_to_rad(3.0), deg_to_rad(-2.0), 0.0);
   const Vector3d accel_b = q_true.conjugate() * Vector3d(0.0, 0.0, -kG);  // at rest: up
+  EXPECT_FALSE(m.reference_known());
   for (int i = 0; i < 100; ++i) m.observe_reference(q_ins, q_true.conjugate() * kFieldNed, accel_b);
   ASSERT_TRUE(m.reference_known());
   const Vector3d ref = m.reference_ned_uT();
   EXPECT_NEAR(ref.head<2>().norm(), kFieldNed.head<2>().norm(), 1e-9);
   EXPECT_NEAR(ref.z(), kFieldNed.z(), 1e-9);
-  // Its horizontal direction is the INS's (what the heading gate needs), within the tilt's effect.
+  // Its horizontal direction is the INS's, within the tilt's effect.
   EXPECT_LT(rad_to_deg(std::acos(ref.head<2>().normalized().dot(kFieldNed.head<2>().normalized()))), 6.0);
 }
 
-// Off unless asked for: with it on, the drag tests' outages end closer (7.2 -> 6.3 m, sideways
-// 10.3 -> 3.9 m) but the INS without drag gains more (37.9 -> 5.6 m, 43.3 -> 8.6 m), and their
-// drag-against-no-drag checks fail (motor_field_compensation.hpp). "auto" turns it on for a
-// multirotor only, "on" for anything.
+// With a site field, the reference keeps the site's dip and declination (an accelerometer bias
+// tilts a field levelled at rest, and the three-axis update would hold the INS's tilt to it) and
+// takes the norm the magnetometer reads at rest (its calibration's scale).
+TEST(MotorFieldCompensation, WithASiteFieldTheRestGivesOnlyTheNorm) {
+  MotorFieldCompensation m;
+  m.configure(0.1);
+  m.set_site_reference(kFieldNed);
+  ASSERT_TRUE(m.reference_known());
+  EXPECT_EQ(m.reference_ned_uT(), kFieldNed);
+  // At rest with the accelerometer 0.3 m/s^2 off sideways (1.75 deg of false tilt) and a
+  // magnetometer reading 3 % strong.
+  const Quaterniond q = navmath::quat_from_euler(0.0, 0.0, deg_to_rad(30.0));
+  const Vector3d accel_b = q.conjugate() * Vector3d(0.0, 0.0, -kG) + Vector3d(0.0, 0.3, 0.0);
+  for (int i = 0; i < 100; ++i) m.observe_reference(q, 1.03 * (q.conjugate() * kFieldNed), accel_b);
+  const Vector3d ref = m.reference_ned_uT();
+  EXPECT_NEAR(ref.norm(), 1.03 * kFieldNed.norm(), 1e-9);
+  EXPECT_LT(rad_to_deg(std::acos(ref.normalized().dot(kFieldNed.normalized()))), 1e-6);
+}
+
+// "auto" turns it on for a multirotor only, "on" for anything.
 TEST(MotorFieldCompensation, AutoByDefaultSoOnForAMultirotorOnly) {
   InsParams p{};
   ASSERT_TRUE(load_ins_params(toml::table{}, VehicleKind::kMultirotor, p).is_ok());
@@ -224,7 +142,7 @@ HeadingRun heading_errors(const testing::UavFlight& flight, const std::string& i
   }
   EXPECT_GT(n, 5000);
   out.rms_deg = std::sqrt(sum / std::max(n, 1));
-  out.coeff_uT = ins.core().motor_field().coefficient_uT();
+  out.coeff_uT = ins.core().state().kf.x.motor_field_uT;
   return out;
 }
 
@@ -239,11 +157,12 @@ TEST(MotorFieldOnAFlight, TheLearntCoefficientIsNearTheSimulatedOneAndTheHeading
               "without the compensation %.2f deg (worst %.2f)\n",
               with.coeff_uT.x(), with.coeff_uT.y(), with.coeff_uT.z(), with.rms_deg, with.worst_deg,
               without.rms_deg, without.worst_deg);
-  // Measured: within 1.0 uT ([5.55, -3.27, 7.61]), heading RMSE 2.7 deg (worst 6.7, in the take-off
-  // transient before any learning). Without the compensation the dip gate rejects every reading
-  // in flight: the INS flies on GNSS and gyro alone, 1.2 deg on this flight.
-  EXPECT_LT((with.coeff_uT - Vector3d(5.0, -4.0, 8.0)).norm(), 1.5);
-  EXPECT_LT(with.rms_deg, 3.2);
+  // Measured: [4.99, -3.90, 7.97] uT (0.11 uT off), heading RMSE 0.43 deg (worst 2.50).
+  // Without the compensation the dip gate rejects every reading in flight: the INS flies on GNSS
+  // and gyro alone, 0.83 deg. (The earlier learner, from the field's norm and dip apart from the
+  // INS: within 1.0 uT, 2.7 deg.)
+  EXPECT_LT((with.coeff_uT - Vector3d(5.0, -4.0, 8.0)).norm(), 0.13);
+  EXPECT_LT(with.rms_deg, 0.49);
 }
 
 TEST(MotorFieldOnAFlight, WithNoMotorFieldLittleIsLearntAndTheHeadingStaysBounded) {
@@ -252,11 +171,10 @@ TEST(MotorFieldOnAFlight, WithNoMotorFieldLittleIsLearntAndTheHeadingStaysBounde
   const HeadingRun without = heading_errors(f, "motor_field = \"off\"");
   std::printf("no motor field: learnt [%.2f, %.2f, %.2f] uT; heading RMSE %.2f deg, without %.2f deg\n",
               with.coeff_uT.x(), with.coeff_uT.y(), with.coeff_uT.z(), with.rms_deg, without.rms_deg);
-  // Measured: 0.50 uT learnt from nothing, heading RMSE 1.11 deg against 0.83 deg without. (Before
-  // the settle time and the accelerometer-levelled rest reference: 2.5 uT and 2.1 deg; the INS's
-  // tilt is 1.8 deg off at rest before take-off and 3-5 deg off for 15 s after it.)
-  EXPECT_LT(with.coeff_uT.norm(), 1.0);
-  EXPECT_LT(with.rms_deg, 1.4);
+  // Measured: 0.03 uT learnt from nothing, heading RMSE 0.42 deg, as without (0.42 deg). (The
+  // earlier learner: 0.50 uT and 1.11 deg.)
+  EXPECT_LT(with.coeff_uT.norm(), 0.05);
+  EXPECT_LT(with.rms_deg, 0.48);
 }
 
 }  // namespace

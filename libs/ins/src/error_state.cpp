@@ -63,6 +63,7 @@ void inject(FullState& x, const StateVec& dx) {
   x.wind_ne_m_s += dx.segment<2>(kWind);
   x.drag_coeff_1_s += dx(kDragCoeff);
   x.gnss_error_ned_m += dx.segment<3>(kGnssError);
+  x.motor_field_uT += dx.segment<3>(kMotorField);
 }
 
 StateVec error_between(const FullState& est, const FullState& truth) {
@@ -77,6 +78,7 @@ StateVec error_between(const FullState& est, const FullState& truth) {
   dx.segment<2>(kWind) = truth.wind_ne_m_s - est.wind_ne_m_s;
   dx(kDragCoeff) = truth.drag_coeff_1_s - est.drag_coeff_1_s;
   dx.segment<3>(kGnssError) = truth.gnss_error_ned_m - est.gnss_error_ned_m;
+  dx.segment<3>(kMotorField) = truth.motor_field_uT - est.motor_field_uT;
   return dx;
 }
 

@@ -43,11 +43,13 @@ void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
   p(kWind, kWind) += qw;
   p(kWind + 1, kWind + 1) += qw;
   p(kDragCoeff, kDragCoeff) += qk;
+  const double qm = q.motor_field_uT_sqrt_s * q.motor_field_uT_sqrt_s * dt_s;
   for (int i = 0; i < 3; ++i) {
     p(kAtt + i, kAtt + i) += qa;
     p(kVel + i, kVel + i) += qv;
     p(kGyroBias + i, kGyroBias + i) += qbg;
     p(kAccelBias + i, kAccelBias + i) += qba;
+    p(kMotorField + i, kMotorField + i) += qm;
   }
   if (q.gyro_scale_sigma > 0.0) {
     // A scale-factor error s turns an angle theta into an error s theta: about each body axis,

@@ -37,6 +37,7 @@ constexpr double kDragGateScale = 10.0;      // drag_fusion.hpp: the outage's on
 // The scale-factor error acts on turns, not on vibration: a drive motor's 37 Hz swing is cut
 // 20-fold by a 0.1 s low-pass, a turn of a second or more passes.
 constexpr double kTurnRateTau_s = 0.1;
+constexpr double kThrustTau_s = 0.1;          // the thrust ratio's low-pass (rotor vibration out)
 
 bool finite3(const Vector3d& v) { return v.allFinite(); }
 
@@ -82,7 +83,9 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   } else {
     declination_rad_ = 0.0;
   }
-  motor_field_.configure({.prior_uT = params_.motor_field_prior_uT, .walk_uT_sqrt_s = params_.motor_field_walk_uT_sqrt_s});
+  // Without the motor-field model its states keep zero covariance: inert.
+  q_.motor_field_uT_sqrt_s = params_.motor_field ? params_.motor_field_walk_uT_sqrt_s : 0.0;
+  motor_field_.configure(kThrustTau_s);
   motor_field_.set_site_reference(site.field_ned_uT);
   t_motor_field_ns_ = 0;
   rest_config_ = ins_rest_config(params_.rest_window_s, params_.rest_gyro_std_rad_s,
@@ -150,6 +153,9 @@ void InsFilter::initialise_covariance() {
     // The wind is unknown, the drag coefficient known to its prior.
     p(kWind, kWind) = p(kWind + 1, kWind + 1) = params_.wind_init_m_s * params_.wind_init_m_s;
     p(kDragCoeff, kDragCoeff) = params_.drag_coeff_sigma_1_s * params_.drag_coeff_sigma_1_s;
+  }
+  if (params_.motor_field) {
+    for (int i = 0; i < 3; ++i) p(kMotorField + i, kMotorField + i) = params_.motor_field_prior_uT * params_.motor_field_prior_uT;
   }
   initialise_gnss_error(state_.kf, params_, false);
 }
@@ -481,14 +487,8 @@ Vector3d InsFilter::remove_motor_field(std::int64_t t_ns, const Vector3d& mag_b)
                              : 0.0;
   t_motor_field_ns_ = t_ns;
   motor_field_.observe_thrust(dt_s, state_.accel, state_.at_rest, earth_terms(state_.kf.x.nav).g_n.z());
-  const Eigen::Quaterniond& q = state_.kf.x.nav.q_nb;
-  if (state_.aligned && state_.at_rest) motor_field_.observe_reference(q, mag_b, state_.accel);
-  // Learnt from the field's norm and dip in the INS's tilt (motor_field_compensation.hpp).
-  if (state_.aligned && !state_.at_rest) {
-    const StateMat& p = state_.kf.p;
-    motor_field_.learn(dt_s, q, mag_b, std::max(p(kAtt, kAtt), p(kAtt + 1, kAtt + 1)));
-  }
-  return motor_field_.compensate(mag_b);
+  if (state_.aligned && state_.at_rest) motor_field_.observe_reference(state_.kf.x.nav.q_nb, mag_b, state_.accel);
+  return motor_field_.compensate(mag_b, state_.kf.x.motor_field_uT);
 }
 
 bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
@@ -522,14 +522,7 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
     set_heading(navmath::wrap_pi(yaw_meas));
     return true;
   }
-  const Observation<1> o = observe_yaw_minus_mag_heading(state_.kf.x, mag_b, declination_rad_);
-  Eigen::Matrix<double, 1, 1> innov;
-  innov(0) = -o.predicted(0);  // measured: zero
-  Eigen::Matrix<double, 1, 1> r;
-  const double sd = navmath::deg_to_rad(params_.mag_heading_noise_deg);
-  r(0) = sd * sd;
-  // Until the motor field is learnt, a reading that moves with thrust says less about heading.
-  if (params_.motor_field) r(0) += motor_field_.heading_var_rad2(state_.kf.x.nav.q_nb);
+  const double sd_rad = navmath::deg_to_rad(params_.mag_heading_noise_deg);
   // The field says nothing about the accelerometer's bias, yet at rest its gain reached the bias
   // through the tilt's correlation with it: there a tilt and the bias across gravity are one
   // unobservable pair (the velocity updates see only their sum), and the heading innovations
@@ -538,7 +531,24 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
   // motion the pair separates and the correlation is the motion's (a multirotor hovering without
   // a rest needs it: its tilt, moved by the unlearnt gyro bias, is absorbed by the accelerometer
   // bias).
-  const UpdateResult res = state_.kf.update<1>(innov, o.h, r, 1.0, state_.at_rest ? kAccelBias : -1, 3);
+  const int held = state_.at_rest ? kAccelBias : -1;
+  UpdateResult res;
+  if (params_.motor_field && motor_field_.reference_known()) {
+    // The three axes with the motor-field states (motor_field_compensation.hpp). Each axis carries
+    // the noise that, across the horizontal field, is the heading's configured noise.
+    const Vector3d ref_ned = motor_field_.reference_ned_uT();
+    const Observation<3> o = observe_mag_field_with_motors(state_.kf.x, ref_ned, motor_field_.thrust_ratio());
+    const double sd_uT = ref_ned.head<2>().norm() * sd_rad;
+    const Eigen::Vector3d innov = raw_mag_b - o.predicted;
+    res = state_.kf.update<3>(innov, o.h, Eigen::Matrix3d::Identity() * (sd_uT * sd_uT), 1.0, held, 3);
+  } else {
+    const Observation<1> o = observe_yaw_minus_mag_heading(state_.kf.x, mag_b, declination_rad_);
+    Eigen::Matrix<double, 1, 1> innov;
+    innov(0) = -o.predicted(0);  // measured: zero
+    Eigen::Matrix<double, 1, 1> r;
+    r(0) = sd_rad * sd_rad;
+    res = state_.kf.update<1>(innov, o.h, r, 1.0, held, 3);
+  }
   state_.mag_ratio = static_cast<float>(res.test_ratio);
   state_.mag_rejected = !res.accepted;
   return true;

@@ -104,6 +104,16 @@ Observation<1> observe_yaw_minus_mag_heading(const FullState& x, const Vector3d&
   return o;
 }
 
+Observation<3> observe_mag_field_with_motors(const FullState& x, const Vector3d& ref_ned_uT,
+                                             double thrust_ratio) {
+  Observation<3> o;
+  const Matrix3d r_bn = x.nav.q_nb.toRotationMatrix().transpose();
+  o.predicted = r_bn * ref_ned_uT + x.motor_field_uT * thrust_ratio;
+  o.h.block<3, 3>(0, kAtt) = r_bn * skew(ref_ned_uT);
+  o.h.block<3, 3>(0, kMotorField) = Matrix3d::Identity() * thrust_ratio;
+  return o;
+}
+
 Observation<3> observe_gyro_at_rest(const FullState& x) {
   Observation<3> o;
   const Matrix3d r_bn = x.nav.q_nb.toRotationMatrix().transpose();

@@ -2,7 +2,7 @@
 // filter's corrections are folded back into the nominal solution.
 //
 // Error state dx = [dtheta (3), dv (3), dp (3), dbg (3), dba (3), dbaro (1), dwind (2), dk (1),
-//                   dgnss (3)]:
+//                   dgnss (3), dmotor (3)]:
 //   - dtheta: attitude error as a small rotation in NED, R_true = Exp(dtheta) * R_est;
 //   - dv: velocity error in NED (m/s), v_true = v_est + dv;
 //   - dp: position error as a NED offset (m) from the estimated point;
@@ -16,6 +16,9 @@
 //     Gauss-Markov process per axis (tau and sigma: the GNSS source's, gnss_updates.hpp): a fix
 //     reads antenna + this + white noise. With no tau/sigma (a white receiver, NaveGo's) its
 //     covariance stays zero and its dynamics unset, so it never moves and changes nothing else.
+//   - dmotor: error of the motor currents' field at the magnetometer per unit thrust ratio, body
+//     FRD (uT), a random walk (motor_field_compensation.hpp); its covariance stays zero unless the
+//     motor field is modelled (a multirotor), so elsewhere it never moves.
 // The wind and drag states serve the multirotor's rotor-drag model (drag_fusion.hpp); on any other
 // vehicle their covariance stays zero, so they never move and change nothing else.
 // States beyond the first 15 are appended, each with its named index; kStates is their count.
@@ -37,8 +40,9 @@ inline constexpr int kBaroOffset = 15;
 inline constexpr int kWind = 16;       // north, east
 inline constexpr int kDragCoeff = 18;
 inline constexpr int kGnssError = 19;  // north, east, down
+inline constexpr int kMotorField = 22;  // body FRD x, y, z
 // Every index above is named: a state appended later goes after the last one and moves kStates.
-inline constexpr int kStates = 22;
+inline constexpr int kStates = 25;
 
 using StateVec = Eigen::Matrix<double, kStates, 1>;
 using StateMat = Eigen::Matrix<double, kStates, kStates>;
@@ -51,6 +55,7 @@ struct FullState {
   Eigen::Vector2d wind_ne_m_s = Eigen::Vector2d::Zero();  // air mass over ground, NED north/east
   double drag_coeff_1_s = 0.0;  // rotor drag: body-horizontal specific force per m/s of airspeed
   Eigen::Vector3d gnss_error_ned_m = Eigen::Vector3d::Zero();  // the receiver's wander, NED
+  Eigen::Vector3d motor_field_uT = Eigen::Vector3d::Zero();  // per unit thrust ratio, body FRD
 };
 
 // Propagates the nominal state over dt with raw sensor readings (biases removed inside).

@@ -27,6 +27,7 @@ struct ProcessNoise {
   double baro_offset_m_sqrt_s = 0.0;      // barometer offset random walk (0 until a barometer)
   double wind_m_s2_sqrt_hz = 0.0;         // wind random walk (0: the wind states stay put)
   double drag_coeff_1_s2_sqrt_hz = 0.0;   // drag coefficient random walk
+  double motor_field_uT_sqrt_s = 0.0;     // motor-field coefficient random walk (0: inert)
   // The GNSS error's first-order Gauss-Markov process (error_state.hpp kGnssError): correlation
   // time and 1-sigma per axis (horizontal, vertical). tau 0: the states stay inert (white GNSS).
   double gnss_error_tau_s = 0.0;

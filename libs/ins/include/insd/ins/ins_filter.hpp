@@ -92,7 +92,7 @@ class InsFilter {
   // (FRD body, uT) without it at the current thrust, for the other cores beside this one.
   const MotorFieldCompensation& motor_field() const { return motor_field_; }
   Eigen::Vector3d without_motor_field(const Eigen::Vector3d& mag_uT) const {
-    return params_.motor_field ? motor_field_.compensate(mag_uT) : mag_uT;
+    return params_.motor_field ? motor_field_.compensate(mag_uT, state_.kf.x.motor_field_uT) : mag_uT;
   }
 
   const InsState& state() const { return state_; }

@@ -47,6 +47,15 @@ Observation<1> observe_yaw(const FullState& x);
 Observation<1> observe_yaw_minus_mag_heading(const FullState& x, const Eigen::Vector3d& mag_b,
                                              double declination_rad);
 
+// The magnetometer's three axes (body FRD, uT) on a vehicle whose motors add a field c r (c: the
+// motor-field state, r: the thrust ratio): the reference field ref_ned seen at the state's
+// attitude plus c r. One update carries heading, tilt and c together, so the filter knows that a
+// heading read through a c still unknown is worth little, and learns c where the heading is known
+// from elsewhere (GNSS through the manoeuvres) or the vehicle yaws (c turns with the body, the
+// Earth's field does not).
+Observation<3> observe_mag_field_with_motors(const FullState& x, const Eigen::Vector3d& ref_ned_uT,
+                                             double thrust_ratio);
+
 // Gyro reading at rest: the bias plus the Earth's rate seen in the body frame (zero angular-rate
 // update).
 Observation<3> observe_gyro_at_rest(const FullState& x);
