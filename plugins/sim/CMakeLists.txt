@@ -32,7 +32,7 @@ foreach(flight ${INSD_UAV_FLIGHTS} ${INSD_UAV_HELDOUT_FLIGHTS})
   add_custom_command(
     OUTPUT ${dir}/dataset.toml
     COMMAND ${CMAKE_COMMAND} -DINSD=$<TARGET_FILE:insd> -DPLUGINS=${INSD_PLUGIN_OUTPUT_DIR}
-            -DCONFIG=${config} -DOUT=${dir}
+            -DCONFIG=${config} -DOUT=${dir} -DGNSS_LATENCY_S=0
             -P ${CMAKE_CURRENT_SOURCE_DIR}/flights/record_flight.cmake
     DEPENDS ${config}
             ${CMAKE_CURRENT_SOURCE_DIR}/flights/record_flight.cmake

@@ -13,6 +13,10 @@ bool gnss_error_modelled(const InsParams& params) {
   return params.gnss_error_tau_s > 0.0 && params.gnss_error_sigma_m > 0.0;  // false for NaN
 }
 
+double gnss_fix_uere_m(const InsParams& params) {
+  return gnss_error_modelled(params) ? params.gnss_white_uere_m : params.gnss_uere_m;
+}
+
 void initialise_gnss_error(ErrorStateFilter& kf, const InsParams& params, bool pos_equals_fix) {
   if (!gnss_error_modelled(params)) return;
   kf.x.gnss_error_ned_m.setZero();

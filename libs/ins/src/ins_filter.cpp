@@ -560,7 +560,8 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
 InsFilter::FixSigmas InsFilter::fix_sigmas(const GnssInput& fix) const {
   const double hdop = std::isfinite(fix.hdop) ? fix.hdop : 2.0;
   const double vdop = std::isfinite(fix.vdop) ? fix.vdop : hdop * params_.gnss_vdop_per_hdop;
-  return {hdop * params_.gnss_uere_m, vdop * params_.gnss_uere_m};
+  const double uere_m = gnss_fix_uere_m(params_);
+  return {hdop * uere_m, vdop * uere_m};
 }
 
 InsFilter::FixAltitude InsFilter::fix_altitude(const GnssInput& fix) {

@@ -1,11 +1,13 @@
 #include "insd/ins/ins_options.hpp"
 
+#include <cmath>
 #include <optional>
 #include <string>
 #include <vector>
 
 #include "insd/fixed_name.hpp"
 #include "insd/imu_noise_presets.hpp"
+#include "insd/ins/gnss_updates.hpp"
 #include "insd/option_view.hpp"
 
 namespace insd::ins {
@@ -102,6 +104,9 @@ constexpr OptionSpec kInsOptions[] = {
     {.key = "gnss_error_sigma_m", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "1-sigma of the receiver's wandering horizontal error per axis (default: the source's)",
      .min = 0.0, .max = 100.0},
+    {.key = "gnss_white_uere_m", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "UERE of a fix's white part when the wander is modelled: its sigma = DOP x this (default: 0.5 "
+                "for vehicle = \"multirotor\", a consumer receiver's; otherwise gnss_uere_m)", .min = 0.01, .max = 100.0},
     {.key = "odom_pull_time_s", .type = OptionType::kFloat, .default_toml = "300.0",
      .meaning = "time constant of the local position's pull towards the absolute one in motion (s)",
      .min = 1.0, .max = 1e6},
@@ -267,9 +272,13 @@ insd::Status load_ins_params(const toml::table& t, const insd::SiteInfo& site, I
   p.gnss_gate_scale = o.number("gnss_gate_scale");
   p.gnss_reset_after_rejections = static_cast<int>(o.integer("gnss_reset_after_rejections"));
   p.gnss_timeout_s = o.number("gnss_timeout_s");
-  // NaN: the GNSS source's (SiteInfo), and where it says nothing, white.
-  p.gnss_error_tau_s = o.maybe_number("gnss_error_tau_s").value_or(InsParams::kUnset);
-  p.gnss_error_sigma_m = o.maybe_number("gnss_error_sigma_m").value_or(InsParams::kUnset);
+  // NaN: the GNSS source's (SiteInfo); where it says nothing, a multirotor's receiver class
+  // (gnss_updates.hpp), and any other vehicle's white.
+  const bool class_wander = rotors && !(std::isfinite(site.gnss_error_tau_s) && std::isfinite(site.gnss_error_sigma_m));
+  p.gnss_error_tau_s = o.maybe_number("gnss_error_tau_s").value_or(class_wander ? kConsumerGnssErrorTau_s : InsParams::kUnset);
+  p.gnss_error_sigma_m =
+      o.maybe_number("gnss_error_sigma_m").value_or(class_wander ? kConsumerGnssErrorSigma_m : InsParams::kUnset);
+  p.gnss_white_uere_m = o.maybe_number("gnss_white_uere_m").value_or(rotors ? kConsumerGnssWhiteUere_m : p.gnss_uere_m);
   p.odom_pull_time_s = o.number("odom_pull_time_s");
   p.zupt = o.flag("zupt");
   p.zupt_noise_m_s = o.number("zupt_noise_m_s");

@@ -2,6 +2,8 @@
 #   -DINSD=<bin/insd> -DPLUGINS=<lib/insd/plugins> -DCONFIG=<flights/NAME.toml> -DOUT=<folder>
 #   [-DEXEC_WRAPPER="qemu-aarch64 -L /"]  (an emulator to run a cross-built insd with)
 #   [-DVEHICLE=ground]  (the data set's vehicle; default multirotor; record_seed.cmake sets ground)
+#   [-DGNSS_LATENCY_S=0]  (declared as the data set's gnss_latency_s: the sim stamps each fix at its
+#                          epoch, sim_source.cpp, which the recorder's nmea.log does not say)
 # The flight config's recorder path is @OUT@; the recorder writes imu0/, mag0/, gnss0/nmea.log,
 # state_groundtruth_estimate0/ and dataset.toml, to which this adds what the recorder cannot know:
 # vehicle = "multirotor" (the replaying estimator's motion model) and the GNSS log's UTC start.
@@ -46,6 +48,10 @@ endif()
 set(utc "${CMAKE_MATCH_1}${seconds}Z")
 string(SUBSTRING "${text}" 0 ${at} head)
 string(SUBSTRING "${text}" ${at} -1 tail)
+set(latency "")
+if(DEFINED GNSS_LATENCY_S)
+  set(latency "gnss_latency_s = ${GNSS_LATENCY_S}\n")
+endif()
 file(WRITE "${OUT}/dataset.toml"
-     "${head}vehicle = \"${VEHICLE}\"\ngnss_time_utc_start = \"${utc}\"\n${tail}")
+     "${head}vehicle = \"${VEHICLE}\"\ngnss_time_utc_start = \"${utc}\"\n${latency}${tail}")
 message(STATUS "${name}: ${OUT}")

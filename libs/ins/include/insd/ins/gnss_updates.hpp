@@ -30,9 +30,21 @@ struct GnssVelocityMeasurement {
   double v_down_m_s = 0.0;
 };
 
+// The receiver class a multirotor carries, for when its GNSS source says nothing of its own: a
+// consumer single-frequency receiver (u-blox M8 class), whose error wanders over about a minute by
+// about 1.5 m per horizontal axis (gps_nmea's error_tau_s / error_sigma_m defaults), with a white
+// part of a few decimetres on top (DOP x kConsumerGnssWhiteUere_m).
+inline constexpr double kConsumerGnssErrorTau_s = 60.0;
+inline constexpr double kConsumerGnssErrorSigma_m = 1.5;
+inline constexpr double kConsumerGnssWhiteUere_m = 0.5;
+
 // Whether the receiver's wander is modelled: a positive correlation time and size (resolved from
 // the options and the site in InsFilter::configure).
 bool gnss_error_modelled(const InsParams& params);
+
+// The UERE a fix's 1-sigma is DOP x: with the wander modelled, only the white part is the
+// measurement's (gnss_white_uere_m; the wander is a state); without, all of it (gnss_uere_m).
+double gnss_fix_uere_m(const InsParams& params);
 
 // The initial covariance of the wander states (sigma^2 per axis, vertical sigma x VDOP/HDOP), or
 // nothing when it is not modelled. `pos_equals_fix`: the position was just set to a fix, so its

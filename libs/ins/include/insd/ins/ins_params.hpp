@@ -70,6 +70,8 @@ struct InsParams {
   // GNSS source's (SiteInfo), and where it says nothing, white (the states inert). tau 0: white.
   double gnss_error_tau_s;
   double gnss_error_sigma_m;
+  // With the wander modelled, a fix's sigma is DOP x this (its white part), not DOP x gnss_uere_m.
+  double gnss_white_uere_m;
   // The local position (local_position.hpp): the time constant of its pull towards the absolute
   // one in motion (minutes: relative motion stays the INS's, the drift stays bounded).
   double odom_pull_time_s;
