@@ -119,6 +119,25 @@ TEST(DragFusion, JacobianMatchesFiniteDifferences) {
   }
 }
 
+// The drag reads the rotor plane's air velocity; the vertical wind in it is unmodelled, so an update
+// with v_down uncorrelated to the rest moves the horizontal velocity and never v_down, however tilted.
+TEST(DragFusion, UpdateLeavesAnUncorrelatedVerticalVelocityAlone) {
+  ErrorStateFilter kf;
+  kf.x.nav.q_nb = navmath::quat_from_euler(0.1, -0.3, 1.2);  // 17 deg nose down: body x reads v_down
+  kf.x.nav.v_ned_m_s = {6.0, -2.0, 0.5};
+  kf.x.nav.lat_rad = 0.8;
+  kf.x.drag_coeff_1_s = 0.3;
+  kf.p = StateMat::Identity() * 1e-4;
+  for (int i = 0; i < 3; ++i) kf.p(kVel + i, kVel + i) = 1.0;
+  ASSERT_GT(std::abs(observe_rotor_drag(kf.x).h(0, kVel + 2)), 0.05);  // the model does read it
+  DragWindow w;
+  w.add({0.5, -0.4, -9.8});  // 0.5 m/s^2 from what the state predicts: a gust
+  const UpdateResult r = update_rotor_drag(kf, w, 0.1, false, 1e6);
+  ASSERT_TRUE(r.accepted);
+  EXPECT_EQ(kf.x.nav.v_ned_m_s.z(), 0.5);
+  EXPECT_GT((kf.x.nav.v_ned_m_s.head<2>() - Eigen::Vector2d(6.0, -2.0)).norm(), 0.1);
+}
+
 TEST(DragFusion, AutoIsOnForTheMultirotorOnly) {
   const toml::table none;
   for (VehicleKind v : {VehicleKind::kGeneric, VehicleKind::kGround, VehicleKind::kMultirotor}) {

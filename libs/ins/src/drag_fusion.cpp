@@ -42,7 +42,14 @@ Observation<2> observe_rotor_drag(const FullState& x) {
 
 UpdateResult update_rotor_drag(ErrorStateFilter& kf, const DragWindow& window,
                                double model_noise_m_s2, bool learn_coeff, double gate_scale) {
-  const Observation<2> o = observe_rotor_drag(kf.x);
+  Observation<2> o = observe_rotor_drag(kf.x);
+  // On a tilted rotor plane part of body x/y is vertical, so f_xy also reads v_down, but through
+  // the vertical air velocity, whose vertical wind (gusts, thermals) is not a state: the drag
+  // says nothing of v_down that the barometer and GNSS do not say better, and a horizontal gust
+  // the wind states have not followed yet would be taken for a vertical velocity (without a
+  // barometer the vertical went 0.3 m beyond the raw GPS's on the tuning flights). Its column
+  // is left out (v_down is still moved through its covariance with what the drag does read).
+  o.h.block<2, 1>(0, kVel + 2).setZero();
 
   const Vector2d var =
       window.mean_var_m2_s4() + Vector2d::Constant(model_noise_m_s2 * model_noise_m_s2);

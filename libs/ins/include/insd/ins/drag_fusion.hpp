@@ -7,7 +7,7 @@
 // with k the drag coefficient (1/s, 0.1-0.5 for small multirotors). Thrust is along body z and
 // never enters f_xy, so f_xy does not depend on the tilt: it is airspeed alone. With the wind
 // (north, east) and k as states, learnt while GNSS holds the velocity, the same measurement holds
-// the velocity during a GNSS outage. The vertical wind is taken as zero (it enters only body z).
+// the velocity during a GNSS outage. The vertical wind is not a state (the update leaves v_down out).
 //
 // The accelerometer is averaged over a window (the rotors' vibration is metres per second squared
 // at the sample rate), and the window's own scatter sets part of the measurement noise.
@@ -47,7 +47,7 @@ class DragWindow {
 // Jacobian.
 Observation<2> observe_rotor_drag(const FullState& x);
 
-// One drag update from a window's mean specific force; model_noise_m_s2 is the 1-sigma of what
+// One drag update from a window's mean specific force (never on v_down directly: see the .cpp); model_noise_m_s2 is the 1-sigma of what
 // the model misses (gusts, the drag's non-linear part). learn_coeff: let the update move the drag
 // coefficient. In a hover the drag is k times the wind alone, and k, the wind and the bias trade
 // off freely; k is learnt from how the drag changes with the speed over ground, so only in motion.
