@@ -42,16 +42,9 @@ void fly_and_check(const char* file, const Bounds& b) {
   }
 }
 
-// Measured when set: 1.74 m, 0.260 m/s, 1.00 deg, outage end 3.71 m (in process; the service's
-// replay gives 1.75 m and 3.24 m). The issue asks for the raw GPS's 1.85 m, 0.15 m/s, 1 deg and
-// 3 m: the bounds hold what is achieved, not the goal. With the motor field learnt apart from the
-// INS (its norm and dip, before it became three INS states): 1.66 m, 0.215 m/s, 1.83 deg, 2.47 m;
-// before the motor field was on by default and the wind walked at gust rate: 5.05 m, 0.560 m/s,
-// 3.33 deg, 27.9 m.
+// MERGE: re-measure (uavatt + uavvert together)
 TEST(UavFlightAccuracy, SurveyWithItsOutage) { fly_and_check("uav_survey.toml", {1.95, 0.29, 1.12, 4.15}); }
 
-// Measured when set: 0.87 m, 0.324 m/s, 0.83 deg (no outage); with the separate learner 0.87 m,
-// 0.325 m/s, 1.00 deg; before the motor field was on: 0.80 m, 0.507 m/s, 2.77 deg.
 TEST(UavFlightAccuracy, FigureEights) { fly_and_check("uav_figure8.toml", {1.0, 0.37, 0.95, -1.0}); }
 
 }  // namespace
