@@ -1,9 +1,13 @@
 // The GNSS measurement models and the rejection policy, each on its own.
 #include "insd/ins/gnss_updates.hpp"
 
+#include <cmath>
+
 #include <gtest/gtest.h>
+#include <toml++/toml.h>
 
 #include "insd/ins/gnss_rejection_policy.hpp"
+#include "insd/ins/ins_options.hpp"
 
 namespace insd::ins {
 namespace {
@@ -44,6 +48,42 @@ TEST(GnssUpdates, AnOldVelocityIsComparedWithTheVelocityAtItsEpoch) {
   ASSERT_TRUE(r.accepted);
   EXPECT_NEAR(r.test_ratio, 0.0, 1e-12);
   EXPECT_NEAR(kf.x.nav.v_ned_m_s.x(), 2.0, 1e-12);
+}
+
+// The receiver's wander: the option, else the GNSS source's, else a multirotor's receiver class,
+// else white; with it modelled a fix's sigma is its white part only.
+TEST(GnssUpdates, TheWanderIsTheOptionsTheSourcesOrTheMultirotorsReceiverClass) {
+  const toml::table none;
+  InsParams uav{};
+  SiteInfo site;
+  site.vehicle = VehicleKind::kMultirotor;
+  ASSERT_TRUE(load_ins_params(none, site, uav).is_ok());
+  EXPECT_EQ(uav.gnss_error_tau_s, kConsumerGnssErrorTau_s);
+  EXPECT_EQ(uav.gnss_error_sigma_m, kConsumerGnssErrorSigma_m);
+  EXPECT_TRUE(gnss_error_modelled(uav));
+  EXPECT_EQ(gnss_fix_uere_m(uav), kConsumerGnssWhiteUere_m);
+
+  // The source knows its receiver better: NaN here, resolved from the site in InsFilter::configure.
+  site.gnss_error_tau_s = 30.0;
+  site.gnss_error_sigma_m = 2.5;
+  InsParams sourced{};
+  ASSERT_TRUE(load_ins_params(none, site, sourced).is_ok());
+  EXPECT_TRUE(std::isnan(sourced.gnss_error_tau_s) && std::isnan(sourced.gnss_error_sigma_m));
+
+  // An explicit option wins over both; tau 0 is white, and then the whole UERE is the fix's.
+  InsParams white{};
+  ASSERT_TRUE(load_ins_params(toml::parse("gnss_error_tau_s = 0.0"), site, white).is_ok());
+  EXPECT_FALSE(gnss_error_modelled(white));
+  EXPECT_EQ(gnss_fix_uere_m(white), white.gnss_uere_m);
+
+  // Any other vehicle without a source's wander stays white, its fixes DOP x gnss_uere_m.
+  for (VehicleKind v : {VehicleKind::kGround, VehicleKind::kGeneric}) {
+    InsParams p{};
+    ASSERT_TRUE(load_ins_params(none, v, p).is_ok());
+    EXPECT_FALSE(gnss_error_modelled(p));
+    EXPECT_EQ(gnss_fix_uere_m(p), p.gnss_uere_m);
+    EXPECT_EQ(p.gnss_white_uere_m, p.gnss_uere_m);
+  }
 }
 
 TEST(GnssRejectionPolicy, ResetsOnlyAfterTheConfiguredRunOfRejectedPositions) {
