@@ -133,6 +133,9 @@ def second_power_up(folder, out_dir, gyro_sigma_rad_s, accel_sigma_m_s2):
 
 # A bound may sit at most this far above the figure the README prints.
 MAX_BOUND_MARGIN = 0.15
+# A bound may sit this much above a figure near zero (a rest that moves 0.000 m): the same slack the
+# README-digit check below allows, so a figure of 0 is not held to exactly 0.
+MIN_BOUND_SLACK = 0.005
 
 
 def seed_row(seed, dataset, estimator):
@@ -159,7 +162,7 @@ def check_figures(path, rows, means, seed=None):
         if value is None:
             problems.append(f"{name}: not measured")
             continue
-        if bound > recorded * (1 + MAX_BOUND_MARGIN) + 1e-9:
+        if bound > max(recorded * (1 + MAX_BOUND_MARGIN), recorded + MIN_BOUND_SLACK) + 1e-9:
             problems.append(f"{name}: bound {bound} is more than {MAX_BOUND_MARGIN:.0%} above the figure {recorded}")
         if value > bound:
             problems.append(f"{name}: measured {value:.4f} exceeds its bound {bound} (README {recorded})")
@@ -199,7 +202,8 @@ def update_figures(path, rows, means, seed, margin=0.12):
             missing.append(f"{fig['dataset']} {fig['estimator']} {fig['metric']}")
             continue
         block = re.sub(r"(?m)^measured = .*$", f"measured = {value:.4f}", blocks[i])
-        blocks[i] = re.sub(r"(?m)^bound = .*$", f"bound = {value * (1 + margin):.4f}", block)
+        bound = max(value * (1 + margin), value + MIN_BOUND_SLACK)
+        blocks[i] = re.sub(r"(?m)^bound = .*$", f"bound = {bound:.4f}", block)
     with open(path, "w") as f:
         f.write("[[figure]]".join(blocks))
     return missing
@@ -253,7 +257,7 @@ def main():
     ap.add_argument("--keep", action="store_true", help="keep the recordings and logs")
     ap.add_argument("--check", default="", help="headline figures (TOML) the table must hold")
     ap.add_argument("--update", default="", help="headline figures (TOML) to rewrite from this table "
-                    "(measured, and bound 12 %% above), for a change that moves them on purpose")
+                    "(measured, and bound 12 %% or 0.005 above), for a change that moves them on purpose")
     ap.add_argument("--seed", default="", help="seed-grade scenarios (default <build>/seed-data)")
     parts = ap.add_mutually_exclusive_group()
     parts.add_argument("--no-seed", action="store_true", help="leave the seed table out")
