@@ -1,10 +1,8 @@
 // The INS's rest on the seed's chips (itg3200-adxl345): the zero-rate update learns the gyro's
 // bias, not the end of a turn in place, and the turn the scale-factor term acts on is filter
-// state (a reset forgets it). (The magnetometer's hold on the accelerometer bias at rest is held
-// by the seed scenarios' static rows, tests/accuracy/seed_headline.toml: a noise-free rest here
-// does not walk the pair.)
-#include <cmath>
+// state (a reset forgets it).
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstdio>
 #include <numbers>

@@ -523,15 +523,6 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
     return true;
   }
   const double sd_rad = navmath::deg_to_rad(params_.mag_heading_noise_deg);
-  // The field says nothing about the accelerometer's bias, yet at rest its gain reached the bias
-  // through the tilt's correlation with it: there a tilt and the bias across gravity are one
-  // unobservable pair (the velocity updates see only their sum), and the heading innovations
-  // moved the pair along it at a steady rate (static, held-out set: 0.044 m/s^2 and 0.17 deg of
-  // tilt in 10 min, all of it from this update, measured update by update). Held at rest; in
-  // motion the pair separates and the correlation is the motion's (a multirotor hovering without
-  // a rest needs it: its tilt, moved by the unlearnt gyro bias, is absorbed by the accelerometer
-  // bias).
-  const int held = state_.at_rest ? kAccelBias : -1;
   UpdateResult res;
   if (params_.motor_field && motor_field_.reference_known()) {
     // The three axes with the motor-field states (motor_field_compensation.hpp). Each axis carries
@@ -540,14 +531,14 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
     const Observation<3> o = observe_mag_field_with_motors(state_.kf.x, ref_ned, motor_field_.thrust_ratio());
     const double sd_uT = ref_ned.head<2>().norm() * sd_rad;
     const Eigen::Vector3d innov = raw_mag_b - o.predicted;
-    res = state_.kf.update<3>(innov, o.h, Eigen::Matrix3d::Identity() * (sd_uT * sd_uT), 1.0, held, 3);
+    res = state_.kf.update<3>(innov, o.h, Eigen::Matrix3d::Identity() * (sd_uT * sd_uT), 1.0);
   } else {
     const Observation<1> o = observe_yaw_minus_mag_heading(state_.kf.x, mag_b, declination_rad_);
     Eigen::Matrix<double, 1, 1> innov;
     innov(0) = -o.predicted(0);  // measured: zero
     Eigen::Matrix<double, 1, 1> r;
     r(0) = sd_rad * sd_rad;
-    res = state_.kf.update<1>(innov, o.h, r, 1.0, held, 3);
+    res = state_.kf.update<1>(innov, o.h, r, 1.0);
   }
   state_.mag_ratio = static_cast<float>(res.test_ratio);
   state_.mag_rejected = !res.accepted;

@@ -53,14 +53,12 @@ class ErrorStateFilter {
                double dt_s, const ProcessNoise& q);
 
   // measured - predicted = innovation; r = measurement noise covariance; gate_scale multiplies the
-  // chi-square gate (a huge value disables gating). held, held_count: consecutive states the
-  // update must not move (their gain rows zeroed: a Schmidt "consider" update; the Joseph form
-  // keeps the covariance right for any gain), held -1 for none.
+  // chi-square gate (a huge value disables gating). held: a state the update must not move (its
+  // gain row zeroed; the Joseph form keeps the covariance right for any gain), -1 for none.
   template <int M>
   UpdateResult update(const Eigen::Matrix<double, M, 1>& innovation,
                       const Eigen::Matrix<double, M, kStates>& h,
-                      const Eigen::Matrix<double, M, M>& r, double gate_scale, int held = -1,
-                      int held_count = 1) {
+                      const Eigen::Matrix<double, M, M>& r, double gate_scale, int held = -1) {
     const Eigen::Matrix<double, kStates, M> pht = p * h.transpose();
     const Eigen::Matrix<double, M, M> s = h * pht + r;
     const Eigen::Matrix<double, M, M> s_inv = s.inverse();
@@ -69,7 +67,7 @@ class ErrorStateFilter {
     res.test_ratio = nis / (gate_scale * chi2_gate(M));
     if (!(res.test_ratio <= 1.0)) return res;  // also rejects NaN
     Eigen::Matrix<double, kStates, M> k = pht * s_inv;
-    if (held >= 0) k.middleRows(held, held_count).setZero();
+    if (held >= 0) k.row(held).setZero();
     const StateMat ikh = StateMat::Identity() - k * h;
     p = ikh * p * ikh.transpose() + k * r * k.transpose();
     p = 0.5 * (p + p.transpose()).eval();
