@@ -169,8 +169,8 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "magnetic declination, true = magnetic + this (default: the site's)", .min = -180.0, .max = 180.0},
     {.key = "motor_field", .type = OptionType::kEnum, .default_toml = "\"auto\"",
      .meaning = "learn and remove the motor currents' field (a body vector times the thrust ratio, from the "
-                "body-z specific force; learnt after 30 s of flight, against a rest reference levelled by the "
-                "accelerometer); auto = on for vehicle = \"multirotor\" only",
+                "body-z specific force: three filter states, with the magnetometer fused on its three axes); "
+                "auto = on for vehicle = \"multirotor\" only",
      .choices = "auto|on|off"},
     {.key = "motor_field_prior_uT", .type = OptionType::kFloat, .default_toml = "10.0",
      .meaning = "1-sigma of each motor-field coefficient before learning (uT per unit thrust ratio)", .min = 0.01, .max = 1000.0},
