@@ -1,7 +1,6 @@
 // The service itself with its MAVLink links broken under it, in real time: insd flies the
-// simulated robot at 100 Hz for about 5 s with two mavlink sinks, one on a serial device (a pty)
-// that vanishes 1.5 s after its first frame and comes back 1.5 s later on a new port, one to a
-// UDP port nobody listens on.
+// simulated robot at 100 Hz for 5 s with two mavlink sinks, one on a serial device (a pty) that
+// vanishes 1.5 s in and comes back 1.5 s later on a new port, one to a UDP port nobody listens on.
 // The estimator keeps its deadlines (the links cost their sink threads only), the serial outage is
 // reported once and the link retried until it is back (frames arriving again, decoded by
 // node-mavlink), and a UDP port without a listener is no outage at all.
@@ -79,46 +78,31 @@ TEST(MavlinkService, DeadlinesKeptWhileTheLinksAreBrokenAndTheOutageReportedOnce
         << "[[sink]]\nplugin = \"mavlink\"\nhost = \"127.0.0.1\"\nport = " << dead_port << "\n\n"
         << "[[sink]]\nplugin = \"recorder\"\npath = \"" << (dir / "rec").string() << "\"\nraw = false\n";
   }
-  // The windows below start at the link's first frame, not at the spawn: insd's start-up (plugin
-  // loading, the sanitizers, a loaded machine) takes a varying part of any window counted from
-  // the spawn. insd runs until this test has seen what it needs and stops it (SIGINT, a clean
-  // stop like --duration's); --duration only bounds a run that hangs.
-  auto insd = dds::test::spawn_process({bin("insd"), "--config", config.string(), "--duration", "60"}, true);
+  auto insd = dds::test::spawn_process({bin("insd"), "--config", config.string(), "--duration", "5"}, true);
   std::vector<std::uint8_t> before, after;
-  auto read_for = [](const Pty& link, std::vector<std::uint8_t>& into, std::chrono::milliseconds span) {
-    const auto start = std::chrono::steady_clock::now();
-    while (std::chrono::steady_clock::now() - start < span) {  // the flight controller reads along
-      link.drain_into(into);
-      std::this_thread::sleep_for(20ms);
-    }
-    link.drain_into(into);
-  };
-  auto first_frames = [&](const Pty& link, std::vector<std::uint8_t>& into) {  // a deadline, not a pause
-    const auto give_up = std::chrono::steady_clock::now() + 30s;
-    while (into.empty() && !insd->poll() && std::chrono::steady_clock::now() < give_up) {
-      link.drain_into(into);
-      std::this_thread::sleep_for(20ms);
-    }
-    return !into.empty();
-  };
-  ASSERT_TRUE(first_frames(*pty, before)) << "nothing on the serial link";
-  read_for(*pty, before, 1500ms);
+  const auto start = std::chrono::steady_clock::now();
+  while (std::chrono::steady_clock::now() - start < 1500ms) {  // the flight controller reads along
+    pty->drain_into(before);
+    std::this_thread::sleep_for(20ms);
+  }
+  pty->drain_into(before);
   pty.reset();  // unplugged: the pty's slave side is gone, writes fail, the device path dangles
   std::this_thread::sleep_for(1500ms);
   auto back = std::make_unique<Pty>();  // plugged back in, as a new port behind the same name
   fs::remove(device);
   fs::create_symlink(back->slave, device);
-  ASSERT_TRUE(first_frames(*back, after)) << "the link did not come back";
-  read_for(*back, after, 1500ms);
-  insd->interrupt_and_wait(30s);
+  while (!insd->poll()) {
+    back->drain_into(after);
+    std::this_thread::sleep_for(20ms);
+  }
   back->drain_into(after);
-  ASSERT_TRUE(insd->succeeded()) << "insd did not run and stop cleanly";
+  ASSERT_TRUE(insd->succeeded()) << "insd did not run its 5 s cleanly";
   std::vector<std::string> said = insd->lines();
   for (const auto& l : insd->error_lines()) said.push_back(l);
   for (const auto& l : said)
     if (l.find("mavlink") != std::string::npos) std::printf("insd: %s\n", l.c_str());
 
-  // Deadlines: 5 s or more of a 100 Hz cycle; 5 % leaves room for a loaded, unprivileged CI machine.
+  // Deadlines: 5 s of a 100 Hz cycle; 5 % leaves room for a loaded, unprivileged CI machine.
   const auto [cycles, misses] = last_deadline_counts(dir / "rec");
   EXPECT_GT(cycles, 350) << "the recorder's diagnostics give " << cycles << " cycles";
   EXPECT_GE(misses, 0);
@@ -135,7 +119,7 @@ TEST(MavlinkService, DeadlinesKeptWhileTheLinksAreBrokenAndTheOutageReportedOnce
   EXPECT_EQ(first.summary.number("crc_errors"), 0);
   EXPECT_EQ(again.summary.number("crc_errors"), 0);
   EXPECT_GE(first.named("ODOMETRY").size(), 20u) << "1.5 s at 30 Hz before the unplugging";
-  EXPECT_GE(again.named("ODOMETRY").size(), 20u) << "1.5 s at 30 Hz after the link came back";
+  EXPECT_GE(again.named("ODOMETRY").size(), 20u) << "frames after the link came back";
   EXPECT_GE(again.named("GPS_INPUT").size(), 1u);
 
   // UDP to a port without a listener: the frames go nowhere, which is no outage (insd cannot tell,
