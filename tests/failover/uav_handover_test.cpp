@@ -262,10 +262,11 @@ TEST(UavHandover, TheFallbackTakesThePrimarysHeadingOfBeforeTheWindowAndHoldsIt)
   EXPECT_LT(o.tilt_change_at_handover_deg, 0.05);                                    // the fallback's tilt
   // The compensated field passes the gate again (2 s of learning aside).
   EXPECT_LT(disturbed, 0.05);
-  // 3.12 deg achieved (the handed heading is 2.51 off). Without the motors' vector the gated-out
+  // 2.82 deg achieved (the handed heading is 2.25 off; 3.12 and 2.51 before the primary's motor
+  // field became INS states and its GNSS wander a state). Without the motors' vector the gated-out
   // field left the gyro alone (5.00 deg); with the reference re-learnt in flight it followed the
   // motors' field (3.98 deg).
-  EXPECT_LT(worst, 3.55);
+  EXPECT_LT(worst, 3.2);
 }
 
 // With the primary's motor-field compensation on (motor_field = auto, the multirotor's default)
@@ -281,8 +282,8 @@ TEST(UavHandover, WithThePrimarysMotorFieldOnTheFallbackStaysWithin2DegFor60s) {
   EXPECT_TRUE(o.stayed_on_fallback);
   EXPECT_NEAR(o.fallback_error_after_deg, o.primary_error_window_ago_deg, 0.5);
   EXPECT_LT(o.tilt_change_at_handover_deg, 0.05);
-  // 1.24 deg achieved; the issue asks 2. The fallback learns the motors' vector against the handed
-  // heading, so as the vehicle yaws it shows up to twice what that heading has wrong (0.61 deg
+  // 1.26 deg achieved; the issue asks 2. The fallback learns the motors' vector against the handed
+  // heading, so as the vehicle yaws it shows up to twice what that heading has wrong (0.62 deg
   // here). 0.55 deg before the primary's motor field became three INS states, which moved the
   // primary's heading at this failover. (Gyro alone after the handover 1.57; the field with the
   // reference re-learnt in flight 4.02.)

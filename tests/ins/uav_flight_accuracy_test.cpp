@@ -42,10 +42,17 @@ void fly_and_check(const char* file, const Bounds& b) {
   }
 }
 
-// MERGE: re-measure (uavatt + uavvert together)
-TEST(UavFlightAccuracy, SurveyWithItsOutage) { fly_and_check("uav_survey.toml", {1.95, 0.29, 1.12, 4.15}); }
+// Measured when set: 1.65 m, 0.267 m/s, 1.00 deg, outage end 3.73 m (in process; the service's
+// replay, with the GNSS latency declared, gives 1.63 m, 0.16 m/s, 0.95 deg and 3.32 m). The issue
+// asks for the raw GPS's 1.85 m, 0.15 m/s, 1 deg and 3 m: the bounds hold what is achieved, not the
+// goal. Before the motor field became three INS states, the GNSS wander a receiver-class state and
+// the drag left v_down out: 1.66 m, 0.215 m/s, 1.83 deg, 2.47 m; before the motor field was on by
+// default and the wind walked at gust rate: 5.05 m, 0.560 m/s, 3.33 deg, 27.9 m.
+TEST(UavFlightAccuracy, SurveyWithItsOutage) { fly_and_check("uav_survey.toml", {1.85, 0.30, 1.12, 4.2}); }
 
-TEST(UavFlightAccuracy, FigureEights) { fly_and_check("uav_figure8.toml", {1.0, 0.37, 0.95, -1.0}); }
+// Measured when set: 0.90 m, 0.236 m/s, 0.86 deg (no outage); before the changes above 0.87 m,
+// 0.325 m/s, 1.00 deg; before the motor field: 0.80 m, 0.507 m/s, 2.77 deg.
+TEST(UavFlightAccuracy, FigureEights) { fly_and_check("uav_figure8.toml", {1.0, 0.265, 0.97, -1.0}); }
 
 }  // namespace
 }  // namespace insd::ins
