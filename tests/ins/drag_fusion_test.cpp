@@ -226,10 +226,11 @@ TEST(DragFusion, SidewaysAndBackwardsAreNotPulledTowardsTheNose) {
   // backwards 5 m/s on body x: errors of metres per second there.
   EXPECT_LT(e.rms_x_m_s, 1.2);
   EXPECT_LT(e.rms_y_m_s, 1.2);
-  // Measured 3.32 m with drag against 10.85 m without (the motor field on in both, so the heading
-  // is right in both: the nose-pull the check is about shows in the body errors above); 6.99 m
-  // against 8.63 m with the motor field learnt apart from the INS.
-  EXPECT_LT(end, 3.75);
+  // Measured 3.58 m with drag against 11.15 m without (the motor field on in both, so the heading
+  // is right in both: the nose-pull the check is about shows in the body errors above; 3.32 m
+  // before the GNSS wander became a multirotor's receiver-class state); 6.99 m against 8.63 m with
+  // the motor field learnt apart from the INS.
+  EXPECT_LT(end, 4.0);
   EXPECT_LT(end, end0);
 }
 
