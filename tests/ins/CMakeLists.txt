@@ -26,7 +26,8 @@ insd_add_test(test_ins_estimator SOURCES estimator_test.cpp in_motion_alignment_
 insd_add_test(test_ins_baro SOURCES baro_fusion_test.cpp LIBS insd_ins_synthetic insd_sim TIMEOUT 120)
 insd_add_test(test_ins_alignment SOURCES alignment_test.cpp LIBS insd_ins_synthetic TIMEOUT 60)
 insd_add_test(test_ins_seed SOURCES seed_test.cpp LIBS insd_ins_synthetic TIMEOUT 60)
-insd_add_test(test_ins_drive_accuracy SOURCES drive_accuracy_test.cpp LIBS insd_ins_drive LABELS accuracy TIMEOUT 300)
+# 900 s: the car drives through the 25-state INS take over 300 s under qemu (make cross-test).
+insd_add_test(test_ins_drive_accuracy SOURCES drive_accuracy_test.cpp LIBS insd_ins_drive LABELS accuracy TIMEOUT 900)
 
 # Tests that fly the simulated multirotor through the INS in process (the sim's static core):
 # rotor-drag fusion, and the motor field at the magnetometer (motor_field_compensation.hpp).
