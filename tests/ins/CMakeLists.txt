@@ -47,9 +47,10 @@ if(TARGET insd_sim)
 endif()
 
 # The local position and the GNSS wander states on the simulated seed robot (plugins/sim in process).
+# 1200 s: it took 501 s under qemu on a loaded machine (make cross-test), too close to 600.
 if(TARGET insd_sim)
   insd_add_test(test_ins_local_position SOURCES local_position_test.cpp
-                LIBS insd_ins insd_sim insd_navmath TIMEOUT 600)
+                LIBS insd_ins insd_sim insd_navmath TIMEOUT 1200)
   if(TARGET test_ins_local_position)
     target_include_directories(test_ins_local_position PRIVATE ${CMAKE_SOURCE_DIR}/tests/sim)
   endif()
