@@ -26,6 +26,7 @@ reason() {
     test_vm_kernel) echo "boots an amd64 Debian kernel in qemu-system and runs this build's insd inside that VM: an arm64 insd cannot run there" ;;
     soak_*) echo "the soak runner (python) starts bin/insd directly, not behind INSD_TEST_EXEC_WRAPPER" ;;
     test_dds_security_insd) echo "labelled spawns by its owner: it starts bin/insd itself" ;;
+    test_ins_drag) echo "ten simulated outage flights, an accuracy comparison (over 900 s emulated); test_ins_uav_flights runs the same code emulated" ;;
     *) echo "labelled $2 (see its CMakeLists.txt)" ;;
   esac
 }

@@ -42,6 +42,11 @@ function(insd_add_uav_ins_test name source)
 endfunction()
 if(TARGET insd_sim)
   insd_add_uav_ins_test(test_ins_drag drag_fusion_test.cpp)
+  if(TEST test_ins_drag)
+    # An accuracy comparison (ten outage flights), not a numerics check: under qemu it passed its
+    # 900 s only alone, and test_ins_uav_flights runs the same INS and sim code emulated.
+    set_property(TEST test_ins_drag APPEND PROPERTY LABELS native-only)
+  endif()
   insd_add_uav_ins_test(test_ins_motor_field motor_field_test.cpp)
   insd_add_uav_ins_test(test_ins_uav_flights uav_flight_accuracy_test.cpp)
 endif()
