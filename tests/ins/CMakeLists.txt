@@ -19,13 +19,15 @@ insd_target_defaults(insd_ins_synthetic)
 target_include_directories(insd_ins_synthetic PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(insd_ins_synthetic PUBLIC insd_ins)
 
-insd_add_test(test_ins_mechanisation SOURCES mechanisation_test.cpp LIBS insd_ins_synthetic TIMEOUT 120)
-insd_add_test(test_ins_jacobians SOURCES jacobian_test.cpp LIBS insd_ins TIMEOUT 60)
+# 600 s each: the 25-state INS under qemu (make cross-test) on a loaded machine took over 120 s
+# for the estimator and baro tests; a timeout only bounds a hang.
+insd_add_test(test_ins_mechanisation SOURCES mechanisation_test.cpp LIBS insd_ins_synthetic TIMEOUT 600)
+insd_add_test(test_ins_jacobians SOURCES jacobian_test.cpp LIBS insd_ins TIMEOUT 600)
 insd_add_test(test_ins_estimator SOURCES estimator_test.cpp in_motion_alignment_test.cpp gnss_updates_test.cpp
-                ins_filter_test.cpp rest_updates_test.cpp LIBS insd_ins_synthetic insd_config TIMEOUT 120)
-insd_add_test(test_ins_baro SOURCES baro_fusion_test.cpp LIBS insd_ins_synthetic insd_sim TIMEOUT 120)
-insd_add_test(test_ins_alignment SOURCES alignment_test.cpp LIBS insd_ins_synthetic TIMEOUT 60)
-insd_add_test(test_ins_seed SOURCES seed_test.cpp LIBS insd_ins_synthetic TIMEOUT 60)
+                ins_filter_test.cpp rest_updates_test.cpp LIBS insd_ins_synthetic insd_config TIMEOUT 600)
+insd_add_test(test_ins_baro SOURCES baro_fusion_test.cpp LIBS insd_ins_synthetic insd_sim TIMEOUT 600)
+insd_add_test(test_ins_alignment SOURCES alignment_test.cpp LIBS insd_ins_synthetic TIMEOUT 600)
+insd_add_test(test_ins_seed SOURCES seed_test.cpp LIBS insd_ins_synthetic TIMEOUT 600)
 # 900 s: the car drives through the 25-state INS take over 300 s under qemu (make cross-test).
 insd_add_test(test_ins_drive_accuracy SOURCES drive_accuracy_test.cpp LIBS insd_ins_drive LABELS accuracy TIMEOUT 900)
 

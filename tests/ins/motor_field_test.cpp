@@ -76,7 +76,10 @@ TEST(MotorFieldCompensation, WithASiteFieldTheRestGivesOnlyTheNorm) {
   for (int i = 0; i < 100; ++i) m.observe_reference(q, 1.03 * (q.conjugate() * kFieldNed), accel_b);
   const Vector3d ref = m.reference_ned_uT();
   EXPECT_NEAR(ref.norm(), 1.03 * kFieldNed.norm(), 1e-9);
-  EXPECT_LT(rad_to_deg(std::acos(ref.normalized().dot(kFieldNed.normalized()))), 1e-6);
+  // The angle from the cross product: acos of a dot product that rounds above 1 (aarch64's fused
+  // multiply-add does) is NaN, and near 0 acos loses half the digits anyway.
+  EXPECT_GT(ref.dot(kFieldNed), 0.0);
+  EXPECT_LT(rad_to_deg(ref.normalized().cross(kFieldNed.normalized()).norm()), 1e-6);
 }
 
 // "auto" turns it on for a multirotor only, "on" for anything.
