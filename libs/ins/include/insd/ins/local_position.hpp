@@ -51,15 +51,15 @@ class LocalPosition {
  private:
   double pull_time_s_;
   bool started_ = false;
-  // The absolute position's offset from the local one when it first became known: the pull's
-  // target is the absolute position minus it, so a local frame that started before the first fix
-  // (at rest) is not dragged to the origin.
   static constexpr double kSlowStart_s = 1.0;  // what a slow start may have moved is kept this long
   static constexpr double kCatchUp_s = 0.25;   // and taken in over this, once the motion shows
   bool rest_held_ = false;  // an estimator's rest, held until the velocity shows motion
   Eigen::Vector3d slow_start_m_ = Eigen::Vector3d::Zero();  // moved while too slow to tell
   double slow_s_ = 0.0;                                       // for this long
   Eigen::Vector3d catch_up_m_ = Eigen::Vector3d::Zero();    // of it, not yet taken in
+  // The absolute position's offset from the local one when it first became known: the pull's
+  // target is the absolute position minus it, so a local frame that started before the first fix
+  // (at rest) is not dragged to the origin.
   bool anchored_ = false;
   Eigen::Vector3d anchor_ned_m_ = Eigen::Vector3d::Zero();
   Eigen::Vector3d ned_m_ = Eigen::Vector3d::Zero();
