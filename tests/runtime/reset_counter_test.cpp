@@ -111,6 +111,25 @@ TEST(ResetCounter, ANewSetOfEstimatorsStepsIt) {
   EXPECT_EQ(p.steady(10), static_cast<std::uint8_t>(before + 1));
 }
 
+// After a swap the new set publishes nothing until it has had an IMU sample: a cycle that drains
+// none (its source thread starved) must not publish the new estimator's timeless estimate (t_ns 0:
+// seen once under ThreadSanitizer, the reload test's output stepping back 18 h).
+TEST(ResetCounter, ANewSetPublishesFromItsFirstImuSampleOn) {
+  Pipeline p;
+  p.steady(10);
+  SteadyEstimator primary2;
+  Supervisor sup2(EstimatorSet::unguarded(&primary2, "primary2"), SupervisorParams{});
+  p.stage.set_supervisor(&sup2);
+  p.stage.publish(p.t_ns + 10'000'000, DeadlineStats{});  // a cycle with nothing drained
+  OutputRecord r;
+  int navs = 0;
+  while (p.out.try_pop(r))
+    if (r.kind == RecordKind::kNav) ++navs;
+  EXPECT_EQ(navs, 0);
+  const NavState next = p.cycle();
+  EXPECT_EQ(next.t_ns, p.t_ns);  // the new set's own time
+}
+
 TEST(ResetCounter, WrapsAt256) {
   Pipeline p;
   p.steady(2);

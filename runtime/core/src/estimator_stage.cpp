@@ -227,6 +227,10 @@ void EstimatorStage::compose_sink(std::size_t i, bool final) {
 
 void EstimatorStage::set_supervisor(Supervisor* supervisor) {
   estimators_changed_ = supervisor_ != supervisor;
+  // A new set (a reload) publishes from its first IMU sample on: before it, its estimate has no
+  // time of its own (t_ns 0 from an estimator that has seen nothing), and a cycle that drains no
+  // IMU right after the swap (a starved source thread) would publish that.
+  if (estimators_changed_) have_imu_ = false;
   supervisor_ = supervisor;
   copy_name(diag_.primary, supervisor ? supervisor->estimators().primary.name : "");
   copy_name(diag_.fallback, supervisor ? supervisor->estimators().fallback.name : "");
