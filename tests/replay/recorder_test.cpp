@@ -201,6 +201,28 @@ TEST(Recorder, ReplayingARecordingGivesTheSameSensorDataAndTruth) {
   EXPECT_NEAR(info.magnetic_declination_deg, -6.544, 1e-12);
 }
 
+// A replay's estimator must model the receiver as the live run's did: the source's GNSS wander
+// goes into dataset.toml and comes back as the replay's site; a source that states none (NaveGo's
+// white receivers) leaves it out, so the replay stays white.
+TEST(Recorder, TheSourcesGnssWanderReadsBackAsTheReplaysSite) {
+  const auto data = test::data_dir() / "nav" / "gnss_ins_sim_mid_accuracy";
+  SiteInfo site = asl::site_info_of(asl::read_dataset_info(data));
+  ASSERT_FALSE(std::isfinite(site.gnss_error_tau_s));  // the shared drive states none
+  RecordedRun white;
+  record(data, 2.0, white, site);
+  const SiteInfo white_again = asl::site_info_of(asl::read_dataset_info(white.dir.path() / "rec"));
+  EXPECT_FALSE(std::isfinite(white_again.gnss_error_tau_s));
+  EXPECT_FALSE(std::isfinite(white_again.gnss_error_sigma_m));
+
+  site.gnss_error_tau_s = 60.0;
+  site.gnss_error_sigma_m = 2.5;
+  RecordedRun wandering;
+  record(data, 2.0, wandering, site);
+  const SiteInfo again = asl::site_info_of(asl::read_dataset_info(wandering.dir.path() / "rec"));
+  EXPECT_DOUBLE_EQ(again.gnss_error_tau_s, 60.0);
+  EXPECT_DOUBLE_EQ(again.gnss_error_sigma_m, 2.5);
+}
+
 TEST(Recorder, NavigationOutputReadsBackExactlyForScoring) {
   RecordedRun run;
   record(test::data_dir() / "broad" / "02_undisturbed_slow_rotation_B", 2.0, run);

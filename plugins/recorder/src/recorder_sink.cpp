@@ -336,6 +336,12 @@ void RecorderSink::write_dataset_toml() {
   if (std::isfinite(site_.declination_rad)) {
     out << "magnetic_declination_deg = " << navmath::rad_to_deg(site_.declination_rad) << "\n";
   }
+  // The receiver's wander as the source declared it (a replay's estimator models it again; left
+  // out, a replay would take the receiver's error as white, which the live run did not).
+  if (std::isfinite(site_.gnss_error_tau_s) && std::isfinite(site_.gnss_error_sigma_m)) {
+    out << "gnss_error_tau_s = " << site_.gnss_error_tau_s << "\ngnss_error_sigma_m = " << site_.gnss_error_sigma_m
+        << "\n";
+  }
   if (std::isfinite(site_.origin_lat_deg) && std::isfinite(site_.origin_lon_deg)) {
     out << "\n[origin]\nlat_deg = " << site_.origin_lat_deg << "\nlon_deg = " << site_.origin_lon_deg
         << "\nalt_m = " << (std::isfinite(site_.origin_alt_m) ? site_.origin_alt_m : 0.0) << "\n";

@@ -10,7 +10,8 @@
 //   <path>/imu0/data.csv, mag0/data.csv, gnss0/nmea.log (GGA + RMC regenerated from each fix),
 //   state_groundtruth_estimate0/data.csv (Truth records: q body->NED, NED position);
 //   <path>/dataset.toml            frames (world NED, the source's body frame), origin, field
-//                                  (always: insd-eval checks the frames of nav0 against it)
+//                                  (always: insd-eval checks the frames of nav0 against it), the
+//                                  IMU chip and the GNSS receiver's wander when the source names them
 //   <path>/config.toml             a copy of the config the run used (config_copy, or the file
 //                                  the runtime loaded)
 // Numbers are written in shortest round-trip form (std::to_chars), so replaying a recording gives
