@@ -10,3 +10,5 @@ if(TARGET bench_footprint)
   target_compile_definitions(bench_footprint PRIVATE INSD_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
   add_dependencies(bench_footprint insd)
 endif()
+# The INS prediction's cost per IMU sample, and what a state more costs (dense propagation at sizes).
+insd_add_bench(bench_ins SOURCES ins_bench.cpp LIBS insd_ins)

@@ -1,10 +1,12 @@
 // The filter's linearisation against finite differences of the models it linearises: F against
 // the nominal mechanisation, each H against its measurement function.
 #include <cmath>
+#include <numbers>
 
 #include <gtest/gtest.h>
 
 #include "insd/ins/error_state.hpp"
+#include "insd/ins/error_state_filter.hpp"
 #include "insd/ins/observations.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
@@ -62,6 +64,53 @@ TEST(ErrorModel, TransitionMatchesFiniteDifferenceOfMechanisation) {
       EXPECT_NEAR(num, mod, 1e-3 + 2e-3 * std::abs(mod)) << "F(" << i << ", " << j << ")";
     }
   }
+}
+
+// propagate_covariance multiplies by blocks on the promise that only the navigation rows of F are
+// dense: a state given dynamics of its own (beyond a diagonal decay) must fail here, not silently.
+TEST(ErrorModel, OnlyTheNavigationRowsOfTheTransitionAreDense) {
+  FullState x = sample_state();
+  x.gnss_error_ned_m = {1.0, -0.5, 2.0};
+  const StateMat f = error_dynamics(x, kGyro, kAccel);
+  for (int i = kNavStates; i < kStates; ++i) {
+    for (int j = 0; j < kStates; ++j) {
+      if (i != j) {
+        EXPECT_EQ(f(i, j), 0.0) << "F(" << i << ", " << j << ")";
+      }
+    }
+  }
+  EXPECT_GT(f.topRows<kNavStates>().cwiseAbs().sum(), 1.0);
+}
+
+TEST(ErrorModel, BlockCovariancePropagationEqualsTheDenseProduct) {
+  const FullState x = sample_state();
+  StateMat f = error_dynamics(x, kGyro, kAccel) * 0.005;
+  for (int i = 0; i < 3; ++i) f(kGnssError + i, kGnssError + i) = -0.005 / 60.0;  // the receiver's decay
+  const StateMat a = StateMat::Random();
+  const StateMat p = a * a.transpose() + StateMat::Identity();  // any covariance
+  const StateMat phi = StateMat::Identity() + f + 0.5 * f * f;
+  const StateMat dense = phi * p * phi.transpose();
+  EXPECT_LT((propagate_covariance(p, f) - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff());
+}
+
+// The update's expanded Joseph form against the textbook one, with a held state (its gain row
+// zeroed: not the optimal gain, where the short forms would be wrong and Joseph's is not).
+TEST(ErrorModel, UpdateCovarianceIsTheJosephForm) {
+  ErrorStateFilter kf;
+  kf.x = sample_state();
+  const StateMat a = StateMat::Random();
+  kf.p = a * a.transpose() * 0.01 + StateMat::Identity() * 1e-3;
+  Eigen::Matrix<double, 2, kStates> h = Eigen::Matrix<double, 2, kStates>::Random();
+  const Eigen::Matrix2d r = Eigen::Vector2d(0.3, 0.5).asDiagonal();
+  const int held = kAccelBias + 1;
+  const StateMat p0 = kf.p;
+  Eigen::Matrix<double, kStates, 2> k = p0 * h.transpose() * (h * p0 * h.transpose() + r).inverse();
+  k.row(held).setZero();
+  const StateMat ikh = StateMat::Identity() - k * h;
+  const StateMat joseph = ikh * p0 * ikh.transpose() + k * r * k.transpose();
+  ASSERT_TRUE(kf.update<2>(Eigen::Vector2d(0.01, -0.02), h, r, 1e6, held).accepted);
+  EXPECT_LT((kf.p - joseph).cwiseAbs().maxCoeff(), 1e-12 * joseph.cwiseAbs().maxCoeff());
+  EXPECT_DOUBLE_EQ(kf.p(held, held), p0(held, held));  // a held state's variance unchanged
 }
 
 template <int M, typename Fn>

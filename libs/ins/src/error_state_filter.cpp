@@ -11,6 +11,27 @@ double chi2_gate(int dof) {
   }
 }
 
+StateMat propagate_covariance(const StateMat& p, const StateMat& f) {
+  // phi = I + F + F^2 / 2. Only the navigation errors' rows of F are dense (error_state.cpp); the
+  // others are zero but for the GNSS error's decay on its diagonal, and F's navigation rows do not
+  // read the GNSS error, so phi is the identity but for its first kNavStates rows and a diagonal.
+  const Eigen::Matrix<double, kNavStates, kStates> f_nav = f.topRows<kNavStates>();
+  const Eigen::Matrix<double, kNavStates, kStates> phi_nav =
+      StateMat::Identity().topRows<kNavStates>() + f_nav + 0.5 * f_nav.leftCols<kNavStates>() * f_nav;
+  constexpr int kRest = kStates - kNavStates;
+  const Eigen::Matrix<double, kRest, 1> d =
+      (Eigen::Matrix<double, kRest, 1>::Ones() + f.diagonal().tail<kRest>() +
+       0.5 * f.diagonal().tail<kRest>().cwiseAbs2());
+  // phi P phi^T by blocks: 2 kNav N^2 instead of 2 N^3 (bench_ins).
+  const Eigen::Matrix<double, kNavStates, kStates> m = phi_nav * p;
+  StateMat out;
+  out.topLeftCorner<kNavStates, kNavStates>() = m * phi_nav.transpose();
+  out.topRightCorner<kNavStates, kRest>() = m.rightCols<kRest>() * d.asDiagonal();
+  out.bottomLeftCorner<kRest, kNavStates>() = out.topRightCorner<kNavStates, kRest>().transpose();
+  out.bottomRightCorner<kRest, kRest>() = d.asDiagonal() * p.bottomRightCorner<kRest, kRest>() * d.asDiagonal();
+  return out;
+}
+
 void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
                                const Eigen::Vector3d& accel_meas_m_s2, double dt_s,
                                const ProcessNoise& q) {
@@ -23,8 +44,7 @@ void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
     for (int i = 0; i < 3; ++i) f(kGnssError + i, kGnssError + i) = -a;
     x.gnss_error_ned_m *= 1.0 - a + 0.5 * a * a;  // the transition phi's own diagonal
   }
-  const StateMat phi = StateMat::Identity() + f + 0.5 * f * f;
-  p = phi * p * phi.transpose();
+  p = propagate_covariance(p, f);
   if (gnss_gm) {
     // The driving noise that keeps the stationary 1-sigma: 2 sigma^2 / tau per second.
     const double k = 2.0 * dt_s / q.gnss_error_tau_s;

@@ -35,6 +35,11 @@ struct ProcessNoise {
   double gnss_error_sigma_v_m = 0.0;
 };
 
+// phi P phi^T for phi = I + F + F^2 / 2 (the prediction's covariance step), by blocks: only the
+// first kNavStates rows of F may be dense; every other row is zero but for its diagonal (a test
+// holds error_dynamics to that, tests/ins/jacobian_test.cpp).
+StateMat propagate_covariance(const StateMat& p, const StateMat& f);
+
 struct UpdateResult {
   bool accepted = false;
   double test_ratio = 0.0;  // NIS / gate
@@ -68,8 +73,10 @@ class ErrorStateFilter {
     if (!(res.test_ratio <= 1.0)) return res;  // also rejects NaN
     Eigen::Matrix<double, kStates, M> k = pht * s_inv;
     if (held >= 0) k.row(held).setZero();
-    const StateMat ikh = StateMat::Identity() - k * h;
-    p = ikh * p * ikh.transpose() + k * r * k.transpose();
+    // The Joseph form (I - KH) P (I - KH)^T + K R K^T, expanded (exact for any K, the held row's
+    // included): P - K HP - (K HP)^T + K S K^T, M N^2 instead of 2 N^3 (bench_ins).
+    const StateMat khp = k * pht.transpose();
+    p += k * s * k.transpose() - khp - khp.transpose();
     p = 0.5 * (p + p.transpose()).eval();
     inject(x, k * innovation);
     res.accepted = true;
