@@ -172,6 +172,25 @@ TEST(Observations, MagHeadingJacobianIncludesTheLevellingOfTheField) {
   EXPECT_GT(std::abs(o.h(0, kAtt + 0) - yaw_only.h(0, kAtt + 0)), 0.1);
 }
 
+// The seed's pitch holds rest nose-up at 90 deg, where ZYX yaw and roll are one axis: the heading
+// update's H must stay the field's geometry there (tilt columns within tan(dip) of the levelled
+// field), not a near-cancelling pair of tan(pitch) terms, and still match the measurement.
+TEST(Observations, MagHeadingJacobianHoldsAtNinetyDegreesOfPitch) {
+  const Vector3d field_ned(27.5, -1.0, 10.6);  // Quito, the seed's site: dip ~21 deg
+  const double tan_dip = field_ned.z() / field_ned.head<2>().norm();
+  for (const double pitch : {std::numbers::pi / 2.0 - 1e-7, std::numbers::pi / 2.0, std::numbers::pi / 2.0 - 0.02}) {
+    FullState x = sample_state();
+    x.nav.q_nb = navmath::quat_from_euler(0.3, pitch, 1.2);
+    // What the magnetometer reads in that attitude, with a 0.5 deg heading error in the state.
+    const Vector3d mag_b = (Eigen::AngleAxisd(0.0087, Vector3d::UnitZ()) * x.nav.q_nb).conjugate() * field_ned;
+    auto fn = [&](const FullState& y) { return observe_yaw_minus_mag_heading(y, mag_b, std::atan2(-1.0, 27.5)); };
+    const Observation<1> o = fn(x);
+    EXPECT_NEAR(std::abs(o.predicted(0)), 0.0087, 1e-6) << "pitch " << pitch;
+    EXPECT_LE(std::hypot(o.h(0, kAtt + 0), o.h(0, kAtt + 1)), tan_dip + 1e-6) << "pitch " << pitch;
+    expect_jacobian_matches<1>(x, o, fn, true);
+  }
+}
+
 TEST(Observations, MagFieldWithMotorsJacobianMatchesFiniteDifference) {
   FullState x = sample_state();
   x.motor_field_uT = Vector3d(2.0, -1.0, 4.0);

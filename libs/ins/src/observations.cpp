@@ -2,7 +2,6 @@
 
 #include <cmath>
 
-#include "insd/ins/alignment.hpp"
 #include "insd/navmath/angles.hpp"
 #include "insd/navmath/rotation.hpp"
 #include "insd/navmath/wgs84.hpp"
@@ -81,26 +80,22 @@ Observation<1> observe_yaw(const FullState& x) {
 
 Observation<1> observe_yaw_minus_mag_heading(const FullState& x, const Vector3d& m,
                                              double declination_rad) {
-  Observation<1> o = observe_yaw(x);
-  const Vector3d rpy = navmath::euler_from_quat(x.nav.q_nb);
-  const double roll = rpy.x(), pitch = rpy.y(), yaw = rpy.z();
-  const double cr = std::cos(roll), sr = std::sin(roll), cp = std::cos(pitch), sp = std::sin(pitch);
-  // The levelled field of eq. (7)-(8) and its derivatives in roll and pitch.
-  const double mx = m.x() * cp + (m.y() * sr + m.z() * cr) * sp;
-  const double my = m.y() * cr - m.z() * sr;
-  const double dmx_droll = my * sp, dmx_dpitch = -m.x() * sp + (m.y() * sr + m.z() * cr) * cp;
-  const double dmy_droll = -m.y() * sr - m.z() * cr;
-  const double n2 = mx * mx + my * my;
-  // heading = atan2(-my, mx), eq. (9)
-  const double dh_droll = (my * dmx_droll - mx * dmy_droll) / n2;
-  const double dh_dpitch = my * dmx_dpitch / n2;
-  o.predicted(0) =
-      navmath::wrap_pi(yaw - (tilt_compensated_heading(m, roll, pitch) + declination_rad));
-  // Roll and pitch errors from the NED attitude error: droll = (c_yaw dN + s_yaw dE) / c_pitch,
-  // dpitch = -s_yaw dN + c_yaw dE.
-  const double cy = std::cos(yaw), sy = std::sin(yaw);
-  o.h(0, kAtt + 0) -= dh_droll * cy / cp - dh_dpitch * sy;
-  o.h(0, kAtt + 1) -= dh_droll * sy / cp + dh_dpitch * cy;
+  Observation<1> o;
+  // The field levelled with the state's attitude: its horizontal direction is the state's yaw
+  // minus the tilt-compensated heading of eq. (7)-(9) (R_nb = Rz(yaw) Ry(pitch) Rx(roll)), so it
+  // is the same measurement, taken about the NED down axis instead of through the Euler angles,
+  // whose chain (tan(pitch), 1/cos(pitch)) is singular at 90 deg of pitch: there a near-cancelling
+  // pair of terms of ~100 carried heading innovations into the tilt and, through it, into the
+  // accelerometer bias (a 30 mg walk in a 35 s nose-up rest).
+  const Vector3d m_n = x.nav.q_nb * m;
+  const double h2 = m_n.head<2>().squaredNorm();
+  if (!(h2 > 1e-12)) return o;  // a vertical field has no heading: H = 0 moves nothing
+  o.predicted(0) = navmath::wrap_pi(std::atan2(m_n.y(), m_n.x()) - declination_rad);
+  // d(m_n) = dtheta x m_n; the heading of m_n moves by (m_N dm_E - m_E dm_N) / h^2, and a tilt
+  // error moves it by up to tan(dip) per radian (the levelling's part of H).
+  o.h(0, kAtt + 0) = -m_n.x() * m_n.z() / h2;
+  o.h(0, kAtt + 1) = -m_n.y() * m_n.z() / h2;
+  o.h(0, kAtt + 2) = 1.0;
   return o;
 }
 

@@ -40,10 +40,11 @@ Observation<2> observe_body_lateral_vertical_velocity(const FullState& x);
 Observation<1> observe_yaw(const FullState& x);
 
 // The state's yaw minus the heading of the measured field mag_b levelled with the state's own
-// roll and pitch (eq. 7-9) and corrected by the declination: zero for the true state. Levelling
-// with the estimated tilt moves the measured heading too, by up to tan(dip) per radian of tilt
-// error when the body is tilted, so a tilt error must not be read as a heading error: H carries
-// that dependence, which observe_yaw alone lacks.
+// roll and pitch (eq. 7-9) and corrected by the declination: zero for the true state. Computed as
+// the horizontal direction of the field rotated into NED, so it holds at any attitude (90 deg of
+// pitch included). Levelling with the estimated tilt moves the measured heading too, by up to
+// tan(dip) per radian of tilt error, so a tilt error must not be read as a heading error: H
+// carries that dependence, which observe_yaw alone lacks.
 Observation<1> observe_yaw_minus_mag_heading(const FullState& x, const Eigen::Vector3d& mag_b,
                                              double declination_rad);
 
