@@ -328,22 +328,28 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   bool rest = state_.rest.at_rest();
   // The estimated speed must allow rest too, within its own uncertainty (after a long outage the
   // velocity may be off, and the IMU's quiet is then the better witness).
+  // Vertical speed counts too: a multirotor descending steadily to land is as quiet as one on the
+  // ground (with a stiff mount), and a rest there would hold it in the air.
   const StateMat& p = state_.kf.p;
-  const double speed_sd = std::sqrt(std::max(0.0, p(kVel, kVel) + p(kVel + 1, kVel + 1)));
-  if (state_.aligned && state_.kf.x.nav.v_ned_m_s.head<2>().norm() >
-                            params_.rest_max_speed_m_s + 3.0 * speed_sd) {
+  const double speed_sd = std::sqrt(std::max(0.0, p(kVel, kVel) + p(kVel + 1, kVel + 1) + p(kVel + 2, kVel + 2)));
+  const double speed_m_s = state_.kf.x.nav.v_ned_m_s.norm();
+  if (state_.aligned && speed_m_s > params_.rest_max_speed_m_s + 3.0 * speed_sd) {
     rest = false;
   }
   // A rest begins only where the estimate is nearly still: a slow vehicle at a steady speed or
   // acceleration (no vibration) is as quiet as one at rest, and a false zero-velocity update
   // there drags the velocity down, and the displacement with it.
-  if (rest && !state_.at_rest && state_.aligned &&
-      state_.kf.x.nav.v_ned_m_s.head<2>().norm() > kRestEntrySpeed_m_s + 3.0 * speed_sd) {
+  if (rest && !state_.at_rest && state_.aligned && speed_m_s > kRestEntrySpeed_m_s + 3.0 * speed_sd) {
     rest = false;
   }
   if (gnss_speed_recent(t_ns) && state_.last_gnss_speed_m_s > params_.rest_max_speed_m_s) {
     rest = false;
   }
+  // A rotorcraft holds a height without moving, and with a stiff mount (or a simulator without
+  // vibration) its hover is as quiet as the pad: a rest needs it down, not drag_min_height_m above
+  // where it last rested. (A false rest in hover zeroes the velocity through gusts, moves the
+  // take-off height, the motor-field reference and the drag's ground height with it.)
+  if (rest && params_.drag && above_last_rest()) rest = false;
   if (state_.aligned && rest) {
     const Vector3d w_ie_b =
         state_.kf.x.nav.q_nb.conjugate() * wgs84::earth_rate_ned(state_.kf.x.nav.lat_rad);
@@ -430,8 +436,15 @@ bool InsFilter::airborne() const {
   // just above it ground effect and the surface's still air bend the model: the vehicle must be
   // off its rest and drag_min_height_m above where it last rested.
   if (state_.at_rest || !state_.heading_known) return false;
-  return !state_.rest_alt_known ||
-         state_.kf.x.nav.alt_m - state_.rest_alt_m >= params_.drag_min_height_m;
+  return !state_.rest_alt_known || above_last_rest();
+}
+
+bool InsFilter::above_last_rest() const {
+  const double h_m = params_.drag_min_height_m;
+  if (state_.rest_alt_known) return state_.kf.x.nav.alt_m - state_.rest_alt_m >= h_m;
+  // No rest with a position yet (the first fix came after take-off): the barometer's own frame
+  // says how far above the take-off point the vehicle is.
+  return takeoff_.zero_set && state_.baro_offset_known && baro_height_m(state_.kf.x) - takeoff_.zero_m >= h_m;
 }
 
 void InsFilter::apply_drag(std::int64_t t_ns, const Vector3d& accel) {
