@@ -13,6 +13,7 @@ insd_add_library(insd_ins
     src/gravity_averager.cpp
     src/ins_options.cpp
     src/local_position.cpp
+    src/rest_bridge.cpp
     src/motor_field_compensation.cpp
     src/ins_filter.cpp
     src/ins_estimator.cpp

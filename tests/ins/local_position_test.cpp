@@ -194,11 +194,11 @@ TEST(LocalPosition, AOneMetreDriveFromRestToRestMeasuresOneMetre) {
   EXPECT_NEAR(truth, 1.0, 0.1);
   // The length is the local position's own (the velocity it integrates, held at the rests).
   EXPECT_NEAR(local, truth, 0.05);
-  // The vector's error includes the heading's (about 2.5 deg here: 0.045 m sideways per metre),
-  // which the attitude work of the seed issue (item 3) owns. Held 15 % above what is achieved
-  // (0.044 m; 0.073 m while the pull towards the absolute position dragged it 2 % of the
-  // receiver's wander and the local position integrated the velocity a stop leaves).
-  EXPECT_LT(local_err, 0.051);
+  // Held 15 % above what is achieved: 0.0159 m with the rest bridge (the motion measured by the
+  // strapdown between its two rests; 0.042 m before, most of it sideways from the heading, and
+  // 0.073 m while the pull towards the absolute position dragged it 2 % of the receiver's wander
+  // and the local position integrated the velocity a stop leaves).
+  EXPECT_LT(local_err, 0.0185);
 }
 
 TEST(GnssWander, ModelledTheAbsolutePositionIsNoWorseThanWhite) {

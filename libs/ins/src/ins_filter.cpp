@@ -60,7 +60,7 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   q_.gyro_scale_sigma = params_.gyro_scale_sigma;
   q_.baro_offset_m_sqrt_s = params_.baro_offset_walk_m_sqrt_s;
   takeoff_ = TakeoffFrame{};
-  odom_ = LocalPosition(params_.odom_pull_time_s);
+  odom_ = LocalPosition(params_.odom_pull_time_s, q_.gyro_rad_s_sqrt_hz);
   // The receiver's wander: the option, else the GNSS source's; unknown or zero = white (inert).
   if (!std::isfinite(params_.gnss_error_tau_s)) params_.gnss_error_tau_s = site.gnss_error_tau_s;
   if (!std::isfinite(params_.gnss_error_sigma_m)) params_.gnss_error_sigma_m = site.gnss_error_sigma_m;
@@ -399,6 +399,12 @@ void InsFilter::step_local_position(double dt_s) {
   s.vel_var_m2_s2 = state_.kf.p.diagonal().segment<3>(kVel);
   s.at_rest = state_.at_rest;
   s.imu_quiet = state_.rest.at_rest();
+  s.gyro_rad_s = state_.gyro;
+  s.accel_m_s2 = state_.accel;
+  s.q_nb = state_.kf.x.nav.q_nb;
+  s.gyro_bias_rad_s = state_.kf.x.gyro_bias_rad_s;
+  s.accel_bias_m_s2 = state_.kf.x.accel_bias_m_s2;
+  s.gravity_down_m_s2 = earth_terms(state_.kf.x.nav).g_n.z();
   s.absolute_known = state_.position_known && state_.origin_set;
   if (s.absolute_known) {
     const NavSolution& n = state_.kf.x.nav;

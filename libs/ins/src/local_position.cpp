@@ -4,6 +4,16 @@
 
 namespace insd::ins {
 
+namespace {
+// The share of a pending offset taken in over one step of dt_s, so that it arrives over kCatchUp_s
+// without a step; what is taken leaves `pending`.
+Eigen::Vector3d take_in(Eigen::Vector3d& pending, double dt_s, double catch_up_s) {
+  const Eigen::Vector3d taken = std::min(1.0, dt_s / catch_up_s) * pending;
+  pending -= taken;
+  return taken;
+}
+}  // namespace
+
 void LocalPosition::step(const Step& s) {
   if (!s.velocity_known) return;  // holds (also through a realignment after a failover)
   started_ = true;
@@ -21,6 +31,15 @@ void LocalPosition::step(const Step& s) {
   rest_held_ = s.at_rest || (rest_held_ && slow);
   const bool still = rest_held_ || (s.imu_quiet && slow);
   if (!(s.dt_s > 0.0)) return;
+  // A motion from rest to rest is the strapdown's between its two zero velocities (rest_bridge.hpp):
+  // its correction is taken in over kCatchUp_s, at rest too (it arrives just after the stop).
+  Eigen::Vector3d bridged = Eigen::Vector3d::Zero();
+  if (bridge_.step({s.dt_s, s.gyro_rad_s, s.accel_m_s2, s.q_nb, s.gyro_bias_rad_s, s.accel_bias_m_s2,
+                    s.gravity_down_m_s2, rest_held_, ned_m_ + catch_up_m_ + bridged_m_, var_m2_},
+                   bridged)) {
+    bridged_m_ += bridged;
+  }
+  ned_m_ += take_in(bridged_m_, s.dt_s, kCatchUp_s);
   // A motion from a rest is slower than kStillSpeed_m_s for its first few tenths of a second, and
   // taken for still there: what the velocity moved then is kept aside (for kSlowStart_s at most,
   // so a long still stretch leaves nothing) and, once the velocity shows the motion, taken in
@@ -39,9 +58,7 @@ void LocalPosition::step(const Step& s) {
   if (still) return;
   catch_up_m_ += slow_start_m_;
   slow_start_m_.setZero();
-  const Eigen::Vector3d caught_m = std::min(1.0, s.dt_s / kCatchUp_s) * catch_up_m_;
-  catch_up_m_ -= caught_m;
-  ned_m_ += s.v_ned_m_s * s.dt_s + caught_m;
+  ned_m_ += s.v_ned_m_s * s.dt_s + take_in(catch_up_m_, s.dt_s, kCatchUp_s);
   const Eigen::Vector3d sd = var_m2_.cwiseSqrt() + s.vel_var_m2_s2.cwiseMax(0.0).cwiseSqrt() * s.dt_s;
   var_m2_ = sd.cwiseProduct(sd);
   if (!s.absolute_known) return;

@@ -7,6 +7,11 @@
 // the absolute position or a failover moves it only through that slow pull, never by a step, and
 // a short drive from a rest is the INS's alone.
 //
+// A short motion from rest to rest is also measured by the IMU alone between its two zero
+// velocities (rest_bridge.hpp), and that measurement, weighted against the integrated velocity's
+// own variance, is taken in just after the stop (over kCatchUp_s): the filter's velocity follows
+// the GNSS velocity's noise, which over a few seconds the strapdown does not.
+//
 // Its variance is relative to the start point: it grows with the velocity's (the velocity error
 // integrated as if fully correlated over the step, the conservative bound) and is pulled towards
 // the absolute position's with the same time constant. Plain values, no allocation: it runs on
@@ -20,6 +25,8 @@
 #pragma once
 
 #include <Eigen/Core>
+
+#include "insd/ins/rest_bridge.hpp"
 
 namespace insd::ins {
 
@@ -37,9 +44,18 @@ class LocalPosition {
     bool absolute_known = false;  // the absolute position below is valid
     Eigen::Vector3d abs_ned_m = Eigen::Vector3d::Zero();  // from the navigation origin
     Eigen::Vector3d abs_var_m2 = Eigen::Vector3d::Zero();
+    // What the rest-to-rest bridge's own strapdown needs (rest_bridge.hpp).
+    Eigen::Vector3d gyro_rad_s = Eigen::Vector3d::Zero();
+    Eigen::Vector3d accel_m_s2 = Eigen::Vector3d::Zero();
+    Eigen::Quaterniond q_nb = Eigen::Quaterniond::Identity();
+    Eigen::Vector3d gyro_bias_rad_s = Eigen::Vector3d::Zero();
+    Eigen::Vector3d accel_bias_m_s2 = Eigen::Vector3d::Zero();
+    double gravity_down_m_s2 = 9.80665;
   };
 
-  explicit LocalPosition(double pull_time_s = 300.0) : pull_time_s_(pull_time_s) {}
+  // angle_random_walk_rad_sqrt_s: the gyro's, for the rest-to-rest bridge (rest_bridge.hpp; 0 = off).
+  explicit LocalPosition(double pull_time_s = 300.0, double angle_random_walk_rad_sqrt_s = 0.0)
+      : pull_time_s_(pull_time_s), bridge_(angle_random_walk_rad_sqrt_s) {}
   void set_pull_time(double pull_time_s) { pull_time_s_ = pull_time_s; }
 
   void step(const Step& s);
@@ -57,6 +73,8 @@ class LocalPosition {
   Eigen::Vector3d slow_start_m_ = Eigen::Vector3d::Zero();  // moved while too slow to tell
   double slow_s_ = 0.0;                                       // for this long
   Eigen::Vector3d catch_up_m_ = Eigen::Vector3d::Zero();    // of it, not yet taken in
+  RestBridge bridge_;
+  Eigen::Vector3d bridged_m_ = Eigen::Vector3d::Zero();      // a bridge's correction, not yet taken in
   // The absolute position's offset from the local one when it first became known: the pull's
   // target is the absolute position minus it, so a local frame that started before the first fix
   // (at rest) is not dragged to the origin.
