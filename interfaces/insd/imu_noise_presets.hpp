@@ -100,6 +100,15 @@ constexpr double gyro_scale_sigma_of(std::string_view imu_model) {
   return 0.0;
 }
 
+// The accelerometer's scale-factor error by chip, 1-sigma per axis (fraction); 0 = unknown (no
+// scale-factor states: the INS's bias then absorbs s g in whatever attitude it learnt it). Only the
+// chip it was measured on, as the gyro's: a board-calibrated ADXL345 (the seed scenarios: scale
+// errors up to about 1 %, issue 18, as 2 sigma).
+constexpr double accel_scale_sigma_of(std::string_view imu_model) {
+  if (imu_model == "itg3200-adxl345") return 0.005;
+  return 0.0;
+}
+
 // What is left of the accelerometer's turn-on bias on a board calibrated as the chip allows,
 // 1-sigma per axis (m/s^2); 0 = unknown (the INS's declared accel_bias_init_m_s2 then). The
 // ADXL345 trims its offset in its OFSX/OFSY/OFSZ registers at 15.6 mg/LSB (rev. E, "Offset

@@ -1,5 +1,6 @@
 // Barometer fusion in the INS (baro_updates.hpp): the vertical through a GNSS outage, ground
-// effect at take-off and landing, the height above take-off in the barometer's own frame, and
+// effect at take-off and landing, the rotor wash learnt, the height above take-off in the
+// barometer's own frame, and
 // the path without a barometer left as it was.
 //
 // The barometer is the simulator's model (plugins/sim baro_model.hpp: ICAO atmosphere with the
@@ -97,11 +98,30 @@ Kinematics hop(double t) {
 }
 bool hop_motors_on(double t) { return t >= 9.0 && t < 41.0; }  // a second either side of the flight
 
+// At rest 10 s, a lift to 15 m, then dashes north at constant height: the speed swings 0 -> 12
+// m/s -> 0 every 30 s (the rotor wash's dynamic pressure from nothing to 88 Pa). Level attitude.
+Kinematics dashes(double t) {
+  Kinematics k;
+  const double s = t - 10.0;
+  if (s <= 0.0) return k;
+  const double e = std::exp(-s / 3.0);
+  k.p_ned_m.z() = -15.0 * (1.0 - e) * (1.0 - e);
+  k.v_ned_m_s.z() = -10.0 * e * (1.0 - e);
+  k.a_ned_m_s2.z() = 10.0 / 3.0 * e * (1.0 - 2.0 * e);
+  const double d = s - 10.0, w = 2.0 * M_PI / 30.0;
+  if (d <= 0.0) return k;
+  k.p_ned_m.x() = 6.0 * (d - std::sin(w * d) / w);
+  k.v_ned_m_s.x() = 6.0 * (1.0 - std::cos(w * d));
+  k.a_ned_m_s2.x() = 6.0 * w * std::sin(w * d);
+  return k;
+}
+
 struct Day {
   double qnh_offset_pa = 0.0;        // sea-level pressure - 101325 Pa
   double temperature_offset_c = 0.0;  // sea-level temperature - 15 C
   double drift_pa_s = 0.0;           // the weather's trend
   double ground_pa = 0.0;            // ground effect at full thrust on the ground
+  Eigen::Vector3d wash_coef = Eigen::Vector3d::Zero();  // the airframe's, per body axis (baro_model.hpp)
 };
 
 struct Scenario {
@@ -138,7 +158,7 @@ class Flight {
     bp.temperature_offset_c = run_.day.temperature_offset_c;
     bp.noise_pa = 1.5;
     bp.weather_sigma_pa_h = 0.0;  // the trend is set below, the same in every run
-    bp.wash_coef.setZero();
+    bp.wash_coef = run_.day.wash_coef;
     bp.ground_pa = run_.day.ground_pa;
     std::mt19937_64 rng(7), vibration_rng(8);
     std::normal_distribution<double> unit(0.0, 1.0);
@@ -173,6 +193,7 @@ class Flight {
         in.height_msl_m = kTestOrigin.alt_m - kGeoid_m + up;
         in.height_agl_m = up;
         in.thrust_ratio = motors ? 1.0 : 0.0;
+        in.air_velocity_body_m_s = k.v_ned_m_s;  // no wind, level and facing north: body = NED
         const sim::BaroReading r = baro.read(in, kBaroDt_s, rng);
         BaroSample b;
         b.t_ns = to_ns(t);
@@ -271,6 +292,27 @@ TEST(BaroFusion, GroundEffectAtTakeOffAndLandingDoesNotPullTheHeight) {
   EXPECT_GT(pulled.max_hat_error_near_ground_m, 0.7);
 }
 
+TEST(BaroFusion, TheRotorWashIsLearntAndTakenOutOfTheHeight) {
+  Scenario r;
+  // Lower static pressure forwards (the barometer reads high: 0.73 m at 12 m/s), none sideways.
+  r.day.wash_coef = {-0.1, 0.0, 0.0};
+  Flight learnt(dashes, 160.0, r);
+  const Trace with = learnt.fly();
+  InsParams unmodelled = multirotor();
+  unmodelled.baro_wash_sigma = 0.0;
+  const Trace without = Flight(dashes, 160.0, r, unmodelled).fly();
+  // The forward coefficient is learnt from speed changes the accelerometer says were level; the
+  // sideways one, never excited, stays near its prior mean 0.
+  const Eigen::Vector2d c = learnt.estimator().filter().x.baro_wash_coef;
+  EXPECT_NEAR(c.x(), -0.1, 0.015);  // achieved -0.1026
+  EXPECT_NEAR(c.y(), 0.0, 0.015);   // achieved -0.0001
+  // Unmodelled, the height above take-off follows the wash (only de-weighted): 0.41 m RMSE, 0.97
+  // m worst. Learnt, 0.099 m RMSE and 0.41 m worst (the first dash, before it is learnt).
+  EXPECT_GT(without.hat_rmse_m, 0.35);
+  EXPECT_LT(with.hat_rmse_m, 0.12);
+  EXPECT_LT(with.max_hat_error_m, 0.47);
+}
+
 TEST(BaroFusion, HeightAboveTakeOffIsTheBarometersOwnFrameNotTheGnssAltitude) {
   Scenario r;
   r.gnss_alt_step_m = 4.0;  // the receiver's altitude jumps (a satellite set change)
@@ -298,8 +340,13 @@ TEST(BaroFusion, WithoutABarometerTheOffsetStateStaysOutOfEverything) {
   for (int i = 0; i < kStates; ++i) {
     EXPECT_EQ(p(kBaroOffset, i), 0.0) << i;
     EXPECT_EQ(p(i, kBaroOffset), 0.0) << i;
+    for (int j = 0; j < 2; ++j) {  // the rotor wash's too
+      EXPECT_EQ(p(kBaroWash + j, i), 0.0) << i;
+      EXPECT_EQ(p(i, kBaroWash + j), 0.0) << i;
+    }
   }
   EXPECT_EQ(f.estimator().filter().x.baro_offset_m, 0.0);
+  EXPECT_EQ(f.estimator().filter().x.baro_wash_coef, Eigen::Vector2d::Zero());
 }
 
 TEST(BaroFusion, TheBaroOptionOffIgnoresBarometerRecords) {
@@ -356,7 +403,7 @@ TEST(BaroFusion, TheDeclaredBarometerDefaultsAreTheParams) {
   }
   InsParams p{};
   p.baro = false;
-  p.baro_noise_m = p.baro_rate_hz = p.baro_offset_walk_m_sqrt_s = p.baro_wash_coef = -1.0;
+  p.baro_noise_m = p.baro_rate_hz = p.baro_offset_walk_m_sqrt_s = p.baro_wash_coef = p.baro_wash_sigma = -1.0;
   p.baro_ground_effect_height_m = p.baro_ground_effect_m = -1.0;
   p.baro_reset_after_rejections = -1;
   ASSERT_TRUE(load_ins_params(toml::parse(doc), VehicleKind::kMultirotor, p).is_ok());
@@ -366,6 +413,7 @@ TEST(BaroFusion, TheDeclaredBarometerDefaultsAreTheParams) {
   EXPECT_EQ(p.baro_rate_hz, d.baro_rate_hz);
   EXPECT_EQ(p.baro_offset_walk_m_sqrt_s, d.baro_offset_walk_m_sqrt_s);
   EXPECT_EQ(p.baro_wash_coef, d.baro_wash_coef);
+  EXPECT_EQ(p.baro_wash_sigma, d.baro_wash_sigma);
   EXPECT_EQ(p.baro_ground_effect_height_m, d.baro_ground_effect_height_m);
   EXPECT_EQ(p.baro_ground_effect_m, d.baro_ground_effect_m);
   EXPECT_EQ(p.baro_reset_after_rejections, d.baro_reset_after_rejections);

@@ -26,6 +26,7 @@ FullState sample_state() {
   x.nav.alt_m = 420.0;
   x.gyro_bias_rad_s = {0.01, -0.02, 0.005};
   x.accel_bias_m_s2 = {0.1, -0.05, 0.2};
+  x.accel_scale = {0.01, -0.005, 0.008};
   return x;
 }
 

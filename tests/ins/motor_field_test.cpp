@@ -160,12 +160,15 @@ TEST(MotorFieldOnAFlight, TheLearntCoefficientIsNearTheSimulatedOneAndTheHeading
               "without the compensation %.2f deg (worst %.2f)\n",
               with.coeff_uT.x(), with.coeff_uT.y(), with.coeff_uT.z(), with.rms_deg, with.worst_deg,
               without.rms_deg, without.worst_deg);
-  // Measured: [4.99, -3.90, 7.97] uT (0.11 uT off), heading RMSE 0.43 deg (worst 2.50).
+  // Measured: [4.97, -3.89, 7.96] uT (0.12 uT off), heading RMSE 0.58 deg (worst 2.10); 0.43 deg
+  // before the gyro's z scale-factor state (gyro_scale_test.cpp): this flight's simulated scale
+  // is -0.0008, so the state only widens the heading's variance through the spin, and the
+  // magnetometer pulls the heading by more while its tilt-coupled error remains.
   // Without the compensation the dip gate rejects every reading in flight: the INS flies on GNSS
   // and gyro alone, 0.83 deg. (The earlier learner, from the field's norm and dip apart from the
   // INS: within 1.0 uT, 2.7 deg.)
   EXPECT_LT((with.coeff_uT - Vector3d(5.0, -4.0, 8.0)).norm(), 0.13);
-  EXPECT_LT(with.rms_deg, 0.49);
+  EXPECT_LT(with.rms_deg, 0.65);
 }
 
 TEST(MotorFieldOnAFlight, WithNoMotorFieldLittleIsLearntAndTheHeadingStaysBounded) {

@@ -106,5 +106,50 @@ TEST(InsRestUpdates, AResetForgetsTheTurnRateTheScaleFactorActsOn) {
   EXPECT_EQ(f.state().turn_rate_b_rad_s, Vector3d::Zero());
 }
 
+// The seed's pitch holds: 30 s level, tilted nose-up to 90 deg over 3 s, 40 s at rest there.
+Kinematics pitch_up(double t) {
+  constexpr double t0 = 30.0, ramp = 3.0, kUp = std::numbers::pi / 2.0;
+  Kinematics k;
+  const double u = std::clamp((t - t0) / ramp, 0.0, 1.0);
+  k.rpy_rad.y() = kUp * 0.5 * (1.0 - std::cos(std::numbers::pi * u));
+  if (u > 0.0 && u < 1.0) k.rpy_rate_rad_s.y() = kUp * 0.5 * std::numbers::pi * std::sin(std::numbers::pi * u) / ramp;
+  return k;
+}
+
+// The largest tilt error (deg) over the last 20 s of the nose-up rest, for an accelerometer with a
+// calibrated ADXL345's bias and scale errors (1.3 % on z: the fresh seed draw's 2.6 sigma).
+double nose_up_tilt_error_deg(const InsParams& params) {
+  InsFilter f;
+  f.configure(params, seed_site());
+  const Vector3d scale(-0.0013, 0.002, 0.013), bias(0.02, -0.07, -0.03);
+  double worst = 0.0;
+  for (int i = 1; i <= 7300; ++i) {
+    const double t = i * kDt_s;
+    ImuSample s = imu_at(pitch_up, t);
+    const Vector3d accel = navmath::to_eigen(s.accel_m_s2).cwiseProduct(Vector3d::Ones() + scale) + bias;
+    f.on_imu(s.t_ns, navmath::to_eigen(s.gyro_rad_s), accel);
+    if (t > 53.0) {
+      const Vector3d down_true = navmath::quat_from_euler(pitch_up(t).rpy_rad).conjugate() * Vector3d::UnitZ();
+      const Vector3d down_est = f.state().kf.x.nav.q_nb.conjugate() * Vector3d::UnitZ();
+      worst = std::max(worst, navmath::rad_to_deg(std::atan2(down_true.cross(down_est).norm(), down_true.dot(down_est))));
+    }
+  }
+  EXPECT_TRUE(f.state().aligned);
+  return worst;
+}
+
+TEST(InsRestUpdates, ANoseUpRestKeepsItsTiltWhenTheAccelerometerHasScaleErrors) {
+  const InsParams with_scale = seed_chip_params();
+  ASSERT_GT(with_scale.accel_scale_sigma, 0.0);  // the chip's tolerance: scale states on
+  InsParams without = with_scale;
+  without.accel_scale_sigma = 0.0;
+  const double err = nose_up_tilt_error_deg(with_scale), err_without = nose_up_tilt_error_deg(without);
+  std::printf("nose-up tilt error: %.3f deg with scale states, %.3f deg without\n", err, err_without);
+  // A scale error reads s g as a bias along whichever axis gravity is on: the bias learnt level is
+  // wrong nose-up, and a filter sure of it puts the difference into the tilt.
+  EXPECT_LT(err, 0.5);
+  EXPECT_LT(err, 0.7 * err_without);
+}
+
 }  // namespace
 }  // namespace insd::ins::testing

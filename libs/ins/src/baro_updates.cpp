@@ -57,6 +57,24 @@ void initialise_baro_offset(ErrorStateFilter& kf, double h_m, double var_m2) {
 
 double baro_height_m(const FullState& x) { return x.nav.alt_m + x.baro_offset_m; }
 
+Eigen::Vector2d baro_wash_per_coef_m(const FullState& x) {
+  // The air's velocity in the body frame, FRD: the INS velocity less the wind (zero on a vehicle
+  // without drag fusion, whose wind states stay put: its ground speed is the best guess then).
+  const Eigen::Vector3d v_air_n(x.nav.v_ned_m_s.x() - x.wind_ne_m_s.x(), x.nav.v_ned_m_s.y() - x.wind_ne_m_s.y(),
+                                x.nav.v_ned_m_s.z());
+  const Eigen::Vector3d v_air_b = x.nav.q_nb.conjugate() * v_air_n;
+  // dp = c q = c rho v^2 / 2 raises the static pressure; the height reads dp / (rho g) lower:
+  // rho cancels, so the height error per unit coefficient is -v^2 / (2 g).
+  return -v_air_b.head<2>().cwiseAbs2() / (2.0 * kStandardGravity_m_s2);
+}
+
+double baro_wash_height_m(const FullState& x) { return baro_wash_per_coef_m(x).dot(x.baro_wash_coef); }
+
+void initialise_baro_wash(ErrorStateFilter& kf, double sigma) {
+  if (kf.p(kBaroWash, kBaroWash) > 0.0 || !(sigma > 0.0)) return;  // learnt already, or not learnt
+  kf.p(kBaroWash, kBaroWash) = kf.p(kBaroWash + 1, kBaroWash + 1) = sigma * sigma;
+}
+
 double baro_height_var_m2(const StateMat& p) {
   return p(kPos + 2, kPos + 2) + p(kBaroOffset, kBaroOffset) - 2.0 * p(kPos + 2, kBaroOffset);
 }
@@ -65,8 +83,11 @@ UpdateResult update_baro_height(ErrorStateFilter& kf, double h_m, double var_m2,
   Eigen::Matrix<double, 1, kStates> h = Eigen::Matrix<double, 1, kStates>::Zero();
   h(0, kPos + 2) = -1.0;
   h(0, kBaroOffset) = 1.0;
+  // The wash's height error is linear in its coefficients (their rows stay zero when not learnt);
+  // its slope in the velocity, 2 c v / (2 g) ~ 0.1 m per m/s at most, is left out.
+  h.block<1, 2>(0, kBaroWash) = baro_wash_per_coef_m(kf.x).transpose();
   // The samples' height lag_s ago: alt then = alt now + v_down lag.
-  const double predicted = baro_height_m(kf.x) + kf.x.nav.v_ned_m_s.z() * lag_s;
+  const double predicted = baro_height_m(kf.x) + baro_wash_height_m(kf.x) + kf.x.nav.v_ned_m_s.z() * lag_s;
   Eigen::Matrix<double, 1, 1> innov, r;
   innov(0) = h_m - predicted;
   r(0) = var_m2;

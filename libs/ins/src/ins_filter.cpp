@@ -157,6 +157,8 @@ void InsFilter::initialise_covariance() {
   if (params_.motor_field) {
     for (int i = 0; i < 3; ++i) p(kMotorField + i, kMotorField + i) = params_.motor_field_prior_uT * params_.motor_field_prior_uT;
   }
+  for (int i = 0; i < 3; ++i) p(kAccelScale + i, kAccelScale + i) = params_.accel_scale_sigma * params_.accel_scale_sigma;
+  if (params_.gyro_scale_state) p(kGyroScaleZ, kGyroScaleZ) = params_.gyro_scale_state_sigma * params_.gyro_scale_state_sigma;
   initialise_gnss_error(state_.kf, params_, false);
 }
 
@@ -372,6 +374,7 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   const double a = std::min(1.0, dt / kTurnRateTau_s);
   state_.turn_rate_b_rad_s += a * (gyro - state_.kf.x.gyro_bias_rad_s - state_.turn_rate_b_rad_s);
   q.turn_rate_b_rad_s = state_.turn_rate_b_rad_s;
+  if (params_.gyro_scale_state) q.turn_rate_b_rad_s.z() = 0.0;  // the z axis's is a state (kGyroScaleZ)
   if (state_.at_rest) q.gyro_scale_sigma = 0.0;
   state_.kf.predict(gyro, accel, dt, q);
   state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;
@@ -815,6 +818,7 @@ void InsFilter::start_baro_offset(double h_now_m, double var_m2) {
     takeoff_.t_zero_ns = state_.t_imu_ns;
   }
   initialise_baro_offset(state_.kf, h_now_m, var_m2);
+  initialise_baro_wash(state_.kf, params_.baro_wash_sigma);
   state_.baro_offset_known = true;
   state_.baro_rejections = 0;
 }

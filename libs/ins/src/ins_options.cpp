@@ -38,6 +38,11 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "gyro scale-factor error, 1 sigma (fraction): the attitude variance grows by its square "
                 "per radian turned; default: imu_model's (itg3200-adxl345 0.02), else 0 (calibrated)",
      .min = 0.0, .max = 0.5},
+    {.key = "accel_scale_sigma", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "accelerometer scale-factor error, 1 sigma (fraction): the prior of three scale-factor "
+                "states, learnt as the vehicle rests in different attitudes; default: imu_model's "
+                "(itg3200-adxl345 0.005), else 0 (no scale states)",
+     .min = 0.0, .max = 0.2},
     // The vehicle's vibration, not the chip's noise: added root-sum-square to it in the prediction.
     {.key = "vibration_gyro_rad_s_sqrt_hz", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "rotor vibration on the gyro as a white-noise density (default: 1.5e-3 for vehicle = "
@@ -176,6 +181,14 @@ constexpr OptionSpec kInsOptions[] = {
      .meaning = "1-sigma of each motor-field coefficient before learning (uT per unit thrust ratio)", .min = 0.01, .max = 1000.0},
     {.key = "motor_field_walk_uT_sqrt_s", .type = OptionType::kFloat, .default_toml = "0.03",
      .meaning = "random walk of the motor-field coefficients (uT/sqrt(s))", .min = 0.0, .max = 10.0},
+    {.key = "gyro_scale_state", .type = OptionType::kEnum, .default_toml = "\"auto\"",
+     .meaning = "learn the gyro's body-z scale-factor error as a filter state (prior: gyro_scale_state_sigma), "
+                "for yaw spins and long turns; auto = on for vehicle = \"multirotor\" only",
+     .choices = "auto|on|off"},
+    {.key = "gyro_scale_state_sigma", .type = OptionType::kFloat, .default_toml = "",
+     .meaning = "1-sigma of the z scale-factor state before learning (fraction; default: gyro_scale_sigma where "
+                "the chip's preset has one, else 0.01: a MEMS gyro's +-3 % sensitivity tolerance as 3 sigma)",
+     .min = 0.0, .max = 0.5},
     {.key = "baro", .type = OptionType::kBool, .default_toml = "true",
      .meaning = "fuse barometer records (pressure altitude + an offset state) when a source sends them"},
     {.key = "baro_noise_m", .type = OptionType::kFloat, .default_toml = "0.3",
@@ -187,6 +200,9 @@ constexpr OptionSpec kInsOptions[] = {
     {.key = "baro_wash_coef", .type = OptionType::kFloat, .default_toml = "0.1",
      .meaning = "rotor-wash static-pressure error as a fraction of the dynamic pressure: de-weights the "
                 "barometer with speed", .min = 0.0, .max = 2.0},
+    {.key = "baro_wash_sigma", .type = OptionType::kFloat, .default_toml = "0.1",
+     .meaning = "1-sigma of the learnt rotor-wash coefficients (static-pressure error / dynamic pressure, body x "
+                "and y), 0 = not modelled", .min = 0.0, .max = 2.0},
     {.key = "baro_ground_effect_height_m", .type = OptionType::kFloat, .default_toml = "2.0",
      .meaning = "below this height above take-off the barometer may read low (ground effect) (m)",
      .min = 0.0, .max = 100.0},
@@ -224,6 +240,7 @@ insd::Status load_ins_params(const toml::table& t, const insd::SiteInfo& site, I
   p.course_heading = model_on(o.text("course_heading"), vehicle == insd::VehicleKind::kGround);
   p.drag = model_on(o.text("drag"), vehicle == insd::VehicleKind::kMultirotor);
   p.motor_field = model_on(o.text("motor_field"), vehicle == insd::VehicleKind::kMultirotor);
+  p.gyro_scale_state = model_on(o.text("gyro_scale_state"), vehicle == insd::VehicleKind::kMultirotor);
   // The IMU chip: the option's, else the source's; its datasheet noise under what is explicit.
   const std::optional<std::string> option_model = o.maybe_text("imu_model");
   const std::string model = option_model.value_or(std::string(insd::name_view(site.imu_model)));
@@ -241,6 +258,7 @@ insd::Status load_ins_params(const toml::table& t, const insd::SiteInfo& site, I
   p.accel_bias_walk_m_s3_sqrt_hz =
       o.maybe_number("accel_bias_walk_m_s3_sqrt_hz").value_or(preset->accel_bias_walk_m_s3_sqrt_hz);
   p.gyro_scale_sigma = o.maybe_number("gyro_scale_sigma").value_or(insd::gyro_scale_sigma_of(preset->name));
+  p.accel_scale_sigma = o.maybe_number("accel_scale_sigma").value_or(insd::accel_scale_sigma_of(preset->name));
   // The vehicle's vibration (PX4 EKF2's multirotor defaults as densities at its 10 ms step:
   // sigma sqrt(dt)); none on other vehicles.
   const bool rotors = vehicle == insd::VehicleKind::kMultirotor;
@@ -306,12 +324,16 @@ insd::Status load_ins_params(const toml::table& t, const insd::SiteInfo& site, I
   p.mag_rate_hz = o.number("mag_rate_hz");
   p.declination_deg = o.maybe_number("declination_deg").value_or(InsParams::kUnset);  // the site's
   p.motor_field_prior_uT = o.number("motor_field_prior_uT");
+  constexpr double kMemsGyroScaleSigma = 0.01;  // MPU-9250 class: +-3 % sensitivity tolerance, 3 sigma
+  p.gyro_scale_state_sigma = o.maybe_number("gyro_scale_state_sigma")
+                                 .value_or(p.gyro_scale_sigma > 0.0 ? p.gyro_scale_sigma : kMemsGyroScaleSigma);
   p.motor_field_walk_uT_sqrt_s = o.number("motor_field_walk_uT_sqrt_s");
   p.baro = o.flag("baro");
   p.baro_noise_m = o.number("baro_noise_m");
   p.baro_rate_hz = o.number("baro_rate_hz");
   p.baro_offset_walk_m_sqrt_s = o.number("baro_offset_walk_m_sqrt_s");
   p.baro_wash_coef = o.number("baro_wash_coef");
+  p.baro_wash_sigma = o.number("baro_wash_sigma");
   p.baro_ground_effect_height_m = o.number("baro_ground_effect_height_m");
   p.baro_ground_effect_m = o.number("baro_ground_effect_m");
   p.baro_reset_after_rejections = static_cast<int>(o.integer("baro_reset_after_rejections"));

@@ -50,11 +50,27 @@ double baro_sigma_m(double noise_m, double wash_coef, double horizontal_speed_m_
 // error's (a fully correlated start), plus the measurement's own variance var_m2.
 void initialise_baro_offset(ErrorStateFilter& kf, double h_m, double var_m2);
 
-// The filter's barometric height (alt + offset) and its variance.
+// The filter's barometric height (alt + offset: what the barometer would read without the rotor
+// wash, the frame of the height above take-off) and its variance.
 double baro_height_m(const FullState& x);
 double baro_height_var_m2(const StateMat& p);
 
-// One update with an averaged barometric height h_m taken lag_s before the newest IMU sample.
+// The rotor wash (error state kBaroWash): the static pressure is raised by c_x q_x + c_y q_y, with
+// q_i = rho v_i^2 / 2 the dynamic pressure of the airspeed along body axis i (the INS velocity less
+// the wind states), so the barometric height reads -(c_x v_x^2 + c_y v_y^2) / (2 g) off: the
+// simulator's model (plugins/sim baro_model.cpp) and PX4 EKF2's static-pressure coefficients.
+// The coefficients are learnt from the barometer against the INS's vertical while the airspeed
+// changes (a climb does not look like a speed change: the accelerometer says which it was).
+// baro_wash_per_coef_m: the height error per unit coefficient, body x and y (m);
+// baro_wash_height_m: the current coefficients' height error (m).
+Eigen::Vector2d baro_wash_per_coef_m(const FullState& x);
+double baro_wash_height_m(const FullState& x);
+// Opens the coefficients' covariance to sigma (1-sigma, unitless) the first time a barometer is
+// seen; a later call (the offset restarted) keeps what was learnt. sigma 0: never learnt.
+void initialise_baro_wash(ErrorStateFilter& kf, double sigma);
+
+// One update with an averaged barometric height h_m taken lag_s before the newest IMU sample:
+// predicted as baro_height_m + baro_wash_height_m.
 UpdateResult update_baro_height(ErrorStateFilter& kf, double h_m, double var_m2, double lag_s);
 
 }  // namespace insd::ins

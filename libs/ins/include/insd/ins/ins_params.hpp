@@ -31,6 +31,9 @@ struct InsParams {
   // The gyro's scale-factor error, 1 sigma (a fraction): the attitude's variance grows by its
   // square per radian turned about each body axis (0: a calibrated gyro, no such term).
   double gyro_scale_sigma;
+  // The accelerometer's scale-factor error, 1 sigma (fraction): the prior of the kAccelScale
+  // states; 0 leaves them out (their covariance zero).
+  double accel_scale_sigma;
   double gyro_bias_init_rad_s;
   double accel_bias_init_m_s2;
   // The same when the biases come from a state file an earlier run saved: what is left is the
@@ -116,6 +119,10 @@ struct InsParams {
   bool motor_field;
   double motor_field_prior_uT;         // 1-sigma of each coefficient before learning
   double motor_field_walk_uT_sqrt_s;   // its random walk
+  // The gyro's z scale-factor error as a state (error_state.hpp kGyroScaleZ), its prior
+  // gyro_scale_state_sigma: multirotors only (the adapter decides from the vehicle).
+  bool gyro_scale_state;
+  double gyro_scale_state_sigma;       // its prior (fraction)
   // Barometer (baro_updates.hpp): fused when a source sends BaroSample records. MS5611/BMP388
   // class: ~1.5 Pa (0.13 m) per sample; the averaged update's sigma covers turbulence and the
   // airframe's pressure field at low speed; the weather moves the offset ~1 hPa/h (8 m/h) at
@@ -127,6 +134,9 @@ struct InsParams {
   // Rotor wash: a static-pressure error up to this fraction of the dynamic pressure (PX4's
   // EKF2_PCOEF_*: |coef| <= ~0.1); the update is de-weighted by it at the estimated speed.
   double baro_wash_coef;
+  // The wash itself, learnt (baro_updates.hpp, error state kBaroWash): its coefficients' prior
+  // 1-sigma (0: not modelled, only the de-weighting above).
+  double baro_wash_sigma;
   // Ground effect: below baro_ground_effect_height_m above take-off the rotor wash trapped under
   // the vehicle raises the static pressure, and the height reads low by up to
   // baro_ground_effect_m: a reading up to that much low is taken as no news there (a dead zone).
