@@ -50,8 +50,27 @@ if(TARGET insd_sim)
     set_property(TEST test_ins_drag APPEND PROPERTY LABELS native-only)
   endif()
   insd_add_uav_ins_test(test_ins_motor_field motor_field_test.cpp)
+  insd_add_uav_ins_test(test_ins_gyro_scale gyro_scale_test.cpp)
   insd_add_uav_ins_test(test_ins_uav_flights uav_flight_accuracy_test.cpp)
+  # The heading's diagnosis on a flight file (not a test: prints figures; uav_heading_report.cpp).
+  if(NOT INSD_CONCURRENCY_ONLY AND TARGET GTest::gtest)
+    add_executable(uav_heading_report uav_heading_report.cpp uav_flight_runner.cpp)
+    insd_target_defaults(uav_heading_report)
+    target_include_directories(uav_heading_report PRIVATE ${CMAKE_SOURCE_DIR}/tests/sim ${CMAKE_CURRENT_SOURCE_DIR})
+    target_compile_definitions(uav_heading_report PRIVATE INSD_SIM_UAV_CONFIG="${CMAKE_SOURCE_DIR}/config/sim-uav.toml")
+    target_link_libraries(uav_heading_report PRIVATE insd_ins insd_sim insd_navmath GTest::gtest)
+
+    # The outage's error budget over development flights (not a test: prints figures).
+    add_executable(uav_outage_budget uav_outage_budget.cpp uav_flight_runner.cpp)
+    insd_target_defaults(uav_outage_budget)
+    target_include_directories(uav_outage_budget PRIVATE ${CMAKE_SOURCE_DIR}/tests/sim ${CMAKE_CURRENT_SOURCE_DIR})
+    target_link_libraries(uav_outage_budget PRIVATE insd_ins insd_sim insd_navmath GTest::gtest)
+    target_compile_definitions(uav_outage_budget PRIVATE INSD_SIM_UAV_CONFIG="${CMAKE_SOURCE_DIR}/config/sim-uav.toml")
+  endif()
 endif()
+
+# The rest-to-rest bridge of the local position (rest_bridge.hpp), on synthetic drives.
+insd_add_test(test_ins_rest_bridge SOURCES rest_bridge_test.cpp LIBS insd_ins)
 
 # The local position and the GNSS wander states on the simulated seed robot (plugins/sim in process).
 # 1200 s: it took 501 s under qemu on a loaded machine (make cross-test), too close to 600.

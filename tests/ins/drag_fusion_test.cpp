@@ -211,6 +211,40 @@ TEST(DragFusion, TwentySecondOutageInWindEndsCloserWithDrag) {
   EXPECT_LT(sum_with, 0.94 * sum_without);
 }
 
+double outage_horizontal_velocity_rms_m_s(const UavRun& run) {
+  double sum = 0.0;
+  int n = 0;
+  for (const testing::UavSample& s : run.samples) {
+    if (s.t_ns < run.outage_start_ns || s.t_ns >= run.outage_end_ns) continue;
+    sum += (s.v_est_ned_m_s - s.v_true_ned_m_s).head<2>().squaredNorm();
+    ++n;
+  }
+  EXPECT_GT(n, 1000);
+  return std::sqrt(sum / std::max(n, 1));
+}
+
+// The outage's error budget (tests/ins/uav_outage_budget): the gusts are the largest part of what
+// drag leaves, since the drag sees the airspeed and a gust moves the air, not the vehicle. With the
+// simulator's gusts off (the same flight, wind, biases and GNSS wander), the drag holds the
+// velocity through the outage, and holds it far better than the INS alone: a drag model that had
+// the physics wrong (the sign, the frame, the coefficient) would not.
+TEST(DragFusion, InStillAirTheDragHoldsTheOutagesVelocity) {
+  double sum_with = 0.0, sum_without = 0.0;
+  for (const int seed : {21, 31, 41}) {
+    const UavFlight f = fly_uav(outage_flight_text(seed) + "gust_sigma_m_s = [0.0, 0.0, 0.0]\n");
+    const double a = outage_horizontal_velocity_rms_m_s(run_ins(f, VehicleKind::kMultirotor, ""));
+    const double b = outage_horizontal_velocity_rms_m_s(run_ins(f, VehicleKind::kMultirotor, "drag = \"off\""));
+    std::printf("still air, seed %d: outage horizontal velocity rms drag %.3f m/s, no drag %.3f m/s\n", seed, a, b);
+    sum_with += a;
+    sum_without += b;
+  }
+  std::printf("still air, mean over 3 seeds: drag %.3f m/s, no drag %.3f m/s\n", sum_with / 3.0, sum_without / 3.0);
+  // Measured 0.291 m/s against 0.543 m/s (the wind walks at gust rate: in still air a slower one
+  // would hold it to 0.1 m/s, in gusts it is worse, uav_outage_budget); bounds 12 % above.
+  EXPECT_LT(sum_with / 3.0, 0.33);
+  EXPECT_LT(sum_with, 0.60 * sum_without);
+}
+
 // Drag measures the airspeed along every body axis: flying sideways and backwards in an outage,
 // the estimated velocity keeps the truth's direction, not the nose's.
 TEST(DragFusion, SidewaysAndBackwardsAreNotPulledTowardsTheNose) {

@@ -92,7 +92,7 @@ void print_series(const DriveData& data, const DriveRun& run) {
   const std::int64_t t0 = data.truth.front().t_ns;
   std::size_t j = 0;
   double next_s = 0.0;
-  std::printf("    t_s   up_m  vert_err_m  hat_err_m\n");
+  std::printf("    t_s   up_m  vert_err_m  hat_err_m  vdown_err_m_s\n");
   for (const insd::NavState& n : run.nav) {
     const double t_s = static_cast<double>(n.t_ns - t0) * 1e-9;
     if (t_s < next_s) continue;
@@ -102,8 +102,8 @@ void print_series(const DriveData& data, const DriveRun& run) {
     const auto& tp = data.truth[j].p_ned_m;
     const Eigen::Vector3d p = wgs84::ned_from_geodetic(
         origin, {insd::navmath::deg_to_rad(n.lat_deg), insd::navmath::deg_to_rad(n.lon_deg), n.alt_m});
-    std::printf("  %6.1f %6.2f  %9.3f  %9.3f\n", t_s, down0 - tp[2], p.z() - tp[2],
-                n.height_above_takeoff_m - (down0 - tp[2]));
+    std::printf("  %6.1f %6.2f  %9.3f  %9.3f  %9.3f\n", t_s, down0 - tp[2], p.z() - tp[2],
+                n.height_above_takeoff_m - (down0 - tp[2]), n.v_ned_m_s[2] - data.truth[j].v_ned_m_s[2]);
   }
 }
 
@@ -122,10 +122,11 @@ void report(const char* label, const DriveData& data) {
   const auto& s = ev.scores;
   const HatScore h = score_hat(data, run);
   print_series(data, run);
+  const Eigen::Vector2d wash = est.filter().x.baro_wash_coef;
   std::printf("  %-8s horiz %.3f m  vert %.3f m (max %.2f)  vel %.3f m/s  height above take-off %.3f m "
-              "(max %.2f, %zu samples)\n",
+              "(max %.2f, %zu samples)  wash learnt %.3f %.3f\n",
               label, s.horizontal_rmse_m, s.vertical_rmse_m, s.vertical_max_m, s.velocity_rmse_m_s,
-              h.rmse_m, h.max_m, h.n);
+              h.rmse_m, h.max_m, h.n, wash.x(), wash.y());
 }
 
 }  // namespace

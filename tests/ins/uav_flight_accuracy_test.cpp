@@ -50,9 +50,39 @@ void fly_and_check(const char* file, const Bounds& b) {
 // default and the wind walked at gust rate: 5.05 m, 0.560 m/s, 3.33 deg, 27.9 m.
 TEST(UavFlightAccuracy, SurveyWithItsOutage) { fly_and_check("uav_survey.toml", {1.85, 0.30, 1.12, 4.2}); }
 
-// Measured when set: 0.90 m, 0.236 m/s, 0.86 deg (no outage); before the changes above 0.87 m,
-// 0.325 m/s, 1.00 deg; before the motor field: 0.80 m, 0.507 m/s, 2.77 deg.
-TEST(UavFlightAccuracy, FigureEights) { fly_and_check("uav_figure8.toml", {1.0, 0.265, 0.97, -1.0}); }
+// Measured when set: 0.90 m, 0.222 m/s, 0.73 deg (no outage; with the gyro's z scale a state: it
+// was 0.236 m/s and 0.86 deg); before the changes above 0.87 m, 0.325 m/s, 1.00 deg; before the
+// motor field: 0.80 m, 0.507 m/s, 2.77 deg.
+TEST(UavFlightAccuracy, FigureEights) { fly_and_check("uav_figure8.toml", {1.0, 0.25, 0.85, -1.0}); }
+
+// A multirotor whose hover shakes nothing (a stiff mount; the held-out simulator varies
+// vibration, down to none): 30 s of hover at 10 m in light air is as quiet as the pad, yet no rest
+// may be declared up there (a zero-velocity update in the air holds the vehicle against the wind
+// and moves the take-off height). On the ground, before and after, the rests still come.
+TEST(UavFlightAccuracy, AQuietHoverIsNotARest) {
+  const testing::UavFlight flight = testing::fly_uav(
+      "vibration_accel_rms_m_s2 = [0.0, 0.0, 0.0]\nvibration_accel_noise_m_s2 = 0.0\n"
+      "vibration_gyro_rms_deg_s = [0.0, 0.0, 0.0]\nvibration_gyro_noise_deg_s = 0.0\n"
+      "wind_ned_m_s = [0.5, 0.3, 0.0]\ngust_sigma_m_s = [0.1, 0.1, 0.05]\nduration_s = 75.0\n"
+      "flight = [{ kind = \"hover\", duration_s = 8.0 }, { kind = \"takeoff\", duration_s = 8.0, height_m = 10.0 },"
+      " { kind = \"hover\", duration_s = 30.0 }, { kind = \"land\", duration_s = 10.0 },"
+      " { kind = \"hover\", duration_s = 15.0 }]\n");
+  ASSERT_FALSE(flight.records.empty());
+  const UavRun run = testing::run_ins(flight, VehicleKind::kMultirotor, "");
+  ASSERT_GT(run.samples.size(), 3'000u);
+  const double ground_down_m = run.samples.front().p_true_ned_m.z();
+  int rests_aloft = 0, rests_after_landing = 0;
+  for (const testing::UavSample& s : run.samples) {
+    const double height_m = ground_down_m - s.p_true_ned_m.z();
+    if (s.at_rest && height_m > 3.0) ++rests_aloft;
+    if (s.at_rest && s.t_ns > run.samples.back().t_ns - 8'000'000'000) ++rests_after_landing;
+  }
+  const UavScores sc = testing::score_run(run);
+  std::printf("quiet hover: %d rest samples above 3 m, %d in the last 8 s on the ground; velocity %.3f m/s\n",
+              rests_aloft, rests_after_landing, sc.velocity_m_s);
+  EXPECT_EQ(rests_aloft, 0);
+  EXPECT_GT(rests_after_landing, 300);  // most of the last 8 s at 100 Hz
+}
 
 }  // namespace
 }  // namespace insd::ins

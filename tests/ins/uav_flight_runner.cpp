@@ -84,7 +84,12 @@ UavRun run_ins(const UavFlight& flight, VehicleKind vehicle, const std::string& 
         s.q_nb_est = navmath::to_eigen(nav.q_nb);
         s.r_nb_true = s.q_nb_true.toRotationMatrix();
         s.wind_est_ned_m_s = navmath::to_eigen(nav.wind_ned_m_s);
+        s.accel_bias_est_m_s2 = ins.filter().x.accel_bias_m_s2;
+        s.drag_coeff_est_1_s = ins.filter().x.drag_coeff_1_s;
+        s.drag_ratio = ins.core().state().drag_ratio;
+        s.drag_fused = ins.core().state().drag_fused;
         s.dead_reckoning = (nav.health & kHealthDeadReckoning) != 0;
+        s.at_rest = ins.core().state().at_rest;
         run.samples.push_back(s);
         break;
       }
@@ -92,7 +97,41 @@ UavRun run_ins(const UavFlight& flight, VehicleKind vehicle, const std::string& 
     }
   }
   run.drag_coeff_1_s = ins.filter().x.drag_coeff_1_s;
+  run.gyro_scale_z = ins.filter().x.gyro_scale_z;
+  run.gyro_scale_z_sd = std::sqrt(ins.filter().p(kGyroScaleZ, kGyroScaleZ));
   return run;
+}
+
+double simulated_gyro_z_scale(const UavFlight& f) {
+  double sx = 0.0, sy = 0.0, sxx = 0.0, sxy = 0.0;
+  int n = 0;
+  bool have_truth = false, have_gyro = false;
+  Eigen::Quaterniond q_prev = Eigen::Quaterniond::Identity();
+  std::int64_t t_truth_ns = 0;
+  double true_rate_z = 0.0, gyro_prev_z = 0.0;
+  for (const SensorRecord& r : f.records) {
+    if (r.kind == RecordKind::kTruth) {
+      const Eigen::Quaterniond q = navmath::to_eigen(r.truth.q_nb);
+      if (have_truth && r.truth.t_ns > t_truth_ns) {
+        true_rate_z = navmath::quat_log(q_prev.conjugate() * q).z() / (static_cast<double>(r.truth.t_ns - t_truth_ns) * 1e-9);
+      }
+      have_truth = true;
+      q_prev = q;
+      t_truth_ns = r.truth.t_ns;
+    } else if (r.kind == RecordKind::kImu) {
+      // The truth's step ends at this sample: the gyro's mean over the step is the trapezoid.
+      const double g = r.imu.gyro_rad_s[2];
+      if (have_gyro) {
+        const double x = true_rate_z, y = 0.5 * (g + gyro_prev_z) - true_rate_z;
+        sx += x, sy += y, sxx += x * x, sxy += x * y;
+        ++n;
+      }
+      gyro_prev_z = g;
+      have_gyro = true;
+    }
+  }
+  const double nn = static_cast<double>(n);
+  return (sxy - sx * sy / nn) / (sxx - sx * sx / nn);
 }
 
 double outage_end_error_m(const UavRun& run) {

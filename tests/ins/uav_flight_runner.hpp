@@ -36,18 +36,29 @@ struct UavSample {
   Eigen::Matrix3d r_nb_true;
   Eigen::Quaterniond q_nb_est, q_nb_true;
   Eigen::Vector3d wind_est_ned_m_s;
+  Eigen::Vector3d accel_bias_est_m_s2;  // the filter's (body FRD), for the outage's error budget
+  double drag_coeff_est_1_s = 0.0;
+  float drag_ratio = 0.0F;  // the last drag update's test ratio (> 1: rejected; NaN: none yet)
+  bool drag_fused = false;  // the last drag window was fused
   bool dead_reckoning = false;
+  bool at_rest = false;  // the filter's rest (zero-velocity updates on)
 };
 
 struct UavRun {
   std::vector<UavSample> samples;
   std::int64_t outage_start_ns = 0, outage_end_ns = 0;  // the longest gap between fixes
   double drag_coeff_1_s = 0.0;  // learnt at the end
+  double gyro_scale_z = 0.0, gyro_scale_z_sd = 0.0;  // learnt at the end, and its 1-sigma
 };
 
 // Runs the flight through InsEstimator with the service's defaults for `vehicle` plus the TOML
 // `ins_options` ([estimator.ekf.ins] keys).
 UavRun run_ins(const UavFlight& flight, VehicleKind vehicle, const std::string& ins_options);
+
+// The simulator's gyro z scale-factor error, measured from a flight's records: the z gyro's
+// reading less the truth's rotation (both over each IMU step), regressed on that rotation (the
+// intercept takes the bias and the Earth's rate; vibration and noise average out over a flight).
+double simulated_gyro_z_scale(const UavFlight& flight);
 
 // Horizontal error at the last sample before the outage's end (the first fix after it).
 double outage_end_error_m(const UavRun& run);
