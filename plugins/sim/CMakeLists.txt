@@ -41,6 +41,19 @@ foreach(flight ${INSD_UAV_FLIGHTS} ${INSD_UAV_HELDOUT_FLIGHTS})
     VERBATIM)
   list(APPEND uav_flight_dirs ${dir}/dataset.toml)
 endforeach()
+# The survey again without its barometer (baro0/ left out of a copy): the vertical on GNSS and the
+# INS alone, through the outage (issue 17: no worse than the raw GPS's without a barometer).
+set(survey_dir ${CMAKE_BINARY_DIR}/uav-data/nav/uav_survey)
+set(nobaro_dir ${CMAKE_BINARY_DIR}/uav-data/nav/uav_survey_nobaro)
+add_custom_command(
+  OUTPUT ${nobaro_dir}/dataset.toml
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${nobaro_dir}
+  COMMAND ${CMAKE_COMMAND} -E copy_directory ${survey_dir} ${nobaro_dir}
+  COMMAND ${CMAKE_COMMAND} -E rm -rf ${nobaro_dir}/baro0
+  DEPENDS ${survey_dir}/dataset.toml
+  COMMENT "Copying the simulated UAV survey without its barometer"
+  VERBATIM)
+list(APPEND uav_flight_dirs ${nobaro_dir}/dataset.toml)
 add_custom_target(uav_flights DEPENDS ${uav_flight_dirs})
 
 # The seed-grade robot scenarios (seed/seed_scenarios.cmake): cmake --build build/release --target seed_scenarios
