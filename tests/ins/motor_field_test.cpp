@@ -177,10 +177,57 @@ TEST(MotorFieldOnAFlight, WithNoMotorFieldLittleIsLearntAndTheHeadingStaysBounde
   const HeadingRun without = heading_errors(f, "motor_field = \"off\"");
   std::printf("no motor field: learnt [%.2f, %.2f, %.2f] uT; heading RMSE %.2f deg, without %.2f deg\n",
               with.coeff_uT.x(), with.coeff_uT.y(), with.coeff_uT.z(), with.rms_deg, without.rms_deg);
-  // Measured: 0.03 uT learnt from nothing, heading RMSE 0.42 deg, as without (0.42 deg). (The
-  // earlier learner: 0.50 uT and 1.11 deg.)
-  EXPECT_LT(with.coeff_uT.norm(), 0.05);
+  // Measured: 0.076 uT learnt from nothing, heading RMSE 0.44 deg (without 0.48 deg). It was
+  // 0.03 uT while readings on the ground off a rest, where the thrust proxy reads 1 with the
+  // motors stopped, taught c = 0: right here only because there is no field (a draw with one
+  // learnt zero there and refused its field in flight, NoMotorFieldIsLearntOnTheGroundOffARest).
+  // (The earlier learner: 0.50 uT and 1.11 deg.)
+  EXPECT_LT(with.coeff_uT.norm(), 0.09);
   EXPECT_LT(with.rms_deg, 0.48);
+}
+
+// A fresh draw (seed 1408 of plugins/sim/flights/draw_flights.py: Sydney, a 7 uT motor field, a
+// gyro bias of about 1 deg/s): its INS was off a rest on the pad before take-off, where the thrust
+// proxy (the body-z specific force over g) reads 1 with the motors stopped, and the three-axis
+// update learnt a motor field of zero to 0.6 uT there; in flight it then refused every reading
+// (test ratio 2.3-2.7) and the heading ran on the gyro, 4.2 deg RMS over the survey. Off a rest and
+// not yet clear of the ground, the magnetometer is not fused now (InsFilter::motor_field_unknowable).
+constexpr const char* kOffRestOnThePad = R"(duration_s = 120.0
+random_seed = 1408
+origin_lat_deg = -33.87
+origin_lon_deg = 151.21
+origin_alt_m = 60.0
+mag_field_ned_uT = [24.0, 5.4, -51.5]
+initial_heading_deg = -81.178458
+drag_coefficient_1_s = 0.248158
+wind_ned_m_s = [-1.379019, 2.149444, 0.0]
+gust_sigma_m_s = [0.877049, 0.877049, 0.263115]
+rotor_hz_hover = 111.531049
+vibration_accel_rms_m_s2 = [0.833205, 0.833205, 1.249807]
+vibration_accel_noise_m_s2 = 0.666564
+vibration_gyro_rms_deg_s = [1.249807, 1.249807, 0.666564]
+vibration_gyro_noise_deg_s = 0.833205
+motor_field_uT = [0.941066, -2.392716, 6.611266]
+gyro_noise_density_deg_s_rthz = 0.015481
+gyro_bias_sigma_deg_s = 0.971378
+gyro_scale_sigma = 0.015899
+accel_noise_density_ug_rthz = 308.304116
+accel_bias_sigma_mg = 6.123397
+accel_scale_sigma = 0.006639
+flight = [{ kind = "hover", duration_s = 5.0 }, { kind = "takeoff", duration_s = 12.0, height_m = 30.0 }, { kind = "hover", duration_s = 5.0 }, { kind = "yaw", duration_s = 8.0, yaw_deg = 40.0 }, { kind = "leg", duration_s = 35.0, forward_m_s = 6.0 }, { kind = "leg", duration_s = 10.0, right_m_s = 3.0 }, { kind = "leg", duration_s = 20.0, forward_m_s = -6.0 }, { kind = "land", duration_s = 15.0 }, { kind = "hover", duration_s = 10.0 }]
+)";
+
+TEST(MotorFieldOnAFlight, NoMotorFieldIsLearntOnTheGroundOffARest) {
+  const testing::UavFlight f = testing::fly_uav(kOffRestOnThePad);
+  const HeadingRun run = heading_errors(f, "");
+  const Vector3d c_true(0.941066, -2.392716, 6.611266);
+  std::printf("off a rest on the pad: learnt [%.2f, %.2f, %.2f] uT against [%.2f, %.2f, %.2f]; heading RMSE "
+              "%.2f deg (worst %.2f)\n", run.coeff_uT.x(), run.coeff_uT.y(), run.coeff_uT.z(), c_true.x(),
+              c_true.y(), c_true.z(), run.rms_deg, run.worst_deg);
+  // Measured: [1.01, -2.40, 6.63] uT (0.07 off), heading RMSE 1.13 deg (worst 4.12, the pad's
+  // heading before the motors' field is known); before, [-0.02, -0.01, 0.09] uT and 2.03 deg.
+  EXPECT_LT((run.coeff_uT - c_true).norm(), 0.5);
+  EXPECT_LT(run.rms_deg, 1.3);
 }
 
 }  // namespace

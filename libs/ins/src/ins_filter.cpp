@@ -448,6 +448,22 @@ bool InsFilter::airborne() const {
   return !state_.rest_alt_known || above_last_rest();
 }
 
+bool InsFilter::motor_field_unknowable() const {
+  // The thrust proxy is the body-z specific force over g: in the air the thrust, on the ground the
+  // ground's reaction, which reads 1 whether the motors turn or not. At rest the motors are taken
+  // as stopped (the proxy is 0); off a rest but still within drag_min_height_m of it (a take-off's
+  // first second, a landing before the rest test settles, a vehicle shaken on the pad), or before
+  // any rest, the motors' field may be there or not, and an update would learn a motor field of
+  // zero from readings that have none (fresh draws 1402 and 1408 learnt c = 0 to 0.6 uT on the
+  // pad, then refused the real 5-7 uT in flight, the heading 4-9 deg off for minutes). The gyro
+  // carries the heading through those seconds. A vehicle already moving (GNSS speed above the
+  // rest's) is in the air: its first rest may never come. (One powered up hovering is not fused
+  // until it moves.)
+  if (state_.at_rest) return false;
+  if (state_.rest_alt_known) return !above_last_rest();
+  return !(gnss_speed_recent(state_.t_imu_ns) && state_.last_gnss_speed_m_s > params_.rest_max_speed_m_s);
+}
+
 bool InsFilter::above_last_rest() const {
   const double h_m = params_.drag_min_height_m;
   if (state_.rest_alt_known) return state_.kf.x.nav.alt_m - state_.rest_alt_m >= h_m;
@@ -544,6 +560,7 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
     set_heading(navmath::wrap_pi(yaw_meas));
     return true;
   }
+  if (params_.motor_field && motor_field_unknowable()) return true;
   const double sd_rad = navmath::deg_to_rad(params_.mag_heading_noise_deg);
   UpdateResult res;
   if (params_.motor_field && motor_field_.reference_known()) {

@@ -127,6 +127,9 @@ class InsFilter {
   // Rotor drag (multirotor): the accelerometer's window, fused every 1/drag_rate_hz in the air.
   void apply_drag(std::int64_t t_ns, const Eigen::Vector3d& accel_m_s2);
   bool airborne() const;
+  // Off a rest but not yet clear of the ground (or before any rest): the thrust proxy cannot tell
+  // whether the motors turn, so the magnetometer is not fused (motor_field only).
+  bool motor_field_unknowable() const;
   // drag_min_height_m or more above the height of the last rest, or before a rest with a
   // position, above the barometer's take-off point (false when neither is known).
   bool above_last_rest() const;
