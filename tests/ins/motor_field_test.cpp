@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <random>
 #include <cstdio>
 #include <string>
 
@@ -39,6 +40,29 @@ TEST(MotorFieldCompensation, TheFieldFollowsTheThrustAndIsNothingOnTheGround) {
   for (int i = 0; i < 200; ++i) m.observe_thrust(0.01, Vector3d(0.3, -0.2, -1.2 * kG), false, kG);
   EXPECT_NEAR(m.thrust_ratio(), 1.2, 1e-6);
   EXPECT_LT((m.compensate(mag, c) - (mag - 1.2 * c)).norm(), 1e-5);
+}
+
+// The thrust proxy's own error, which the three-axis update takes as field error along c: from a
+// steady thrust read through white vibration it is what the 0.1 s low-pass leaves (sigma
+// sqrt(dt / (2 tau)) / g per unit ratio, less the slower low-pass's share), zero for a clean
+// reading and at rest.
+TEST(MotorFieldCompensation, TheThrustRatiosErrorIsWhatTheVibrationLeaves) {
+  std::mt19937 rng(3);
+  std::normal_distribution<double> vibration(0.0, 2.0);  // m/s^2 per sample at 200 Hz
+  MotorFieldCompensation noisy, clean;
+  noisy.configure(0.1);
+  clean.configure(0.1);
+  const double dt = 0.005;
+  for (int i = 0; i < 6000; ++i) {
+    noisy.observe_thrust(dt, Vector3d(0.0, 0.0, -kG + vibration(rng)), false, kG);
+    clean.observe_thrust(dt, Vector3d(0.0, 0.0, -kG), false, kG);
+  }
+  const double fast_sd = 2.0 * std::sqrt(dt / (2.0 * 0.1)) / kG;  // 0.032
+  EXPECT_GT(noisy.thrust_ratio_sd(), 0.7 * fast_sd);
+  EXPECT_LT(noisy.thrust_ratio_sd(), 1.05 * fast_sd);
+  EXPECT_LT(clean.thrust_ratio_sd(), 1e-6);
+  noisy.observe_thrust(dt, Vector3d(0.0, 0.0, -kG), true, kG);
+  EXPECT_EQ(noisy.thrust_ratio_sd(), 0.0);
 }
 
 // Without a site field, the rest reference's norm and dip come from the magnetometer against the

@@ -570,7 +570,11 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
     const Observation<3> o = observe_mag_field_with_motors(state_.kf.x, ref_ned, motor_field_.thrust_ratio());
     const double sd_uT = ref_ned.head<2>().norm() * sd_rad;
     const Eigen::Vector3d innov = raw_mag_b - o.predicted;
-    res = state_.kf.update<3>(innov, o.h, Eigen::Matrix3d::Identity() * (sd_uT * sd_uT), 1.0);
+    // The thrust proxy's own error reads as a field error along the motors' vector: c dr.
+    const Eigen::Vector3d& c = state_.kf.x.motor_field_uT;
+    const double sd_r = motor_field_.thrust_ratio_sd();
+    const Eigen::Matrix3d r = Eigen::Matrix3d::Identity() * (sd_uT * sd_uT) + (sd_r * sd_r) * c * c.transpose();
+    res = state_.kf.update<3>(innov, o.h, r, 1.0);
   } else {
     const Observation<1> o = observe_yaw_minus_mag_heading(state_.kf.x, mag_b, declination_rad_);
     Eigen::Matrix<double, 1, 1> innov;

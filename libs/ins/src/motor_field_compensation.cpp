@@ -11,6 +11,9 @@ namespace {
 // landing, refreshes it), and is trusted after this many.
 constexpr int kRestMeanSamples = 500;
 constexpr int kRestTrustedSamples = 50;
+// The proxy's error: the fast low-pass against one ten times slower, its square averaged over 5 s.
+constexpr double kSlowThrustTau_s = 1.0;
+constexpr double kDeviationTau_s = 5.0;
 
 }  // namespace
 
@@ -21,6 +24,8 @@ void MotorFieldCompensation::configure(double thrust_tau_s) {
 
 void MotorFieldCompensation::reset() {
   thrust_.reset();
+  thrust_slow_.reset();
+  deviation_var_ = 0.0;
   at_rest_ = true;
   rest_ref_ned_uT_.setZero();
   rest_norm_uT_ = 0.0;
@@ -32,6 +37,11 @@ void MotorFieldCompensation::observe_thrust(double dt_s, const Eigen::Vector3d& 
                                             double g_m_s2) {
   at_rest_ = at_rest;
   thrust_.update(accel_b_m_s2.z(), g_m_s2, dt_s, thrust_tau_s_);
+  thrust_slow_.update(accel_b_m_s2.z(), g_m_s2, dt_s, kSlowThrustTau_s);
+  if (dt_s > 0.0) {
+    const double d = thrust_.value() - thrust_slow_.value();
+    deviation_var_ += dt_s / (kDeviationTau_s + dt_s) * (d * d - deviation_var_);
+  }
 }
 
 void MotorFieldCompensation::observe_reference(const Eigen::Quaterniond& q_nb, const Eigen::Vector3d& mag_b_uT,

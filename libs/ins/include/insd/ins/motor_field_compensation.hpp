@@ -29,6 +29,8 @@
 // Plain values, fixed size, no allocation: it runs on the estimator thread.
 #pragma once
 
+#include <cmath>
+
 #include <Eigen/Core>
 #include <Eigen/Geometry>
 
@@ -46,6 +48,9 @@ class MotorFieldCompensation {
   // The thrust-ratio proxy from the latest body specific force (FRD, m/s^2) and gravity (m/s^2).
   void observe_thrust(double dt_s, const Eigen::Vector3d& accel_b_m_s2, bool at_rest, double g_m_s2);
   double thrust_ratio() const { return at_rest_ ? 0.0 : thrust_.value(); }
+  // 1-sigma of the proxy's own error: its scatter about a slower low-pass (the vibration the
+  // fast one leaves; a manoeuvre's thrust change adds to it, which errs on the safe side).
+  double thrust_ratio_sd() const { return at_rest_ ? 0.0 : std::sqrt(deviation_var_); }
 
   // At rest (motors stopped): the reference field's norm, and without a site field its shape: the
   // vertical component and horizontal magnitude from the magnetometer against the accelerometer
@@ -66,6 +71,8 @@ class MotorFieldCompensation {
  private:
   double thrust_tau_s_ = 0.1;
   navmath::ThrustRatio thrust_{};
+  navmath::ThrustRatio thrust_slow_{};
+  double deviation_var_ = 0.0;
   bool at_rest_ = true;
   Eigen::Vector3d rest_ref_ned_uT_ = Eigen::Vector3d::Zero();
   double rest_norm_uT_ = 0.0;
