@@ -210,6 +210,58 @@ TEST(MotorFieldOnAFlight, WithNoMotorFieldLittleIsLearntAndTheHeadingStaysBounde
   EXPECT_LT(with.rms_deg, 0.48);
 }
 
+// The service started in flight (a companion computer rebooted mid-mission), 30 s into the strong
+// motor field's flight, moving: no rest, no course to take as heading (a multirotor), and it used
+// to refuse the gravity-averaged alignment at speed, so it published nothing until the landing,
+// 76 s later. A steady leg now levels it, and the magnetometer gives the heading once c is learnt.
+TEST(MotorFieldOnAFlight, StartedInFlightItAlignsInTheAir) {
+  testing::UavFlight f = testing::fly_uav(kStrongField);
+  ASSERT_FALSE(f.records.empty());
+  const std::int64_t start_ns = f.records.front().t_ns() + 30'000'000'000;
+  std::erase_if(f.records, [&](const SensorRecord& r) { return r.t_ns() < start_ns; });
+  InsParams p{};
+  SiteInfo site = f.site;
+  site.vehicle = VehicleKind::kMultirotor;
+  ASSERT_TRUE(load_ins_params(toml::table{}, site, p).is_ok());
+  InsEstimator ins;
+  ins.configure(p, site);
+  double first_position_s = -1.0, first_heading_s = -1.0, sum = 0.0;
+  int n = 0;
+  NavState nav{};
+  for (const SensorRecord& r : f.records) {
+    switch (r.kind) {
+      case RecordKind::kImu: ins.on_imu(r.imu); break;
+      case RecordKind::kMag: ins.on_mag(r.mag); break;
+      case RecordKind::kGnss: ins.on_gnss(r.gnss); break;
+      case RecordKind::kTruth: {
+        const double t_s = static_cast<double>(r.truth.t_ns - start_ns) * 1e-9;
+        ins.output(nav);
+        if ((nav.validity & kNavPositionValid) != 0 && first_position_s < 0.0) first_position_s = t_s;
+        if (!ins.core().state().heading_known) break;
+        if (first_heading_s < 0.0) first_heading_s = t_s;
+        if (t_s < 30.0 || t_s > 60.0) break;  // from 60 s of the flight to its landing
+        const double est = navmath::euler_from_quat(navmath::to_eigen(nav.q_nb)).z();
+        const double tru = navmath::euler_from_quat(navmath::to_eigen(r.truth.q_nb)).z();
+        const double e = rad_to_deg(navmath::wrap_pi(est - tru));
+        sum += e * e;
+        ++n;
+        break;
+      }
+      default: break;
+    }
+  }
+  const double rms_deg = std::sqrt(sum / std::max(n, 1));
+  std::printf("started in flight: position after %.1f s, heading after %.1f s, heading RMSE %.2f deg over the "
+              "last 30 s of flight\n", first_position_s, first_heading_s, rms_deg);
+  // Measured: see the commit. Before: no position until the landing.
+  EXPECT_GE(first_position_s, 0.0);
+  EXPECT_LT(first_position_s, 5.0);
+  EXPECT_GE(first_heading_s, 0.0);
+  EXPECT_LT(first_heading_s, 20.0);
+  EXPECT_GT(n, 2000);
+  EXPECT_LT(rms_deg, 4.0);
+}
+
 // A fresh draw (seed 1408 of plugins/sim/flights/draw_flights.py: Sydney, a 7 uT motor field, a
 // gyro bias of about 1 deg/s): its INS was off a rest on the pad before take-off, where the thrust
 // proxy (the body-z specific force over g) reads 1 with the motors stopped, and the three-axis

@@ -239,8 +239,11 @@ void InsFilter::try_gravity_alignment(std::int64_t t_ns) {
   const GravityAverager& g = state_.gravity;
   if (!g.steady()) return;
   // Fast enough for the in-motion alignment: that one removes the acceleration gravity carries.
+  // But it takes the heading from the course, which only a vehicle that goes where it points has
+  // (course_heading): a multirotor moving steadily has only this one (started in flight, a
+  // companion computer rebooted mid-mission, it aligned only after landing, 76 s later).
   const bool speed_recent = gnss_speed_recent(t_ns);
-  if (speed_recent && state_.last_gnss_speed_m_s >= params_.align_speed_m_s) return;
+  if (params_.course_heading && speed_recent && state_.last_gnss_speed_m_s >= params_.align_speed_m_s) return;
   const RollPitch level = level_from_specific_force(g.specific_force_mean_b() - state_.kf.x.accel_bias_m_s2);
   MagHeading h;
   const bool use_mag = params_.mag_heading && g.mag_seen();
