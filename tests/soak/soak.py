@@ -72,9 +72,11 @@ def run(args: argparse.Namespace) -> dict:
     extra = {}
     if args.sanitizer == "address":
         # A small quarantine keeps ASan's own RSS growth out of the memory verdict; leaks make insd
-        # exit with LeakSanitizer's status.
+        # exit with LeakSanitizer's status. 1 MB: with 8 MB the 12 s short soak's second half grew
+        # 0.4-15.6 MB (bound 4.5) as the quarantine filled, failing 3 of 12 runs on a 2-core machine
+        # with no change to the code it runs; with 1 MB, -0.04 to 3.3 MB over 12 runs.
         extra["ASAN_OPTIONS"] = ":".join(filter(None, [os.environ.get("ASAN_OPTIONS", ""),
-                                                       "detect_leaks=1", "quarantine_size_mb=8",
+                                                       "detect_leaks=1", "quarantine_size_mb=1",
                                                        "exitcode=23"]))
     log_path = tmp / "insd.log"
     uptime_before = soaklib.uptime_line()
@@ -112,7 +114,7 @@ def run(args: argparse.Namespace) -> dict:
     # stretches the start-up alone past a third of it.
     warm = max(args.warmup_fraction * wall_s, min(args.warmup_min_s, 0.6 * wall_s))
     if args.sanitizer == "address":
-        # Under ASan resident memory also holds the allocator's quarantine (capped at 8 MB by
+        # Under ASan resident memory also holds the allocator's quarantine (capped at 1 MB by
         # quarantine_size_mb above) and its per-thread caches, which fill during the first part of
         # the run and are then recycled: judged over the second half, where a leak or a buffer
         # that keeps growing still shows and the allocator's own filling no longer does.
