@@ -130,6 +130,25 @@ TEST(MotorFieldCompensation, AutoByDefaultSoOnForAMultirotorOnly) {
 // Through the INS on the simulated multirotor (config/sim-uav.toml's flight: take-off, a yaw spin,
 // legs forwards, sideways, backwards, a climb, landing).
 
+// Hands one simulated record to the INS (the barometer's stays out: these flights test the
+// heading); false for the truth, the caller's to score.
+bool feed(InsEstimator& ins, const SensorRecord& r) {
+  switch (r.kind) {
+    case RecordKind::kImu: ins.on_imu(r.imu); return true;
+    case RecordKind::kMag: ins.on_mag(r.mag); return true;
+    case RecordKind::kGnss: ins.on_gnss(r.gnss); return true;
+    case RecordKind::kTruth: return false;
+    default: return true;
+  }
+}
+
+// The published heading less the truth's (deg, wrapped).
+double heading_error_deg(const NavState& nav, const SensorRecord& truth) {
+  const double est = navmath::euler_from_quat(navmath::to_eigen(nav.q_nb)).z();
+  const double tru = navmath::euler_from_quat(navmath::to_eigen(truth.truth.q_nb)).z();
+  return rad_to_deg(navmath::wrap_pi(est - tru));
+}
+
 struct HeadingRun {
   double rms_deg = 0.0, worst_deg = 0.0;  // airborne and GNSS-aided, after the first 20 s of flight
   Vector3d coeff_uT = Vector3d::Zero();
@@ -148,24 +167,14 @@ HeadingRun heading_errors(const testing::UavFlight& flight, const std::string& i
   NavState nav{};
   const std::int64_t t0 = flight.records.front().t_ns();
   for (const SensorRecord& r : flight.records) {
-    switch (r.kind) {
-      case RecordKind::kImu: ins.on_imu(r.imu); break;
-      case RecordKind::kMag: ins.on_mag(r.mag); break;
-      case RecordKind::kGnss: ins.on_gnss(r.gnss); break;
-      case RecordKind::kTruth: {
-        if (static_cast<double>(r.truth.t_ns - t0) * 1e-9 < 20.0) break;
-        ins.output(nav);
-        if ((nav.validity & kNavPositionValid) == 0) break;
-        const double est = navmath::euler_from_quat(navmath::to_eigen(nav.q_nb)).z();
-        const double tru = navmath::euler_from_quat(navmath::to_eigen(r.truth.q_nb)).z();
-        const double e = rad_to_deg(navmath::wrap_pi(est - tru));
-        sum += e * e;
-        ++n;
-        out.worst_deg = std::max(out.worst_deg, std::abs(e));
-        break;
-      }
-      default: break;
-    }
+    if (feed(ins, r)) continue;
+    if (static_cast<double>(r.truth.t_ns - t0) * 1e-9 < 20.0) continue;
+    ins.output(nav);
+    if ((nav.validity & kNavPositionValid) == 0) continue;
+    const double e = heading_error_deg(nav, r);
+    sum += e * e;
+    ++n;
+    out.worst_deg = std::max(out.worst_deg, std::abs(e));
   }
   EXPECT_GT(n, 5000);
   out.rms_deg = std::sqrt(sum / std::max(n, 1));
@@ -229,26 +238,16 @@ TEST(MotorFieldOnAFlight, StartedInFlightItAlignsInTheAir) {
   int n = 0;
   NavState nav{};
   for (const SensorRecord& r : f.records) {
-    switch (r.kind) {
-      case RecordKind::kImu: ins.on_imu(r.imu); break;
-      case RecordKind::kMag: ins.on_mag(r.mag); break;
-      case RecordKind::kGnss: ins.on_gnss(r.gnss); break;
-      case RecordKind::kTruth: {
-        const double t_s = static_cast<double>(r.truth.t_ns - start_ns) * 1e-9;
-        ins.output(nav);
-        if ((nav.validity & kNavPositionValid) != 0 && first_position_s < 0.0) first_position_s = t_s;
-        if (!ins.core().state().heading_known) break;
-        if (first_heading_s < 0.0) first_heading_s = t_s;
-        if (t_s < 30.0 || t_s > 60.0) break;  // from 60 s of the flight to its landing
-        const double est = navmath::euler_from_quat(navmath::to_eigen(nav.q_nb)).z();
-        const double tru = navmath::euler_from_quat(navmath::to_eigen(r.truth.q_nb)).z();
-        const double e = rad_to_deg(navmath::wrap_pi(est - tru));
-        sum += e * e;
-        ++n;
-        break;
-      }
-      default: break;
-    }
+    if (feed(ins, r)) continue;
+    const double t_s = static_cast<double>(r.truth.t_ns - start_ns) * 1e-9;
+    ins.output(nav);
+    if ((nav.validity & kNavPositionValid) != 0 && first_position_s < 0.0) first_position_s = t_s;
+    if (!ins.core().state().heading_known) continue;
+    if (first_heading_s < 0.0) first_heading_s = t_s;
+    if (t_s < 30.0 || t_s > 60.0) continue;  // from 60 s of the flight to its landing
+    const double e = heading_error_deg(nav, r);
+    sum += e * e;
+    ++n;
   }
   const double rms_deg = std::sqrt(sum / std::max(n, 1));
   std::printf("started in flight: position after %.1f s, heading after %.1f s, heading RMSE %.2f deg over the "
