@@ -261,6 +261,48 @@ TEST(MotorFieldOnAFlight, StartedInFlightItAlignsInTheAir) {
   EXPECT_LT(rms_deg, 4.0);
 }
 
+// Fresh draw 1402 (plugins/sim/flights/draw_flights.py: Zurich, twice the template's vibration,
+// 5.3 uT of motor field along body x): under that vibration the thrust proxy errs, and c times its
+// error is field error correlated over seconds. Taken as the update's white 0.75 uT it pulled the
+// learnt field and the heading; the proxy's own sigma along c (thrust_ratio_sd) weighs it.
+constexpr const char* kVibratingSurvey = R"(duration_s = 258.0
+random_seed = 1402
+origin_lat_deg = 47.408
+origin_lon_deg = 8.508
+origin_alt_m = 548.0
+mag_field_ned_uT = [21.4, 1.2, 43.3]
+initial_heading_deg = 53.698192
+drag_coefficient_1_s = 0.401968
+wind_ned_m_s = [4.087844, -2.67413, 0.0]
+gust_sigma_m_s = [1.395221, 1.395221, 0.418566]
+rotor_hz_hover = 104.771801
+vibration_accel_rms_m_s2 = [1.968531, 1.968531, 2.952797]
+vibration_accel_noise_m_s2 = 1.574825
+vibration_gyro_rms_deg_s = [2.952797, 2.952797, 1.574825]
+vibration_gyro_noise_deg_s = 1.968531
+motor_field_uT = [-5.256185, -0.019253, -4.045624]
+gyro_noise_density_deg_s_rthz = 0.015196
+gyro_bias_sigma_deg_s = 0.218804
+gyro_scale_sigma = 0.013782
+accel_noise_density_ug_rthz = 292.596078
+accel_bias_sigma_mg = 18.329887
+accel_scale_sigma = 0.004704
+flight = [{ kind = "hover", duration_s = 5.0 }, { kind = "takeoff", duration_s = 12.0, height_m = 30.0 }, { kind = "hover", duration_s = 5.0 }, { kind = "yaw", duration_s = 8.0, yaw_deg = 40.0 }, { kind = "leg", duration_s = 35.0, forward_m_s = 6.0 }, { kind = "leg", duration_s = 10.0, right_m_s = 3.0 }, { kind = "leg", duration_s = 35.0, forward_m_s = -6.0 }, { kind = "leg", duration_s = 10.0, right_m_s = 3.0, climb_m = 10.0 }, { kind = "leg", duration_s = 35.0, forward_m_s = 6.0 }, { kind = "leg", duration_s = 10.0, right_m_s = 3.0 }, { kind = "leg", duration_s = 35.0, forward_m_s = -6.0 }, { kind = "hover", duration_s = 8.0 }, { kind = "yaw", duration_s = 15.0, yaw_deg = 360.0 }, { kind = "hover", duration_s = 5.0 }, { kind = "land", duration_s = 20.0 }, { kind = "hover", duration_s = 10.0 }]
+)";
+
+TEST(MotorFieldOnAFlight, UnderHeavyVibrationTheThrustProxysErrorIsWeighed) {
+  const testing::UavFlight f = testing::fly_uav(kVibratingSurvey);
+  const HeadingRun run = heading_errors(f, "");
+  const Vector3d c_true(-5.256185, -0.019253, -4.045624);
+  std::printf("vibrating survey: learnt [%.2f, %.2f, %.2f] uT (%.2f off); heading RMSE %.2f deg (worst %.2f)\n",
+              run.coeff_uT.x(), run.coeff_uT.y(), run.coeff_uT.z(), (run.coeff_uT - c_true).norm(), run.rms_deg,
+              run.worst_deg);
+  // Measured: 0.50 uT off, heading RMSE 3.66 deg (the rest of this draw's error is open); with the
+  // update's noise white alone, 0.74 uT and 4.41 deg. Bounds about 15 % above.
+  EXPECT_LT((run.coeff_uT - c_true).norm(), 0.59);
+  EXPECT_LT(run.rms_deg, 4.2);
+}
+
 // A fresh draw (seed 1408 of plugins/sim/flights/draw_flights.py: Sydney, a 7 uT motor field, a
 // gyro bias of about 1 deg/s): its INS was off a rest on the pad before take-off, where the thrust
 // proxy (the body-z specific force over g) reads 1 with the motors stopped, and the three-axis
