@@ -230,6 +230,22 @@ TEST(Alignment, AClearlyDisturbedFieldGivesNoHeading) {
   EXPECT_LT(mild.sigma_rad, 0.2);
 }
 
+TEST(Alignment, AFieldNothingHasMeasuredYetWidensTheGateAndTheSigma) {
+  // A multirotor levelled in a hover: the reading carries its motors' field, [5, -4, 8] uT here,
+  // which the plain gate refuses. With that field's 1-sigma unknown (10 uT, the motor-field
+  // prior) the reading gives a heading whose sigma covers what such a field turns it by.
+  const Vector3d reading = kField_uT + Vector3d(5.0, -4.0, 8.0);
+  MagHeadingLimits lim{0.03, 0.087, 0.15, 0.087};
+  EXPECT_FALSE(mag_heading_of(reading, RollPitch{}, 0.0, kField_uT, 0.0, 0.0, lim).usable);
+  lim.unknown_field_uT = 10.0;
+  const MagHeading h = mag_heading_of(reading, RollPitch{}, 0.0, kField_uT, 0.0, 0.0, lim);
+  ASSERT_TRUE(h.usable);
+  const double turned_rad = std::abs(navmath::wrap_pi(h.yaw_rad));  // the true heading is 0
+  EXPECT_GT(turned_rad, 0.05);
+  EXPECT_GT(h.sigma_rad, std::atan2(10.0, kField_uT.head<2>().norm()));
+  EXPECT_LT(turned_rad, 2.0 * h.sigma_rad);
+}
+
 TEST(Alignment, TheSeedSaysHowItAlignedOrWhatItWaitsFor) {
   // position_model = "seed": levelled from the first sample, heading from the magnetometer, or
   // from the course at align_speed_m_s without one; its displacement starts at the first fix.

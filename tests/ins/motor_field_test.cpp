@@ -10,6 +10,7 @@
 
 #include <toml++/toml.h>
 
+#include "insd/ins/error_state.hpp"
 #include "insd/ins/ins_estimator.hpp"
 #include "insd/ins/ins_options.hpp"
 #include "insd/ins/motor_field_compensation.hpp"
@@ -219,48 +220,6 @@ TEST(MotorFieldOnAFlight, WithNoMotorFieldLittleIsLearntAndTheHeadingStaysBounde
   EXPECT_LT(with.rms_deg, 0.48);
 }
 
-// The service started in flight (a companion computer rebooted mid-mission), 30 s into the strong
-// motor field's flight, moving: no rest, no course to take as heading (a multirotor), and it used
-// to refuse the gravity-averaged alignment at speed, so it published nothing until the landing,
-// 76 s later. A steady leg now levels it, and the magnetometer gives the heading once c is learnt.
-TEST(MotorFieldOnAFlight, StartedInFlightItAlignsInTheAir) {
-  testing::UavFlight f = testing::fly_uav(kStrongField);
-  ASSERT_FALSE(f.records.empty());
-  const std::int64_t start_ns = f.records.front().t_ns() + 30'000'000'000;
-  std::erase_if(f.records, [&](const SensorRecord& r) { return r.t_ns() < start_ns; });
-  InsParams p{};
-  SiteInfo site = f.site;
-  site.vehicle = VehicleKind::kMultirotor;
-  ASSERT_TRUE(load_ins_params(toml::table{}, site, p).is_ok());
-  InsEstimator ins;
-  ins.configure(p, site);
-  double first_position_s = -1.0, first_heading_s = -1.0, sum = 0.0;
-  int n = 0;
-  NavState nav{};
-  for (const SensorRecord& r : f.records) {
-    if (feed(ins, r)) continue;
-    const double t_s = static_cast<double>(r.truth.t_ns - start_ns) * 1e-9;
-    ins.output(nav);
-    if ((nav.validity & kNavPositionValid) != 0 && first_position_s < 0.0) first_position_s = t_s;
-    if (!ins.core().state().heading_known) continue;
-    if (first_heading_s < 0.0) first_heading_s = t_s;
-    if (t_s < 30.0 || t_s > 60.0) continue;  // from 60 s of the flight to its landing
-    const double e = heading_error_deg(nav, r);
-    sum += e * e;
-    ++n;
-  }
-  const double rms_deg = std::sqrt(sum / std::max(n, 1));
-  std::printf("started in flight: position after %.1f s, heading after %.1f s, heading RMSE %.2f deg over the "
-              "last 30 s of flight\n", first_position_s, first_heading_s, rms_deg);
-  // Measured: see the commit. Before: no position until the landing.
-  EXPECT_GE(first_position_s, 0.0);
-  EXPECT_LT(first_position_s, 5.0);
-  EXPECT_GE(first_heading_s, 0.0);
-  EXPECT_LT(first_heading_s, 20.0);
-  EXPECT_GT(n, 2000);
-  EXPECT_LT(rms_deg, 4.0);
-}
-
 // Fresh draw 1402 (plugins/sim/flights/draw_flights.py: Zurich, twice the template's vibration,
 // 5.3 uT of motor field along body x): under that vibration the thrust proxy errs, and c times its
 // error is field error correlated over seconds. Taken as the update's white 0.75 uT it pulled the
@@ -345,6 +304,102 @@ TEST(MotorFieldOnAFlight, NoMotorFieldIsLearntOnTheGroundOffARest) {
   // heading before the motors' field is known); before, [-0.02, -0.01, 0.09] uT and 2.03 deg.
   EXPECT_LT((run.coeff_uT - c_true).norm(), 0.5);
   EXPECT_LT(run.rms_deg, 1.3);
+}
+
+
+// The service started part-way through a flight (a companion computer rebooted mid-mission):
+// the flight's records from start_s on, the INS with the multirotor defaults. Times are from the
+// start; the heading is scored from score_from_s to score_to_s, and against its own sigma
+// throughout.
+struct MidFlightStart {
+  double first_position_s = -1.0, first_heading_s = -1.0;
+  double worst_sigmas = 0.0;  // the largest |heading error| over the heading's 1-sigma
+  double rms_deg = 0.0;
+  int scored = 0;
+};
+
+MidFlightStart start_mid_flight(const char* flight_toml, double start_s, double score_from_s, double score_to_s) {
+  testing::UavFlight f = testing::fly_uav(flight_toml);
+  EXPECT_FALSE(f.records.empty());
+  MidFlightStart out;
+  if (f.records.empty()) return out;
+  const std::int64_t start_ns = f.records.front().t_ns() + static_cast<std::int64_t>(start_s * 1e9);
+  std::erase_if(f.records, [&](const SensorRecord& r) { return r.t_ns() < start_ns; });
+  InsParams p{};
+  SiteInfo site = f.site;
+  site.vehicle = VehicleKind::kMultirotor;
+  EXPECT_TRUE(load_ins_params(toml::table{}, site, p).is_ok());
+  InsEstimator ins;
+  ins.configure(p, site);
+  double sum = 0.0;
+  NavState nav{};
+  for (const SensorRecord& r : f.records) {
+    if (feed(ins, r)) continue;
+    const double t_s = static_cast<double>(r.truth.t_ns - start_ns) * 1e-9;
+    ins.output(nav);
+    if ((nav.validity & kNavPositionValid) != 0 && out.first_position_s < 0.0) out.first_position_s = t_s;
+    const InsState& st = ins.core().state();
+    if (!st.heading_known) continue;
+    if (out.first_heading_s < 0.0) out.first_heading_s = t_s;
+    const double e = heading_error_deg(nav, r);
+    out.worst_sigmas = std::max(out.worst_sigmas, std::abs(e) / rad_to_deg(std::sqrt(st.kf.p(kAtt + 2, kAtt + 2))));
+    if (t_s < score_from_s || t_s > score_to_s) continue;
+    sum += e * e;
+    ++out.scored;
+  }
+  out.rms_deg = std::sqrt(sum / std::max(out.scored, 1));
+  return out;
+}
+
+// 30 s into the strong motor field's flight, moving: no rest, no course to take as heading (a
+// multirotor), and it used to refuse the gravity-averaged alignment at speed, so it published
+// nothing until the landing, 76 s later. A steady leg now levels it.
+TEST(MotorFieldOnAFlight, StartedInFlightItAlignsInTheAir) {
+  const MidFlightStart run = start_mid_flight(kStrongField, 30.0, 30.0, 60.0);  // the flight's last 30 s
+  std::printf("started in flight: position after %.1f s, heading after %.1f s, heading RMSE %.2f deg over the "
+              "last 30 s of flight\n", run.first_position_s, run.first_heading_s, run.rms_deg);
+  // Measured: a position and a heading 2.0 s after the start, 1.01 deg; before the first heading
+  // carried the unknown motor field (StartedInAHoverTheHeadingCarriesTheUnknownField), a heading
+  // after 12.8 s and 3.55 deg; before the alignment in the air, no position until the landing.
+  EXPECT_GE(run.first_position_s, 0.0);
+  EXPECT_LT(run.first_position_s, 5.0);
+  EXPECT_GE(run.first_heading_s, 0.0);
+  EXPECT_LT(run.first_heading_s, 5.0);
+  EXPECT_GT(run.scored, 2000);
+  EXPECT_LT(run.rms_deg, 1.5);
+}
+
+// The service started in a hover (a companion computer rebooted while the vehicle holds
+// position), in the strong motor field: the reading carries c r with c unknown. It used to take
+// the first heading from that reading as measured, 16 to 32 deg off with a sigma of 5, or none at
+// all until the field's norm happened to pass the gate (46 s); and the drag, fused about a heading
+// that far off, made the filter confident of a wrong one (27 deg at 6). Now the first heading
+// carries the unknown field's sigma (InsFilter::unknown_motor_field_uT) and the drag waits for
+// GNSS to bring the heading within 10 deg.
+// 40 s of hover after the take-off, then the spin and the legs.
+constexpr const char* kLongHover = R"(duration_s = 130.0
+motor_field_uT = [5.0, -4.0, 8.0]
+flight = [{ kind = "hover", duration_s = 5.0 }, { kind = "takeoff", duration_s = 8.0, height_m = 10.0 }, { kind = "hover", duration_s = 40.0 }, { kind = "yaw", duration_s = 8.0, yaw_deg = 90.0 }, { kind = "leg", duration_s = 15.0, forward_m_s = 4.0 }, { kind = "leg", duration_s = 15.0, right_m_s = 4.0 }, { kind = "leg", duration_s = 15.0, forward_m_s = -4.0, climb_m = 10.0 }, { kind = "hover", duration_s = 5.0 }, { kind = "land", duration_s = 10.0 }, { kind = "hover", duration_s = 5.0 }]
+)";
+
+TEST(MotorFieldOnAFlight, StartedInAHoverTheHeadingCarriesTheUnknownField) {
+  // 15 s into the long hover, scored over the 30 s before its landing (81-111 s of flight); 14 s
+  // into the shipped flight's short hover, before its spin (71-101 s).
+  const MidFlightStart a = start_mid_flight(kLongHover, 15.0, 66.0, 96.0);
+  const MidFlightStart b = start_mid_flight(kStrongField, 14.0, 57.0, 87.0);
+  std::printf("started hovering: heading after %.1f / %.1f s, worst error %.2f / %.2f sigma, RMSE over the "
+              "30 s before landing %.2f / %.2f deg\n", a.first_heading_s, b.first_heading_s, a.worst_sigmas,
+              b.worst_sigmas, a.rms_deg, b.rms_deg);
+  // Measured: a heading 2.0 / 2.0 s after the start, at worst 1.76 / 2.56 sigma off, 1.57 / 0.93
+  // deg before the landing; before, 45.8 / 11.3 s, 3.27 / 3.84 sigma, 2.08 / 1.76 deg (and with
+  // the first heading's sigma but the drag fused about it, 27 deg off at 6 in the long hover).
+  for (const MidFlightStart& r : {a, b}) {
+    EXPECT_GE(r.first_heading_s, 0.0);
+    EXPECT_LT(r.first_heading_s, 5.0);
+    EXPECT_LT(r.worst_sigmas, 3.0);
+    EXPECT_GT(r.scored, 2000);
+    EXPECT_LT(r.rms_deg, 2.0);
+  }
 }
 
 }  // namespace

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <numbers>
 
 #include "insd/ins/alignment.hpp"
 #include "insd/ins/baro_updates.hpp"
@@ -209,6 +210,7 @@ MagHeading InsFilter::mag_heading(const Vector3d& mag_mean_b, const RollPitch& l
   lim.floor_rad = navmath::deg_to_rad(params_.align_heading_sigma_deg);
   lim.norm_tolerance = params_.mag_norm_tolerance;
   lim.dip_tolerance_rad = navmath::deg_to_rad(params_.mag_dip_tolerance_deg);
+  lim.unknown_field_uT = unknown_motor_field_uT();
   return mag_heading_of(mag_mean_b, level, declination_rad_, site_.field_ned_uT, tilt_sigma_rad,
                         turned_rad, lim);
 }
@@ -461,10 +463,20 @@ bool InsFilter::motor_field_unknowable() const {
   // pad, then refused the real 5-7 uT in flight, the heading 4-9 deg off for minutes). The gyro
   // carries the heading through those seconds. A vehicle already moving (GNSS speed above the
   // rest's) is in the air: its first rest may never come. (One powered up hovering is not fused
-  // until it moves.)
+  // until it moves: its first heading carries the unknown field, unknown_motor_field_uT.)
   if (state_.at_rest) return false;
   if (state_.rest_alt_known) return !above_last_rest();
   return !(gnss_speed_recent(state_.t_imu_ns) && state_.last_gnss_speed_m_s > params_.rest_max_speed_m_s);
+}
+
+double InsFilter::unknown_motor_field_uT() const {
+  if (!params_.motor_field) return 0.0;
+  const double r = motor_field_.thrust_ratio();
+  if (r <= 0.0) return 0.0;
+  const double var = state_.aligned
+                         ? state_.kf.p.block<3, 3>(kMotorField, kMotorField).diagonal().maxCoeff()
+                         : params_.motor_field_prior_uT * params_.motor_field_prior_uT;
+  return r * std::sqrt(std::max(var, 0.0));
 }
 
 bool InsFilter::above_last_rest() const {
@@ -480,7 +492,14 @@ void InsFilter::apply_drag(std::int64_t t_ns, const Vector3d& accel) {
     state_.rest_alt_m = state_.kf.x.nav.alt_m;
     state_.rest_alt_known = state_.position_known;
   }
-  if (!airborne()) {
+  // The drag is linear in the body-frame airspeed, R^T (v - w): a heading error turns the wind
+  // by as much, and the update's first-order Jacobian leaves |w| dpsi^2 / 2 out. Beyond 10 deg of
+  // heading sigma (an in-air start whose first heading carries an unlearnt motor field) that is
+  // more than the drag's noise, and the update made the heading confident and wrong (a hovering
+  // start 27 deg off at a sigma of 6); GNSS brings the heading within it first.
+  constexpr double kMaxHeadingSigma_rad = 10.0 * std::numbers::pi / 180.0;
+  const bool heading_fit = state_.kf.p(kAtt + 2, kAtt + 2) <= kMaxHeadingSigma_rad * kMaxHeadingSigma_rad;
+  if (!airborne() || !heading_fit) {
     state_.drag_window.clear();
     state_.t_drag_ns = t_ns;
     state_.drag_fused = false;
@@ -543,6 +562,20 @@ bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
   if (t_ns - state_.t_mag_update_ns < period_ns(params_.mag_rate_hz)) return true;
   state_.t_mag_update_ns = t_ns;
 
+  if (!state_.heading_known && params_.motor_field) {
+    // Levelled in the air (or armed on the pad) before the motors' field is learnt: the reading
+    // carries c r with c unknown, which the plain gate below refuses and which, taken as
+    // measured, turned a hovering start's first heading 16 to 32 deg with a sigma of 5. The
+    // heading carries that field's sigma instead, and GNSS and the three-axis updates in flight
+    // bring it in.
+    const Vector3d rpy = navmath::euler_from_quat(state_.kf.x.nav.q_nb);
+    const double tilt_sd_rad = std::sqrt(std::max(state_.kf.p(kAtt, kAtt), state_.kf.p(kAtt + 1, kAtt + 1)));
+    const MagHeading h = mag_heading(mag_b, {rpy.x(), rpy.y()}, tilt_sd_rad, 0.0);
+    state_.mag_disturbed = !h.usable;
+    state_.mag_rejected = !h.usable;
+    if (h.usable) set_heading(h.yaw_rad, h.sigma_rad);
+    return true;
+  }
   // Disturbance gate: norm and dip against the site's reference field, where known.
   state_.mag_disturbed = false;
   if (finite3(site_.field_ned_uT)) {

@@ -38,14 +38,21 @@ MagHeading mag_heading_of(const Eigen::Vector3d& mag_b, const RollPitch& level,
   if (ref_n.allFinite()) {
     const FieldShape ref = field_shape(ref_n);
     const FieldShape now = field_shape(m_l);
-    if (std::abs(now.norm - ref.norm) > lim.norm_tolerance * ref.norm ||
-        std::abs(now.dip_rad - ref.dip_rad) > lim.dip_tolerance_rad) {
+    const double unknown_3sd_uT = 3.0 * lim.unknown_field_uT;
+    if (std::abs(now.norm - ref.norm) > lim.norm_tolerance * ref.norm + unknown_3sd_uT ||
+        std::abs(now.dip_rad - ref.dip_rad) > lim.dip_tolerance_rad + std::atan2(unknown_3sd_uT, ref.norm)) {
       return out;  // disturbed beyond the gate: no heading from it
     }
     const double h_ref = ref_n.head<2>().norm();
     const double d = std::hypot(h - h_ref, m_l.z() - ref_n.z());
     const double dist = std::atan2(d, h_ref);
     var += dist * dist;
+  }
+  if (lim.unknown_field_uT > 0.0) {
+    // Across the horizontal field it turns the heading; nothing in one reading says how much.
+    const double h_ref = ref_n.allFinite() ? ref_n.head<2>().norm() : h;
+    const double unknown = std::atan2(lim.unknown_field_uT, std::max(h_ref, 1e-3));
+    var += unknown * unknown;
   }
   out.usable = h > 0.0;
   out.sigma_rad = std::max(lim.floor_rad, std::sqrt(var));

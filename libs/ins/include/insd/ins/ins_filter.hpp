@@ -130,6 +130,10 @@ class InsFilter {
   // Off a rest but not yet clear of the ground (or before any rest): the thrust proxy cannot tell
   // whether the motors turn, so the magnetometer is not fused (motor_field only).
   bool motor_field_unknowable() const;
+  // 1-sigma of the field the motors may add to the reading now (uT): the thrust ratio times the
+  // motor-field states' largest sigma (their prior until learnt in flight); 0 at rest or without
+  // the motor-field model. A first heading carries it (mag_heading_of's unknown_field_uT).
+  double unknown_motor_field_uT() const;
   // drag_min_height_m or more above the height of the last rest, or before a rest with a
   // position, above the barometer's take-off point (false when neither is known).
   bool above_last_rest() const;

@@ -33,7 +33,10 @@ LevelAndHeading align_stationary(const Eigen::Vector3d& f_mean_b_m_s2,
 //     makes the field unusable for a heading;
 //   - the tilt's own error tilt_sigma_rad, which the levelling turns into tan(dip) times as much
 //     heading;
-//   - turned_rad: how far the body turned while the field was averaged.
+//   - turned_rad: how far the body turned while the field was averaged;
+//   - unknown_field_uT: the 1-sigma of a field the reading may carry that nothing has measured yet
+//     (a multirotor's motors before their field is learnt, issue 17): it widens the gate by three
+//     times itself and turns the heading by up to atan(it / H).
 // Never below floor_rad (the configured align_heading_sigma_deg). field_ref_ned_uT may be NaN.
 struct MagHeading {
   bool usable = false;
@@ -45,6 +48,7 @@ struct MagHeadingLimits {
   double floor_rad = 0.0;
   double norm_tolerance = 0.15;
   double dip_tolerance_rad = 0.087;
+  double unknown_field_uT = 0.0;
 };
 MagHeading mag_heading_of(const Eigen::Vector3d& mag_mean_b, const RollPitch& level,
                           double declination_rad, const Eigen::Vector3d& field_ref_ned_uT,
