@@ -222,6 +222,29 @@ TEST(MultirotorTruth, TakeoffYawSpinAndLandingDoWhatThePlanSays) {
               gravity_at(at(100.0)).norm(), 1e-9);
 }
 
+TEST(MultirotorTruth, ALandingOnHigherGroundStopsThereWithTheMotorsOff) {
+  // Take off to 20 m, land on a roof 8 m above the pad (height_m of the land segment).
+  const Paired run = clean_run(
+      "duration_s = 60.0\ngust_sigma_m_s = [0.0, 0.0, 0.0]\n"
+      "flight = [{kind = \"hover\", duration_s = 2.0}, {kind = \"takeoff\", duration_s = 10.0, height_m = 20.0},"
+      " {kind = \"leg\", duration_s = 20.0, forward_m_s = 5.0}, {kind = \"land\", duration_s = 12.0, height_m = 8.0},"
+      " {kind = \"hover\", duration_s = 16.0}]\n");
+  auto at = [&](double t_s) -> const Truth& { return run.truth[static_cast<std::size_t>(std::lround(t_s / kImuDt))]; };
+  EXPECT_NEAR(at(20.0).p_ned_m[2], -20.0, 1e-6);
+  EXPECT_NEAR(at(50.0).p_ned_m[2], -8.0, 1e-6);  // on the roof
+  EXPECT_LT(to_eigen(at(50.0).v_ned_m_s).norm(), 1e-12);
+  // Motors off on the roof: the accelerometer reads gravity alone (no drag, no thrust).
+  EXPECT_NEAR(to_eigen(run.imu[static_cast<std::size_t>(50.0 / kImuDt)].accel_m_s2).norm(), gravity_at(at(50.0)).norm(),
+              1e-9);
+  // A landing must come from above the ground it lands on.
+  SimSource sim;
+  const Status st = testing::configure_uav(
+      sim, "flight = [{kind = \"takeoff\", duration_s = 5.0, height_m = 10.0},"
+           " {kind = \"land\", duration_s = 5.0, height_m = 12.0}]\n");
+  ASSERT_FALSE(st.is_ok());
+  EXPECT_NE(st.message().find("not above the ground it lands on"), std::string::npos) << st.message();
+}
+
 TEST(MultirotorTruth, GravityLeansWithTheLocalVerticalAwayFromTheOrigin) {
   const Eigen::Vector3d g0 = gravity_ned_m_s2(kOrigin, Eigen::Vector3d::Zero());
   const Eigen::Vector3d g_east = gravity_ned_m_s2(kOrigin, Eigen::Vector3d(0.0, 1000.0, 0.0));

@@ -59,7 +59,7 @@ bool FlightPlan::build(const std::vector<FlightSegment>& segments, double max_ac
     if (segments[i].kind == FlightKind::kLand) last_land = i;
   }
   phases_.clear();
-  double t = 0.0, height = 0.0;
+  double t = 0.0, height = 0.0, ground = 0.0;
   Eigen::Vector2d v = Eigen::Vector2d::Zero();
   for (std::size_t i = 0; i < segments.size(); ++i) {
     const FlightSegment& s = segments[i];
@@ -87,23 +87,25 @@ bool FlightPlan::build(const std::vector<FlightSegment>& segments, double max_ac
         break;
       case FlightKind::kYaw: p.yaw_rate_rad_s = s.yaw_rad / hold_s; break;
       case FlightKind::kLand:
-        if (!(height > 0.0)) {
-          error = where + "land, but the vehicle is on the ground";
+        if (!(height > s.height_m)) {
+          error = where + "land, but the vehicle is not above the ground it lands on (height_m)";
           return false;
         }
-        dh = -height;
+        ground = s.height_m;
+        dh = ground - height;
         break;
       case FlightKind::kHover: break;
     }
     p.climb_rate_m_s = dh / hold_s;
     height += dh;
-    if (s.kind == FlightKind::kLand) height = 0.0;  // exactly on the ground, no rounding left
-    if (height < -1e-9) {
+    if (s.kind == FlightKind::kLand) height = ground;  // exactly on the ground, no rounding left
+    p.ground_m = ground;
+    if (height < std::min(0.0, ground) - 1e-9) {
       error = where + "would fly below the ground";
       return false;
     }
     p.motors_on = i >= first_takeoff && i <= last_land && first_takeoff < segments.size();
-    if (!p.motors_on && (height > 0.0 || dh != 0.0)) {
+    if (!p.motors_on && (height > ground || dh != 0.0)) {
       error = where + "in the air with the motors off: a flight ends on the ground, with land";
       return false;
     }
@@ -115,7 +117,7 @@ bool FlightPlan::build(const std::vector<FlightSegment>& segments, double max_ac
     t += s.duration_s;
     v = p.v1_m_s;
   }
-  if (height > 1e-9 || v.norm() > 0.0) {
+  if (height > ground + 1e-9 || v.norm() > 0.0) {
     error = "the flight must end on the ground and at rest (last moving segment: land)";
     return false;
   }
@@ -126,6 +128,7 @@ bool FlightPlan::build(const std::vector<FlightSegment>& segments, double max_ac
 FlightRef FlightPlan::eval(const Phase& p, double s) {
   FlightRef r;
   r.motors_on = p.motors_on;
+  r.ground_m = p.ground_m;
   const Eigen::Vector2d dv = p.v1_m_s - p.v0_m_s;
   Eigen::Vector2d v = p.v1_m_s, a = Eigen::Vector2d::Zero(), j = Eigen::Vector2d::Zero();
   if (s < p.speed_ramp_s) {

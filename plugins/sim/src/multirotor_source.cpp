@@ -140,7 +140,7 @@ Status SimSource::run_multirotor(SourceContext& ctx) {
       if (baro_every != 0 && clock.imu_index() % baro_every == 0) {
         BaroInputs in;
         in.height_msl_m = origin_msl_m - ts.p_ned_m.z();
-        in.height_agl_m = ts.height_m;  // the take-off point is the ground
+        in.height_agl_m = ts.height_agl_m;
         in.air_velocity_body_m_s = ts.r_nb.transpose() * (ts.v_ned_m_s - ts.wind_ned_m_s);
         in.thrust_ratio = ts.thrust_ratio;
         const BaroReading r = baro.read(in, baro_dt_s, baro_rng);

@@ -65,13 +65,14 @@ MultirotorSample MultirotorTruth::sample(const WindModel& wind) const {
   out.motors_on = r.motors_on;
   out.p_ned_m = p_ned_m_;
   out.height_m = -p_ned_m_.z();
+  out.height_agl_m = out.height_m - r.ground_m;
   out.v_ned_m_s = rz * r.v_h_m_s;
   out.a_ned_m_s2 = rz * (r.a_h_m_s2 + psi_d * s * r.v_h_m_s);
   const Eigen::Vector3d j_ned = rz * (r.j_h_m_s3 + 2.0 * psi_d * s * r.a_h_m_s2 + psi_dd * s * r.v_h_m_s +
                                       psi_d * psi_d * s * s * r.v_h_m_s);
   const double climb_m_s = -out.v_ned_m_s.z();
-  out.wind_ned_m_s = wind.wind_ned_m_s(out.height_m);
-  const Eigen::Vector3d wind_rate = wind.wind_rate_ned_m_s2(out.height_m, climb_m_s);
+  out.wind_ned_m_s = wind.wind_ned_m_s(out.height_agl_m);
+  const Eigen::Vector3d wind_rate = wind.wind_rate_ned_m_s2(out.height_agl_m, climb_m_s);
   out.g_ned_m_s2 = gravity_ned_m_s2(origin_, p_ned_m_);
   const double gamma = out.g_ned_m_s2.norm();
   // dg/dt along the path: the magnitude falls with height (3e-6 s^-2 per m/s), the local vertical

@@ -35,7 +35,8 @@ enum class FlightKind { kTakeoff, kHover, kYaw, kLeg, kLand };
 struct FlightSegment {
   FlightKind kind = FlightKind::kHover;
   double duration_s = 0.0;
-  double height_m = 0.0;         // takeoff
+  double height_m = 0.0;         // takeoff: height to climb to; land: the landing ground's height
+                                 // above the take-off point (0: back on the pad)
   double yaw_rad = 0.0;          // yaw: the spin's angle (+ = clockwise from above)
   double forward_m_s = 0.0;      // leg, heading frame
   double right_m_s = 0.0;        // leg, heading frame
@@ -51,12 +52,14 @@ struct FlightRef {
   double yaw_rate_rad_s = 0.0;
   double yaw_accel_rad_s2 = 0.0;
   bool motors_on = false;
+  double ground_m = 0.0;  // the ground's height under the vehicle above the take-off point
 };
 
 class FlightPlan {
  public:
-  // Fails (false with a reason) on an empty plan, a non-positive duration, a land without height,
-  // a height that would go below the ground, or a flight that ends in the air.
+  // Fails (false with a reason) on an empty plan, a non-positive duration, a land from no higher
+  // than the ground it lands on, a height that would go below the ground, or a flight that ends
+  // in the air.
   bool build(const std::vector<FlightSegment>& segments, double max_accel_m_s2, double ramp_s,
              std::string& error);
 
@@ -73,6 +76,7 @@ class FlightPlan {
     double climb_rate_m_s = 0.0;  // peak of the vertical pulse, + = up
     double yaw_rate_rad_s = 0.0;  // peak of the yaw pulse
     bool motors_on = false;
+    double ground_m = 0.0;  // the take-off point's until the last landing, then the landing's
   };
   static FlightRef eval(const Phase& p, double local_s);
 

@@ -14,7 +14,8 @@ inline constexpr OptionSpec kFlightSegmentOptions[] = {
     {.key = "duration_s", .type = OptionType::kFloat, .default_toml = nullptr,
      .meaning = "how long the segment lasts (s)", .min = 0.01, .max = 1e6},
     {.key = "height_m", .type = OptionType::kFloat, .default_toml = "",
-     .meaning = "takeoff: height to climb to from the ground (m)", .min = 0.1, .max = 5000.0},
+     .meaning = "takeoff: height to climb to from the ground (m); land: the height of the ground it lands on "
+                "above the take-off point (m, default 0: the pad)", .min = -5000.0, .max = 5000.0},
     {.key = "yaw_deg", .type = OptionType::kFloat, .default_toml = "",
      .meaning = "yaw: the spin's angle in hover (deg, + = clockwise from above)", .min = -3600.0,
      .max = 3600.0},

@@ -56,6 +56,7 @@ struct MultirotorSample {
   double thrust_m_s2 = 0.0;        // T/m (0 with the motors off)
   double thrust_ratio = 0.0;       // T / (m g): 1 in hover, 0 with the motors off
   double height_m = 0.0;           // above the take-off point
+  double height_agl_m = 0.0;       // above the ground under the vehicle (a landing may be higher)
   bool motors_on = false;
   bool moving = false;
 };

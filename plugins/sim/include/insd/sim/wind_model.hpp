@@ -32,7 +32,7 @@ class WindModel {
 
   // Advances the gust process by dt_s.
   void step(double dt_s, std::mt19937_64& rng);
-  // Wind and its time derivative along the trajectory at height h_m above the take-off point
+  // Wind and its time derivative along the trajectory at height h_m above the ground under it
   // climbing at climb_m_s (dh/dt).
   Eigen::Vector3d wind_ned_m_s(double h_m) const;
   Eigen::Vector3d wind_rate_ned_m_s2(double h_m, double climb_m_s) const;
