@@ -4,6 +4,7 @@
 // end, each bound about 15 % above the figure measured when it was set (so a regression of that
 // size fails). In process, not through the NMEA parser and the recorder: the figures are close to
 // but not the same as `insd-accuracy --data build/release/uav-data`'s.
+#include <algorithm>
 #include <cstdio>
 #include <string>
 
@@ -82,6 +83,47 @@ TEST(UavFlightAccuracy, AQuietHoverIsNotARest) {
               rests_aloft, rests_after_landing, sc.velocity_m_s);
   EXPECT_EQ(rests_aloft, 0);
   EXPECT_GT(rests_after_landing, 300);  // most of the last 8 s at 100 Hz
+}
+
+// A landing on a roof 8 m above the pad, then 40 s on it with the motors off and GNSS lost for
+// the last 38 (a building's shadow). The height rule above kept any rest off it: the drag model
+// stayed on, reading the roof's still accelerometer as an airspeed of zero, and the INS
+// dead-reckoned on it. This airframe's motors were heard in the air (its vibration is beyond any
+// rest), so its quiet IMU on the roof is a rest.
+TEST(UavFlightAccuracy, ALandingAboveThePadIsARest) {
+  testing::UavFlight flight = testing::fly_uav(
+      "duration_s = 86.0\ngps_outages = [[48.0, 86.0]]\n"
+      "flight = [{ kind = \"hover\", duration_s = 6.0 }, { kind = \"takeoff\", duration_s = 8.0, height_m = 20.0 },"
+      " { kind = \"leg\", duration_s = 20.0, forward_m_s = 5.0 }, { kind = \"land\", duration_s = 12.0, height_m = 8.0 },"
+      " { kind = \"hover\", duration_s = 40.0 }]\n");
+  ASSERT_FALSE(flight.records.empty());
+  const UavRun run = testing::run_ins(flight, VehicleKind::kMultirotor, "");
+  ASSERT_GT(run.samples.size(), 3'000u);
+  const std::int64_t t0 = run.samples.front().t_ns;
+  const auto s_at = [&](double t_s) {
+    const auto it = std::lower_bound(run.samples.begin(), run.samples.end(), t0 + static_cast<std::int64_t>(t_s * 1e9),
+                                     [](const testing::UavSample& s, std::int64_t t) { return s.t_ns < t; });
+    return it == run.samples.end() ? run.samples.back() : *it;
+  };
+  int rests_on_roof = 0;
+  double touchdown_s = -1.0, first_rest_s = -1.0;
+  for (const testing::UavSample& s : run.samples) {
+    const double t_s = static_cast<double>(s.t_ns - t0) * 1e-9;
+    if (t_s > 30.0 && touchdown_s < 0.0 && s.v_true_ned_m_s.norm() < 1e-6) touchdown_s = t_s;
+    if (s.at_rest && touchdown_s >= 0.0 && first_rest_s < 0.0) first_rest_s = t_s;
+    if (s.at_rest && s.t_ns > run.samples.back().t_ns - 8'000'000'000) ++rests_on_roof;
+  }
+  // The outage began about 2 s after the touchdown; the estimate's walk from then to the end.
+  const testing::UavSample a = s_at(touchdown_s + 3.0), b = run.samples.back();
+  const double walk_m = ((b.p_est_ned_m - a.p_est_ned_m) - (b.p_true_ned_m - a.p_true_ned_m)).head<2>().norm();
+  std::printf("landed 8 m above the pad: at rest %.1f s after the touchdown, %d rest samples in the last 8 s; the "
+              "position walked %.2f m in 37 s without GNSS\n", first_rest_s - touchdown_s, rests_on_roof, walk_m);
+  // Measured: at rest 2.4 s after the touchdown, 0.00 m; before, 22 s and 0.58 m.
+  ASSERT_GE(touchdown_s, 0.0);
+  EXPECT_GE(first_rest_s, touchdown_s);
+  EXPECT_LT(first_rest_s - touchdown_s, 5.0);
+  EXPECT_GT(rests_on_roof, 300);  // most of the last 8 s at 100 Hz
+  EXPECT_LT(walk_m, 0.1);
 }
 
 }  // namespace

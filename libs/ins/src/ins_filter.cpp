@@ -35,6 +35,7 @@ constexpr double kRestMaxRate_rad_s = 0.035;
 constexpr double kMinDragCoeff_1_s = 0.01;
 constexpr double kLearnDragSpeed_m_s = 2.0;  // over ground: k is learnt in motion only
 constexpr double kDragGateScale = 10.0;      // drag_fusion.hpp: the outage's only witness
+constexpr double kMotorsHeardRestStds = 3.0;  // InsState::motors_heard
 // The scale-factor error acts on turns, not on vibration: a drive motor's 37 Hz swing is cut
 // 20-fold by a 0.1 s low-pass, a turn of a second or more passes.
 constexpr double kTurnRateTau_s = 0.1;
@@ -355,8 +356,10 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   // A rotorcraft holds a height without moving, and with a stiff mount (or a simulator without
   // vibration) its hover is as quiet as the pad: a rest needs it down, not drag_min_height_m above
   // where it last rested. (A false rest in hover zeroes the velocity through gusts, moves the
-  // take-off height, the motor-field reference and the drag's ground height with it.)
-  if (rest && params_.drag && above_last_rest()) rest = false;
+  // take-off height, the motor-field reference and the drag's ground height with it.) Where its
+  // motors have been heard in the air, a quiet IMU is a stopped rotor, and the vehicle is down
+  // wherever it is: a landing on a roof or a hilltop above the pad rests too.
+  if (rest && params_.drag && above_last_rest() && !state_.motors_heard) rest = false;
   if (state_.aligned && rest) {
     const Vector3d w_ie_b =
         state_.kf.x.nav.q_nb.conjugate() * wgs84::earth_rate_ned(state_.kf.x.nav.lat_rad);
@@ -513,6 +516,10 @@ void InsFilter::apply_drag(std::int64_t t_ns, const Vector3d& accel) {
       static_cast<double>(window_ns) * kNsToS / std::max(1, state_.drag_window.count());
   state_.vibration_noise_m_s2_sqrt_hz =
       std::sqrt(state_.drag_window.sample_var_m2_s4().maxCoeff() * dt_sample_s);
+  // The window's spread against the rest test's, which needs every axis quiet: a hover with one
+  // axis louder than several times what a rest allows can never pass for one.
+  const double spread_m_s2 = std::sqrt(state_.drag_window.sample_var_m2_s4().maxCoeff());
+  if (spread_m_s2 > kMotorsHeardRestStds * params_.rest_accel_std_m_s2) state_.motors_heard = true;
   const bool learn_coeff = params_.drag_coeff_sigma_1_s > 0.0 &&
                            state_.kf.x.nav.v_ned_m_s.head<2>().norm() >= kLearnDragSpeed_m_s;
   const UpdateResult res = update_rotor_drag(state_.kf, state_.drag_window, params_.drag_noise_m_s2,

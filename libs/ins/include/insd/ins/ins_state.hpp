@@ -95,6 +95,10 @@ struct InsState {
   // The accelerometer's white-noise density as the rotors' vibration makes it, measured over the
   // last drag window (0 until one): the velocity random walk the prediction must allow.
   double vibration_noise_m_s2_sqrt_hz = 0.0;
+  // A drag window in the air shook the accelerometer beyond kMotorsHeardRestStds times the rest
+  // test's spread: this airframe's running motors keep its IMU from any rest, so a quiet IMU means
+  // stopped motors, wherever the vehicle is (ins_filter.cpp's rest rules).
+  bool motors_heard = false;
   float drag_ratio = std::numeric_limits<float>::quiet_NaN();
   bool numerical_fault = false;
 
