@@ -390,9 +390,10 @@ TEST(MotorFieldOnAFlight, StartedInAHoverTheHeadingCarriesTheUnknownField) {
   std::printf("started hovering: heading after %.1f / %.1f s, worst error %.2f / %.2f sigma, RMSE over the "
               "30 s before landing %.2f / %.2f deg\n", a.first_heading_s, b.first_heading_s, a.worst_sigmas,
               b.worst_sigmas, a.rms_deg, b.rms_deg);
-  // Measured: a heading 2.0 / 2.0 s after the start, at worst 1.76 / 2.56 sigma off, 1.57 / 0.93
-  // deg before the landing; before, 45.8 / 11.3 s, 3.27 / 3.84 sigma, 2.08 / 1.76 deg (and with
-  // the first heading's sigma but the drag fused about it, 27 deg off at 6 in the long hover).
+  // Measured: a heading 2.0 / 2.0 s after the start, at worst 1.83 / 2.76 sigma off, 1.80 / 1.50
+  // deg before the landing (1.76 / 2.56 sigma, 1.57 / 0.93 deg while GNSS updates still moved the
+  // heading in the hover); before, 45.8 / 11.3 s, 3.27 / 3.84 sigma, 2.08 / 1.76 deg (and with the
+  // first heading's sigma but the drag fused about it, 27 deg off at 6 in the long hover).
   for (const MidFlightStart& r : {a, b}) {
     EXPECT_GE(r.first_heading_s, 0.0);
     EXPECT_LT(r.first_heading_s, 5.0);

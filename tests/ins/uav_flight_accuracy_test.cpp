@@ -126,5 +126,39 @@ TEST(UavFlightAccuracy, ALandingAboveThePadIsARest) {
   EXPECT_LT(walk_m, 0.1);
 }
 
+// Taken off a second after power-up (or half of one): no rest to align on, so the INS levels in
+// the climb and takes its first heading from a field its motors already add to (the first
+// heading's sigma carries that field, 25 deg and more). Two things had made that flight's
+// attitude 10 to 42 deg wrong for all of it: the climb's pitching into the wind learnt as gyro
+// bias (GNSS's horizontal speed said "standing"), and GNSS velocity updates in the hover turning
+// that uncertain heading by tens of degrees (the covariance correlates them through the rotors'
+// vibration and the tilt's error, not through anything GNSS can see). Now a multirotor's mean
+// rate is no bias, and an uncertain heading is held out of GNSS updates in a hover.
+TEST(UavFlightAccuracy, ATakeOffASecondAfterPowerUpFliesOnTheRightAttitude) {
+  for (const char* pad_s : {"1.0", "0.5"}) {
+    const std::string flight_toml =
+        std::string("duration_s = 120.0\nflight = [{ kind = \"hover\", duration_s = ") + pad_s +
+        " }, { kind = \"takeoff\", duration_s = 8.0, height_m = 10.0 }, { kind = \"hover\", duration_s = 5.0 },"
+        " { kind = \"yaw\", duration_s = 8.0, yaw_deg = 90.0 }, { kind = \"leg\", duration_s = 15.0, forward_m_s = 4.0 },"
+        " { kind = \"leg\", duration_s = 15.0, right_m_s = 4.0 }, { kind = \"leg\", duration_s = 15.0, forward_m_s = -4.0, climb_m = 10.0 },"
+        " { kind = \"leg\", duration_s = 15.0, right_m_s = -4.0, climb_m = -10.0 }, { kind = \"hover\", duration_s = 5.0 },"
+        " { kind = \"land\", duration_s = 10.0 }, { kind = \"hover\", duration_s = 5.0 }]\n";
+    const testing::UavFlight flight = testing::fly_uav(flight_toml);
+    ASSERT_FALSE(flight.records.empty());
+    const UavRun run = testing::run_ins(flight, VehicleKind::kMultirotor, "");
+    ASSERT_GT(run.samples.size(), 5'000u);
+    const UavScores sc = testing::score_run(run);
+    const double first_s = static_cast<double>(run.samples.front().t_ns - flight.records.front().t_ns()) * 1e-9;
+    std::printf("take-off %s s after power-up: a position after %.1f s; attitude RMSE %.2f deg, velocity %.3f m/s, "
+                "horizontal %.2f m\n", pad_s, first_s, sc.attitude_deg, sc.velocity_m_s, sc.horizontal_m);
+    // Measured: 2.62 / 3.36 deg, 0.285 / 0.321 m/s, most of it the heading before the first leg
+    // (the unknown motor field's sigma, honest: within 3 sigma); before, 37.6 / 42.2 deg, and
+    // 15.7 / 9.8 deg before this session's first-heading change.
+    EXPECT_LT(first_s, 8.0) << pad_s;
+    EXPECT_LT(sc.attitude_deg, 4.0) << pad_s;
+    EXPECT_LT(sc.velocity_m_s, 0.4) << pad_s;
+  }
+}
+
 }  // namespace
 }  // namespace insd::ins

@@ -34,7 +34,7 @@ void initialise_gnss_error(ErrorStateFilter& kf, const InsParams& params, bool p
 }
 
 UpdateResult update_gnss_position(ErrorStateFilter& kf, const InsParams& params,
-                                  const GnssPositionMeasurement& z, double lag_s) {
+                                  const GnssPositionMeasurement& z, double lag_s, int held) {
   const Vector3d meas = local_offset_ned(kf.x.nav, z.antenna.lat_rad, z.antenna.lon_rad,
                                          z.antenna.alt_m);
   Observation<3> op = observe_antenna_position(kf.x, kf.x.nav, params.lever_arm_m);
@@ -45,15 +45,15 @@ UpdateResult update_gnss_position(ErrorStateFilter& kf, const InsParams& params,
   const Vector3d innov = meas - (op.predicted - kf.x.nav.v_ned_m_s * lag_s);
   if (z.has_alt) {
     const Vector3d var(z.var_h_m2, z.var_h_m2, z.var_v_m2);
-    return kf.update<3>(innov, op.h, var.asDiagonal().toDenseMatrix(), params.gnss_gate_scale);
+    return kf.update<3>(innov, op.h, var.asDiagonal().toDenseMatrix(), params.gnss_gate_scale, held);
   }
   return kf.update<2>(innov.head<2>(), op.h.topRows<2>(), Matrix2d::Identity() * z.var_h_m2,
-                      params.gnss_gate_scale);
+                      params.gnss_gate_scale, held);
 }
 
 UpdateResult update_gnss_velocity(ErrorStateFilter& kf, const InsParams& params,
                                   const GnssVelocityMeasurement& z, const Vector3d& gyro_rad_s,
-                                  const Vector3d& accel_ned_m_s2, double lag_s) {
+                                  const Vector3d& accel_ned_m_s2, double lag_s, int held) {
   const double s2 = params.gnss_vel_noise_m_s * params.gnss_vel_noise_m_s;
   if (z.has_down) {
     // A receiver's vertical velocity is worse than its horizontal by about VDOP / HDOP.
@@ -62,11 +62,11 @@ UpdateResult update_gnss_velocity(ErrorStateFilter& kf, const InsParams& params,
                            (ov.predicted - accel_ned_m_s2 * lag_s);
     const double k = params.gnss_vdop_per_hdop;
     const Vector3d var(s2, s2, s2 * k * k);
-    return kf.update<3>(innov, ov.h, var.asDiagonal().toDenseMatrix(), params.gnss_gate_scale);
+    return kf.update<3>(innov, ov.h, var.asDiagonal().toDenseMatrix(), params.gnss_gate_scale, held);
   }
   const Observation<2> ov = observe_antenna_velocity_ne(kf.x, gyro_rad_s, params.lever_arm_m);
   const Vector2d innov = z.v_ne_m_s - (ov.predicted - accel_ned_m_s2.head<2>() * lag_s);
-  return kf.update<2>(innov, ov.h, Matrix2d::Identity() * s2, params.gnss_gate_scale);
+  return kf.update<2>(innov, ov.h, Matrix2d::Identity() * s2, params.gnss_gate_scale, held);
 }
 
 }  // namespace insd::ins

@@ -36,6 +36,12 @@ constexpr double kMinDragCoeff_1_s = 0.01;
 constexpr double kLearnDragSpeed_m_s = 2.0;  // over ground: k is learnt in motion only
 constexpr double kDragGateScale = 10.0;      // drag_fusion.hpp: the outage's only witness
 constexpr double kMotorsHeardRestStds = 3.0;  // InsState::motors_heard
+// A heading this uncertain is too far for the drag's linearisation, and held out of GNSS updates
+// that see no acceleration (InsFilter::apply_drag, on_gnss).
+constexpr double kMaxHeadingSigma_rad = 10.0 * std::numbers::pi / 180.0;
+constexpr double kGnssAccelTau_s = 1.0;
+constexpr double kHeadingObservableAccel_m_s2 = 0.8;
+constexpr double kHoverSpeed_m_s = 1.0;
 // The scale-factor error acts on turns, not on vibration: a drive motor's 37 Hz swing is cut
 // 20-fold by a 0.1 s low-pass, a turn of a second or more passes.
 constexpr double kTurnRateTau_s = 0.1;
@@ -270,8 +276,11 @@ void InsFilter::try_gravity_alignment(std::int64_t t_ns) {
         AlignedBy::kGravityAveraged, h.sigma_rad, g.tilt_sigma_rad());
   // Standing (GNSS says so), the blocks' mean rate is the gyro's bias: learnt now, as a rest's
   // zero-rate update would, within the mean's own noise. Without that word a slow steady turn
-  // would read as a bias, so a vehicle that may be moving is left to GNSS to teach it.
-  if (speed_recent && state_.last_gnss_speed_m_s <= params_.rest_max_speed_m_s) {
+  // would read as a bias, so a vehicle that may be moving is left to GNSS to teach it. And the
+  // word is a ground vehicle's only (nhc): GNSS speed is horizontal, and a multirotor taking off
+  // a second after power-up climbs and pitches into the wind above the pad; its 1.3 deg/s of
+  // pitching, learnt as bias, tilted the INS 9 deg within 8 s.
+  if (speed_recent && state_.last_gnss_speed_m_s <= params_.rest_max_speed_m_s && params_.nhc) {
     const Observation<3> zr = observe_gyro_at_rest(state_.kf.x);
     const double sd = std::max(params_.zaru_noise_rad_s, g.gyro_mean_sd_rad_s());
     const Matrix3d r = Matrix3d::Identity() * (sd * sd);
@@ -500,7 +509,6 @@ void InsFilter::apply_drag(std::int64_t t_ns, const Vector3d& accel) {
   // heading sigma (an in-air start whose first heading carries an unlearnt motor field) that is
   // more than the drag's noise, and the update made the heading confident and wrong (a hovering
   // start 27 deg off at a sigma of 6); GNSS brings the heading within it first.
-  constexpr double kMaxHeadingSigma_rad = 10.0 * std::numbers::pi / 180.0;
   const bool heading_fit = state_.kf.p(kAtt + 2, kAtt + 2) <= kMaxHeadingSigma_rad * kMaxHeadingSigma_rad;
   if (!airborne() || !heading_fit) {
     state_.drag_window.clear();
@@ -738,6 +746,14 @@ bool InsFilter::on_gnss(const GnssInput& fix) {
   if (has_vel) {
     const double c = navmath::deg_to_rad(fix.course_deg);
     v_ne = {fix.speed_m_s * std::cos(c), fix.speed_m_s * std::sin(c)};
+    // The horizontal acceleration GNSS sees, low-passed (its velocity noise differentiated is
+    // large): whether a GNSS update can say anything of the heading.
+    if (state_.t_gnss_speed_ns != 0 && fix.t_ns > state_.t_gnss_speed_ns) {
+      const double dt_s = static_cast<double>(fix.t_ns - state_.t_gnss_speed_ns) * kNsToS;
+      const double a = std::min(1.0, dt_s / kGnssAccelTau_s);
+      state_.gnss_accel_lp_ne_m_s2 += a * ((v_ne - state_.last_gnss_v_ne_m_s) / dt_s - state_.gnss_accel_lp_ne_m_s2);
+    }
+    state_.last_gnss_v_ne_m_s = v_ne;
     state_.last_gnss_speed_m_s = fix.speed_m_s;
     state_.t_gnss_speed_ns = fix.t_ns;
   }
@@ -772,14 +788,25 @@ bool InsFilter::on_gnss(const GnssInput& fix) {
 
   // The fix describes the antenna at its epoch, `lag` before the newest IMU sample.
   const double lag = fix_lag_s(fix);
+  // A heading known to no better than kMaxHeadingSigma_rad is held out of the update in a hover
+  // (GNSS sees neither speed nor acceleration): there the velocity's innovations say nothing of
+  // it, and what the covariance correlates them with (the rotors' vibration in the specific force,
+  // the tilt's error) turned a take-off's heading by tens of degrees. Moving, it is not held: held
+  // through a steady leg, the first acceleration released a 39 deg sigma into one update, which
+  // overshot (a start in flight 12 deg RMS, against 1.0 unheld).
+  const bool heading_unobservable =
+      state_.kf.p(kAtt + 2, kAtt + 2) > kMaxHeadingSigma_rad * kMaxHeadingSigma_rad &&
+      state_.gnss_accel_lp_ne_m_s2.norm() < kHeadingObservableAccel_m_s2 &&
+      state_.last_gnss_speed_m_s < kHoverSpeed_m_s;
+  const int held = heading_unobservable ? kAtt + 2 : -1;
   const UpdateResult rp = update_gnss_position(
-      state_.kf, params_, {ant, has_alt, s.h_m * s.h_m, s.v_m * s.v_m + alt.geoid_var_m2}, lag);
+      state_.kf, params_, {ant, has_alt, s.h_m * s.h_m, s.v_m * s.v_m + alt.geoid_var_m2}, lag, held);
   state_.pos_ratio = static_cast<float>(rp.test_ratio);
   bool vel_ok = true;
   if (has_vel) {
     const UpdateResult rv = update_gnss_velocity(
         state_.kf, params_, {v_ne, has_vertical_velocity(fix), fix.vel_down_m_s}, state_.gyro,
-        state_.accel_n, lag);
+        state_.accel_n, lag, held);
     state_.vel_ratio = static_cast<float>(rv.test_ratio);
     vel_ok = rv.accepted;
   }

@@ -51,14 +51,15 @@ double gnss_fix_uere_m(const InsParams& params);
 // error is minus the wander (and the white part, already in P): P(pos, e) = -sigma^2.
 void initialise_gnss_error(ErrorStateFilter& kf, const InsParams& params, bool pos_equals_fix);
 
+// held: a state the update must not move (ErrorStateFilter::update), -1 for none.
 UpdateResult update_gnss_position(ErrorStateFilter& kf, const InsParams& params,
-                                  const GnssPositionMeasurement& z, double lag_s);
+                                  const GnssPositionMeasurement& z, double lag_s, int held = -1);
 
 // gyro_rad_s: the latest raw gyro (the lever arm's rotation); accel_ned_m_s2: the estimated
 // acceleration over ground, which moves the fix's velocity on by the lag.
 UpdateResult update_gnss_velocity(ErrorStateFilter& kf, const InsParams& params,
                                   const GnssVelocityMeasurement& z,
                                   const Eigen::Vector3d& gyro_rad_s,
-                                  const Eigen::Vector3d& accel_ned_m_s2, double lag_s);
+                                  const Eigen::Vector3d& accel_ned_m_s2, double lag_s, int held = -1);
 
 }  // namespace insd::ins

@@ -70,6 +70,8 @@ struct InsState {
   std::int64_t t_gnss_accept_ns = 0;
   double last_gnss_speed_m_s = std::numeric_limits<double>::quiet_NaN();
   std::int64_t t_gnss_speed_ns = 0;
+  Eigen::Vector2d last_gnss_v_ne_m_s = Eigen::Vector2d::Zero();
+  Eigen::Vector2d gnss_accel_lp_ne_m_s2 = Eigen::Vector2d::Zero();  // low-passed (kGnssAccelTau_s)
   GnssRejectionPolicy gnss_rejections{};
   bool gnss_rejected = false;
 
