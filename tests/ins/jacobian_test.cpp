@@ -94,6 +94,28 @@ TEST(ErrorModel, BlockCovariancePropagationEqualsTheDenseProduct) {
   EXPECT_LT((propagate_covariance(p, f) - dense).cwiseAbs().maxCoeff(), 1e-12 * dense.cwiseAbs().maxCoeff());
 }
 
+// A prediction given a linearisation force (a multirotor's low-passed specific force,
+// InsFilter::on_imu) moves the covariance as a prediction from that force would, and the nominal
+// state with the reading: the vibration in the reading reaches the velocity, not the covariance's
+// coupling of attitude and velocity.
+TEST(ErrorModel, ThePredictionsCovarianceFollowsTheLinearisationForce) {
+  ErrorStateFilter shaken, clean, raw;
+  shaken.x = clean.x = raw.x = sample_state();
+  const StateMat a = StateMat::Random();
+  shaken.p = clean.p = raw.p = a * a.transpose() + StateMat::Identity();
+  const Vector3d vibration(1.2, -0.9, 1.6);
+  const Vector3d reading = kAccel + vibration;
+  ProcessNoise q;
+  q.accel_m_s2_sqrt_hz = 0.05;
+  shaken.predict(kGyro, reading, 0.005, q, &kAccel);
+  clean.predict(kGyro, kAccel, 0.005, q);
+  raw.predict(kGyro, reading, 0.005, q);
+  EXPECT_LT((shaken.p - clean.p).cwiseAbs().maxCoeff(), 1e-12 * clean.p.cwiseAbs().maxCoeff());
+  EXPECT_GT((raw.p - clean.p).cwiseAbs().maxCoeff(), 1e-6 * clean.p.cwiseAbs().maxCoeff());
+  EXPECT_EQ(shaken.x.nav.v_ned_m_s, raw.x.nav.v_ned_m_s);
+  EXPECT_NE(shaken.x.nav.v_ned_m_s, clean.x.nav.v_ned_m_s);
+}
+
 // The update's expanded Joseph form against the textbook one, with a held state (its gain row
 // zeroed: not the optimal gain, where the short forms would be wrong and Joseph's is not).
 TEST(ErrorModel, UpdateCovarianceIsTheJosephForm) {

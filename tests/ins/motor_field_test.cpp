@@ -358,9 +358,10 @@ TEST(MotorFieldOnAFlight, StartedInFlightItAlignsInTheAir) {
   const MidFlightStart run = start_mid_flight(kStrongField, 30.0, 30.0, 60.0);  // the flight's last 30 s
   std::printf("started in flight: position after %.1f s, heading after %.1f s, heading RMSE %.2f deg over the "
               "last 30 s of flight\n", run.first_position_s, run.first_heading_s, run.rms_deg);
-  // Measured: a position and a heading 2.0 s after the start, 1.01 deg; before the first heading
-  // carried the unknown motor field (StartedInAHoverTheHeadingCarriesTheUnknownField), a heading
-  // after 12.8 s and 3.55 deg; before the alignment in the air, no position until the landing.
+  // Measured: a position and a heading 2.0 s after the start, 1.32 deg (1.01 before the covariance
+  // was linearised about the low-passed specific force); before the first heading carried the
+  // unknown motor field (StartedInAHoverTheHeadingCarriesTheUnknownField), a heading after 12.8 s
+  // and 3.55 deg; before the alignment in the air, no position until the landing.
   EXPECT_GE(run.first_position_s, 0.0);
   EXPECT_LT(run.first_position_s, 5.0);
   EXPECT_GE(run.first_heading_s, 0.0);
@@ -390,9 +391,8 @@ TEST(MotorFieldOnAFlight, StartedInAHoverTheHeadingCarriesTheUnknownField) {
   std::printf("started hovering: heading after %.1f / %.1f s, worst error %.2f / %.2f sigma, RMSE over the "
               "30 s before landing %.2f / %.2f deg\n", a.first_heading_s, b.first_heading_s, a.worst_sigmas,
               b.worst_sigmas, a.rms_deg, b.rms_deg);
-  // Measured: a heading 2.0 / 2.0 s after the start, at worst 1.83 / 2.76 sigma off, 1.80 / 1.50
-  // deg before the landing (1.76 / 2.56 sigma, 1.57 / 0.93 deg while GNSS updates still moved the
-  // heading in the hover); before, 45.8 / 11.3 s, 3.27 / 3.84 sigma, 2.08 / 1.76 deg (and with the
+  // Measured: a heading 2.0 / 2.0 s after the start, at worst 1.68 / 2.71 sigma off, 1.57 / 1.52
+  // deg before the landing; before, 45.8 / 11.3 s, 3.27 / 3.84 sigma, 2.08 / 1.76 deg (and with the
   // first heading's sigma but the drag fused about it, 27 deg off at 6 in the long hover).
   for (const MidFlightStart& r : {a, b}) {
     EXPECT_GE(r.first_heading_s, 0.0);

@@ -151,9 +151,10 @@ TEST(UavFlightAccuracy, ATakeOffASecondAfterPowerUpFliesOnTheRightAttitude) {
     const double first_s = static_cast<double>(run.samples.front().t_ns - flight.records.front().t_ns()) * 1e-9;
     std::printf("take-off %s s after power-up: a position after %.1f s; attitude RMSE %.2f deg, velocity %.3f m/s, "
                 "horizontal %.2f m\n", pad_s, first_s, sc.attitude_deg, sc.velocity_m_s, sc.horizontal_m);
-    // Measured: 2.62 / 3.36 deg, 0.285 / 0.321 m/s, most of it the heading before the first leg
-    // (the unknown motor field's sigma, honest: within 3 sigma); before, 37.6 / 42.2 deg, and
-    // 15.7 / 9.8 deg before this session's first-heading change.
+    // Measured: 1.60 / 2.88 deg, 0.285 / 0.322 m/s, most of it the heading before the first leg
+    // (the unknown motor field's sigma); 2.62 / 3.36 deg before the covariance was linearised
+    // about the low-passed specific force; before the mean rate and the heading's hold, 37.6 /
+    // 42.2 deg, and 15.7 / 9.8 deg before this session's first-heading change.
     EXPECT_LT(first_s, 8.0) << pad_s;
     EXPECT_LT(sc.attitude_deg, 4.0) << pad_s;
     EXPECT_LT(sc.velocity_m_s, 0.4) << pad_s;

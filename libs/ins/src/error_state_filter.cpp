@@ -34,8 +34,9 @@ StateMat propagate_covariance(const StateMat& p, const StateMat& f) {
 
 void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
                                const Eigen::Vector3d& accel_meas_m_s2, double dt_s,
-                               const ProcessNoise& q) {
-  StateMat f = error_dynamics(x, gyro_meas_rad_s, accel_meas_m_s2) * dt_s;
+                               const ProcessNoise& q, const Eigen::Vector3d* accel_linearise_m_s2) {
+  const Eigen::Vector3d& f_lin = accel_linearise_m_s2 != nullptr ? *accel_linearise_m_s2 : accel_meas_m_s2;
+  StateMat f = error_dynamics(x, gyro_meas_rad_s, f_lin) * dt_s;
   propagate_nominal(x, gyro_meas_rad_s, accel_meas_m_s2, dt_s);
   const bool gnss_gm = q.gnss_error_tau_s > 0.0;
   if (gnss_gm) {

@@ -393,7 +393,22 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   q.turn_rate_b_rad_s = state_.turn_rate_b_rad_s;
   if (params_.gyro_scale_state) q.turn_rate_b_rad_s.z() = 0.0;  // the z axis's is a state (kGyroScaleZ)
   if (state_.at_rest) q.gyro_scale_sigma = 0.0;
-  state_.kf.predict(gyro, accel, dt, q);
+  // A rotorcraft's covariance is linearised about its specific force low-passed in NED (where a
+  // turn does not move it) by the thrust proxy's 0.1 s, which takes the rotors' vibration out, not
+  // about the reading they shake: that vibration (1-2 m/s^2 a sample) is noise on the force, and
+  // through the error dynamics' -[f x] coupling of attitude and velocity (the only block where it
+  // mattered) it entered the covariance as force. Attitude 0.95 -> 0.90 deg on the tuned survey,
+  // 0.73 -> 0.59 on the held-out calm flight. Elsewhere the low-pass would be only lag (a car's
+  // cornering, at 0.5 s: NaveGo's drive 0.63 -> 0.74 deg), so the reading stays.
+  const Eigen::Matrix3d r_nb = state_.kf.x.nav.q_nb.toRotationMatrix();
+  const Vector3d f_n = r_nb * accel;
+  const double af = std::min(1.0, dt / kThrustTau_s);
+  state_.specific_force_lp_n_m_s2 =
+      state_.specific_force_lp_known ? (state_.specific_force_lp_n_m_s2 + af * (f_n - state_.specific_force_lp_n_m_s2)).eval()
+                                     : f_n;
+  state_.specific_force_lp_known = true;
+  const Vector3d accel_linearise = r_nb.transpose() * state_.specific_force_lp_n_m_s2;
+  state_.kf.predict(gyro, accel, dt, q, params_.drag ? &accel_linearise : nullptr);
   state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;
 
   if (state_.at_rest && params_.zupt &&

@@ -54,8 +54,12 @@ class ErrorStateFilter {
   FullState x;
   StateMat p = StateMat::Identity();
 
+  // The nominal state moves with the raw readings; the covariance with the error dynamics
+  // linearised about accel_linearise_m_s2 (body FRD, a raw reading's scale), the reading itself
+  // by default (InsFilter passes a multirotor's low-passed one: its rotors' vibration is noise on
+  // the specific force, not a force the attitude's error turns).
   void predict(const Eigen::Vector3d& gyro_meas_rad_s, const Eigen::Vector3d& accel_meas_m_s2,
-               double dt_s, const ProcessNoise& q);
+               double dt_s, const ProcessNoise& q, const Eigen::Vector3d* accel_linearise_m_s2 = nullptr);
 
   // measured - predicted = innovation; r = measurement noise covariance; gate_scale multiplies the
   // chi-square gate (a huge value disables gating). held: a state the update must not move (its

@@ -101,6 +101,9 @@ struct InsState {
   // test's spread: this airframe's running motors keep its IMU from any rest, so a quiet IMU means
   // stopped motors, wherever the vehicle is (ins_filter.cpp's rest rules).
   bool motors_heard = false;
+  // The specific force a rotorcraft's covariance is linearised about (NED, the reading low-passed).
+  Eigen::Vector3d specific_force_lp_n_m_s2 = Eigen::Vector3d::Zero();
+  bool specific_force_lp_known = false;
   float drag_ratio = std::numeric_limits<float>::quiet_NaN();
   bool numerical_fault = false;
 
