@@ -143,6 +143,15 @@ bool feed(InsEstimator& ins, const SensorRecord& r) {
   }
 }
 
+// The INS with the service's multirotor defaults on the flight's site.
+void configure_multirotor(InsEstimator& ins, const testing::UavFlight& f) {
+  InsParams p{};
+  SiteInfo site = f.site;
+  site.vehicle = VehicleKind::kMultirotor;
+  EXPECT_TRUE(load_ins_params(toml::table{}, site, p).is_ok());
+  ins.configure(p, site);
+}
+
 // The published heading less the truth's (deg, wrapped).
 double heading_error_deg(const NavState& nav, const SensorRecord& truth) {
   const double est = navmath::euler_from_quat(navmath::to_eigen(nav.q_nb)).z();
@@ -325,12 +334,8 @@ MidFlightStart start_mid_flight(const char* flight_toml, double start_s, double 
   if (f.records.empty()) return out;
   const std::int64_t start_ns = f.records.front().t_ns() + static_cast<std::int64_t>(start_s * 1e9);
   std::erase_if(f.records, [&](const SensorRecord& r) { return r.t_ns() < start_ns; });
-  InsParams p{};
-  SiteInfo site = f.site;
-  site.vehicle = VehicleKind::kMultirotor;
-  EXPECT_TRUE(load_ins_params(toml::table{}, site, p).is_ok());
   InsEstimator ins;
-  ins.configure(p, site);
+  configure_multirotor(ins, f);
   double sum = 0.0;
   NavState nav{};
   for (const SensorRecord& r : f.records) {
@@ -401,6 +406,47 @@ TEST(MotorFieldOnAFlight, StartedInAHoverTheHeadingCarriesTheUnknownField) {
     EXPECT_GT(r.scored, 2000);
     EXPECT_LT(r.rms_deg, 2.0);
   }
+}
+
+// Taken off a second after power-up, the INS levels in the climb, before any rest: the
+// magnetometer was not fused until GNSS saw the vehicle move, so a spin in the hover taught it
+// nothing of the motors' field. A climb of drag_min_height_m above where the barometer's frame
+// began is as sure a sign of flight as GNSS's speed: from there the three-axis update learns the
+// field, and the spin separates it from the heading.
+TEST(MotorFieldOnAFlight, TakenOffASecondAfterPowerUpTheClimbLetsTheFieldBeLearnt) {
+  const testing::UavFlight f = testing::fly_uav(
+      "duration_s = 60.0\nmotor_field_uT = [5.0, -4.0, 8.0]\n"
+      "flight = [{ kind = \"hover\", duration_s = 1.0 }, { kind = \"takeoff\", duration_s = 8.0, height_m = 15.0 },"
+      " { kind = \"hover\", duration_s = 5.0 }, { kind = \"yaw\", duration_s = 10.0, yaw_deg = 180.0 },"
+      " { kind = \"hover\", duration_s = 4.0 }, { kind = \"leg\", duration_s = 15.0, forward_m_s = 4.0 },"
+      " { kind = \"land\", duration_s = 10.0 }, { kind = \"hover\", duration_s = 5.0 }]\n");
+  ASSERT_FALSE(f.records.empty());
+  InsEstimator ins;
+  configure_multirotor(ins, f);
+  const Vector3d c_true(5.0, -4.0, 8.0);
+  const std::int64_t t0 = f.records.front().t_ns();
+  double c_error_uT = -1.0, heading_deg = 0.0;
+  NavState nav{};
+  for (const SensorRecord& r : f.records) {
+    if (r.kind == RecordKind::kBaro) {
+      ins.on_baro(r.baro);
+      continue;
+    }
+    if (feed(ins, r)) continue;
+    // Before the first leg (28 s): the hover and its spin are all the field had.
+    if (c_error_uT < 0.0 && static_cast<double>(r.truth.t_ns - t0) * 1e-9 >= 27.5) {
+      ins.output(nav);
+      c_error_uT = (ins.core().state().kf.x.motor_field_uT - c_true).norm();
+      heading_deg = heading_error_deg(nav, r);
+    }
+  }
+  std::printf("taken off 1 s after power-up: before the first leg the field is %.2f uT off, the heading %.2f deg\n",
+              c_error_uT, heading_deg);
+  // Measured: 0.24 uT and -0.05 deg; before, the field untouched (10.25 uT off: its prior, zero)
+  // and -1.98 deg.
+  ASSERT_GE(c_error_uT, 0.0);
+  EXPECT_LT(c_error_uT, 2.0);
+  EXPECT_LT(std::abs(heading_deg), 5.0);
 }
 
 }  // namespace

@@ -489,11 +489,14 @@ bool InsFilter::motor_field_unknowable() const {
   // zero from readings that have none (fresh draws 1402 and 1408 learnt c = 0 to 0.6 uT on the
   // pad, then refused the real 5-7 uT in flight, the heading 4-9 deg off for minutes). The gyro
   // carries the heading through those seconds. A vehicle already moving (GNSS speed above the
-  // rest's) is in the air: its first rest may never come. (One powered up hovering is not fused
-  // until it moves: its first heading carries the unknown field, unknown_motor_field_uT.)
+  // rest's), or climbed drag_min_height_m above where the barometer's frame began, is in the air:
+  // its first rest may never come (a take-off a second after power-up, a start in flight). (One
+  // powered up hovering is not fused until it moves: its first heading carries the unknown field,
+  // unknown_motor_field_uT.)
   if (state_.at_rest) return false;
   if (state_.rest_alt_known) return !above_last_rest();
-  return !(gnss_speed_recent(state_.t_imu_ns) && state_.last_gnss_speed_m_s > params_.rest_max_speed_m_s);
+  const bool moving = gnss_speed_recent(state_.t_imu_ns) && state_.last_gnss_speed_m_s > params_.rest_max_speed_m_s;
+  return !moving && !above_last_rest();
 }
 
 double InsFilter::unknown_motor_field_uT() const {
