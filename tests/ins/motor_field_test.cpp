@@ -370,7 +370,7 @@ TEST(MotorFieldOnAFlight, StartedInFlightItAlignsInTheAir) {
   EXPECT_GE(run.first_position_s, 0.0);
   EXPECT_LT(run.first_position_s, 5.0);
   EXPECT_GE(run.first_heading_s, 0.0);
-  EXPECT_LT(run.first_heading_s, 5.0);
+  EXPECT_LT(run.first_heading_s, 2.5);
   EXPECT_GT(run.scored, 2000);
   EXPECT_LT(run.rms_deg, 1.5);
 }
@@ -399,12 +399,16 @@ TEST(MotorFieldOnAFlight, StartedInAHoverTheHeadingCarriesTheUnknownField) {
   // Measured: a heading 2.0 / 2.0 s after the start, at worst 1.68 / 2.71 sigma off, 1.57 / 1.52
   // deg before the landing; before, 45.8 / 11.3 s, 3.27 / 3.84 sigma, 2.08 / 1.76 deg (and with the
   // first heading's sigma but the drag fused about it, 27 deg off at 6 in the long hover).
+  // Bounds about 15 % above each.
+  const double worst_sigmas_bound[] = {1.95, 3.1}, rms_bound_deg[] = {1.8, 1.75};
+  int i = 0;
   for (const MidFlightStart& r : {a, b}) {
     EXPECT_GE(r.first_heading_s, 0.0);
-    EXPECT_LT(r.first_heading_s, 5.0);
-    EXPECT_LT(r.worst_sigmas, 3.0);
+    EXPECT_LT(r.first_heading_s, 2.5);
+    EXPECT_LT(r.worst_sigmas, worst_sigmas_bound[i]);
     EXPECT_GT(r.scored, 2000);
-    EXPECT_LT(r.rms_deg, 2.0);
+    EXPECT_LT(r.rms_deg, rms_bound_deg[i]);
+    ++i;
   }
 }
 
@@ -445,8 +449,8 @@ TEST(MotorFieldOnAFlight, TakenOffASecondAfterPowerUpTheClimbLetsTheFieldBeLearn
   // Measured: 0.24 uT and -0.05 deg; before, the field untouched (10.25 uT off: its prior, zero)
   // and -1.98 deg.
   ASSERT_GE(c_error_uT, 0.0);
-  EXPECT_LT(c_error_uT, 2.0);
-  EXPECT_LT(std::abs(heading_deg), 5.0);
+  EXPECT_LT(c_error_uT, 0.3);
+  EXPECT_LT(std::abs(heading_deg), 0.5);
 }
 
 }  // namespace

@@ -121,9 +121,9 @@ TEST(UavFlightAccuracy, ALandingAboveThePadIsARest) {
   // Measured: at rest 2.4 s after the touchdown, 0.00 m; before, 22 s and 0.58 m.
   ASSERT_GE(touchdown_s, 0.0);
   EXPECT_GE(first_rest_s, touchdown_s);
-  EXPECT_LT(first_rest_s - touchdown_s, 5.0);
+  EXPECT_LT(first_rest_s - touchdown_s, 3.4);
   EXPECT_GT(rests_on_roof, 300);  // most of the last 8 s at 100 Hz
-  EXPECT_LT(walk_m, 0.1);
+  EXPECT_LT(walk_m, 0.02);
 }
 
 // Taken off a second after power-up (or half of one): no rest to align on, so the INS levels in
@@ -135,7 +135,13 @@ TEST(UavFlightAccuracy, ALandingAboveThePadIsARest) {
 // vibration and the tilt's error, not through anything GNSS can see). Now a multirotor's mean
 // rate is no bias, and an uncertain heading is held out of GNSS updates in a hover.
 TEST(UavFlightAccuracy, ATakeOffASecondAfterPowerUpFliesOnTheRightAttitude) {
-  for (const char* pad_s : {"1.0", "0.5"}) {
+  // Bounds about 15 % above what each measures (below).
+  struct Case {
+    const char* pad_s;
+    double attitude_bound_deg, velocity_bound_m_s;
+  };
+  for (const Case& c : {Case{"1.0", 1.85, 0.33}, Case{"0.5", 3.3, 0.37}}) {
+    const char* pad_s = c.pad_s;
     const std::string flight_toml =
         std::string("duration_s = 120.0\nflight = [{ kind = \"hover\", duration_s = ") + pad_s +
         " }, { kind = \"takeoff\", duration_s = 8.0, height_m = 10.0 }, { kind = \"hover\", duration_s = 5.0 },"
@@ -155,9 +161,9 @@ TEST(UavFlightAccuracy, ATakeOffASecondAfterPowerUpFliesOnTheRightAttitude) {
     // (the unknown motor field's sigma); 2.62 / 3.36 deg before the covariance was linearised
     // about the low-passed specific force; before the mean rate and the heading's hold, 37.6 /
     // 42.2 deg, and 15.7 / 9.8 deg before this session's first-heading change.
-    EXPECT_LT(first_s, 8.0) << pad_s;
-    EXPECT_LT(sc.attitude_deg, 4.0) << pad_s;
-    EXPECT_LT(sc.velocity_m_s, 0.4) << pad_s;
+    EXPECT_LT(first_s, 5.8) << pad_s;  // 5.0 / 4.0 s
+    EXPECT_LT(sc.attitude_deg, c.attitude_bound_deg) << pad_s;
+    EXPECT_LT(sc.velocity_m_s, c.velocity_bound_m_s) << pad_s;
   }
 }
 

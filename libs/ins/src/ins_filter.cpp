@@ -400,15 +400,17 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
   // mattered) it entered the covariance as force. Attitude 0.95 -> 0.90 deg on the tuned survey,
   // 0.73 -> 0.59 on the held-out calm flight. Elsewhere the low-pass would be only lag (a car's
   // cornering, at 0.5 s: NaveGo's drive 0.63 -> 0.74 deg), so the reading stays.
-  const Eigen::Matrix3d r_nb = state_.kf.x.nav.q_nb.toRotationMatrix();
-  const Vector3d f_n = r_nb * accel;
-  const double af = std::min(1.0, dt / kThrustTau_s);
-  state_.specific_force_lp_n_m_s2 =
-      state_.specific_force_lp_known ? (state_.specific_force_lp_n_m_s2 + af * (f_n - state_.specific_force_lp_n_m_s2)).eval()
-                                     : f_n;
-  state_.specific_force_lp_known = true;
-  const Vector3d accel_linearise = r_nb.transpose() * state_.specific_force_lp_n_m_s2;
-  state_.kf.predict(gyro, accel, dt, q, params_.drag ? &accel_linearise : nullptr);
+  if (params_.drag) {
+    const Eigen::Matrix3d r_nb = state_.kf.x.nav.q_nb.toRotationMatrix();
+    const Vector3d f_n = r_nb * accel;
+    const double af = state_.specific_force_lp_known ? std::min(1.0, dt / kThrustTau_s) : 1.0;
+    state_.specific_force_lp_n_m_s2 += af * (f_n - state_.specific_force_lp_n_m_s2);
+    state_.specific_force_lp_known = true;
+    const Vector3d accel_linearise = r_nb.transpose() * state_.specific_force_lp_n_m_s2;
+    state_.kf.predict(gyro, accel, dt, q, &accel_linearise);
+  } else {
+    state_.kf.predict(gyro, accel, dt, q);
+  }
   state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;
 
   if (state_.at_rest && params_.zupt &&
@@ -811,9 +813,10 @@ bool InsFilter::on_gnss(const GnssInput& fix) {
   // it, and what the covariance correlates them with (the rotors' vibration in the specific force,
   // the tilt's error) turned a take-off's heading by tens of degrees. Moving, it is not held: held
   // through a steady leg, the first acceleration released a 39 deg sigma into one update, which
-  // overshot (a start in flight 12 deg RMS, against 1.0 unheld).
+  // overshot (a start in flight 12 deg RMS, against 1.0 unheld). A vehicle held to its nose (nhc)
+  // shows its heading in its velocity's direction at any speed, so it is never held.
   const bool heading_unobservable =
-      state_.kf.p(kAtt + 2, kAtt + 2) > kMaxHeadingSigma_rad * kMaxHeadingSigma_rad &&
+      !params_.nhc && state_.kf.p(kAtt + 2, kAtt + 2) > kMaxHeadingSigma_rad * kMaxHeadingSigma_rad &&
       state_.gnss_accel_lp_ne_m_s2.norm() < kHeadingObservableAccel_m_s2 &&
       state_.last_gnss_speed_m_s < kHoverSpeed_m_s;
   const int held = heading_unobservable ? kAtt + 2 : -1;
