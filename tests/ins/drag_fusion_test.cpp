@@ -172,9 +172,9 @@ std::string outage_flight_text(int seed) {
 }
 
 // The issue's case: a 20 s outage in a 3 m/s wind (gusts of 1 m/s, as config/sim-uav.toml). The
-// issue asks for 3 m; this build ends it 6.09 m off on seed 21, learns k and the mean wind, and
+// issue asks for 3 m; this build ends it 6.07 m off on seed 21, learns k and the mean wind, and
 // over five draws of the flight drag ends its outages closer than the same filter without it
-// (measured 6.75 m against 8.05 m on the mean: the single seed of a gust-driven error says little,
+// (measured 6.86 m against 9.98 m on the mean: the single seed of a gust-driven error says little,
 // so the comparison is a mean). Since the motor field became three INS states, fused with the
 // magnetometer's three axes, the heading and tilt are right in both, which the filter without drag
 // gains most from (it was 21.6 m against drag's 11.2 m when this test was set, 0.6 x then): what
@@ -187,13 +187,20 @@ TEST(DragFusion, TwentySecondOutageInWindEndsCloserWithDrag) {
   std::printf("seed 21: outage end error with drag %.2f m; learnt k %.3f 1/s (true 0.30)\n", e_with,
               with.drag_coeff_1_s);
   EXPECT_LT(e_with, 6.8);
-  // The wind it learnt by the outage's start: within 1 m/s of the mean (gusts of 1 m/s ride on it).
-  Eigen::Vector3d w = Eigen::Vector3d::Zero();
+  // The wind it learnt over the 30 s before the outage, averaged: the mean wind, whose 1 m/s
+  // gusts (3 s) the wind state follows in part (a single instant of it is a draw of those gusts).
+  Eigen::Vector3d w_sum = Eigen::Vector3d::Zero();
+  int w_n = 0;
   for (const testing::UavSample& s : with.samples) {
-    if (s.t_ns <= with.outage_start_ns) w = s.wind_est_ned_m_s;
+    if (s.t_ns > with.outage_start_ns || s.t_ns < with.outage_start_ns - 30'000'000'000) continue;
+    w_sum += s.wind_est_ned_m_s;
+    ++w_n;
   }
-  EXPECT_NEAR(w.x(), 2.1, 1.0);
-  EXPECT_NEAR(w.y(), 2.1, 1.0);
+  ASSERT_GT(w_n, 1000);
+  const Eigen::Vector3d w = w_sum / w_n;
+  std::printf("wind learnt over the 30 s before the outage: %.2f, %.2f m/s (mean 2.1, 2.1)\n", w.x(), w.y());
+  EXPECT_NEAR(w.x(), 2.1, 0.5);
+  EXPECT_NEAR(w.y(), 2.1, 0.5);
   EXPECT_NEAR(with.drag_coeff_1_s, 0.3, 0.1);
 
   double sum_with = e_with, sum_without = outage_end_error_m(run_ins(outage_flight(), VehicleKind::kMultirotor,

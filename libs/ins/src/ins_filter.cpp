@@ -95,7 +95,6 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   q_.motor_field_uT_sqrt_s = params_.motor_field ? params_.motor_field_walk_uT_sqrt_s : 0.0;
   motor_field_.configure(kThrustTau_s);
   motor_field_.set_site_reference(site.field_ned_uT);
-  t_motor_field_ns_ = 0;
   rest_config_ = ins_rest_config(params_.rest_window_s, params_.rest_gyro_std_rad_s,
                                  params_.rest_accel_std_m_s2, params_.rest_accel_shift_m_s2);
   gravity_thresholds_.window_s = params_.align_gravity_window_s;
@@ -375,6 +374,12 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
     rest = state_.rest.mean_rate_rad_s(state_.kf.x.gyro_bias_rad_s, w_ie_b) < kRestMaxRate_rad_s;
   }
   state_.at_rest = rest;
+  // The thrust proxy follows every IMU sample: read at the magnetometer's rate instead, the
+  // latest sample decimates the accelerometer without a low-pass, and rotor vibration near that
+  // rate's Nyquist frequency folds down to a few hertz (a 105 Hz rotor under a 100 Hz
+  // magnetometer: a 4.8 Hz swing of 0.13 in the ratio, 2.7 deg of heading noise through a
+  // 5 uT motor field, correlated over the updates it was meant to average out).
+  if (params_.motor_field) motor_field_.observe_thrust(dt, accel, rest, earth_terms(state_.kf.x.nav).g_n.z());
 
   if (!state_.aligned) {
     if (!try_stationary_alignment(t_ns)) try_gravity_alignment(t_ns);
@@ -576,19 +581,14 @@ void InsFilter::check_numerics() {
 // ------------------------------------------------------------------------------------------------
 // Magnetometer
 
-Vector3d InsFilter::remove_motor_field(std::int64_t t_ns, const Vector3d& mag_b) {
-  const double dt_s =
-      t_motor_field_ns_ != 0 ? std::clamp(static_cast<double>(t_ns - t_motor_field_ns_) * kNsToS, 0.0, kMaxImuGap_s)
-                             : 0.0;
-  t_motor_field_ns_ = t_ns;
-  motor_field_.observe_thrust(dt_s, state_.accel, state_.at_rest, earth_terms(state_.kf.x.nav).g_n.z());
+Vector3d InsFilter::remove_motor_field(const Vector3d& mag_b) {
   if (state_.aligned && state_.at_rest) motor_field_.observe_reference(state_.kf.x.nav.q_nb, mag_b, state_.accel);
   return motor_field_.compensate(mag_b, state_.kf.x.motor_field_uT);
 }
 
 bool InsFilter::on_mag(std::int64_t t_ns, const Vector3d& raw_mag_b) {
   if (!finite3(raw_mag_b) || raw_mag_b.norm() < 1e-3) return false;
-  const Vector3d mag_b = params_.motor_field ? remove_motor_field(t_ns, raw_mag_b) : raw_mag_b;
+  const Vector3d mag_b = params_.motor_field ? remove_motor_field(raw_mag_b) : raw_mag_b;
   // A short running mean for the static alignment's heading.
   state_.mag_mean_b = state_.mag_seen ? (0.9 * state_.mag_mean_b + 0.1 * mag_b).eval() : mag_b;
   state_.mag_seen = true;

@@ -166,8 +166,9 @@ class InsFilter {
                            bool position_accepted, bool velocity_accepted);
   void check_numerics();
   void step_local_position(double dt_s);
-  // Learns the motor field from a raw magnetometer sample and returns the sample without it.
-  Eigen::Vector3d remove_motor_field(std::int64_t t_ns, const Eigen::Vector3d& mag_uT);
+  // Takes the rest reference from a raw magnetometer sample (at rest) and returns the sample
+  // without the motors' field (the thrust proxy is on_imu's).
+  Eigen::Vector3d remove_motor_field(const Eigen::Vector3d& mag_uT);
   // Starts the offset state from a barometric height now (the first start also sets the
   // height above take-off's zero).
   void start_baro_offset(double h_now_m, double var_m2);
@@ -200,7 +201,6 @@ class InsFilter {
 
   // The motor field is the vehicle's, not the estimate's: it survives a reset and a failover.
   MotorFieldCompensation motor_field_{};
-  std::int64_t t_motor_field_ns_ = 0;
 
   InsState state_{};
 };
