@@ -167,5 +167,36 @@ TEST(UavFlightAccuracy, ATakeOffASecondAfterPowerUpFliesOnTheRightAttitude) {
   }
 }
 
+
+// A receiver sends each fix some time after its epoch (gps_nmea measures it from the first byte,
+// GnssFix::latency_ns: a GGA + RMC burst at 9600 baud takes 150 ms), and the INS compares the fix
+// with its own velocity that long ago: its velocity now less its acceleration times the latency.
+// On a multirotor that acceleration must not be the last IMU step's, which carries the rotors'
+// vibration (1-2 m/s^2 a sample: 0.15-0.3 m/s of noise on every velocity innovation at 150 ms).
+UavScores fly_with_latency(const char* file, std::int64_t latency_ns) {
+  testing::UavFlight flight = testing::fly_uav_file(std::string(INSD_SIM_FLIGHTS_DIR) + "/" + file);
+  for (SensorRecord& r : flight.records) {
+    if (r.kind != RecordKind::kGnss) continue;
+    r.gnss.t_ns += latency_ns;
+    r.gnss.latency_ns = latency_ns;
+  }
+  std::stable_sort(flight.records.begin(), flight.records.end(),
+                   [](const SensorRecord& a, const SensorRecord& b) { return a.t_ns() < b.t_ns(); });
+  return testing::score_run(testing::run_ins(flight, VehicleKind::kMultirotor, ""));
+}
+
+TEST(UavFlightAccuracy, AReceiversLatencyIsBridgedWithoutTheVibration) {
+  const UavScores on_time = fly_with_latency("uav_survey.toml", 0);
+  const UavScores late = fly_with_latency("uav_survey.toml", 150'000'000);
+  std::printf("survey, fixes on time / 150 ms late: horizontal %.2f / %.2f m, velocity %.3f / %.3f m/s, "
+              "attitude %.2f / %.2f deg\n", on_time.horizontal_m, late.horizontal_m, on_time.velocity_m_s,
+              late.velocity_m_s, on_time.attitude_deg, late.attitude_deg);
+  // Measured: 1.65 / 1.58 m, 0.263 / 0.266 m/s, 0.95 / 0.94 deg (in process, without the
+  // barometer). Bridged with the last IMU step's acceleration: 1.71 m, 0.326 m/s, 1.44 deg.
+  EXPECT_LT(late.horizontal_m, 1.05 * on_time.horizontal_m);
+  EXPECT_LT(late.velocity_m_s, 1.05 * on_time.velocity_m_s);
+  EXPECT_LT(late.attitude_deg, 1.05 * on_time.attitude_deg);
+}
+
 }  // namespace
 }  // namespace insd::ins

@@ -45,6 +45,10 @@ constexpr double kHoverSpeed_m_s = 1.0;
 // The scale-factor error acts on turns, not on vibration: a drive motor's 37 Hz swing is cut
 // 20-fold by a 0.1 s low-pass, a turn of a second or more passes.
 constexpr double kTurnRateTau_s = 0.1;
+// A rotorcraft's acceleration a GNSS fix's latency is bridged with (its velocity then = now less
+// this times the latency) is low-passed over this: one IMU step's carries the rotors' vibration.
+// Elsewhere the step's is kept (the low-pass would be only lag: NaveGo's roll 0.53 -> 0.55 deg).
+constexpr double kLagAccelTau_s = 0.1;
 constexpr double kThrustTau_s = 0.1;          // the thrust ratio's low-pass (rotor vibration out)
 
 bool finite3(const Vector3d& v) { return v.allFinite(); }
@@ -417,6 +421,7 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
     state_.kf.predict(gyro, accel, dt, q);
   }
   state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;
+  if (params_.drag) state_.accel_lp_n += std::min(1.0, dt / kLagAccelTau_s) * (state_.accel_n - state_.accel_lp_n);
 
   if (state_.at_rest && params_.zupt &&
       t_ns - state_.t_rest_update_ns >= period_ns(10.0)) {
@@ -827,7 +832,7 @@ bool InsFilter::on_gnss(const GnssInput& fix) {
   if (has_vel) {
     const UpdateResult rv = update_gnss_velocity(
         state_.kf, params_, {v_ne, has_vertical_velocity(fix), fix.vel_down_m_s}, state_.gyro,
-        state_.accel_n, lag, held);
+        params_.drag ? state_.accel_lp_n : state_.accel_n, lag, held);
     state_.vel_ratio = static_cast<float>(rv.test_ratio);
     vel_ok = rv.accepted;
   }
