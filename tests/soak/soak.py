@@ -26,6 +26,9 @@ import time
 sys.path.insert(0, str(pathlib.Path(__file__).resolve().parent))
 import soaklib  # noqa: E402
 
+# The last second of the process's life (its exit) is left out of the memory verdict.
+EXIT_S = 1.0
+
 
 def parse_args() -> argparse.Namespace:
     p = argparse.ArgumentParser(description=__doc__.split("\n\n")[0])
@@ -119,7 +122,12 @@ def run(args: argparse.Namespace) -> dict:
         # the run and are then recycled: judged over the second half, where a leak or a buffer
         # that keeps growing still shows and the allocator's own filling no longer does.
         warm = max(warm, 0.5 * wall_s)
-    result["memory"] = soaklib.memory_verdict(sampler.samples, warm, args.bound_kb, args.bound_fraction)
+    # The process's exit is not the pipeline's memory: its teardown frees the rings, then
+    # LeakSanitizer's own scan allocates some 8 MB (sampled at 20 Hz under two CPU hogs: 78 -> 71 ->
+    # 79 MB in the last 0.1 s; with detect_leaks=0 only the drop). A sample that caught that scan
+    # and not the drop before it read as 7.3 MB of growth (a make test run, 17:58 on 2026-12-21).
+    running = [s for s in sampler.samples if s[0] <= wall_s - EXIT_S] or sampler.samples
+    result["memory"] = soaklib.memory_verdict(running, warm, args.bound_kb, args.bound_fraction)
     result["memory"]["warmup_s"] = round(warm, 1)
     checks["memory flat"] = bool(result["memory"].get("flat"))
     rows = soaklib.diagnostics_or_error(record_dir, result)
