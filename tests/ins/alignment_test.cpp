@@ -6,6 +6,7 @@
 // not.
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdint>
 #include <random>
 
@@ -62,6 +63,7 @@ struct Scenario {
   bool gnss = true;
   double duration_s = 40.0;
   Vibration vib{};
+  Vector3d accel_bias_m_s2{0.05, -0.04, 0.03};  // 5 mg
 };
 
 double yaw_error_deg(const NavState& nav, const Trajectory& traj, double t_s) {
@@ -72,7 +74,7 @@ void run(const Scenario& sc, Drive& r) {
   r.est.configure(sc.params, sc.site);
   testing::SensorErrors err;
   err.gyro_bias_rad_s = Vector3d(0.004, -0.003, 0.005);  // a few tenths of a deg/s
-  err.accel_bias_m_s2 = Vector3d(0.05, -0.04, 0.03);     // 5 mg
+  err.accel_bias_m_s2 = sc.accel_bias_m_s2;
   std::normal_distribution<double> n01(0.0, 1.0);
   const int steps = static_cast<int>(sc.duration_s * 100.0);
   for (int i = 1; i <= steps; ++i) {
@@ -172,19 +174,24 @@ TEST(Alignment, ASlowVibratingRobotWithAMagnetometerAlignsBeforeItMoves) {
   EXPECT_LT(std::abs(yaw_error_deg(r.nav, sc.traj, sc.duration_s)), 3.0);
 }
 
-TEST(Alignment, AMultirotorArmedOnThePadAlignsFromAveragedGravityAndTheMagnetometer) {
-  // Slightly tilted on its legs, rotors spinning harder than the robot's motors, no GNSS yet.
-  const double psi = navmath::deg_to_rad(140.0);
-  Scenario sc{creeping(psi, 1e9, 0.0, navmath::deg_to_rad(2.0), navmath::deg_to_rad(-3.0)),
+// A multirotor armed on the pad at 140 deg: slightly tilted on its legs (2, -3 deg), rotors
+// spinning harder than the robot's motors, no GNSS for its first 3 s. The simulated UAV flights'
+// rotors at hover (plugins/sim/flights): 1-1.5 m/s^2 rms at the rotor frequency plus 0.8 m/s^2
+// broadband; 1.5 deg/s rms plus 1 deg/s on the gyro.
+Scenario armed_on_the_pad() {
+  Scenario sc{creeping(navmath::deg_to_rad(140.0), 1e9, 0.0, navmath::deg_to_rad(2.0), navmath::deg_to_rad(-3.0)),
               multirotor_params(), site_with_field(), true};
   sc.duration_s = 20.0;
-  // The simulated UAV flights' rotors at hover (plugins/sim/flights): 1-1.5 m/s^2 rms at the rotor
-  // frequency plus 0.8 m/s^2 broadband; 1.5 deg/s rms plus 1 deg/s on the gyro.
   sc.vib.accel_amp_m_s2 = 2.0;
   sc.vib.accel_noise_m_s2 = 0.8;
   sc.vib.gyro_amp_rad_s = 0.037;
   sc.vib.gyro_noise_rad_s = 0.017;
   sc.vib.hz = 43.0;
+  return sc;
+}
+
+TEST(Alignment, AMultirotorArmedOnThePadAlignsFromAveragedGravityAndTheMagnetometer) {
+  const Scenario sc = armed_on_the_pad();
   Drive r;
   run(sc, r);
   ASSERT_GT(r.aligned_s, 0.0) << "never aligned";
@@ -200,6 +207,23 @@ TEST(Alignment, AMultirotorArmedOnThePadAlignsFromAveragedGravityAndTheMagnetome
   EXPECT_NEAR(navmath::rad_to_deg(r.at_alignment.euler_rad[0]), 2.0, 0.7);
   EXPECT_NEAR(navmath::rad_to_deg(r.at_alignment.euler_rad[1]), -3.0, 0.7);
   EXPECT_LT(std::abs(yaw_error_deg(r.at_alignment, sc.traj, r.aligned_s)), 3.0);
+}
+
+// The same pad with the accelerometer's z offset at 46 mg (an MPU-9250's is +-80 mg raw): the
+// blocks' norm is 0.45 m/s^2 short of gravity, which a fixed 0.3 m/s^2 norm test refused for as
+// long as the motors ran (a quick take-off's draw did not align until it landed, 130 s later).
+// The norm test allows the bias's prior (3 sigma along the gravity axis) beside acceleration.
+TEST(Alignment, AnAccelerometerOffsetAlongGravityDoesNotKeepTheAveragedGravityOut) {
+  Scenario sc = armed_on_the_pad();
+  sc.accel_bias_m_s2 = Vector3d(0.05, -0.04, 0.45);
+  Drive r;
+  run(sc, r);
+  ASSERT_GT(r.aligned_s, 0.0) << "never aligned";
+  std::printf("z offset 0.45 m/s^2: aligned at %.1f s\n", r.aligned_s);
+  EXPECT_LT(r.aligned_s, r.first_fix_s);
+  EXPECT_EQ(r.nav.alignment, static_cast<std::uint8_t>(AlignmentKind::kGravityAveraged));
+  EXPECT_NEAR(navmath::rad_to_deg(r.at_alignment.euler_rad[0]), 2.0, 0.7);
+  EXPECT_NEAR(navmath::rad_to_deg(r.at_alignment.euler_rad[1]), -3.0, 0.7);
 }
 
 TEST(Alignment, WithoutAHeadingSourceAndStandingItSaysItWaitsForAHeading) {

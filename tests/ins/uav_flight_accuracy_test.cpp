@@ -140,7 +140,7 @@ TEST(UavFlightAccuracy, ATakeOffASecondAfterPowerUpFliesOnTheRightAttitude) {
     const char* pad_s;
     double attitude_bound_deg, velocity_bound_m_s;
   };
-  for (const Case& c : {Case{"1.0", 1.85, 0.33}, Case{"0.5", 3.3, 0.37}}) {
+  for (const Case& c : {Case{"1.0", 2.5, 0.33}, Case{"0.5", 3.35, 0.37}}) {
     const char* pad_s = c.pad_s;
     const std::string flight_toml =
         std::string("duration_s = 120.0\nflight = [{ kind = \"hover\", duration_s = ") + pad_s +
@@ -157,11 +157,16 @@ TEST(UavFlightAccuracy, ATakeOffASecondAfterPowerUpFliesOnTheRightAttitude) {
     const double first_s = static_cast<double>(run.samples.front().t_ns - flight.records.front().t_ns()) * 1e-9;
     std::printf("take-off %s s after power-up: a position after %.1f s; attitude RMSE %.2f deg, velocity %.3f m/s, "
                 "horizontal %.2f m\n", pad_s, first_s, sc.attitude_deg, sc.velocity_m_s, sc.horizontal_m);
-    // Measured: 1.60 / 2.88 deg, 0.285 / 0.322 m/s, most of it the heading before the first leg
-    // (the unknown motor field's sigma); 2.62 / 3.36 deg before the covariance was linearised
-    // about the low-passed specific force; before the mean rate and the heading's hold, 37.6 /
-    // 42.2 deg, and 15.7 / 9.8 deg before this session's first-heading change.
-    EXPECT_LT(first_s, 5.8) << pad_s;  // 5.0 / 4.0 s
+    // Measured: 2.19 / 2.91 deg, 0.280 / 0.322 m/s, most of it the heading before the first leg
+    // (the unknown motor field's sigma). With the gravity blocks' norm test at a fixed 0.3 m/s^2
+    // (before it allowed the accelerometer's offset, AnAccelerometerOffsetAlongGravity...) the
+    // 1.0 s take-off aligned a second later, 5.0 s, and scored 1.60 / 2.88 deg: where in the climb
+    // a 30 deg-sigma heading starts decides its first minute (over ten draws' physics the mean went
+    // 2.59 -> 2.41 deg with the change, and one that never aligned before landing aligns). 2.62 /
+    // 3.36 deg before the covariance was linearised about the low-passed specific force; before the
+    // mean rate and the heading's hold, 37.6 / 42.2 deg, and 15.7 / 9.8 deg before the first
+    // heading carried the unknown field.
+    EXPECT_LT(first_s, 4.6) << pad_s;  // 3.0 / 4.0 s
     EXPECT_LT(sc.attitude_deg, c.attitude_bound_deg) << pad_s;
     EXPECT_LT(sc.velocity_m_s, c.velocity_bound_m_s) << pad_s;
   }

@@ -104,6 +104,14 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   gravity_thresholds_.window_s = params_.align_gravity_window_s;
   gravity_thresholds_.max_rate_rad_s = navmath::deg_to_rad(params_.align_gravity_rate_deg_s);
   gravity_thresholds_.max_shift_m_s2 = params_.align_gravity_shift_m_s2;
+  // A steady block's norm may differ from gravity's by the accelerometer's turn-on bias along the
+  // gravity axis too, which nothing has learnt before alignment (3 sigma of its prior): an
+  // MPU-9250's z offset is +-80 mg raw, and a 45 mg one kept a multirotor taken off a second after
+  // power-up from aligning until it landed, 130 s later. A vertical acceleration, which that
+  // widening also lets through, does not tilt a level block; a horizontal one raises the norm by
+  // only a^2 / 2g and is the rate and shift tests' to refuse.
+  gravity_thresholds_.max_norm_error_m_s2 =
+      GravityAverager::Thresholds{}.max_norm_error_m_s2 + 3.0 * params_.accel_bias_init_m_s2;
   reset_state();
 }
 
