@@ -220,6 +220,7 @@ TEST(Alignment, AnAccelerometerOffsetAlongGravityDoesNotKeepTheAveragedGravityOu
   run(sc, r);
   ASSERT_GT(r.aligned_s, 0.0) << "never aligned";
   std::printf("z offset 0.45 m/s^2: aligned at %.1f s\n", r.aligned_s);
+  EXPECT_LT(r.aligned_s, 2.4);  // measured 2.1 s: two one-second blocks and the field
   EXPECT_LT(r.aligned_s, r.first_fix_s);
   EXPECT_EQ(r.nav.alignment, static_cast<std::uint8_t>(AlignmentKind::kGravityAveraged));
   EXPECT_NEAR(navmath::rad_to_deg(r.at_alignment.euler_rad[0]), 2.0, 0.7);

@@ -162,7 +162,7 @@ TEST(MotorFieldCompensation, ARotorNearTheMagnetometersNyquistRateDoesNotFoldInt
   std::printf("hover under a 105 Hz rotor, 100 Hz magnetometer: thrust ratio within %.4f of 1\n", worst);
   // Measured: 0.013 (the 95 Hz alias through the 0.1 s low-pass); read at the magnetometer's
   // rate, 0.121.
-  EXPECT_LT(worst, 0.02);
+  EXPECT_LT(worst, 0.015);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -412,7 +412,7 @@ TEST(MotorFieldOnAFlight, StartedInFlightItAlignsInTheAir) {
     EXPECT_GE(run.first_position_s, 0.0);
     EXPECT_LT(run.first_position_s, 5.0);
     EXPECT_GE(run.first_heading_s, 0.0);
-    EXPECT_LT(run.first_heading_s, 4.5);
+    EXPECT_LT(run.first_heading_s, start_s == 26.0 ? 4.5 : 2.5);  // 4.0 s at 26 s, 2.0 s after the others
     EXPECT_GT(run.scored, 2000);
     sum_sq += run.rms_deg * run.rms_deg;
     worst_rms = std::max(worst_rms, run.rms_deg);

@@ -196,7 +196,7 @@ TEST(UavFlightAccuracy, AReceiversLatencyIsBridgedWithoutTheVibration) {
   std::printf("survey, fixes on time / 150 ms late: horizontal %.2f / %.2f m, velocity %.3f / %.3f m/s, "
               "attitude %.2f / %.2f deg\n", on_time.horizontal_m, late.horizontal_m, on_time.velocity_m_s,
               late.velocity_m_s, on_time.attitude_deg, late.attitude_deg);
-  // Measured: 1.65 / 1.58 m, 0.263 / 0.266 m/s, 0.95 / 0.94 deg (in process, without the
+  // Measured: 1.65 / 1.59 m, 0.263 / 0.266 m/s, 0.95 / 0.94 deg (in process, without the
   // barometer). Bridged with the last IMU step's acceleration: 1.71 m, 0.326 m/s, 1.44 deg.
   EXPECT_LT(late.horizontal_m, 1.05 * on_time.horizontal_m);
   EXPECT_LT(late.velocity_m_s, 1.05 * on_time.velocity_m_s);

@@ -45,10 +45,6 @@ constexpr double kHoverSpeed_m_s = 1.0;
 // The scale-factor error acts on turns, not on vibration: a drive motor's 37 Hz swing is cut
 // 20-fold by a 0.1 s low-pass, a turn of a second or more passes.
 constexpr double kTurnRateTau_s = 0.1;
-// A rotorcraft's acceleration a GNSS fix's latency is bridged with (its velocity then = now less
-// this times the latency) is low-passed over this: one IMU step's carries the rotors' vibration.
-// Elsewhere the step's is kept (the low-pass would be only lag: NaveGo's roll 0.53 -> 0.55 deg).
-constexpr double kLagAccelTau_s = 0.1;
 constexpr double kThrustTau_s = 0.1;          // the thrust ratio's low-pass (rotor vibration out)
 
 bool finite3(const Vector3d& v) { return v.allFinite(); }
@@ -429,7 +425,6 @@ bool InsFilter::on_imu(std::int64_t t_ns, const Vector3d& gyro, const Vector3d& 
     state_.kf.predict(gyro, accel, dt, q);
   }
   state_.accel_n = (state_.kf.x.nav.v_ned_m_s - v_before) / dt;
-  if (params_.drag) state_.accel_lp_n += std::min(1.0, dt / kLagAccelTau_s) * (state_.accel_n - state_.accel_lp_n);
 
   if (state_.at_rest && params_.zupt &&
       t_ns - state_.t_rest_update_ns >= period_ns(10.0)) {
@@ -498,6 +493,17 @@ bool InsFilter::airborne() const {
   // off its rest and drag_min_height_m above where it last rested.
   if (state_.at_rest || !state_.heading_known) return false;
   return !state_.rest_alt_known || above_last_rest();
+}
+
+Vector3d InsFilter::lag_bridging_accel_n() const {
+  // One IMU step's velocity change carries a rotorcraft's vibration (1-2 m/s^2 a sample: at a
+  // 150 ms latency 0.15-0.3 m/s on every velocity innovation); its specific force low-passed in
+  // NED (the covariance's linearisation force, on_imu) less the bias, plus gravity, is the same
+  // acceleration without it (the Earth-rate terms, 1e-3 m/s^2, left out). Elsewhere the step's
+  // is kept: the low-pass would be only lag (NaveGo's roll 0.53 -> 0.55 deg with it).
+  if (!params_.drag || !state_.specific_force_lp_known) return state_.accel_n;
+  const FullState& x = state_.kf.x;
+  return state_.specific_force_lp_n_m_s2 - x.nav.q_nb * x.accel_bias_m_s2 + earth_terms(x.nav).g_n;
 }
 
 bool InsFilter::motor_field_unknowable() const {
@@ -840,7 +846,7 @@ bool InsFilter::on_gnss(const GnssInput& fix) {
   if (has_vel) {
     const UpdateResult rv = update_gnss_velocity(
         state_.kf, params_, {v_ne, has_vertical_velocity(fix), fix.vel_down_m_s}, state_.gyro,
-        params_.drag ? state_.accel_lp_n : state_.accel_n, lag, held);
+        lag_bridging_accel_n(), lag, held);
     state_.vel_ratio = static_cast<float>(rv.test_ratio);
     vel_ok = rv.accepted;
   }

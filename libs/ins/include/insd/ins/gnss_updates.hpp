@@ -56,8 +56,8 @@ UpdateResult update_gnss_position(ErrorStateFilter& kf, const InsParams& params,
                                   const GnssPositionMeasurement& z, double lag_s, int held = -1);
 
 // gyro_rad_s: the latest raw gyro (the lever arm's rotation); accel_ned_m_s2: the estimated
-// acceleration over ground, which moves the fix's velocity on by the lag (low-passed: one IMU
-// step's carries vibration).
+// acceleration over ground, which moves the fix's velocity on by the lag (a rotorcraft's without
+// its vibration: InsFilter::lag_bridging_accel_n).
 UpdateResult update_gnss_velocity(ErrorStateFilter& kf, const InsParams& params,
                                   const GnssVelocityMeasurement& z,
                                   const Eigen::Vector3d& gyro_rad_s,

@@ -165,6 +165,8 @@ class InsFilter {
   void apply_gnss_verdicts(const GnssInput& fix, bool has_vel, const Eigen::Vector2d& v_ne,
                            bool position_accepted, bool velocity_accepted);
   void check_numerics();
+  // The acceleration over ground (NED) a GNSS fix's latency is bridged with.
+  Eigen::Vector3d lag_bridging_accel_n() const;
   void step_local_position(double dt_s);
   // Takes the rest reference from a raw magnetometer sample (at rest) and returns the sample
   // without the motors' field (the thrust proxy is on_imu's).

@@ -40,7 +40,6 @@ struct InsState {
   Eigen::Vector3d gyro = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel = Eigen::Vector3d::Zero();
   Eigen::Vector3d accel_n = Eigen::Vector3d::Zero();  // estimated acceleration over ground, NED
-  Eigen::Vector3d accel_lp_n = Eigen::Vector3d::Zero();  // a rotorcraft's, low-passed (ins_filter.cpp: kLagAccelTau_s)
   // The gyro less its bias, low-passed over kTurnRateTau_s (ins_filter.cpp): the turn the gyro's
   // scale-factor error acts on (ProcessNoise::turn_rate_b_rad_s), FRD.
   Eigen::Vector3d turn_rate_b_rad_s = Eigen::Vector3d::Zero();
