@@ -1,6 +1,7 @@
 // The service itself with its MAVLink links broken under it, in real time: insd flies the
 // simulated robot at 100 Hz for 5 s with two mavlink sinks, one on a serial device (a pty) that
-// vanishes 1.5 s in and comes back 1.5 s later on a new port, one to a UDP port nobody listens on.
+// vanishes 1.5 s in and comes back 1.5 s later on a new port (another program's pty taking the
+// freed number in between), one to a UDP port nobody listens on.
 // The estimator keeps its deadlines (the links cost their sink threads only), the serial outage is
 // reported once and the link retried until it is back (frames arriving again, decoded by
 // node-mavlink), and a UDP port without a listener is no outage at all.
@@ -86,16 +87,27 @@ TEST(MavlinkService, DeadlinesKeptWhileTheLinksAreBrokenAndTheOutageReportedOnce
     std::this_thread::sleep_for(20ms);
   }
   pty->drain_into(before);
-  pty.reset();  // unplugged: the pty's slave side is gone, writes fail, the device path dangles
-  std::this_thread::sleep_for(1500ms);
-  auto back = std::make_unique<Pty>();  // plugged back in, as a new port behind the same name
+  // Unplugged: the pty's slave side is gone, writes fail, and the device node goes with it, as
+  // udev removes a USB adapter's. The name must not dangle into /dev/pts: the kernel reuses a freed
+  // pty number, and a test running beside this one that opens a pty in the gap would get it, so
+  // insd's retry would open that test's port (seen in CI: "up again" 1 s before the plug-in).
+  // The neighbour here opens one in the gap on purpose, once insd has closed its end (the number
+  // is free only then): it gets the freed number and must hear nothing.
+  const std::string unplugged = pty->slave;
+  pty.reset();
   fs::remove(device);
+  std::this_thread::sleep_for(300ms);
+  const Pty neighbour;
+  std::printf("unplugged %s; the neighbour's pty is %s\n", unplugged.c_str(), neighbour.slave.c_str());
+  std::this_thread::sleep_for(1200ms);
+  auto back = std::make_unique<Pty>();  // plugged back in, as a new port behind the same name
   fs::create_symlink(back->slave, device);
   while (!insd->poll()) {
     back->drain_into(after);
     std::this_thread::sleep_for(20ms);
   }
   back->drain_into(after);
+  EXPECT_TRUE(neighbour.drain().empty()) << "insd wrote to a port that is not behind its device name";
   ASSERT_TRUE(insd->succeeded()) << "insd did not run its 5 s cleanly";
   std::vector<std::string> said = insd->lines();
   for (const auto& l : insd->error_lines()) said.push_back(l);
