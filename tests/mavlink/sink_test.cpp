@@ -178,11 +178,13 @@ TEST(MavlinkSink, MissingOrClosedLinkReportedOnceAndRetried) {
   EXPECT_GE(up.named("ODOMETRY").size(), 49u);
 
   // Pulled out: writes fail (EIO), reported once more, and it comes back on a new port.
+  // The device's name goes with it, as udev removes a USB adapter's: a name dangling into
+  // /dev/pts would reach whichever program (a test beside this one) opens a pty next.
   pty->close_master();
+  std::filesystem::remove(device);
   feed_one_second(sink, 2'000'000'000);
   EXPECT_EQ(sink.counters().outages, 2u);
   auto pty2 = std::make_unique<Pty>();
-  std::filesystem::remove(device);
   std::filesystem::create_symlink(pty2->slave, device);
   std::this_thread::sleep_for(std::chrono::milliseconds(150));
   feed_one_second(sink, 3'000'000'000);

@@ -344,7 +344,10 @@ TEST(GpsNmeaPlugin, ReopensAPortThatDisappearedAndCarriesOn) {
     ASSERT_TRUE(wait_open(log, link.string()));
     play(*first, lines);
     ASSERT_TRUE(wait_for_fixes(run.ctx, 5));
-    first.reset();  // the receiver is unplugged: its pty vanishes
+    first.reset();  // the receiver is unplugged: its pty vanishes, and udev removes its link
+    // (dangling, the link would point at a pty number the kernel hands to the next program that
+    // opens a pty, another test running beside this one included)
+    std::filesystem::remove(link);
     ASSERT_TRUE(log.wait_for("disappeared"));
     Pty second;  // plugged in again, under another name
     repoint(second.name);
