@@ -1,14 +1,16 @@
 // uav_outage_budget: the error budget of a multirotor's 20 s GNSS outage, in process (not a test:
 // prints figures). Flies development flights of varied physics (drag coefficient, wind, gusts and
 // their time constant, headings), each also with one error source switched off in the simulator
-// (no gusts, no accelerometer bias, no GNSS wander, no gyro bias, no vibration, or "ideal": no
-// gusts, gyro bias or vibration), runs the INS with the service's multirotor defaults plus the
-// [estimator.ekf.ins] TOML lines given as arguments, and prints per run: the error at the
-// outage's end (and without drag), the position and velocity error at its start, the velocity
-// error through it and at its end, the wind learnt by its start against the simulated mean wind
-// (the gust of that moment is in it), the drag coefficient learnt against the simulated one, the
-// accelerometer bias learnt (body x, y), the heading error, and the drag gate (the largest test
-// ratio in the outage, > 1 rejected; the share of the outage's samples after an unfused window).
+// (no gusts, no accelerometer bias, no GNSS wander, no gyro bias, no vibration; the
+// accelerometer's vibration alone, its rotor-frequency sine alone, its broadband part alone, the
+// gyro's alone; or "ideal": no gusts, gyro bias or vibration), runs the INS with the service's
+// multirotor defaults plus the [estimator.ekf.ins] TOML lines given as arguments, and prints per
+// run: the error at the outage's end (and without drag), the position and velocity error at its
+// start, the velocity error through it and at its end, the wind learnt by its start against the
+// simulated mean wind (the gust of that moment is in it), the drag coefficient learnt against the
+// simulated one, the accelerometer bias learnt (body x, y), the heading error, and the drag gate
+// (the largest test ratio in the outage, > 1 rejected; the share of the outage's samples after
+// an unfused window).
 //
 //   build/release/bin/uav_outage_budget ['wind_walk_m_s2_sqrt_hz = 0.1'] [--no-ablation]
 //       [--no-baseline] [--draws N] [--file plugins/sim/flights/uav_survey.toml]...
@@ -152,6 +154,10 @@ int main(int argc, char** argv) {
       {"no-gbias", "gyro_bias_sigma_deg_s = 0.0\ngyro_bias_rw_deg_s_rts = 0.0\n"},
       {"no-vib", "vibration_accel_rms_m_s2 = [0.0, 0.0, 0.0]\nvibration_accel_noise_m_s2 = 0.0\n"
                  "vibration_gyro_rms_deg_s = [0.0, 0.0, 0.0]\nvibration_gyro_noise_deg_s = 0.0\n"},
+      {"no-avib", "vibration_accel_rms_m_s2 = [0.0, 0.0, 0.0]\nvibration_accel_noise_m_s2 = 0.0\n"},
+      {"no-asine", "vibration_accel_rms_m_s2 = [0.0, 0.0, 0.0]\n"},
+      {"no-awhite", "vibration_accel_noise_m_s2 = 0.0\n"},
+      {"no-gvib", "vibration_gyro_rms_deg_s = [0.0, 0.0, 0.0]\nvibration_gyro_noise_deg_s = 0.0\n"},
       {"ideal", "gust_sigma_m_s = [0.0, 0.0, 0.0]\ngyro_bias_sigma_deg_s = 0.0\ngyro_bias_rw_deg_s_rts = 0.0\n"
                 "vibration_accel_rms_m_s2 = [0.0, 0.0, 0.0]\nvibration_accel_noise_m_s2 = 0.0\n"
                 "vibration_gyro_rms_deg_s = [0.0, 0.0, 0.0]\nvibration_gyro_noise_deg_s = 0.0\n"},
