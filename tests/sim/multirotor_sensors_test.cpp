@@ -1,6 +1,7 @@
 // The multirotor's sensor effects: rotor vibration and the motors' field scale with the thrust and
 // vanish with the motors off; the GNSS error is a Gauss-Markov wander of the configured sigma and
 // correlation time plus white noise; no fix inside an outage window.
+#include <algorithm>
 #include <cmath>
 #include <numeric>
 
@@ -58,6 +59,36 @@ TEST(MultirotorVibration, HasTheConfiguredRmsInHoverAndNoneWithTheMotorsOff) {
     EXPECT_NEAR(accel_rms, accel_expected[i], 0.1 * accel_expected[i]) << "axis " << i;
     EXPECT_NEAR(gyro_rms_deg, gyro_expected_deg[i], 0.1 * gyro_expected_deg[i]) << "axis " << i;
   }
+}
+
+// The IMU's own low-pass (imu_lpf_hz, a DLPF set below the output's Nyquist rate as insd's mpu9250
+// driver sets it): the rotor tone's amplitude times a second-order Butterworth's gain at the rotor
+// frequency, 1 / sqrt(1 + (140 / 99)^4) = 0.447 in hover; without it, the tone point-sampled.
+TEST(MultirotorVibration, TheImusLowPassAttenuatesTheRotorTone) {
+  const std::string base = std::string("ideal_sensors = true\nduration_s = 26.0\nmotor_field_uT = [0.0, 0.0, 0.0]\n") +
+                           "vibration_accel_noise_m_s2 = 0.0\nvibration_gyro_noise_deg_s = 0.0\n";
+  const auto clean = of_kind<RecordKind::kImu>(testing::run_uav(std::string(testing::kUavClean) + "duration_s = 26.0\n"),
+                                               &SensorRecord::imu);
+  auto hover_rms = [&](const std::string& extra) {
+    const auto v = of_kind<RecordKind::kImu>(testing::run_uav(base + extra), &SensorRecord::imu);
+    EXPECT_EQ(v.size(), clean.size());
+    Eigen::Vector2d ss = Eigen::Vector2d::Zero();  // accelerometer z, gyro x
+    std::size_t n = 0;
+    for (std::size_t k = 0; k < std::min(v.size(), clean.size()); ++k) {
+      const double t = static_cast<double>(k) * kImuDt;
+      if (t <= 14.0 || t >= 26.0) continue;  // the hover at 10 m: thrust ratio ~1
+      ss += Eigen::Vector2d(std::pow(v[k].accel_m_s2[2] - clean[k].accel_m_s2[2], 2),
+                            std::pow(v[k].gyro_rad_s[0] - clean[k].gyro_rad_s[0], 2));
+      ++n;
+    }
+    return (ss / static_cast<double>(std::max<std::size_t>(n, 1))).cwiseSqrt().eval();
+  };
+  const Eigen::Vector2d wide = hover_rms("");
+  const Eigen::Vector2d filtered = hover_rms("imu_lpf_hz = 99.0\n");
+  const double gain = 1.0 / std::sqrt(1.0 + std::pow(140.0 / 99.0, 4));
+  EXPECT_NEAR(wide[0], 1.5, 0.1 * 1.5) << "config/sim-uav.toml's z tone, point-sampled";
+  EXPECT_NEAR(filtered[0] / wide[0], gain, 0.05 * gain) << "accelerometer";
+  EXPECT_NEAR(filtered[1] / wide[1], gain, 0.05 * gain) << "gyro";
 }
 
 TEST(MultirotorMotorField, IsTheConfiguredFieldTimesTheThrustRatio) {

@@ -31,6 +31,7 @@ RotorEffectParams read_rotor_effects(const OptionReader& o) {
   p.accel_noise_m_s2 = o.number("vibration_accel_noise_m_s2");
   p.gyro_noise_rad_s = o.number("vibration_gyro_noise_deg_s") * deg;
   p.motor_field_uT = o.vec3("motor_field_uT");
+  p.lpf_hz = o.number("imu_lpf_hz");
   return p;
 }
 

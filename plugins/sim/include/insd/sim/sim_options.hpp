@@ -248,6 +248,11 @@ inline constexpr OptionSpec kSimOptions[] = {
      .meaning = "multirotor: rms of the rotor-frequency gyro vibration per body axis at hover "
                 "(deg/s), times the thrust ratio; small quads 1-3 (0.02-0.05 rad/s)",
      .min = 0.0, .max = 100.0, .length = 3},
+    {.key = "imu_lpf_hz", .type = OptionType::kFloat, .default_toml = "0.0",
+     .meaning = "the IMU's own digital low-pass at the rotor tone: a second-order Butterworth's gain "
+                "at this corner (Hz), as a chip's DLPF set below the output's Nyquist rate (insd's "
+                "mpu9250 driver: 92 / 99 Hz at 200 Hz); 0 = the tone point-sampled (a DLPF set wide)",
+     .min = 0.0, .max = 100000.0},
     {.key = "vibration_accel_noise_m_s2", .type = OptionType::kFloat, .default_toml = "0.0",
      .meaning = "multirotor: broadband accelerometer vibration, per-sample 1-sigma at hover (m/s^2)",
      .min = 0.0, .max = 100.0},
