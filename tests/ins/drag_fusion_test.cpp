@@ -172,10 +172,11 @@ std::string outage_flight_text(int seed) {
 }
 
 // The issue's case: a 20 s outage in a 3 m/s wind (gusts of 1 m/s, as config/sim-uav.toml). The
-// issue asks for 3 m; this build ends it 6.07 m off on seed 21, learns k and the mean wind, and
+// issue asks for 3 m; this build ends it 6.64 m off on seed 21, learns k and the mean wind, and
 // over five draws of the flight drag ends its outages closer than the same filter without it
-// (measured 6.86 m against 9.98 m on the mean: the single seed of a gust-driven error says little,
-// so the comparison is a mean). Since the motor field became three INS states, fused with the
+// (measured 6.93 m against 8.57 m on the mean with the barometer fed, 6.86 m against 9.98 m
+// before the harness fed it: the single seed of a gust-driven error says little, so the
+// comparison is a mean). Since the motor field became three INS states, fused with the
 // magnetometer's three axes, the heading and tilt are right in both, which the filter without drag
 // gains most from (it was 21.6 m against drag's 11.2 m when this test was set, 0.6 x then): what
 // is left of drag's error is the gusts, as the drag sees the airspeed, and a gust the wind state
@@ -246,33 +247,48 @@ TEST(DragFusion, InStillAirTheDragHoldsTheOutagesVelocity) {
     sum_without += b;
   }
   std::printf("still air, mean over 3 seeds: drag %.3f m/s, no drag %.3f m/s\n", sum_with / 3.0, sum_without / 3.0);
-  // Measured 0.291 m/s against 0.543 m/s (the wind walks at gust rate: in still air a slower one
+  // Measured 0.309 m/s against 0.594 m/s with the barometer fed (0.296 against 0.667 before the
+  // harness fed it; the wind walks at gust rate: in still air a slower one
   // would hold it to 0.1 m/s, in gusts it is worse, uav_outage_budget); bounds 12 % above.
   EXPECT_LT(sum_with / 3.0, 0.33);
   EXPECT_LT(sum_with, 0.60 * sum_without);
 }
 
 // Drag measures the airspeed along every body axis: flying sideways and backwards in an outage,
-// the estimated velocity keeps the truth's direction, not the nose's.
+// the estimated velocity keeps the truth's direction, not the nose's. Five seeds of the flight (its
+// noise, gusts and GNSS wander): one seed says little (seed 22 alone, with the barometer fused, ends
+// 3.61 m with drag and 3.01 m without).
 TEST(DragFusion, SidewaysAndBackwardsAreNotPulledTowardsTheNose) {
-  const UavRun with = run_ins(sideways_flight(), VehicleKind::kMultirotor, "");
-  const UavRun without = run_ins(sideways_flight(), VehicleKind::kMultirotor, "drag = \"off\"");
-  const BodyVelocityErrors e = outage_body_velocity_errors(with);
-  const BodyVelocityErrors e0 = outage_body_velocity_errors(without);
-  const double end = outage_end_error_m(with), end0 = outage_end_error_m(without);
-  std::printf("sideways/backwards outage, body velocity error rms along the nose / to the right: "
-              "drag %.2f / %.2f m/s (end %.2f m), no drag %.2f / %.2f m/s (end %.2f m)\n",
-              e.rms_x_m_s, e.rms_y_m_s, end, e0.rms_x_m_s, e0.rms_y_m_s, end0);
-  // A model that took the airspeed to be along the nose would put the sideways 5 m/s and the
-  // backwards 5 m/s on body x: errors of metres per second there.
-  EXPECT_LT(e.rms_x_m_s, 1.2);
-  EXPECT_LT(e.rms_y_m_s, 1.2);
-  // Measured 3.58 m with drag against 11.15 m without (the motor field on in both, so the heading
-  // is right in both: the nose-pull the check is about shows in the body errors above; 3.32 m
-  // before the GNSS wander became a multirotor's receiver-class state); 6.99 m against 8.63 m with
-  // the motor field learnt apart from the INS.
-  EXPECT_LT(end, 4.0);
-  EXPECT_LT(end, end0);
+  double sum_end = 0.0, sum_end0 = 0.0;
+  int n = 0;
+  for (int seed : {22, 122, 222, 322, 422}) {
+    std::string text = kSidewaysFlight;
+    text.replace(text.find("random_seed = 22"), 16, "random_seed = " + std::to_string(seed));
+    const UavFlight f = seed == 22 ? sideways_flight() : fly_uav(text);
+    const UavRun with = run_ins(f, VehicleKind::kMultirotor, "");
+    const UavRun without = run_ins(f, VehicleKind::kMultirotor, "drag = \"off\"");
+    const BodyVelocityErrors e = outage_body_velocity_errors(with);
+    const BodyVelocityErrors e0 = outage_body_velocity_errors(without);
+    const double end = outage_end_error_m(with), end0 = outage_end_error_m(without);
+    std::printf("sideways/backwards outage, seed %d, body velocity error rms along the nose / to the right: "
+                "drag %.2f / %.2f m/s (end %.2f m), no drag %.2f / %.2f m/s (end %.2f m)\n",
+                seed, e.rms_x_m_s, e.rms_y_m_s, end, e0.rms_x_m_s, e0.rms_y_m_s, end0);
+    // A model that took the airspeed to be along the nose would put the sideways 5 m/s and the
+    // backwards 5 m/s on body x: errors of metres per second there.
+    EXPECT_LT(e.rms_x_m_s, 1.2) << seed;
+    EXPECT_LT(e.rms_y_m_s, 1.2) << seed;
+    sum_end += end;
+    sum_end0 += end0;
+    ++n;
+  }
+  const double mean_end = sum_end / n, mean_end0 = sum_end0 / n;
+  std::printf("sideways/backwards outage, mean over %d seeds: end %.2f m with drag, %.2f m without\n", n, mean_end,
+              mean_end0);
+  // Measured 5.77 m with drag against 9.93 m without, body errors at most 0.55 m/s (seed 22 alone
+  // was 3.58 against 11.15 m before the in-process harness fed the barometer, which the service
+  // always did).
+  EXPECT_LT(mean_end, 6.5);
+  EXPECT_LT(mean_end, mean_end0);
 }
 
 // Generic and ground vehicles: no drag, no wind published, and the wind/drag states never move.

@@ -43,18 +43,21 @@ void fly_and_check(const char* file, const Bounds& b) {
   }
 }
 
-// Measured when set: 1.65 m, 0.267 m/s, 1.00 deg, outage end 3.73 m (in process; the service's
-// replay, with the GNSS latency declared, gives 1.63 m, 0.16 m/s, 0.95 deg and 3.32 m). The issue
+// Measured: 1.63 m, 0.155 m/s, 0.96 deg, outage end 3.32 m, as the service's replay of the same
+// flight (1.62 m, 0.158 m/s, 0.88 deg, 3.30 m). Until the harness fed the barometer (run_ins
+// dropped its records, which the service fuses) 1.65 m, 0.263 m/s, 0.95 deg, 3.71 m, under
+// bounds of 1.85 m, 0.30 m/s, 1.12 deg and 4.2 m. The issue
 // asks for the raw GPS's 1.85 m, 0.15 m/s, 1 deg and 3 m: the bounds hold what is achieved, not the
 // goal. Before the motor field became three INS states, the GNSS wander a receiver-class state and
 // the drag left v_down out: 1.66 m, 0.215 m/s, 1.83 deg, 2.47 m; before the motor field was on by
 // default and the wind walked at gust rate: 5.05 m, 0.560 m/s, 3.33 deg, 27.9 m.
-TEST(UavFlightAccuracy, SurveyWithItsOutage) { fly_and_check("uav_survey.toml", {1.85, 0.30, 1.12, 4.2}); }
+TEST(UavFlightAccuracy, SurveyWithItsOutage) { fly_and_check("uav_survey.toml", {1.85, 0.18, 1.10, 3.8}); }
 
-// Measured when set: 0.90 m, 0.222 m/s, 0.73 deg (no outage; with the gyro's z scale a state: it
-// was 0.236 m/s and 0.86 deg); before the changes above 0.87 m, 0.325 m/s, 1.00 deg; before the
+// Measured: 0.90 m, 0.129 m/s, 0.70 deg with the barometer fed (no outage; 0.222 m/s and 0.73 deg
+// without it, under bounds of 1.0 m, 0.25 m/s, 0.85 deg; with the gyro's z scale a state: it was
+// 0.236 m/s and 0.86 deg); before the changes above 0.87 m, 0.325 m/s, 1.00 deg; before the
 // motor field: 0.80 m, 0.507 m/s, 2.77 deg.
-TEST(UavFlightAccuracy, FigureEights) { fly_and_check("uav_figure8.toml", {1.0, 0.25, 0.85, -1.0}); }
+TEST(UavFlightAccuracy, FigureEights) { fly_and_check("uav_figure8.toml", {1.0, 0.15, 0.82, -1.0}); }
 
 // A multirotor whose hover shakes nothing (a stiff mount; the held-out simulator varies
 // vibration, down to none): 30 s of hover at 10 m in light air is as quiet as the pad, yet no rest
@@ -140,7 +143,7 @@ TEST(UavFlightAccuracy, ATakeOffASecondAfterPowerUpFliesOnTheRightAttitude) {
     const char* pad_s;
     double attitude_bound_deg, velocity_bound_m_s;
   };
-  for (const Case& c : {Case{"1.0", 2.5, 0.33}, Case{"0.5", 3.35, 0.37}}) {
+  for (const Case& c : {Case{"1.0", 1.66, 0.185}, Case{"0.5", 1.57, 0.182}}) {
     const char* pad_s = c.pad_s;
     const std::string flight_toml =
         std::string("duration_s = 120.0\nflight = [{ kind = \"hover\", duration_s = ") + pad_s +
@@ -157,8 +160,9 @@ TEST(UavFlightAccuracy, ATakeOffASecondAfterPowerUpFliesOnTheRightAttitude) {
     const double first_s = static_cast<double>(run.samples.front().t_ns - flight.records.front().t_ns()) * 1e-9;
     std::printf("take-off %s s after power-up: a position after %.1f s; attitude RMSE %.2f deg, velocity %.3f m/s, "
                 "horizontal %.2f m\n", pad_s, first_s, sc.attitude_deg, sc.velocity_m_s, sc.horizontal_m);
-    // Measured: 2.19 / 2.91 deg, 0.280 / 0.322 m/s, most of it the heading before the first leg
-    // (the unknown motor field's sigma). With the gravity blocks' norm test at a fixed 0.3 m/s^2
+    // Measured: 1.44 / 1.36 deg, 0.160 / 0.158 m/s with the barometer fed (2.19 / 2.91 deg,
+    // 0.280 / 0.322 m/s before the harness fed it, under bounds of 2.5 / 3.35 deg, 0.33 / 0.37
+    // m/s), most of it the heading before the first leg (the unknown motor field's sigma). With the gravity blocks' norm test at a fixed 0.3 m/s^2
     // (before it allowed the accelerometer's offset, AnAccelerometerOffsetAlongGravity...) the
     // 1.0 s take-off aligned a second later, 5.0 s, and scored 1.60 / 2.88 deg: where in the climb
     // a 30 deg-sigma heading starts decides its first minute (over ten draws' physics the mean went
@@ -196,8 +200,8 @@ TEST(UavFlightAccuracy, AReceiversLatencyIsBridgedWithoutTheVibration) {
   std::printf("survey, fixes on time / 150 ms late: horizontal %.2f / %.2f m, velocity %.3f / %.3f m/s, "
               "attitude %.2f / %.2f deg\n", on_time.horizontal_m, late.horizontal_m, on_time.velocity_m_s,
               late.velocity_m_s, on_time.attitude_deg, late.attitude_deg);
-  // Measured: 1.65 / 1.59 m, 0.263 / 0.266 m/s, 0.95 / 0.94 deg (in process, without the
-  // barometer). Bridged with the last IMU step's acceleration: 1.71 m, 0.326 m/s, 1.44 deg.
+  // Measured: 1.63 / 1.57 m, 0.155 / 0.156 m/s, 0.96 / 0.96 deg (1.65 / 1.59 m, 0.263 / 0.266
+  // m/s, 0.95 / 0.94 deg before the harness fed the barometer). Bridged with the last IMU step's acceleration: 1.71 m, 0.326 m/s, 1.44 deg.
   EXPECT_LT(late.horizontal_m, 1.05 * on_time.horizontal_m);
   EXPECT_LT(late.velocity_m_s, 1.05 * on_time.velocity_m_s);
   EXPECT_LT(late.attitude_deg, 1.05 * on_time.attitude_deg);

@@ -63,6 +63,7 @@ UavRun run_ins(const UavFlight& flight, VehicleKind vehicle, const std::string& 
     switch (r.kind) {
       case RecordKind::kImu: ins.on_imu(r.imu); break;
       case RecordKind::kMag: ins.on_mag(r.mag); break;
+      case RecordKind::kBaro: ins.on_baro(r.baro); break;  // the service fuses it: so must the harness
       case RecordKind::kGnss:
         if (last_fix_ns != 0 && r.gnss.t_ns - last_fix_ns > run.outage_end_ns - run.outage_start_ns) {
           run.outage_start_ns = last_fix_ns;

@@ -52,7 +52,9 @@ struct UavRun {
 };
 
 // Runs the flight through InsEstimator with the service's defaults for `vehicle` plus the TOML
-// `ins_options` ([estimator.ekf.ins] keys).
+// `ins_options` ([estimator.ekf.ins] keys), fed every record the service's estimator takes: IMU,
+// magnetometer, GNSS and barometer (the barometer's were dropped once, which made every in-process
+// flight a flight without one: the survey's velocity 0.263 m/s against the service's 0.158).
 UavRun run_ins(const UavFlight& flight, VehicleKind vehicle, const std::string& ins_options);
 
 // The simulator's gyro z scale-factor error, measured from a flight's records: the z gyro's
