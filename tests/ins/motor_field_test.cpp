@@ -171,6 +171,16 @@ TEST(MotorFieldCompensation, ARotorNearTheMagnetometersNyquistRateDoesNotFoldInt
 
 // Hands one simulated record to the INS (the barometer's stays out: these flights test the
 // heading); false for the truth, the caller's to score.
+// The barometer is left out here, unlike run_ins (uav_flight_runner.cpp) and the service: fed it,
+// StartedInFlightItAlignsInTheAir's 30 s start flies 13.8 deg off (issue 17, open). That start's
+// first heading (sigma 33 deg) runs 60 deg off within 5 s, at 3.5 sigma, in both cases; without
+// the barometer the next leg's acceleration brings it in (4.8 deg at 13 s), with it the climb
+// above the barometer's frame lets the three-axis magnetometer update start at that moment, and
+// it takes the 55 deg of heading residual as motor field (c = [18, -17, 13] uT for [5, -4, 8]),
+// the heading then held 20 deg off at a sigma of 1 deg. Gating the update on the heading's sigma
+// (10 deg, as the drag) fixes that start (1.35 deg) but stops the field being learnt in the
+// spin of TakenOffASecondAfterPowerUpTheClimbLetsTheFieldBeLearnt. Two tests are also marginal with
+// it (WithNoMotorField 0.098 against 0.09 uT, UnderHeavyVibration 0.164 against 0.15 uT).
 bool feed(InsEstimator& ins, const SensorRecord& r) {
   switch (r.kind) {
     case RecordKind::kImu: ins.on_imu(r.imu); return true;
