@@ -90,9 +90,13 @@ BodyVelocityErrors outage_body_velocity_errors(const UavRun& run) {
   return {std::sqrt(sum_x / std::max(n, 1)), std::sqrt(sum_y / std::max(n, 1))};
 }
 
-const UavFlight& sideways_flight() {
-  static const UavFlight f = fly_uav(kSidewaysFlight);
-  return f;
+// A flight as drawn by another random seed (other noise, biases, gusts, GNSS error): its
+// `random_seed = ` line replaced.
+std::string reseeded(const char* flight, int seed) {
+  std::string text = flight;
+  const std::size_t at = text.find("random_seed = ");
+  text.replace(at, text.find('\n', at) - at, "random_seed = " + std::to_string(seed));
+  return text;
 }
 
 TEST(DragFusion, JacobianMatchesFiniteDifferences) {
@@ -163,13 +167,7 @@ TEST(DragFusion, AutoIsOnForTheMultirotorOnly) {
   EXPECT_EQ(d.drag_min_height_m, s.drag_min_height_m);
 }
 
-// The outage flight as drawn by another random seed (other noise, biases, gusts, GNSS error).
-std::string outage_flight_text(int seed) {
-  std::string text = kOutageFlight;
-  const std::string key = "random_seed = 21";
-  text.replace(text.find(key), key.size(), "random_seed = " + std::to_string(seed));
-  return text;
-}
+std::string outage_flight_text(int seed) { return reseeded(kOutageFlight, seed); }
 
 // The issue's case: a 20 s outage in a 3 m/s wind (gusts of 1 m/s, as config/sim-uav.toml). The
 // issue asks for 3 m; this build ends it 6.64 m off on seed 21, learns k and the mean wind, and
@@ -262,9 +260,7 @@ TEST(DragFusion, SidewaysAndBackwardsAreNotPulledTowardsTheNose) {
   double sum_end = 0.0, sum_end0 = 0.0;
   int n = 0;
   for (int seed : {22, 122, 222, 322, 422}) {
-    std::string text = kSidewaysFlight;
-    text.replace(text.find("random_seed = 22"), 16, "random_seed = " + std::to_string(seed));
-    const UavFlight f = seed == 22 ? sideways_flight() : fly_uav(text);
+    const UavFlight f = fly_uav(reseeded(kSidewaysFlight, seed));
     const UavRun with = run_ins(f, VehicleKind::kMultirotor, "");
     const UavRun without = run_ins(f, VehicleKind::kMultirotor, "drag = \"off\"");
     const BodyVelocityErrors e = outage_body_velocity_errors(with);
@@ -284,7 +280,7 @@ TEST(DragFusion, SidewaysAndBackwardsAreNotPulledTowardsTheNose) {
   const double mean_end = sum_end / n, mean_end0 = sum_end0 / n;
   std::printf("sideways/backwards outage, mean over %d seeds: end %.2f m with drag, %.2f m without\n", n, mean_end,
               mean_end0);
-  // Measured 5.77 m with drag against 9.93 m without, body errors at most 0.55 m/s (seed 22 alone
+  // Measured 5.77 m with drag against 9.92 m without, body errors at most 0.55 m/s (seed 22 alone
   // was 3.58 against 11.15 m before the in-process harness fed the barometer, which the service
   // always did).
   EXPECT_LT(mean_end, 6.5);

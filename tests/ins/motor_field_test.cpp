@@ -169,9 +169,8 @@ TEST(MotorFieldCompensation, ARotorNearTheMagnetometersNyquistRateDoesNotFoldInt
 // Through the INS on the simulated multirotor (config/sim-uav.toml's flight: take-off, a yaw spin,
 // legs forwards, sideways, backwards, a climb, landing).
 
-// Hands one simulated record to the INS (the barometer's stays out: these flights test the
-// heading); false for the truth, the caller's to score.
-// The barometer is left out here, unlike run_ins (uav_flight_runner.cpp) and the service: fed it,
+// Hands one simulated record to the INS; false for the truth, the caller's to score. The
+// barometer's stays out, unlike run_ins's (uav_flight_runner.cpp) and the service's: fed it,
 // StartedInFlightItAlignsInTheAir's 30 s start flies 13.8 deg off (issue 17, open). That start's
 // first heading (sigma 33 deg) runs 60 deg off within 5 s, at 3.5 sigma, in both cases; without
 // the barometer the next leg's acceleration brings it in (4.8 deg at 13 s), with it the climb
