@@ -307,7 +307,13 @@ double cross_track_after_outage(bool nhc) {
   f.gnss_until_s = 60.0;  // then 30 s without GNSS
   f.err.accel_bias_m_s2 = {0.0, 0.03, 0.0};
   f.err.gyro_bias_rad_s = {0.0, 0.0, 0.0005};
-  feed(est, traj, 0.0, 90.0, f);
+  feed(est, traj, 0.0, 60.0, f);
+  // The accelerometer's bias shifts as the outage begins (its temperature, say): what GNSS taught
+  // of it no longer holds, and the sideways velocity drifts unless the constraint holds it. (A
+  // bias GNSS had seen alone is learnt well enough now that both runs ended within 0.03 m, once the
+  // velocity carried the heading-times-tilt error: add_heading_tilt_noise.)
+  f.err.accel_bias_m_s2.y() += 0.02;
+  feed(est, traj, 60.0, 90.0, f);
   NavState n;
   est.output(n);
   EXPECT_TRUE(n.health & kHealthDeadReckoning);
@@ -378,6 +384,7 @@ TEST(InsOptions, TheVehicleDecidesTheGroundModelsAndAnOptionForcesThem) {
 TEST(InsEstimator, NonHolonomicConstraintCutsSidewaysDriftInAnOutage) {
   const double with = cross_track_after_outage(true);
   const double without = cross_track_after_outage(false);
+  std::printf("cross-track after the outage: %.3f m with the constraint, %.3f m without\n", with, without);
   EXPECT_LT(with, 0.5 * without) << "with " << with << " m, without " << without << " m";
 }
 

@@ -2,6 +2,10 @@
 // the nominal mechanisation, each H against its measurement function.
 #include <cmath>
 #include <numbers>
+#include <random>
+#include <vector>
+#include <cstdio>
+#include <Eigen/Cholesky>
 
 #include <gtest/gtest.h>
 
@@ -114,6 +118,76 @@ TEST(ErrorModel, ThePredictionsCovarianceFollowsTheLinearisationForce) {
   EXPECT_GT((raw.p - clean.p).cwiseAbs().maxCoeff(), 1e-6 * clean.p.cwiseAbs().maxCoeff());
   EXPECT_EQ(shaken.x.nav.v_ned_m_s, raw.x.nav.v_ned_m_s);
   EXPECT_NE(shaken.x.nav.v_ned_m_s, clean.x.nav.v_ned_m_s);
+}
+
+// A heading error times a tilt error moves the velocity by a term the linear model drops: for
+// errors drawn from a covariance, the velocity error the nominal mechanisation makes over a
+// second, less what the transition matrix predicts from each draw, has the variance of
+// g dpsi dtheta_N / 2 (east alike), and add_heading_tilt_noise with tau = T / 2 (white noise of
+// that density over T) adds the same. The draws correlate the north tilt with the heading, so
+// the product's 2 s_ab^2 counts too. Before, the term read g dpsi dtheta_N, four times the
+// variance (the first heading of a start in the air is tens of degrees off).
+TEST(ErrorModel, AHeadingErrorTimesATiltErrorMovesTheVelocityAsTheAddedNoiseSays) {
+  FullState est;
+  est.nav.q_nb = navmath::quat_from_euler(0.0, 0.0, 0.7);
+  est.nav.v_ned_m_s = Vector3d::Zero();
+  est.nav.lat_rad = 0.7;
+  est.nav.alt_m = 100.0;
+  const double dt = 0.01, t_s = 1.0;
+  const int steps = static_cast<int>(t_s / dt + 0.5);
+  const Vector3d gyro = Vector3d::Zero();
+  // A hover: the reading is what holds the estimate still (normal gravity up, in body FRD).
+  FullState probe = est;
+  propagate_nominal(probe, gyro, Vector3d(0.0, 0.0, -9.8), 1.0);
+  const Vector3d accel(0.0, 0.0, -9.8 + probe.nav.v_ned_m_s.z());
+  const double s_n = navmath::deg_to_rad(2.0), s_e = navmath::deg_to_rad(1.5), s_psi = navmath::deg_to_rad(17.0), rho = 0.5;
+  Eigen::Matrix3d p_att;
+  p_att << s_n * s_n, 0.0, rho * s_n * s_psi, 0.0, s_e * s_e, 0.0, rho * s_n * s_psi, 0.0, s_psi * s_psi;
+  const Eigen::Matrix3d chol = p_att.llt().matrixL();
+  // The transition over T, and each draw's nominal run beside the estimate's.
+  StateMat phi = StateMat::Identity();
+  FullState e = est;
+  std::vector<FullState> truths;
+  std::mt19937 rng(11);
+  std::normal_distribution<double> unit(0.0, 1.0);
+  constexpr int kDraws = 4000;
+  std::vector<Vector3d> dtheta(kDraws);
+  for (int k = 0; k < kDraws; ++k) {
+    dtheta[k] = chol * Vector3d(unit(rng), unit(rng), unit(rng));
+    FullState t = est;
+    t.nav.q_nb = navmath::quat_exp(dtheta[k]) * est.nav.q_nb;
+    truths.push_back(t);
+  }
+  for (int i = 0; i < steps; ++i) {
+    phi = (StateMat::Identity() + error_dynamics(e, gyro, accel) * dt) * phi;
+    propagate_nominal(e, gyro, accel, dt);
+    for (FullState& t : truths) propagate_nominal(t, gyro, accel, dt);
+  }
+  Eigen::Vector2d sum_sq = Eigen::Vector2d::Zero();
+  for (int k = 0; k < kDraws; ++k) {
+    StateVec dx0 = StateVec::Zero();
+    dx0.segment<3>(kAtt) = dtheta[k];
+    const Eigen::Vector2d linear = (phi * dx0).segment<2>(kVel);
+    const Eigen::Vector2d moved = (truths[k].nav.v_ned_m_s - e.nav.v_ned_m_s).head<2>();
+    sum_sq += (moved - linear).cwiseAbs2();
+  }
+  const Eigen::Vector2d dropped_var = sum_sq / kDraws;
+  StateMat p = StateMat::Zero();
+  p.block<3, 3>(kAtt, kAtt) = p_att;
+  add_heading_tilt_noise(p, 0.5 * t_s, t_s);
+  std::printf("velocity variance the linear model drops over %.0f s: N %.3g E %.3g (m/s)^2; added N %.3g E %.3g\n",
+              t_s, dropped_var.x(), dropped_var.y(), p(kVel, kVel), p(kVel + 1, kVel + 1));
+  // Sampling: 2.2 % of a variance at 4000 draws; the third-order term ~ s_psi^2 / 3 = 3 %.
+  EXPECT_NEAR(p(kVel, kVel) / dropped_var.x(), 1.0, 0.12);
+  EXPECT_NEAR(p(kVel + 1, kVel + 1) / dropped_var.y(), 1.0, 0.12);
+  // The north share is 1.5 times its uncorrelated value, the east's is not.
+  EXPECT_GT(p(kVel, kVel) / (s_n * s_n), 1.3 * p(kVel + 1, kVel + 1) / (s_e * s_e));
+  // With the heading known, the term is nothing.
+  StateMat known = StateMat::Zero();
+  known.block<2, 2>(kAtt, kAtt) = p_att.topLeftCorner<2, 2>();
+  add_heading_tilt_noise(known, 1.0, 1.0);
+  EXPECT_EQ(known(kVel, kVel), 0.0);
+  EXPECT_EQ(known(kVel + 1, kVel + 1), 0.0);
 }
 
 // The update's expanded Joseph form against the textbook one, with a held state (its gain row

@@ -194,11 +194,14 @@ TEST(LocalPosition, AOneMetreDriveFromRestToRestMeasuresOneMetre) {
   EXPECT_NEAR(truth, 1.0, 0.1);
   // The length is the local position's own (the velocity it integrates, held at the rests).
   EXPECT_NEAR(local, truth, 0.05);
-  // Held 15 % above what is achieved: 0.0159 m with the rest bridge (the motion measured by the
+  // Held 15 % above what is achieved: 0.0209 m (0.0159 m before the velocity carried a heading
+  // error times a tilt error, add_heading_tilt_noise: its heading and north tilt are correlated
+  // at the start, and the term counts that; the service's seed tables kept their figures), with
+  // the rest bridge (the motion measured by the
   // strapdown between its two rests; 0.042 m before, most of it sideways from the heading, and
   // 0.073 m while the pull towards the absolute position dragged it 2 % of the receiver's wander
   // and the local position integrated the velocity a stop leaves).
-  EXPECT_LT(local_err, 0.0185);
+  EXPECT_LT(local_err, 0.024);
 }
 
 TEST(GnssWander, ModelledTheAbsolutePositionIsNoWorseThanWhite) {

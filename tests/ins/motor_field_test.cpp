@@ -171,20 +171,15 @@ TEST(MotorFieldCompensation, ARotorNearTheMagnetometersNyquistRateDoesNotFoldInt
 
 // Hands one simulated record to the INS; false for the truth, the caller's to score. The
 // barometer's stays out, unlike run_ins's (uav_flight_runner.cpp) and the service's: fed it,
-// StartedInFlightItAlignsInTheAir's 30 s start flies 13.8 deg off (issue 17, open). That start's
-// first heading (sigma 33 deg) runs 60 deg off within 5 s, at 3.5 sigma, in both cases; without
-// the barometer the next leg's acceleration brings it in (4.8 deg at 13 s), with it the climb
-// above the barometer's frame lets the three-axis magnetometer update start at that moment, and
-// it takes the 55 deg of heading residual as motor field (c = [18, -17, 13] uT for [5, -4, 8]),
-// the heading then held 20 deg off at a sigma of 1 deg. Gating the update on the heading's sigma
-// (10 deg, as the drag) fixes that start (1.35 deg) but stops the field being learnt in the
-// spin of TakenOffASecondAfterPowerUpTheClimbLetsTheFieldBeLearnt. Two tests are also marginal with
-// it (WithNoMotorField 0.098 against 0.09 uT, UnderHeavyVibration 0.164 against 0.15 uT).
+// Every record but the truth, as the service hands them to the estimator (the barometer too: the
+// tests here flew without it until a start in the air went 13.8 deg off with it, ErrorModel's
+// AHeadingErrorTimesATiltErrorMovesTheVelocityAsTheAddedNoiseSays).
 bool feed(InsEstimator& ins, const SensorRecord& r) {
   switch (r.kind) {
     case RecordKind::kImu: ins.on_imu(r.imu); return true;
     case RecordKind::kMag: ins.on_mag(r.mag); return true;
     case RecordKind::kGnss: ins.on_gnss(r.gnss); return true;
+    case RecordKind::kBaro: ins.on_baro(r.baro); return true;
     case RecordKind::kTruth: return false;
     default: return true;
   }
@@ -250,15 +245,16 @@ TEST(MotorFieldOnAFlight, TheLearntCoefficientIsNearTheSimulatedOneAndTheHeading
               "without the compensation %.2f deg (worst %.2f)\n",
               with.coeff_uT.x(), with.coeff_uT.y(), with.coeff_uT.z(), with.rms_deg, with.worst_deg,
               without.rms_deg, without.worst_deg);
-  // Measured: [4.97, -3.89, 7.96] uT (0.12 uT off), heading RMSE 0.58 deg (worst 2.10); 0.43 deg
+  // Measured: [5.01, -3.89, 7.94] uT (0.13 uT off), heading RMSE 0.53 deg (worst 1.91), with the
+  // barometer fed ([4.97, -3.89, 7.96] and 0.58 deg without it); 0.43 deg
   // before the gyro's z scale-factor state (gyro_scale_test.cpp): this flight's simulated scale
   // is -0.0008, so the state only widens the heading's variance through the spin, and the
   // magnetometer pulls the heading by more while its tilt-coupled error remains.
   // Without the compensation the dip gate rejects every reading in flight: the INS flies on GNSS
   // and gyro alone, 0.83 deg. (The earlier learner, from the field's norm and dip apart from the
   // INS: within 1.0 uT, 2.7 deg.)
-  EXPECT_LT((with.coeff_uT - Vector3d(5.0, -4.0, 8.0)).norm(), 0.13);
-  EXPECT_LT(with.rms_deg, 0.65);
+  EXPECT_LT((with.coeff_uT - Vector3d(5.0, -4.0, 8.0)).norm(), 0.15);
+  EXPECT_LT(with.rms_deg, 0.62);
 }
 
 TEST(MotorFieldOnAFlight, WithNoMotorFieldLittleIsLearntAndTheHeadingStaysBounded) {
@@ -267,12 +263,14 @@ TEST(MotorFieldOnAFlight, WithNoMotorFieldLittleIsLearntAndTheHeadingStaysBounde
   const HeadingRun without = heading_errors(f, "motor_field = \"off\"");
   std::printf("no motor field: learnt [%.2f, %.2f, %.2f] uT; heading RMSE %.2f deg, without %.2f deg\n",
               with.coeff_uT.x(), with.coeff_uT.y(), with.coeff_uT.z(), with.rms_deg, without.rms_deg);
-  // Measured: 0.076 uT learnt from nothing, heading RMSE 0.44 deg (without 0.48 deg). It was
+  // Measured: 0.096 uT learnt from nothing, heading RMSE 0.42 deg (without 0.48 deg); 0.076 uT
+  // and 0.44 deg before the barometer was fed (the vertical it holds moves the thrust proxy's
+  // accelerometer bias, bounds 15 % above the figures with it). It was
   // 0.03 uT while readings on the ground off a rest, where the thrust proxy reads 1 with the
   // motors stopped, taught c = 0: right here only because there is no field (a draw with one
   // learnt zero there and refused its field in flight, NoMotorFieldIsLearntOnTheGroundOffARest).
   // (The earlier learner: 0.50 uT and 1.11 deg.)
-  EXPECT_LT(with.coeff_uT.norm(), 0.09);
+  EXPECT_LT(with.coeff_uT.norm(), 0.11);
   EXPECT_LT(with.rms_deg, 0.48);
 }
 
@@ -314,10 +312,11 @@ TEST(MotorFieldOnAFlight, UnderHeavyVibrationTheThrustProxysErrorIsWeighed) {
   std::printf("vibrating survey: learnt [%.2f, %.2f, %.2f] uT (%.2f off); heading RMSE %.2f deg (worst %.2f)\n",
               run.coeff_uT.x(), run.coeff_uT.y(), run.coeff_uT.z(), (run.coeff_uT - c_true).norm(), run.rms_deg,
               run.worst_deg);
-  // Measured: 0.13 uT off, heading RMSE 0.94 deg (worst 2.42). With the proxy read at the
+  // Measured: 0.16 uT off, heading RMSE 0.87 deg (worst 2.42); 0.13 uT and 0.94 deg before the
+  // barometer was fed. With the proxy read at the
   // magnetometer's rate 0.31 uT and 3.58 deg; that and the update's noise white alone, 0.74 uT and
   // 4.41 deg. Bounds about 15 % above.
-  EXPECT_LT((run.coeff_uT - c_true).norm(), 0.15);
+  EXPECT_LT((run.coeff_uT - c_true).norm(), 0.19);
   EXPECT_LT(run.rms_deg, 1.08);
 }
 
@@ -428,15 +427,19 @@ TEST(MotorFieldOnAFlight, StartedInFlightItAlignsInTheAir) {
   }
   const double rms_deg = std::sqrt(sum_sq / 6.0);
   std::printf("started in flight: heading RMSE %.2f deg over the six starts, worst %.2f\n", rms_deg, worst_rms);
-  // Measured: 1.78 deg, worst 2.09 (starts 1.90 / 1.83 / 2.09 / 1.17 / 1.59 / 1.93), each with a
-  // position and a heading 2.0 s after the start (4.0 s for the 26 s one). With the thrust proxy read at the
+  // Measured: 1.25 deg, worst 1.77 (starts 0.99 / 1.07 / 1.34 / 1.13 / 1.77 / 1.05), each with a
+  // position and a heading 2.0 s after the start (4.0 s for the 26 s one). Fed the barometer
+  // before the velocity carried the heading-times-tilt term (add_heading_tilt_noise), 5.88, worst
+  // 13.76 (the 30 s start's first heading 60 deg off at 3.5 sigma within 5 s, the three-axis
+  // update then taking the residual for motor field); without the barometer then, 1.78, worst
+  // 2.09 (1.90 / 1.83 / 2.09 / 1.17 / 1.59 / 1.93). With the thrust proxy read at the
   // magnetometer's rate (before InsFilter::on_imu took it) 1.72, worst 2.02: the 30 s start alone,
   // which this test flew then, was 1.32 (1.01 before the covariance was linearised about the
   // low-passed specific force); before the first heading carried the unknown motor field
   // (StartedInAHoverTheHeadingCarriesTheUnknownField), a heading after 12.8 s and 3.55 deg; before
   // the alignment in the air, no position until the landing.
-  EXPECT_LT(rms_deg, 2.05);
-  EXPECT_LT(worst_rms, 2.4);
+  EXPECT_LT(rms_deg, 1.45);
+  EXPECT_LT(worst_rms, 2.05);
 }
 
 // The service started in a hover (a companion computer rebooted while the vehicle holds
@@ -460,11 +463,12 @@ TEST(MotorFieldOnAFlight, StartedInAHoverTheHeadingCarriesTheUnknownField) {
   std::printf("started hovering: heading after %.1f / %.1f s, worst error %.2f / %.2f sigma, RMSE over the "
               "30 s before landing %.2f / %.2f deg\n", a.first_heading_s, b.first_heading_s, a.worst_sigmas,
               b.worst_sigmas, a.rms_deg, b.rms_deg);
-  // Measured: a heading 2.0 / 2.0 s after the start, at worst 1.68 / 2.71 sigma off, 1.57 / 1.52
-  // deg before the landing; before, 45.8 / 11.3 s, 3.27 / 3.84 sigma, 2.08 / 1.76 deg (and with the
+  // Measured: a heading 2.0 / 2.0 s after the start, at worst 1.10 / 2.85 sigma off, 0.98 / 1.56
+  // deg before the landing (1.68 / 2.71 sigma and 1.57 / 1.52 deg without the barometer and the
+  // heading-times-tilt term); before, 45.8 / 11.3 s, 3.27 / 3.84 sigma, 2.08 / 1.76 deg (and with the
   // first heading's sigma but the drag fused about it, 27 deg off at 6 in the long hover).
   // Bounds about 15 % above each.
-  const double worst_sigmas_bound[] = {1.95, 3.1}, rms_bound_deg[] = {1.8, 1.75};
+  const double worst_sigmas_bound[] = {1.3, 3.3}, rms_bound_deg[] = {1.15, 1.8};
   int i = 0;
   for (const MidFlightStart& r : {a, b}) {
     EXPECT_GE(r.first_heading_s, 0.0);
@@ -496,10 +500,6 @@ TEST(MotorFieldOnAFlight, TakenOffASecondAfterPowerUpTheClimbLetsTheFieldBeLearn
   double c_error_uT = -1.0, heading_deg = 0.0;
   NavState nav{};
   for (const SensorRecord& r : f.records) {
-    if (r.kind == RecordKind::kBaro) {
-      ins.on_baro(r.baro);
-      continue;
-    }
     if (feed(ins, r)) continue;
     // Before the first leg (28 s): the hover and its spin are all the field had.
     if (c_error_uT < 0.0 && static_cast<double>(r.truth.t_ns - t0) * 1e-9 >= 27.5) {
@@ -510,10 +510,11 @@ TEST(MotorFieldOnAFlight, TakenOffASecondAfterPowerUpTheClimbLetsTheFieldBeLearn
   }
   std::printf("taken off 1 s after power-up: before the first leg the field is %.2f uT off, the heading %.2f deg\n",
               c_error_uT, heading_deg);
-  // Measured: 0.24 uT and -0.05 deg; before, the field untouched (10.25 uT off: its prior, zero)
-  // and -1.98 deg.
+  // Measured: 0.29 uT and -0.04 deg (0.23 uT and -0.11 deg before the heading-times-tilt term
+  // widened the velocity through the spin, add_heading_tilt_noise); before the climb opened the
+  // update, the field untouched (10.25 uT off: its prior, zero) and -1.98 deg.
   ASSERT_GE(c_error_uT, 0.0);
-  EXPECT_LT(c_error_uT, 0.3);
+  EXPECT_LT(c_error_uT, 0.34);
   EXPECT_LT(std::abs(heading_deg), 0.5);
 }
 

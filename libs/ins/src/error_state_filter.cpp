@@ -32,6 +32,27 @@ StateMat propagate_covariance(const StateMat& p, const StateMat& f) {
   return out;
 }
 
+void add_heading_tilt_noise(StateMat& p, double tau_s, double dt_s) {
+  // The estimate's specific force in NED is f_hat = R_hat f_b, the truth's exp(dtheta) f_hat, so
+  // the velocity error's rate is dtheta x f_hat + 1/2 dtheta x (dtheta x f_hat) + ...: the model
+  // (error_dynamics) carries the first term, and the second, for f_hat about -g down, puts
+  // -g dpsi dtheta_N / 2 into north velocity (east alike). A product of two errors: nothing with
+  // the heading known, but a first heading of 30 deg sigma in a steady leg, where no acceleration
+  // shows it, took GNSS velocity noise for heading through the tilt's coupling (60 deg off at
+  // 3.5 sigma within 5 s, tests/ins/motor_field_test.cpp). The product of two zero-mean
+  // Gaussians has variance s_a s_b + 2 s_ab^2; as white noise over its correlation time tau, its
+  // density is twice that times tau. Left out: the accelerometer bias's error rotated by the
+  // heading error (dpsi times R dba, of the same order), whose size in the tilt/bias pair a pad
+  // cannot split is not the pair's sum; kHeadingTiltTau_s was chosen with it out.
+  constexpr double kG_m_s2 = 9.80665;
+  const double psi = p(kAtt + 2, kAtt + 2);
+  for (int i = 0; i < 2; ++i) {
+    const double cross = p(kAtt + i, kAtt + 2);
+    const double var_m2_s4 = 0.25 * kG_m_s2 * kG_m_s2 * (p(kAtt + i, kAtt + i) * psi + 2.0 * cross * cross);
+    p(kVel + i, kVel + i) += 2.0 * tau_s * var_m2_s4 * dt_s;
+  }
+}
+
 void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
                                const Eigen::Vector3d& accel_meas_m_s2, double dt_s,
                                const ProcessNoise& q, const Eigen::Vector3d* accel_linearise_m_s2) {
@@ -80,6 +101,7 @@ void ErrorStateFilter::predict(const Eigen::Vector3d& gyro_meas_rad_s,
     p.block<3, 3>(kAtt, kAtt) +=
         (q.gyro_scale_sigma * q.gyro_scale_sigma) * (r_nb * turned_rad.asDiagonal() * r_nb.transpose());
   }
+  if (q.heading_tilt_tau_s > 0.0) add_heading_tilt_noise(p, q.heading_tilt_tau_s, dt_s);
   p(kBaroOffset, kBaroOffset) += q.baro_offset_m_sqrt_s * q.baro_offset_m_sqrt_s * dt_s;
   p = 0.5 * (p + p.transpose()).eval();
 }

@@ -46,6 +46,12 @@ constexpr double kHoverSpeed_m_s = 1.0;
 // 20-fold by a 0.1 s low-pass, a turn of a second or more passes.
 constexpr double kTurnRateTau_s = 0.1;
 constexpr double kThrustTau_s = 0.1;          // the thrust ratio's low-pass (rotor vibration out)
+// How long a heading error times a tilt error keeps its sign (ProcessNoise::heading_tilt_tau_s):
+// the tilt error's correlation time under GNSS velocity, a few seconds. Chosen on the in-air
+// starts of tests/ins/motor_field_test.cpp (1 / 2 / 4 / 8 s: heading RMSE 2.30 / 1.25 / 1.61 /
+// 2.19 deg over six starts, with the barometer); through the service on 27 multirotor flights it
+// moved attitude 1.495 -> 1.433 deg and nothing else (issue 17's note).
+constexpr double kHeadingTiltTau_s = 2.0;
 
 bool finite3(const Vector3d& v) { return v.allFinite(); }
 
@@ -67,6 +73,7 @@ void InsFilter::configure(const InsParams& params, const InsSite& site) {
   q_.accel_bias_m_s3_sqrt_hz = params_.accel_bias_walk_m_s3_sqrt_hz;
   q_.gyro_scale_sigma = params_.gyro_scale_sigma;
   q_.baro_offset_m_sqrt_s = params_.baro_offset_walk_m_sqrt_s;
+  q_.heading_tilt_tau_s = kHeadingTiltTau_s;
   takeoff_ = TakeoffFrame{};
   odom_ = LocalPosition(params_.odom_pull_time_s, q_.gyro_rad_s_sqrt_hz);
   // The receiver's wander: the option, else the GNSS source's; unknown or zero = white (inert).

@@ -33,12 +33,19 @@ struct ProcessNoise {
   double gnss_error_tau_s = 0.0;
   double gnss_error_sigma_h_m = 0.0;
   double gnss_error_sigma_v_m = 0.0;
+  // The correlation time of the velocity error a heading error makes with a tilt error (s), which
+  // the linear model cannot carry (add_heading_tilt_noise); 0 leaves that error out.
+  double heading_tilt_tau_s = 0.0;
 };
 
 // phi P phi^T for phi = I + F + F^2 / 2 (the prediction's covariance step), by blocks: only the
 // first kNavStates rows of F may be dense; every other row is zero but for its diagonal (a test
 // holds error_dynamics to that, tests/ins/jacobian_test.cpp).
 StateMat propagate_covariance(const StateMat& p, const StateMat& f);
+
+// The horizontal velocity variance a heading error times a tilt error adds over dt_s, the
+// second-order term of the velocity's error dynamics (ProcessNoise::heading_tilt_tau_s).
+void add_heading_tilt_noise(StateMat& p, double tau_s, double dt_s);
 
 struct UpdateResult {
   bool accepted = false;
