@@ -416,12 +416,17 @@ TEST(MotorFieldOnAFlight, StartedInFlightItAlignsInTheAir) {
   for (const double start_s : {26.0, 28.0, 30.0, 32.0, 34.0, 36.0}) {
     const MidFlightStart run = start_mid_flight(kStrongField, start_s, 30.0, 60.0);
     std::printf("started in flight at %.0f s: position after %.1f s, heading after %.1f s, heading RMSE %.2f deg "
-                "over the last 30 s of flight\n", start_s, run.first_position_s, run.first_heading_s, run.rms_deg);
+                "over the last 30 s of flight, worst %.2f sigma off\n", start_s, run.first_position_s,
+                run.first_heading_s, run.rms_deg, run.worst_sigmas);
     EXPECT_GE(run.first_position_s, 0.0);
     EXPECT_LT(run.first_position_s, 5.0);
     EXPECT_GE(run.first_heading_s, 0.0);
     EXPECT_LT(run.first_heading_s, start_s == 26.0 ? 4.5 : 2.5);  // 4.0 s at 26 s, 2.0 s after the others
     EXPECT_GT(run.scored, 2000);
+    // The heading within its own sigma throughout: 2.3-2.9 sigma at worst now; before the velocity
+    // carried the heading-times-tilt term, 2.2-3.4, and the 30 s start 17.6 (60 deg off at 3.5
+    // sigma in its first 5 s, then held 20 deg off at about 1 deg of sigma).
+    EXPECT_LT(run.worst_sigmas, 3.3);
     sum_sq += run.rms_deg * run.rms_deg;
     worst_rms = std::max(worst_rms, run.rms_deg);
   }
