@@ -143,7 +143,7 @@ TEST(UavFlightAccuracy, ATakeOffASecondAfterPowerUpFliesOnTheRightAttitude) {
     const char* pad_s;
     double attitude_bound_deg, velocity_bound_m_s;
   };
-  for (const Case& c : {Case{"1.0", 1.66, 0.185}, Case{"0.5", 1.57, 0.182}}) {
+  for (const Case& c : {Case{"1.0", 1.10, 0.185}, Case{"0.5", 1.07, 0.182}}) {
     const char* pad_s = c.pad_s;
     const std::string flight_toml =
         std::string("duration_s = 120.0\nflight = [{ kind = \"hover\", duration_s = ") + pad_s +
@@ -160,7 +160,9 @@ TEST(UavFlightAccuracy, ATakeOffASecondAfterPowerUpFliesOnTheRightAttitude) {
     const double first_s = static_cast<double>(run.samples.front().t_ns - flight.records.front().t_ns()) * 1e-9;
     std::printf("take-off %s s after power-up: a position after %.1f s; attitude RMSE %.2f deg, velocity %.3f m/s, "
                 "horizontal %.2f m\n", pad_s, first_s, sc.attitude_deg, sc.velocity_m_s, sc.horizontal_m);
-    // Measured: 1.44 / 1.36 deg, 0.160 / 0.158 m/s with the barometer fed (2.19 / 2.91 deg,
+    // Measured: 0.95 / 0.93 deg, 0.161 / 0.159 m/s; 1.44 / 1.36 deg and 0.160 / 0.158 m/s before
+    // the velocity carried a heading error times a tilt error (add_heading_tilt_noise: in the
+    // climb the first heading is tens of degrees uncertain), with the barometer fed (2.19 / 2.91 deg,
     // 0.280 / 0.322 m/s before the harness fed it, under bounds of 2.5 / 3.35 deg, 0.33 / 0.37
     // m/s), most of it the heading before the first leg (the unknown motor field's sigma). With the gravity blocks' norm test at a fixed 0.3 m/s^2
     // (before it allowed the accelerometer's offset, AnAccelerometerOffsetAlongGravity...) the
