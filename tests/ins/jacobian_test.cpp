@@ -1,12 +1,12 @@
 // The filter's linearisation against finite differences of the models it linearises: F against
 // the nominal mechanisation, each H against its measurement function.
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <random>
 #include <vector>
-#include <cstdio>
-#include <Eigen/Cholesky>
 
+#include <Eigen/Cholesky>
 #include <gtest/gtest.h>
 
 #include "insd/ins/error_state.hpp"
@@ -125,8 +125,8 @@ TEST(ErrorModel, ThePredictionsCovarianceFollowsTheLinearisationForce) {
 // second, less what the transition matrix predicts from each draw, has the variance of
 // g dpsi dtheta_N / 2 (east alike), and add_heading_tilt_noise with tau = T / 2 (white noise of
 // that density over T) adds the same. The draws correlate the north tilt with the heading, so
-// the product's 2 s_ab^2 counts too. Before, the term read g dpsi dtheta_N, four times the
-// variance (the first heading of a start in the air is tens of degrees off).
+// the product's 2 s_ab^2 counts too. A coefficient of g instead of g / 2 (the first-order model's
+// force swapped for the truth's) would add four times the variance, and fail here.
 TEST(ErrorModel, AHeadingErrorTimesATiltErrorMovesTheVelocityAsTheAddedNoiseSays) {
   FullState est;
   est.nav.q_nb = navmath::quat_from_euler(0.0, 0.0, 0.7);

@@ -169,11 +169,9 @@ TEST(MotorFieldCompensation, ARotorNearTheMagnetometersNyquistRateDoesNotFoldInt
 // Through the INS on the simulated multirotor (config/sim-uav.toml's flight: take-off, a yaw spin,
 // legs forwards, sideways, backwards, a climb, landing).
 
-// Hands one simulated record to the INS; false for the truth, the caller's to score. The
-// barometer's stays out, unlike run_ins's (uav_flight_runner.cpp) and the service's: fed it,
-// Every record but the truth, as the service hands them to the estimator (the barometer too: the
-// tests here flew without it until a start in the air went 13.8 deg off with it, ErrorModel's
-// AHeadingErrorTimesATiltErrorMovesTheVelocityAsTheAddedNoiseSays).
+// Hands one simulated record to the INS, every kind the service hands its estimator (the
+// barometer too: these tests flew without it until a start in the air went 13.8 deg off with it,
+// add_heading_tilt_noise); false for the truth, the caller's to score.
 bool feed(InsEstimator& ins, const SensorRecord& r) {
   switch (r.kind) {
     case RecordKind::kImu: ins.on_imu(r.imu); return true;
@@ -253,8 +251,8 @@ TEST(MotorFieldOnAFlight, TheLearntCoefficientIsNearTheSimulatedOneAndTheHeading
   // Without the compensation the dip gate rejects every reading in flight: the INS flies on GNSS
   // and gyro alone, 0.83 deg. (The earlier learner, from the field's norm and dip apart from the
   // INS: within 1.0 uT, 2.7 deg.)
-  EXPECT_LT((with.coeff_uT - Vector3d(5.0, -4.0, 8.0)).norm(), 0.15);
-  EXPECT_LT(with.rms_deg, 0.62);
+  EXPECT_LT((with.coeff_uT - Vector3d(5.0, -4.0, 8.0)).norm(), 0.145);
+  EXPECT_LT(with.rms_deg, 0.61);
 }
 
 TEST(MotorFieldOnAFlight, WithNoMotorFieldLittleIsLearntAndTheHeadingStaysBounded) {
@@ -443,8 +441,8 @@ TEST(MotorFieldOnAFlight, StartedInFlightItAlignsInTheAir) {
   // low-passed specific force); before the first heading carried the unknown motor field
   // (StartedInAHoverTheHeadingCarriesTheUnknownField), a heading after 12.8 s and 3.55 deg; before
   // the alignment in the air, no position until the landing.
-  EXPECT_LT(rms_deg, 1.45);
-  EXPECT_LT(worst_rms, 2.05);
+  EXPECT_LT(rms_deg, 1.44);
+  EXPECT_LT(worst_rms, 2.04);
 }
 
 // The service started in a hover (a companion computer rebooted while the vehicle holds
@@ -473,7 +471,7 @@ TEST(MotorFieldOnAFlight, StartedInAHoverTheHeadingCarriesTheUnknownField) {
   // heading-times-tilt term); before, 45.8 / 11.3 s, 3.27 / 3.84 sigma, 2.08 / 1.76 deg (and with the
   // first heading's sigma but the drag fused about it, 27 deg off at 6 in the long hover).
   // Bounds about 15 % above each.
-  const double worst_sigmas_bound[] = {1.3, 3.3}, rms_bound_deg[] = {1.15, 1.8};
+  const double worst_sigmas_bound[] = {1.25, 3.25}, rms_bound_deg[] = {1.13, 1.8};
   int i = 0;
   for (const MidFlightStart& r : {a, b}) {
     EXPECT_GE(r.first_heading_s, 0.0);
@@ -519,7 +517,7 @@ TEST(MotorFieldOnAFlight, TakenOffASecondAfterPowerUpTheClimbLetsTheFieldBeLearn
   // widened the velocity through the spin, add_heading_tilt_noise); before the climb opened the
   // update, the field untouched (10.25 uT off: its prior, zero) and -1.98 deg.
   ASSERT_GE(c_error_uT, 0.0);
-  EXPECT_LT(c_error_uT, 0.34);
+  EXPECT_LT(c_error_uT, 0.335);
   EXPECT_LT(std::abs(heading_deg), 0.5);
 }
 

@@ -1,5 +1,7 @@
 #include "insd/ins/error_state_filter.hpp"
 
+#include "insd/navmath/atmosphere.hpp"
+
 namespace insd::ins {
 
 double chi2_gate(int dof) {
@@ -44,7 +46,7 @@ void add_heading_tilt_noise(StateMat& p, double tau_s, double dt_s) {
   // density is twice that times tau. Left out: the accelerometer bias's error rotated by the
   // heading error (dpsi times R dba, of the same order), whose size in the tilt/bias pair a pad
   // cannot split is not the pair's sum; kHeadingTiltTau_s was chosen with it out.
-  constexpr double kG_m_s2 = 9.80665;
+  constexpr double kG_m_s2 = navmath::isa::kStandardGravity_m_s2;
   const double psi = p(kAtt + 2, kAtt + 2);
   for (int i = 0; i < 2; ++i) {
     const double cross = p(kAtt + i, kAtt + 2);

@@ -50,7 +50,7 @@ constexpr double kThrustTau_s = 0.1;          // the thrust ratio's low-pass (ro
 // the tilt error's correlation time under GNSS velocity, a few seconds. Chosen on the in-air
 // starts of tests/ins/motor_field_test.cpp (1 / 2 / 4 / 8 s: heading RMSE 2.30 / 1.25 / 1.61 /
 // 2.19 deg over six starts, with the barometer); through the service on 27 multirotor flights it
-// moved attitude 1.495 -> 1.433 deg and nothing else (issue 17's note).
+// moved attitude 1.495 -> 1.465 deg, positions and outage ends within 0.03 m (issue 17's note).
 constexpr double kHeadingTiltTau_s = 2.0;
 
 bool finite3(const Vector3d& v) { return v.allFinite(); }
