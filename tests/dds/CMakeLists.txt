@@ -12,6 +12,8 @@ endfunction()
 insd_add_test(test_dds_frames SOURCES frames_test.cpp LIBS insd_dds_sink TIMEOUT 60)
 insd_add_test(test_dds_wire SOURCES wire_format_test.cpp LIBS insd_dds_sink TIMEOUT 60)
 target_compile_definitions(test_dds_wire PRIVATE ${dds_test_defs})
+insd_add_test(test_dds_instance_hold SOURCES instance_hold_test.cpp LIBS insd_dds_sink TIMEOUT 60)
+target_compile_definitions(test_dds_instance_hold PRIVATE ${dds_test_defs})
 
 # Two-process tests: the sink here, insd-echo (built first) as the subscriber.
 insd_add_test(test_dds_loopback SOURCES loopback_test.cpp LIBS insd_dds_sink TIMEOUT 180)

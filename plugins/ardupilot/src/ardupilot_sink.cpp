@@ -32,8 +32,7 @@ Status ArduPilotSink::start() {
   }
   // ArduPilot's reader (AP_DDS_Topic_Table.h): best effort, volatile, keep last 5.
   dds_qos_t* qos = dds::make_qos(dds::QosSettings{.reliable = false, .keep_all = false, .depth = 5});
-  const dds_entity_t topic = dds_create_topic(dds_.participant, &tf2_msgs_msg_dds__TFMessage__desc, kApTfTopic, qos, nullptr);
-  writer_ = topic > 0 ? dds_create_writer(dds_.participant, topic, qos, nullptr) : topic;
+  writer_ = dds::create_keyless_writer(dds_.participant, &tf2_msgs_msg_dds__TFMessage__desc, kApTfTopic, qos);
   dds_delete_qos(qos);
   if (writer_ < 0) {
     const dds_return_t rc = writer_;

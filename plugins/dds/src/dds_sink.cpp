@@ -146,8 +146,7 @@ Status DdsSink::start() {
     if (!settings_.enabled[i]) continue;
     dds_qos_t* qos = make_qos(settings_.qos[i]);
     const std::string name = topic_name(info.id);
-    const dds_entity_t topic = dds_create_topic(participant_, info.descriptor, name.c_str(), qos, nullptr);
-    const dds_entity_t writer = topic > 0 ? dds_create_writer(participant_, topic, qos, nullptr) : topic;
+    const dds_entity_t writer = create_keyless_writer(participant_, info.descriptor, name.c_str(), qos);
     dds_delete_qos(qos);
     if (writer < 0) {
       stop();

@@ -1,7 +1,9 @@
 #include "insd/dds/domain_participant.hpp"
 
+#include <cstddef>
 #include <filesystem>
 #include <system_error>
+#include <vector>
 
 #include <spdlog/spdlog.h>
 
@@ -56,6 +58,24 @@ void close_participant(DomainParticipant& p) {
     dds_delete(p.participant);
   }
   p = {};
+}
+
+dds_entity_t create_keyless_writer(dds_entity_t participant, const dds_topic_descriptor_t* descriptor,
+                                   const char* name, const dds_qos_t* qos) {
+  const dds_entity_t topic = dds_create_topic(participant, descriptor, name, qos, nullptr);
+  if (topic < 0) return topic;
+  const dds_entity_t writer = dds_create_writer(participant, topic, qos, nullptr);
+  if (writer < 0) return writer;
+  // A keyless type's key is empty, so a zeroed sample names its one instance (only key fields are
+  // read to find it). The registration's reference lasts until the writer is deleted.
+  std::vector<std::max_align_t> zeroed(descriptor->m_size / sizeof(std::max_align_t) + 1);
+  dds_instance_handle_t held = 0;
+  const dds_return_t rc = dds_register_instance(writer, &held, zeroed.data());
+  if (rc != DDS_RETCODE_OK) {
+    dds_delete(writer);
+    return rc;
+  }
+  return writer;
 }
 
 std::uint32_t matched_readers(dds_entity_t writer) {

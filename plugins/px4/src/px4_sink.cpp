@@ -69,8 +69,7 @@ Status Px4Sink::start() {
     const auto i = static_cast<std::size_t>(info.id);
     if (!settings_.enabled[i]) continue;
     const std::string name = topic_name(info.id);
-    const dds_entity_t topic = dds_create_topic(dds_.participant, info.descriptor, name.c_str(), qos, nullptr);
-    const dds_entity_t writer = topic > 0 ? dds_create_writer(dds_.participant, topic, qos, nullptr) : topic;
+    const dds_entity_t writer = dds::create_keyless_writer(dds_.participant, info.descriptor, name.c_str(), qos);
     if (writer < 0) {
       dds_delete_qos(qos);
       stop();

@@ -33,6 +33,15 @@ Status open_participant(int id, const std::string& cyclone_config, const dds_qos
 // Deletes the domain (when ours) or the participant, and every entity below it.
 void close_participant(DomainParticipant& p);
 
+// A topic named `name` of the keyless type `descriptor` and its writer, both with `qos`; the writer
+// holds the topic's one instance for its lifetime. Returns the writer, or Cyclone's negative return
+// code. Why the hold: a write that leaves no reader or history holding the instance drops Cyclone's
+// last reference to it, and each drop queues a request (an allocation) to Cyclone's garbage
+// collector thread, which runs SCHED_OTHER like the sinks: starved beside other services (under
+// AddressSanitizer beside two builds) its queue grew by some 6 MB in 5 s. Held, a write reuses it.
+dds_entity_t create_keyless_writer(dds_entity_t participant, const dds_topic_descriptor_t* descriptor,
+                                   const char* name, const dds_qos_t* qos);
+
 // Readers a writer is matched with now (0 for no writer).
 std::uint32_t matched_readers(dds_entity_t writer);
 
