@@ -308,6 +308,8 @@ def table(r: dict) -> list[str]:
                 f"{'VmRSS / VmHWM at the end':<{w}}{m['end']['vmrss_kb']} / {m['end']['vmhwm_kb']} kB",
                 f"{'VmRSS growth':<{w}}{m['growth_kb']} kB (flat: <= {m['bound_kb']} kB) -> "
                 f"{'flat' if m['flat'] else 'GROWING'}"]
+    elif "reason" in m:
+        out.append(f"{'VmRSS':<{w}}not judged: {m['reason']}")
     return out + soaklib.check_lines(r, w)
 
 

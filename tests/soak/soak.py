@@ -177,6 +177,8 @@ def table(r: dict) -> list[str]:
         out.append(f"{'VmRSS growth after ' + str(m['warmup_s']) + ' s':<{w}}{m['growth_kb']} kB (bound "
                    f"{m['bound_kb']} kB), slope {m['slope_kb_per_h']} kB per wall hour, {m['samples']} samples"
                    f"{' (second half: ASan)' if r['sanitizer'] == 'address' else ''}")
+    elif "reason" in m:
+        out.append(f"{'VmRSS':<{w}}not judged: {m['reason']}")
     d = r.get("final_diagnostics")
     if d:
         out += [f"{'cycles (expected)':<{w}}{d['cycles']} ({d['expected_cycles']})",

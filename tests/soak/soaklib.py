@@ -232,6 +232,9 @@ def slope_kb_per_unit(points: list[tuple[float, float]]) -> float:
     return sum((p[0] - mx) * (p[1] - my) for p in points) / sxx
 
 
+MIN_MEMORY_SAMPLES = 4  # after warm-up, for a start, a middle and an end that are not one reading
+
+
 def memory_verdict(samples: list[tuple[float, int, int]], warmup_s: float, bound_kb: int,
                    bound_fraction: float) -> dict:
     """Flat = RSS after warm-up grows by at most max(bound_kb, bound_fraction * RSS at warm-up).
@@ -240,9 +243,13 @@ def memory_verdict(samples: list[tuple[float, int, int]], warmup_s: float, bound
     the rings and DDS fill are not a leak); end is the last sample; the slope is fitted to every
     sample after warm-up.
     """
-    after = [s for s in samples if s[0] >= warmup_s] or samples[-1:]
-    if not after:
-        return {"flat": False, "reason": "no memory samples"}
+    after = [s for s in samples if s[0] >= warmup_s]
+    if len(after) < MIN_MEMORY_SAMPLES:
+        # A run shorter than a few sampling periods has nothing to judge: a 1 h soak at 1 200x real
+        # time with 5 s sampling took one sample, before exec (288 kB), and read as flat.
+        return {"flat": False, "samples": len(samples),
+                "reason": f"{len(after)} VmRSS samples after the {warmup_s:.1f} s warm-up, fewer than "
+                          f"{MIN_MEMORY_SAMPLES}: shorten the sampling period or lengthen the run"}
     # The end is the highest reading of the last tenth: conservative, and blind to the drop at exit.
     tail = after[-max(1, len(after) // 10):]
     start, end = after[0], max(tail, key=lambda s: s[1])
