@@ -251,6 +251,8 @@ def run(args: argparse.Namespace) -> dict:
         result["accounting"] = soaklib.accounting(f, cfg.sink_ring)
         checks["rings balance"] = result["accounting"]["ok"]
         checks["estimator FIFO, pinned"] = bool(f.realtime & 0x01) and bool(f.realtime & 0x04)
+        # Load changes when the estimator runs, never what it computes: a failover under load is a bug.
+        checks["no failover"] = f.failovers == 0
     else:
         checks["diagnostics recorded"] = False
     diag = last_insd_diagnostics(tmp / "echo.log")

@@ -17,6 +17,7 @@ import subprocess
 import sys
 import threading
 import time
+import tomllib
 
 SOURCE_DIR = pathlib.Path(__file__).resolve().parents[2]
 CLK_TCK = os.sysconf("SC_CLK_TCK")
@@ -67,8 +68,22 @@ class PipelineConfig:
     sink_ring: int = 4096
 
 
+def default_calibration_toml() -> str:
+    """The compass calibration config/default.toml gives the sim's robot, as a [source.calibration].
+
+    The sim's raw field carries the robot's hard and soft iron; without its calibration the ekf
+    rejects every magnetometer reading as disturbed (heading from GNSS alone) while the
+    complementary fallback follows the distorted field 9-13 deg off, and at 1 kHz the supervisor
+    failed over four times in the first 35 s on their disagreement: a pipeline nobody deploys.
+    """
+    with open(SOURCE_DIR / "config" / "default.toml", "rb") as f:
+        calibration = tomllib.load(f)["source"][0]["calibration"]
+    return "[source.calibration]\n" + "".join(f"{k} = {v}\n" for k, v in calibration.items())
+
+
 def config_toml(c: PipelineConfig) -> str:
     speed = '"max"' if c.lockstep else "1.0"
+    calibration = default_calibration_toml()
     cyclone = SOURCE_DIR / "config" / "cyclonedds-loopback.xml"
     return f"""# Written by tests/soak: sim -> ekf (+ complementary fallback) -> recorder + dds on loopback.
 [runtime]
@@ -92,6 +107,7 @@ gps_rate_hz = {c.gps_rate_hz}
 gps_via_nmea = true
 ring_capacity = 4096
 
+{calibration}
 [estimator]
 primary = "ekf"
 fallback = "complementary"
