@@ -135,6 +135,45 @@ TEST(Supervisor, DivergenceFromTheFallbackSwitchesAfterTheConfiguredTime) {
   EXPECT_NEAR(cycles, 75 + 200, 3);
 }
 
+// Cycles until the primary, turned away from the fallback by `step` each cycle while it reports
+// `health`, is taken out (at most 1000).
+int cycles_to_failover(Rig& rig, const Eigen::Quaterniond& step, std::uint32_t health) {
+  Eigen::Quaterniond q = Eigen::Quaterniond::Identity();
+  NavState out{};
+  int cycles = 0;
+  while (out.active == 0 && cycles < 1000) {
+    out = rig.run(1, [&](NavState& s) {
+      q = (q * step).normalized();
+      s.q_nb = navmath::to_array(q);
+      s.health = health;
+    });
+    ++cycles;
+  }
+  return cycles;
+}
+
+const Eigen::Quaterniond kYawStep(Eigen::AngleAxisd(deg_to_rad(0.2), Eigen::Vector3d::UnitZ()));
+const Eigen::Quaterniond kRollStep(Eigen::AngleAxisd(deg_to_rad(0.2), Eigen::Vector3d::UnitX()));
+
+TEST(Supervisor, APrimaryThatNeverTookTheFieldIsJudgedByItsTiltNotItsHeading) {
+  // The fallback's heading is the magnetometer's; a primary that has refused that field as
+  // disturbed since it started holds another heading and is not failing for it.
+  Rig heading_away;
+  heading_away.run(10);  // 0.1 s with no flag yet: an estimator before its first field update
+  EXPECT_EQ(cycles_to_failover(heading_away, kYawStep, kHealthMagDisturbed), 1000);
+  EXPECT_EQ(heading_away.sup.failovers(), 0u);
+  Rig tilting_away;  // its tilt is still compared: 15 deg after 75 cycles, then 2 s
+  EXPECT_NEAR(cycles_to_failover(tilting_away, kRollStep, kHealthMagDisturbed), 75 + 200, 3);
+}
+
+TEST(Supervisor, APrimaryThatTookTheFieldAndThenRefusesItIsJudgedWhole) {
+  // A faulty gyro moves the primary's tilt, so the field's dip, and raises the same flag.
+  Rig rig;
+  rig.run(250);  // healthy for 2.5 s, the field seen and not flagged
+  EXPECT_NEAR(cycles_to_failover(rig, kYawStep, kHealthMagDisturbed), 75 + 200, 3);
+  EXPECT_EQ(rig.sup.last_reason(), FailoverReason::kDisagreement);
+}
+
 TEST(Supervisor, PublishedAttitudeIsContinuousAcrossTheSwitch) {
   Rig rig;
   set_yaw(rig.primary.state, deg_to_rad(10));  // the primary is 10 deg off the fallback...

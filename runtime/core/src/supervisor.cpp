@@ -12,6 +12,14 @@
 namespace insd::core {
 namespace {
 
+// The angle between the two estimates' gravity directions in the body: their tilts' difference,
+// whatever their headings.
+double tilt_between(const Eigen::Quaterniond& a_nb, const Eigen::Quaterniond& b_nb) {
+  const Eigen::Vector3d down_a = a_nb.conjugate() * Eigen::Vector3d::UnitZ();
+  const Eigen::Vector3d down_b = b_nb.conjugate() * Eigen::Vector3d::UnitZ();
+  return std::atan2(down_a.cross(down_b).norm(), down_a.dot(down_b));
+}
+
 bool finite_attitude(const NavState& s) {
   for (double v : s.q_nb)
     if (!std::isfinite(v)) return false;
@@ -91,7 +99,27 @@ FailoverReason Supervisor::check(const NavState& p, const NavState* f, double dt
 
   if (f != nullptr && finite_attitude(*f) && !(p.health & kHealthInitialising) &&
       !(f->health & kHealthInitialising)) {
-    const double angle = navmath::angle_between(navmath::to_eigen(p.q_nb), navmath::to_eigen(f->q_nb));
+    // The fallback's heading is the magnetometer's. A primary that has refused that field as
+    // disturbed and never used it since start (a compass left uncalibrated, a start inside a
+    // steel hangar) keeps its heading from elsewhere, and their headings differ by the
+    // disturbance, which says nothing against the primary: only their tilts are compared until it
+    // uses the field (uncalibrated, the fallback followed the field 9-13 deg off and the primary
+    // was failed over four times in 35 s). A primary that used the field and then refuses it is
+    // judged whole: a stuck or mis-scaled gyro raises the same flag (its tilt moves the dip), and
+    // the heading is how that shows. Used = a whole disagreement window with the field seen and
+    // not flagged (an estimator may flag nothing in its first cycles, before its first field
+    // update).
+    if (p.health & kHealthMagDisturbed) {
+      primary_refused_the_field_ = true;
+      field_clean_for_s_ = 0.0;
+    } else if (!(p.health & kHealthNoMag)) {
+      field_clean_for_s_ += dt_s;
+      if (field_clean_for_s_ >= params_.disagreement_s) primary_used_the_field_ = true;
+    }
+    const Eigen::Quaterniond qp = navmath::to_eigen(p.q_nb);
+    const Eigen::Quaterniond qf = navmath::to_eigen(f->q_nb);
+    const bool heading_excused = primary_refused_the_field_ && !primary_used_the_field_;
+    const double angle = heading_excused ? tilt_between(qp, qf) : navmath::angle_between(qp, qf);
     disagreement_for_s_ = angle > params_.disagreement_rad ? disagreement_for_s_ + dt_s : 0.0;
     if (disagreement_for_s_ > params_.disagreement_s) return FailoverReason::kDisagreement;
   }

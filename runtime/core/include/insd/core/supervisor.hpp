@@ -122,6 +122,12 @@ class Supervisor {
   std::int64_t last_t_ns_ = 0;
   double innovation_avg_ = 0.0;
   double disagreement_for_s_ = 0.0;
+  // Since start the primary has flagged the magnetometer's field disturbed / has gone a whole
+  // disagreement window with the field seen and not flagged. Refused and never used: its heading
+  // apart from the fallback's is not held against it (check()).
+  bool primary_refused_the_field_ = false;
+  bool primary_used_the_field_ = false;
+  double field_clean_for_s_ = 0.0;
   double healthy_for_s_ = 0.0;
   int slow_updates_ = 0;
   std::int64_t max_update_ns_this_cycle_ = 0;
