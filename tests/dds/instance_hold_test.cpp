@@ -2,8 +2,6 @@
 // no reader then finds the instance already in Cyclone's instance map instead of creating it and
 // handing it to Cyclone's garbage collector afterwards, an allocation per sample queued to a thread
 // that, starved, let the ASan soak's memory grow by megabytes.
-#include <unistd.h>
-
 #include <string>
 
 #include <gtest/gtest.h>

@@ -78,7 +78,8 @@ def default_calibration_toml() -> str:
     """
     with open(SOURCE_DIR / "config" / "default.toml", "rb") as f:
         calibration = tomllib.load(f)["source"][0]["calibration"]
-    return "[source.calibration]\n" + "".join(f"{k} = {v}\n" for k, v in calibration.items())
+    # JSON's numbers, arrays and strings are TOML's too.
+    return "[source.calibration]\n" + "".join(f"{k} = {json.dumps(v)}\n" for k, v in calibration.items())
 
 
 def config_toml(c: PipelineConfig) -> str:
